@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+# idlc generates C: the C language must be enabled or the topic descriptors silently vanish.
+project(setter_solver_curricula VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(SSC_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(SSC_BUILD_TESTS "Build unit/integration tests and benchmarks" ON)
+
+find_program(SSC_CCACHE ccache)
+if(SSC_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${SSC_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SSC_CCACHE})
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CycloneDDS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+
+# Warnings are PRIVATE to each target: ssc_warnings(target).
+add_library(ssc_warnings INTERFACE)
+target_compile_options(ssc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+add_library(ssc_arch INTERFACE)
+if(SSC_NATIVE)
+  target_compile_options(ssc_arch INTERFACE -march=native)
+endif()
+
+add_subdirectory(common/base)
+add_subdirectory(idl)
+add_subdirectory(common/dds)
+add_subdirectory(common/nn)
+add_subdirectory(common/models)
+add_subdirectory(common/rl)
+add_subdirectory(env)
+add_subdirectory(actor)
+add_subdirectory(solver_learner)
+add_subdirectory(setter_learner)
+
+if(SSC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# Targets of actor are added by the issue that builds it.

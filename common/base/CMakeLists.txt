@@ -1,0 +1,14 @@
+add_library(ssc_base
+  config.cc
+  config_schema.cc
+  flags.cc
+  json.cc
+  log.cc
+  run_dir.cc
+  shutdown.cc
+)
+add_library(ssc::base ALIAS ssc_base)
+target_include_directories(ssc_base PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ssc_base
+  PUBLIC fmt::fmt Threads::Threads
+  PRIVATE yaml-cpp ssc_warnings)

@@ -1,0 +1,89 @@
+// Every config key of every process, with its default and a one-line meaning. One YAML file
+// drives all processes, so the schema is the union; a key not listed here is rejected.
+// Add a key here when a module starts reading it.
+#include <array>
+
+#include "common/base/config.h"
+
+namespace ssc {
+namespace {
+
+using T = ConfigType;
+
+constexpr ConfigKey kSchema[] = {
+    // --- experiment: names the DDS partition and the run directory runs/<name>/.
+    {"experiment.name", T::kString, "default", "experiment name: DDS partition and run directory runs/<name>/"},
+    {"experiment.seed", T::kInt, "1", "master seed; every process derives its own streams from it"},
+    {"experiment.run_root", T::kString, "runs", "parent folder of run directories"},
+
+    // --- transport: Cyclone DDS, configured from here (a user never edits XML).
+    {"transport.domain_id", T::kInt, "0", "DDS domain id (0..232)"},
+    {"transport.interface", T::kString, "lo", "network interface name or address (lo for localhost)"},
+    {"transport.hosts_file", T::kString, "", "file with one peer host per line (multi-host); empty: localhost only"},
+    {"transport.max_participants", T::kInt, "100", "MaxAutoParticipantIndex: processes per host (< 120)"},
+    {"transport.trajectory_queue", T::kInt, "8", "trajectory samples a reader buffers per writer before backpressure"},
+    {"transport.episode_queue", T::kInt, "256", "episode-result samples buffered per writer before backpressure"},
+    {"transport.lease_s", T::kFloat, "10", "liveliness lease: how soon peers notice a killed process"},
+
+    // --- env: created through the env registry.
+    {"env.name", T::kString, "location2d", "registered environment name (env_view --list shows them)"},
+    {"env.params", T::kOpenMap, "", "environment parameters, validated by the env (env.params.NAME)"},
+
+    // --- solver network (paper appendix A defaults).
+    {"solver.channels", T::kIntList, "16,32,32", "ResNet section channels"},
+    {"solver.blocks", T::kInt, "2", "residual blocks per ResNet section"},
+    {"solver.torso", T::kInt, "256", "linear layer after the ResNet"},
+    {"solver.goal_embed", T::kInt, "64", "linear goal embedding width"},
+    {"solver.lstm", T::kInt, "256", "LSTM hidden units"},
+    {"solver.policy_hidden", T::kInt, "64", "policy MLP hidden units"},
+    {"solver.value_hidden", T::kInt, "128", "value MLP hidden units"},
+
+    // --- actor.
+    {"actor.num_envs", T::kInt, "8", "environments per actor, stepped with one batched inference"},
+    {"actor.unroll_length", T::kInt, "20", "steps per published trajectory (T)"},
+    {"actor.goal_source", T::kString, "oracle", "random | oracle (later: setter, desired, goal_gan)"},
+    {"actor.max_frames", T::kInt, "0", "stop after this many env steps (0: run until stopped)"},
+    {"actor.param_wait_report_s", T::kFloat, "5", "report 'waiting for learner' after this many seconds without parameters"},
+    {"actor.eval_fraction", T::kFloat, "0", "fraction of episodes run on the fixed eval goal distribution"},
+    {"actor.threads", T::kInt, "1", "compute threads for inference"},
+
+    // --- solver learner (IMPALA, V-trace; REFERENCE.md defaults).
+    {"learner.batch_size", T::kInt, "16", "trajectories per update (B)"},
+    {"learner.learning_rate", T::kFloat, "0.0002", "RMSProp learning rate"},
+    {"learner.rmsprop_decay", T::kFloat, "0.99", "RMSProp decay"},
+    {"learner.rmsprop_epsilon", T::kFloat, "0.01", "RMSProp epsilon"},
+    {"learner.grad_clip", T::kFloat, "40", "global gradient-norm clip (0: off)"},
+    {"learner.discount", T::kFloat, "0.99", "discount gamma"},
+    {"learner.baseline_cost", T::kFloat, "0.5", "value loss weight"},
+    {"learner.entropy_cost", T::kFloat, "0.01", "entropy regulariser weight"},
+    {"learner.rho_bar", T::kFloat, "1", "V-trace rho clip"},
+    {"learner.c_bar", T::kFloat, "1", "V-trace c clip"},
+    {"learner.pg_rho_bar", T::kFloat, "1", "policy-gradient rho clip"},
+    {"learner.publish_every", T::kInt, "1", "publish parameters every N updates"},
+    {"learner.checkpoint_interval_s", T::kFloat, "60", "seconds between checkpoints (and one at shutdown)"},
+    {"learner.max_updates", T::kInt, "0", "stop after this many updates (0: run until stopped)"},
+    {"learner.threads", T::kInt, "1", "compute threads"},
+
+    // --- setter learner (setter issue).
+    {"setter.kind", T::kString, "flow", "flow | random | oracle | desired | goal_gan"},
+    {"setter.hidden", T::kInt, "32", "highway hidden size (paper: 32 / 128 / 512)"},
+    {"setter.blocks", T::kInt, "3", "RealNVP blocks"},
+    {"setter.learning_rate", T::kFloat, "0.0003", "Adam learning rate for setter and judge"},
+    {"setter.batch_size", T::kInt, "64", "episode results per setter/judge step"},
+    {"setter.validity_noise", T::kFloat, "0.02", "validity noise delta as a fraction of the goal range"},
+    {"setter.loss_validity", T::kBool, "true", "validity loss on"},
+    {"setter.loss_feasibility", T::kBool, "true", "feasibility loss on"},
+    {"setter.loss_coverage", T::kBool, "true", "coverage loss on"},
+    {"setter.loss_desirability", T::kFloat, "0", "desirability weight beta (0: off)"},
+    {"setter.conditioning", T::kString, "none", "none | resnet | resize4"},
+    {"judge.hidden", T::kInt, "64", "judge MLP hidden units (3 layers)"},
+
+    // --- metrics and progress.
+    {"metrics.report_interval_s", T::kFloat, "5", "seconds between progress lines and metrics records"},
+};
+
+}  // namespace
+
+std::span<const ConfigKey> ConfigSchema() { return kSchema; }
+
+}  // namespace ssc

@@ -1,0 +1,68 @@
+#include "common/base/run_dir.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "common/base/log.h"
+#include "common/base/shutdown.h"
+
+namespace ssc {
+
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+double MonotonicSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Result<RunDir> RunDir::Open(const Config& cfg) {
+  const std::string& name = cfg.Str("experiment.name");
+  if (name.empty() || name.find_first_of("/\\ \t") != std::string::npos) {
+    return InvalidArgument("experiment.name '" + name + "' must be non-empty without '/' or spaces");
+  }
+  RunDir d;
+  d.path_ = cfg.Str("experiment.run_root") + "/" + name;
+  std::error_code ec;
+  std::filesystem::create_directories(d.CheckpointDir(), ec);
+  if (ec) return Unavailable("cannot create run directory '" + d.path_ + "': " + ec.message());
+  return d;
+}
+
+Result<MetricsWriter> MetricsWriter::Open(const std::string& path) {
+  MetricsWriter w;
+  w.file_.reset(std::fopen(path.c_str(), "a"));
+  if (!w.file_) return Unavailable("cannot open metrics file '" + path + "'");
+  return w;
+}
+
+void MetricsWriter::Write(const JsonObject& fields) {
+  if (!file_) return;
+  JsonObject line;
+  line.Add("t", WallSeconds());
+  std::string s = line.Str();
+  if (!fields.empty()) {
+    s.pop_back();
+    s += "," + fields.Str().substr(1);
+  }
+  std::fputs(s.c_str(), file_.get());
+  std::fputc('\n', file_.get());
+  std::fflush(file_.get());
+}
+
+void MetricsWriter::Flush() {
+  if (file_) std::fflush(file_.get());
+}
+
+Result<ProcessContext> StartProcess(const Config& cfg, const std::string& process_name) {
+  Shutdown::Install();
+  ProcessContext ctx;
+  SSC_ASSIGN_OR_RETURN(ctx.run_dir, RunDir::Open(cfg));
+  ctx.process_name = process_name;
+  SSC_RETURN_IF_ERROR(log::Init(ctx.run_dir.LogPath(process_name), process_name));
+  SSC_ASSIGN_OR_RETURN(ctx.metrics, MetricsWriter::Open(ctx.run_dir.MetricsPath(process_name)));
+  std::ofstream(ctx.run_dir.path() + "/config." + process_name + ".txt") << cfg.Dump();
+  return ctx;
+}
+
+}  // namespace ssc

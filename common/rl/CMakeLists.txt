@@ -1,0 +1,1 @@
+# Targets of common/rl are added by the issue that builds it.

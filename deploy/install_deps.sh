@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Installs the Debian packages this project needs. Idempotent and non-interactive; runs as
+# root or through sudo; runs `apt-get update` only when a package is missing.
+#   deploy/install_deps.sh          build + test dependencies
+#   deploy/install_deps.sh --bench  also the benchmark baselines (PyTorch with OpenBLAS)
+set -euo pipefail
+
+packages=(
+  build-essential          # g++ and make
+  cmake                    # >= 3.25, the build
+  ninja-build              # the presets' generator
+  pkg-config               # locating system libraries
+  libeigen3-dev            # tensors and GEMM for common/nn
+  cyclonedds-dev           # DDS transport (C API, idlc)
+  cyclonedds-tools         # ddsperf: the transport benchmark's baseline
+  libbullet-dev            # physics for the 3D room
+  libosmesa6-dev           # off-screen rendering for the 3D room
+  libopencv-dev            # image resize, PNG/video output, plots
+  libgtest-dev             # unit and integration tests
+  libbenchmark-dev         # micro-benchmarks
+  libyaml-cpp-dev          # experiment configs are YAML
+  libfmt-dev               # log formatting (std::format is not in g++ 12)
+  python3                  # plotting/bench helper scripts
+  procps                   # pkill/pgrep used by launch scripts and tests
+  iproute2                 # `ip` for interface checks in transport configuration
+)
+if [[ "${1:-}" == "--bench" ]]; then
+  packages+=(
+    python3-torch          # the PyTorch CPU baseline of tests/bench/nn
+    libopenblas0-pthread   # without it Debian's PyTorch uses the slow reference BLAS
+    python3-numpy          # needed by the PyTorch baseline script
+  )
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install_deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  SUDO="sudo"
+fi
+echo "install_deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+# Update the package lists only if they are absent or older than a day.
+if [[ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*Packages*' -mtime -1 2>/dev/null | head -n 1)" ]]; then
+  $SUDO apt-get update -qq
+fi
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

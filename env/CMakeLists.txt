@@ -1,0 +1,1 @@
+# Targets of env are added by the issue that builds it.

@@ -1,0 +1,1 @@
+# Targets of idl are added by the issue that builds it.

@@ -1,0 +1,1 @@
+# Benchmarks: one subfolder each (transport, nn, env, learning, system); each prints one JSON line.
