@@ -1,1 +1,6 @@
-# Integration tests: one subfolder per module.
+# Multi-process tests on localhost over real DDS; each test in its own domain/partition.
+foreach(module dds solver)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
