@@ -1,0 +1,301 @@
+#include "env/env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/base/check.h"
+#include "common/base/config.h"
+
+namespace ssc::env {
+
+// ---------------------------------------------------------------------------------------------
+// Env base.
+
+Env::Env(EnvSpec spec) : spec_(std::move(spec)) {
+  SSC_CHECK_GT(spec_.height, 0);
+  SSC_CHECK_GT(spec_.width, 0);
+  SSC_CHECK_GT(spec_.channels, 0);
+  SSC_CHECK_GT(spec_.num_actions, 0);
+  SSC_CHECK_GT(spec_.max_steps, 0);
+  SSC_CHECK_GT(spec_.goal.dim, 0);
+  SSC_CHECK_EQ(static_cast<int>(spec_.goal.low.size()), spec_.goal.dim);
+  SSC_CHECK_EQ(static_cast<int>(spec_.goal.high.size()), spec_.goal.dim);
+  goal_.assign(spec_.goal.dim, 0.0f);
+  achieved_scratch_.assign(spec_.goal.dim, 0.0f);
+  first_obs_.assign(spec_.obs_size(), 0);
+}
+
+void Env::Reset(uint64_t seed) {
+  steps_ = 0;
+  done_ = false;
+  success_ = false;
+  has_goal_ = false;
+  episode_seed_ = seed;
+  Rng rng(seed);
+  DoReset(rng);
+  reset_ = true;
+  DoObserve(first_obs_);
+}
+
+void Env::SetGoal(std::span<const float> goal) {
+  SSC_CHECK_MSG(reset_, "SetGoal before the first Reset");
+  SSC_CHECK_MSG(steps_ == 0, "SetGoal after the first step of the episode");
+  SSC_CHECK_EQ(static_cast<int>(goal.size()), spec_.goal.dim);
+  for (float g : goal) SSC_CHECK_MSG(std::isfinite(g), "goal value is not finite");
+  std::copy(goal.begin(), goal.end(), goal_.begin());
+  has_goal_ = true;
+}
+
+StepResult Env::Step(int action) {
+  SSC_CHECK_MSG(has_goal_, "Step without a goal: call SetGoal after Reset");
+  SSC_CHECK_MSG(!done_, "Step after the episode ended: call Reset");
+  SSC_CHECK_GE(action, 0);
+  SSC_CHECK_LT(action, spec_.num_actions);
+  DoStep(action);
+  ++steps_;
+  StepResult r;
+  if (DoAchievedGoal(achieved_scratch_) && DoGoalMatches(achieved_scratch_, goal_)) {
+    r.reward = 1.0f;
+    r.done = true;
+    success_ = true;
+  } else if (steps_ >= spec_.max_steps) {
+    r.done = true;
+    r.truncated = true;
+  }
+  done_ = r.done;
+  return r;
+}
+
+void Env::Observe(std::span<uint8_t> out) const {
+  SSC_CHECK_MSG(reset_, "Observe before the first Reset");
+  SSC_CHECK_EQ(static_cast<int>(out.size()), spec_.obs_size());
+  DoObserve(out);
+}
+
+void Env::FirstObservation(std::span<uint8_t> out) const {
+  SSC_CHECK_MSG(reset_, "FirstObservation before the first Reset");
+  SSC_CHECK_EQ(static_cast<int>(out.size()), spec_.obs_size());
+  std::copy(first_obs_.begin(), first_obs_.end(), out.begin());
+}
+
+void Env::ConditioningObservation(std::span<float> out) const {
+  SSC_CHECK_MSG(reset_, "ConditioningObservation before the first Reset");
+  SSC_CHECK_EQ(static_cast<int>(out.size()), kConditioningSize);
+  // Single-channel envs are replicated to 3 channels; more than 3 channels keep the first 3.
+  cv::Mat src(spec_.height, spec_.width, CV_8UC(spec_.channels), const_cast<uint8_t*>(first_obs_.data()));
+  cv::Mat rgb;
+  if (spec_.channels == 3) {
+    rgb = src;
+  } else if (spec_.channels == 1) {
+    cv::cvtColor(src, rgb, cv::COLOR_GRAY2RGB);
+  } else {
+    std::vector<cv::Mat> planes;
+    cv::split(src, planes);
+    planes.resize(3);
+    cv::merge(planes, rgb);
+  }
+  cv::Mat small;
+  cv::resize(rgb, small, cv::Size(kConditioningWidth, kConditioningHeight), 0, 0, cv::INTER_AREA);
+  cv::Mat dst(kConditioningHeight, kConditioningWidth, CV_32FC3, out.data());
+  small.convertTo(dst, CV_32FC3, 1.0 / 255.0);
+  SSC_CHECK(dst.data == reinterpret_cast<uchar*>(out.data()));  // written in place
+}
+
+bool Env::AchievedGoal(std::span<float> out) const {
+  SSC_CHECK_MSG(reset_, "AchievedGoal before the first Reset");
+  SSC_CHECK_EQ(static_cast<int>(out.size()), spec_.goal.dim);
+  return DoAchievedGoal(out);
+}
+
+bool Env::GoalMatches(std::span<const float> achieved, std::span<const float> goal) const {
+  SSC_CHECK_EQ(static_cast<int>(achieved.size()), spec_.goal.dim);
+  SSC_CHECK_EQ(static_cast<int>(goal.size()), spec_.goal.dim);
+  return DoGoalMatches(achieved, goal);
+}
+
+bool Env::SampleValidGoal(Rng& rng, std::span<float> out) const {
+  SSC_CHECK_MSG(reset_, "SampleValidGoal before the first Reset");
+  SSC_CHECK_EQ(static_cast<int>(out.size()), spec_.goal.dim);
+  return DoSampleValidGoal(rng, out);
+}
+
+void Env::SampleDesiredGoal(Rng& rng, std::span<float> out) const {
+  SSC_CHECK_MSG(reset_, "SampleDesiredGoal before the first Reset");
+  SSC_CHECK_EQ(static_cast<int>(out.size()), spec_.goal.dim);
+  DoSampleDesiredGoal(rng, out);
+}
+
+void Env::SampleEvalGoal(Rng& rng, std::span<float> out) const {
+  SSC_CHECK_MSG(reset_, "SampleEvalGoal before the first Reset");
+  SSC_CHECK_EQ(static_cast<int>(out.size()), spec_.goal.dim);
+  DoSampleEvalGoal(rng, out);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Params.
+
+namespace {
+std::string Range(double lo, double hi) {
+  std::ostringstream os;
+  os << "[" << lo << ", " << hi << "]";
+  return os.str();
+}
+}  // namespace
+
+Result<int64_t> EnvParams::Int(const std::string& name, int64_t lo, int64_t hi) const {
+  auto it = values_.find(name);
+  SSC_CHECK_MSG(it != values_.end(), "env '" + env_name_ + "' reads undeclared param '" + name + "'");
+  auto v = ParseInt(it->second);
+  if (!v.ok() || *v < lo || *v > hi) {
+    return InvalidArgument("env '" + env_name_ + "' param '" + name + "': '" + it->second +
+                           "' is not an integer in " + Range(static_cast<double>(lo), static_cast<double>(hi)));
+  }
+  return *v;
+}
+
+Result<double> EnvParams::Float(const std::string& name, double lo, double hi) const {
+  auto it = values_.find(name);
+  SSC_CHECK_MSG(it != values_.end(), "env '" + env_name_ + "' reads undeclared param '" + name + "'");
+  auto v = ParseFloat(it->second);
+  if (!v.ok() || !std::isfinite(*v) || *v < lo || *v > hi) {
+    return InvalidArgument("env '" + env_name_ + "' param '" + name + "': '" + it->second +
+                           "' is not a number in " + Range(lo, hi));
+  }
+  return *v;
+}
+
+Result<std::string> EnvParams::Str(const std::string& name) const {
+  auto it = values_.find(name);
+  SSC_CHECK_MSG(it != values_.end(), "env '" + env_name_ + "' reads undeclared param '" + name + "'");
+  return it->second;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Registry: a function-local static, filled with the builtin envs on first use.
+
+namespace {
+
+struct Registry {
+  std::mutex mu;
+  std::map<std::string, EnvRegistration> envs;
+};
+
+Registry& RawRegistry() {
+  static Registry r;
+  return r;
+}
+
+void AddLocked(Registry& r, EnvRegistration reg) {
+  SSC_CHECK_MSG(!reg.name.empty(), "env registration without a name");
+  SSC_CHECK_MSG(static_cast<bool>(reg.factory), "env '" + reg.name + "' registered without a factory");
+  SSC_CHECK_MSG(r.envs.count(reg.name) == 0, "env '" + reg.name + "' registered twice");
+  std::string name = reg.name;
+  r.envs.emplace(std::move(name), std::move(reg));
+}
+
+// Set while RegisterBuiltinEnvs runs so RegisterEnv does not re-lock.
+thread_local bool tls_in_builtin = false;
+
+Registry& GetRegistry() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    tls_in_builtin = true;
+    RegisterBuiltinEnvs();
+    tls_in_builtin = false;
+  });
+  return RawRegistry();
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+void RegisterEnv(EnvRegistration registration) {
+  Registry& r = RawRegistry();
+  if (tls_in_builtin) {
+    AddLocked(r, std::move(registration));
+    return;
+  }
+  GetRegistry();  // builtins first, so a duplicate of a builtin is caught
+  std::lock_guard<std::mutex> lock(r.mu);
+  AddLocked(r, std::move(registration));
+}
+
+const EnvRegistration* FindEnv(const std::string& name) {
+  Registry& r = GetRegistry();
+  std::lock_guard<std::mutex> lock(r.mu);
+  auto it = r.envs.find(name);
+  return it == r.envs.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> RegisteredEnvs() {
+  Registry& r = GetRegistry();
+  std::lock_guard<std::mutex> lock(r.mu);
+  std::vector<std::string> names;
+  for (const auto& [name, reg] : r.envs) names.push_back(name);
+  return names;
+}
+
+Result<std::unique_ptr<Env>> MakeEnv(const std::string& name, const std::map<std::string, std::string>& params) {
+  const EnvRegistration* reg = FindEnv(name);
+  if (reg == nullptr) {
+    return NotFound("unknown env '" + name + "' (registered: " + JoinNames(RegisteredEnvs()) + ")");
+  }
+  std::map<std::string, std::string> values;
+  std::vector<std::string> declared;
+  for (const auto& p : reg->params) {
+    values[p.name] = p.default_value;
+    declared.push_back(p.name);
+  }
+  for (const auto& [key, value] : params) {
+    if (values.count(key) == 0) {
+      return InvalidArgument("env '" + name + "' has no param '" + key + "' (valid: " + JoinNames(declared) + ")");
+    }
+    values[key] = value;
+  }
+  auto env = reg->factory(EnvParams(name, std::move(values)));
+  if (!env.ok()) return env.status();
+  SSC_CHECK(env.value() != nullptr);
+  return env;
+}
+
+Result<std::unique_ptr<Env>> MakeEnv(std::string_view spec_string) {
+  auto trim = [](std::string_view s) {
+    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+    return s;
+  };
+  std::string_view s = trim(spec_string);
+  const size_t open = s.find('(');
+  std::map<std::string, std::string> params;
+  if (open == std::string_view::npos) return MakeEnv(std::string(s), params);
+  if (s.back() != ')') {
+    return InvalidArgument("env spec '" + std::string(spec_string) + "': missing closing ')'");
+  }
+  const std::string name(trim(s.substr(0, open)));
+  std::string_view body = s.substr(open + 1, s.size() - open - 2);
+  while (!trim(body).empty()) {
+    const size_t comma = body.find(',');
+    std::string_view item = trim(body.substr(0, comma));
+    const size_t eq = item.find('=');
+    if (eq == std::string_view::npos) {
+      return InvalidArgument("env spec '" + std::string(spec_string) + "': '" + std::string(item) +
+                             "' is not key=value");
+    }
+    params[std::string(trim(item.substr(0, eq)))] = std::string(trim(item.substr(eq + 1)));
+    if (comma == std::string_view::npos) break;
+    body.remove_prefix(comma + 1);
+  }
+  return MakeEnv(name, params);
+}
+
+}  // namespace ssc::env
