@@ -1,0 +1,23 @@
+// Reads metrics JSON lines (runs/<name>/<process>.metrics.jsonl) into flat numeric records:
+// nested objects flatten to dotted keys ("success.oracle"), strings/arrays/null are skipped.
+#pragma once
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/base/status.h"
+
+namespace ssc::plot {
+
+using Record = std::map<std::string, double>;
+
+// Parses one JSON object line. A malformed line is an error naming the column.
+Result<Record> ParseMetricsLine(std::string_view line);
+
+// Every line of a file; a malformed line is an error naming file and line number, except a
+// truncated last line (a process killed mid-write), which is skipped.
+Result<std::vector<Record>> ReadMetricsFile(const std::string& path);
+
+}  // namespace ssc::plot
