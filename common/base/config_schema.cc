@@ -24,6 +24,7 @@ constexpr ConfigKey kSchema[] = {
     {"transport.trajectory_queue", T::kInt, "8", "trajectory samples a reader buffers per writer before backpressure"},
     {"transport.episode_queue", T::kInt, "256", "episode-result samples buffered per writer before backpressure"},
     {"transport.lease_s", T::kFloat, "10", "liveliness lease: how soon peers notice a killed process"},
+    {"transport.write_timeout_s", T::kFloat, "5", "max_blocking_time: how long a reliable write waits for reader capacity before it counts a drop"},
 
     // --- env: created through the env registry.
     {"env.name", T::kString, "location2d", "registered environment name (env_view --list shows them)"},
