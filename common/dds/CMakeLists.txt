@@ -1,1 +1,11 @@
-# Targets of common/dds are added by the issue that builds it.
+# The DDS layer: RAII owners, QoS profiles, transport XML, validation, typed topics, Node.
+add_library(ssc_dds
+  node.cc
+  qos_profiles.cc
+  transport_config.cc
+  validate.cc
+)
+add_library(ssc::dds ALIAS ssc_dds)
+target_link_libraries(ssc_dds
+  PUBLIC ssc::base ssc::idl CycloneDDS::ddsc
+  PRIVATE ssc_warnings ssc_arch)

@@ -1,0 +1,35 @@
+// Every QoS of the system, named in one place (DESIGN.md "Topics").
+//
+//   trajectory, episode_result: reliable + KEEP_ALL, max_samples_per_instance = queue (per
+//       actor, the key), so a slow reader stops acknowledging and dds_write blocks up to
+//       max_blocking_time: real backpressure, bounded memory. A write that times out is
+//       returned to the caller and counted as a drop.
+//   parameters: reliable + TRANSIENT_LOCAL + KEEP_LAST 1 (durability service keep-last 1),
+//       unkeyed: a late joiner receives the newest snapshot at once and only that one.
+//   status: best effort + KEEP_LAST 1 per (role, id).
+// Readers set reliability too (Cyclone readers default to best effort).
+// Publisher/subscriber carry the partition "ssc." + experiment.name.
+#pragma once
+
+#include <string>
+
+#include "common/dds/entity.h"
+
+namespace ssc::dds {
+
+enum class Profile { kTrajectory, kEpisodeResult, kParameters, kStatus };
+const char* ProfileName(Profile p);
+
+struct QosLimits {
+  int trajectory_queue = 8;   // transport.trajectory_queue
+  int episode_queue = 256;    // transport.episode_queue
+  double write_timeout_s = 5; // transport.write_timeout_s: max_blocking_time of reliable writers
+};
+
+Qos WriterQos(Profile profile, const QosLimits& limits);
+Qos ReaderQos(Profile profile, const QosLimits& limits);
+Qos TopicQos(Profile profile, const QosLimits& limits);
+// Publisher / subscriber QoS: the experiment's partition.
+Qos PartitionQos(const std::string& partition);
+
+}  // namespace ssc::dds

@@ -1,0 +1,246 @@
+// Typed writers and readers over one topic.
+//
+//   TopicWriter<Msg>::Write(msg)   reliable topics block up to max_blocking_time when the
+//                                  reader is behind (backpressure); a timeout comes back as
+//                                  kUnavailable and is counted in drops().
+//   TopicReader<Msg>::Take(out, max, timeout_s)
+//                                  waits (waitset on a read condition) until samples arrive,
+//                                  the timeout passes, or shutdown is requested (a guard
+//                                  condition triggered from ssc::Shutdown::OnShutdown wakes
+//                                  it; the result is then kCancelled). Samples are taken
+//                                  with loans: each Loaned<Msg> points into the reader's
+//                                  buffer (no copy of the observation bytes); the loan goes
+//                                  back when the last Loaned of one take is destroyed.
+//                                  Every sample passes the reader's validator first; rejected
+//                                  ones are counted (RejectCounters) and never returned.
+//   TopicReader<Msg>::TakeNewest() non-blocking: drains the reader, returns the newest valid
+//                                  sample (or nothing): what an actor does between unrolls.
+// Destroy Loaned samples before their reader, and readers/writers before their Node.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/base/shutdown.h"
+#include "common/dds/entity.h"
+#include "common/dds/messages.h"
+
+namespace ssc::dds {
+
+// The samples of one dds_take; returned to the reader when the last reference goes.
+class LoanBatch {
+ public:
+  LoanBatch(dds_entity_t reader, int max) : reader_(reader), ptrs_(static_cast<size_t>(max), nullptr) {}
+  LoanBatch(const LoanBatch&) = delete;
+  LoanBatch& operator=(const LoanBatch&) = delete;
+  ~LoanBatch() {
+    if (count_ > 0) (void)dds_return_loan(reader_, ptrs_.data(), count_);
+  }
+  void** ptrs() { return ptrs_.data(); }
+  dds_sample_info_t* infos() { return infos_.data(); }
+  void SetCount(int n) { count_ = n; }
+  void ReserveInfos() { infos_.resize(ptrs_.size()); }
+
+ private:
+  dds_entity_t reader_;
+  std::vector<void*> ptrs_;
+  std::vector<dds_sample_info_t> infos_;
+  int count_ = 0;
+};
+
+// One received sample, read in place. Move-only in spirit; copies share the loan.
+template <class Msg>
+class Loaned {
+ public:
+  Loaned(std::shared_ptr<LoanBatch> batch, const Msg* msg, const dds_sample_info_t& info)
+      : batch_(std::move(batch)), msg_(msg), info_(info) {}
+  const Msg& operator*() const { return *msg_; }
+  const Msg* operator->() const { return msg_; }
+  const Msg& get() const { return *msg_; }
+  const dds_sample_info_t& info() const { return info_; }
+
+ private:
+  std::shared_ptr<LoanBatch> batch_;
+  const Msg* msg_;
+  dds_sample_info_t info_;
+};
+
+template <class Msg>
+class TopicWriter {
+ public:
+  TopicWriter() = default;
+  TopicWriter(Entity writer, std::string topic) : writer_(std::move(writer)), topic_(std::move(topic)) {}
+  TopicWriter(TopicWriter&&) noexcept = default;
+  TopicWriter& operator=(TopicWriter&&) noexcept = default;
+  ~TopicWriter() {
+    // Let reliable readers receive what was written before the writer goes (bounded).
+    if (writer_) (void)dds_wait_for_acks(writer_.get(), DDS_SECS(1));
+  }
+
+  Status Write(const Msg& msg) {
+    dds_return_t rc = dds_write(writer_.get(), &msg);
+    if (rc == DDS_RETCODE_OK) {
+      ++written_;
+      return Status::Ok();
+    }
+    if (rc == DDS_RETCODE_TIMEOUT) {
+      ++drops_;
+      return Unavailable("writing '" + topic_ + "': no reader capacity within max_blocking_time (dropped)");
+    }
+    return DdsError(rc, "writing '" + topic_ + "'");
+  }
+  // Waits until every reliable reader has acknowledged everything written so far.
+  Status WaitForAcks(double timeout_s) {
+    return CheckRc(dds_wait_for_acks(writer_.get(), static_cast<dds_duration_t>(timeout_s * 1e9)),
+                   "waiting for acknowledgements on '" + topic_ + "'");
+  }
+  // Number of matched readers (publication_matched status).
+  int MatchedReaders() const {
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(writer_.get(), &st) < 0) return 0;
+    return static_cast<int>(st.current_count);
+  }
+  uint64_t written() const { return written_; }
+  uint64_t drops() const { return drops_; }
+  dds_entity_t handle() const { return writer_.get(); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  Entity writer_;
+  std::string topic_;
+  uint64_t written_ = 0;
+  uint64_t drops_ = 0;
+};
+
+template <class Msg>
+class TopicReader {
+ public:
+  using Validator = std::function<bool(const Msg&)>;
+
+  TopicReader() = default;
+  // Creates the read condition, the shutdown guard condition and the waitset for `reader`.
+  static Result<TopicReader> Create(Entity reader, std::string topic, Validator validator) {
+    TopicReader r;
+    r.topic_ = std::move(topic);
+    r.validator_ = std::move(validator);
+    const dds_entity_t participant = dds_get_participant(reader.get());
+    r.reader_ = std::move(reader);
+    SSC_ASSIGN_OR_RETURN(r.readcond_, Entity::Adopt(dds_create_readcondition(r.reader_.get(), DDS_ANY_STATE),
+                                                    "creating read condition on '" + r.topic_ + "'"));
+    SSC_ASSIGN_OR_RETURN(r.guard_, Entity::Adopt(dds_create_guardcondition(participant),
+                                                 "creating guard condition for '" + r.topic_ + "'"));
+    SSC_ASSIGN_OR_RETURN(r.waitset_, Entity::Adopt(dds_create_waitset(participant),
+                                                   "creating waitset for '" + r.topic_ + "'"));
+    SSC_RETURN_IF_ERROR(CheckRc(dds_waitset_attach(r.waitset_.get(), r.readcond_.get(), 0),
+                                "attaching read condition"));
+    SSC_RETURN_IF_ERROR(CheckRc(dds_waitset_attach(r.waitset_.get(), r.guard_.get(), 1), "attaching guard"));
+    // Runs on the shutdown watcher thread, never in the signal handler.
+    const dds_entity_t guard = r.guard_.get();
+    r.shutdown_cb_ = std::make_unique<int>(Shutdown::OnShutdown([guard] { (void)dds_set_guardcondition(guard, true); }));
+    return r;
+  }
+  TopicReader(TopicReader&&) noexcept = default;
+  TopicReader& operator=(TopicReader&& o) noexcept {
+    if (this != &o) {
+      Unregister();
+      waitset_ = std::move(o.waitset_);
+      guard_ = std::move(o.guard_);
+      readcond_ = std::move(o.readcond_);
+      reader_ = std::move(o.reader_);
+      topic_ = std::move(o.topic_);
+      validator_ = std::move(o.validator_);
+      shutdown_cb_ = std::move(o.shutdown_cb_);
+      taken_ = o.taken_;
+    }
+    return *this;
+  }
+  ~TopicReader() { Unregister(); }
+
+  // Appends up to `max` valid samples to `out`; waits up to `timeout_s` (0: poll) for the
+  // first. Returns how many were appended (0: timeout), or kCancelled on shutdown.
+  Result<int> Take(std::vector<Loaned<Msg>>& out, int max, double timeout_s) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (true) {
+      SSC_ASSIGN_OR_RETURN(int n, TakeNow(out, max));
+      if (n > 0) return n;
+      if (Shutdown::Requested()) return Cancelled("shutdown requested while waiting on '" + topic_ + "'");
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= std::chrono::steady_clock::duration::zero()) return 0;
+      const dds_duration_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      dds_return_t rc = dds_waitset_wait(waitset_.get(), nullptr, 0, ns);
+      if (rc < 0) return DdsError(rc, "waiting on '" + topic_ + "'");
+    }
+  }
+
+  // Drains the reader (non-blocking) and returns the newest valid sample, if any.
+  Result<std::optional<Loaned<Msg>>> TakeNewest() {
+    std::vector<Loaned<Msg>> got;
+    while (true) {
+      SSC_ASSIGN_OR_RETURN(int n, TakeNow(got, 16));
+      if (n == 0 && !more_) break;
+    }
+    if (got.empty()) return std::optional<Loaned<Msg>>();
+    return std::optional<Loaned<Msg>>(std::move(got.back()));
+  }
+
+  // Wakes a blocked Take from another thread (it then re-checks and times out or returns).
+  void Wake() { (void)dds_set_guardcondition(guard_.get(), true); }
+  uint64_t taken() const { return taken_; }
+  dds_entity_t handle() const { return reader_.get(); }
+  const std::string& topic() const { return topic_; }
+  // Number of matched writers (subscription_matched status).
+  int MatchedWriters() const {
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(reader_.get(), &st) < 0) return 0;
+    return static_cast<int>(st.current_count);
+  }
+
+ private:
+  // One dds_take with loans; keeps valid, accepted samples. Sets more_ when the take was full.
+  Result<int> TakeNow(std::vector<Loaned<Msg>>& out, int max) {
+    more_ = false;
+    if (max <= 0) return 0;
+    auto batch = std::make_shared<LoanBatch>(reader_.get(), max);
+    batch->ReserveInfos();
+    const dds_return_t n = dds_take(reader_.get(), batch->ptrs(), batch->infos(), static_cast<size_t>(max),
+                                    static_cast<uint32_t>(max));
+    if (n < 0) return DdsError(n, "taking from '" + topic_ + "'");
+    batch->SetCount(n);
+    more_ = (n == max);
+    int kept = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!batch->infos()[i].valid_data) continue;  // dispose / unregister notifications
+      const Msg* m = static_cast<const Msg*>(batch->ptrs()[i]);
+      if (validator_ && !validator_(*m)) continue;
+      out.emplace_back(batch, m, batch->infos()[i]);
+      ++kept;
+    }
+    taken_ += static_cast<uint64_t>(kept);
+    (void)dds_set_guardcondition(guard_.get(), false);
+    if (Shutdown::Requested()) (void)dds_set_guardcondition(guard_.get(), true);
+    return kept;
+  }
+
+  void Unregister() {
+    if (shutdown_cb_) Shutdown::Remove(*shutdown_cb_);
+    shutdown_cb_.reset();
+  }
+
+  // Creation order: reader, read condition, guard, waitset (destroyed in reverse).
+  Entity reader_;
+  Entity readcond_;
+  Entity guard_;
+  Entity waitset_;
+  std::string topic_;
+  Validator validator_;
+  std::unique_ptr<int> shutdown_cb_;  // id of the Shutdown callback (null when moved from)
+  uint64_t taken_ = 0;
+  bool more_ = false;
+};
+
+}  // namespace ssc::dds

@@ -1,0 +1,174 @@
+#include "common/dds/transport_config.h"
+
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+namespace ssc::dds {
+namespace {
+
+constexpr int kMaxDomainId = 232;      // RTPS port mapping limit with the default port gains
+constexpr int kMaxParticipantIndex = 119;  // 250 ports per domain / 2 per participant, minus the fixed ones
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+}  // namespace
+
+std::vector<std::string> LocalInterfaceNames() {
+  std::set<std::string> names;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return {};
+  for (ifaddrs* a = list; a; a = a->ifa_next) {
+    if (a->ifa_name) names.insert(a->ifa_name);
+  }
+  freeifaddrs(list);
+  return {names.begin(), names.end()};
+}
+
+Status CheckInterface(const std::string& want, bool* is_address) {
+  if (want.empty()) return InvalidArgument("transport.interface is empty (use 'lo' for localhost)");
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return Unavailable("cannot list network interfaces (getifaddrs failed)");
+  bool by_name = false, by_addr = false;
+  for (ifaddrs* a = list; a; a = a->ifa_next) {
+    if (a->ifa_name && want == a->ifa_name) by_name = true;
+    if (!a->ifa_addr) continue;
+    char buf[INET6_ADDRSTRLEN] = {0};
+    if (a->ifa_addr->sa_family == AF_INET) {
+      inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(a->ifa_addr)->sin_addr, buf, sizeof buf);
+    } else if (a->ifa_addr->sa_family == AF_INET6) {
+      inet_ntop(AF_INET6, &reinterpret_cast<sockaddr_in6*>(a->ifa_addr)->sin6_addr, buf, sizeof buf);
+    }
+    if (buf[0] && want == buf) by_addr = true;
+  }
+  freeifaddrs(list);
+  if (is_address) *is_address = !by_name && by_addr;
+  if (by_name || by_addr) return Status::Ok();
+  std::string known;
+  for (const auto& n : LocalInterfaceNames()) known += (known.empty() ? "" : ", ") + n;
+  return NotFound(fmt::format("transport.interface '{}' is not a network interface or address of this host "
+                              "(interfaces: {})", want, known));
+}
+
+Result<std::vector<std::string>> ReadHostsFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return NotFound(fmt::format("transport.hosts_file '{}' cannot be read", path));
+  std::vector<std::string> hosts;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    line = Trim(line);
+    if (line.empty()) continue;
+    if (line.find_first_of(" \t<>&\"") != std::string::npos) {
+      return InvalidArgument(fmt::format("transport.hosts_file '{}': bad host line '{}' (one host per line)", path, line));
+    }
+    hosts.push_back(line);
+  }
+  if (hosts.empty()) return InvalidArgument(fmt::format("transport.hosts_file '{}' lists no hosts", path));
+  return hosts;
+}
+
+Result<TransportSettings> TransportFromConfig(const Config& cfg) {
+  TransportSettings t;
+  const int64_t domain = cfg.Int("transport.domain_id");
+  if (domain < 0 || domain > kMaxDomainId) {
+    return InvalidArgument(fmt::format("transport.domain_id {} is outside 0..{}", domain, kMaxDomainId));
+  }
+  t.domain_id = static_cast<int>(domain);
+  const int64_t maxp = cfg.Int("transport.max_participants");
+  if (maxp < 1 || maxp > kMaxParticipantIndex) {
+    return InvalidArgument(fmt::format("transport.max_participants {} is outside 1..{}", maxp, kMaxParticipantIndex));
+  }
+  t.max_participants = static_cast<int>(maxp);
+  t.lease_s = cfg.Float("transport.lease_s");
+  if (!(t.lease_s >= 0.2 && t.lease_s <= 3600)) {
+    return InvalidArgument(fmt::format("transport.lease_s {} is outside 0.2..3600 seconds", t.lease_s));
+  }
+  t.interface = cfg.Str("transport.interface");
+  SSC_RETURN_IF_ERROR(CheckInterface(t.interface, &t.interface_is_address));
+  const std::string& hosts = cfg.Str("transport.hosts_file");
+  if (hosts.empty()) {
+    t.peers = {"127.0.0.1"};
+  } else {
+    SSC_ASSIGN_OR_RETURN(t.peers, ReadHostsFile(hosts));
+  }
+  const std::string& name = cfg.Str("experiment.name");
+  if (name.empty()) return InvalidArgument("experiment.name is empty (it names the DDS partition)");
+  t.partition = "ssc." + name;
+  for (const char* key : {"transport.trajectory_queue", "transport.episode_queue"}) {
+    if (cfg.Int(key) < 1) return InvalidArgument(fmt::format("{} {} must be at least 1", key, cfg.Int(key)));
+  }
+  if (!(cfg.Float("transport.write_timeout_s") > 0)) {
+    return InvalidArgument(fmt::format("transport.write_timeout_s {} must be positive", cfg.Float("transport.write_timeout_s")));
+  }
+  return t;
+}
+
+std::string CycloneXml(const TransportSettings& t) {
+  std::ostringstream x;
+  x << "<CycloneDDS xmlns=\"https://cdds.io/config\">"
+    << "<Domain id=\"" << t.domain_id << "\">"
+    << "<General>"
+    << "<Interfaces><NetworkInterface " << (t.interface_is_address ? "address" : "name") << "=\""
+    << XmlEscape(t.interface) << "\"/></Interfaces>"
+    << "<AllowMulticast>false</AllowMulticast>"
+    << "<MaxMessageSize>65500B</MaxMessageSize>"
+    << "<FragmentSize>62000B</FragmentSize>"
+    << "</General>"
+    << "<Discovery>"
+    << "<ParticipantIndex>auto</ParticipantIndex>"
+    << "<MaxAutoParticipantIndex>" << t.max_participants << "</MaxAutoParticipantIndex>"
+    << "<Peers>";
+  for (const auto& p : t.peers) x << "<Peer address=\"" << XmlEscape(p) << "\"/>";
+  x << "</Peers>"
+    << "<LeaseDuration>" << fmt::format("{:.3f}", t.lease_s) << "s</LeaseDuration>"
+    << "</Discovery>"
+    << "<Internal>"
+    << "<Watermarks><WhcHigh>8MB</WhcHigh></Watermarks>"
+    << "<SocketReceiveBufferSize min=\"default\" max=\"8MiB\"/>"
+    << "</Internal>"
+    << "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>"
+    << "</Domain></CycloneDDS>";
+  return x.str();
+}
+
+Status ApplyTransport(const TransportSettings& t, const std::string& copy_path) {
+  const std::string xml = CycloneXml(t);
+  if (!copy_path.empty()) {
+    std::ofstream out(copy_path, std::ios::trunc);
+    out << xml << "\n";
+    if (!out) return Unavailable(fmt::format("cannot write the Cyclone DDS config copy '{}'", copy_path));
+  }
+  if (setenv("CYCLONEDDS_URI", xml.c_str(), 1) != 0) return Internal("setenv(CYCLONEDDS_URI) failed");
+  return Status::Ok();
+}
+
+}  // namespace ssc::dds

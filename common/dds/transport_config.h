@@ -1,0 +1,57 @@
+// Cyclone DDS configuration written from the experiment config (a user never edits XML).
+// The XML goes into CYCLONEDDS_URI (inline) before the participant is created, and a copy
+// can be written next to the run's logs (runs/<name>/cyclonedds.<process>.xml).
+//
+// Settings and why (REFERENCE.md "Cyclone DDS 0.10"):
+//   Interfaces/NetworkInterface   transport.interface (name, or an address), checked with
+//                                 getifaddrs first: an unknown one is a one-line error.
+//   AllowMulticast false + Peers  unicast discovery: 127.0.0.1 on one host, else one peer per
+//                                 line of transport.hosts_file.
+//   ParticipantIndex auto         required for unicast discovery; MaxAutoParticipantIndex =
+//                                 transport.max_participants (the default 9 caps a host at ~9
+//                                 processes).
+//   MaxMessageSize 65500B, FragmentSize 62000B, WhcHigh 8MB, SocketReceiveBufferSize
+//   min=default max=8MiB          large samples (2 MB trajectories) at loopback speed; a min
+//                                 above net.core.rmem_max would fail participant creation.
+//   Discovery/LeaseDuration       transport.lease_s: how soon peers notice a killed process.
+//   Domain id                     transport.domain_id (0..232).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/base/config.h"
+#include "common/base/status.h"
+
+namespace ssc::dds {
+
+struct TransportSettings {
+  int domain_id = 0;
+  std::string interface = "lo";
+  bool interface_is_address = false;
+  std::vector<std::string> peers;  // unicast discovery peers
+  int max_participants = 100;
+  double lease_s = 10;
+  std::string partition;  // "ssc." + experiment.name
+};
+
+// Validates every transport.* key (domain range, interface existence, hosts file) and
+// resolves the peers. Errors are one line and name the offending value.
+Result<TransportSettings> TransportFromConfig(const Config& cfg);
+
+// Checks that `name_or_address` is a local interface name or one of its IPv4/IPv6 addresses.
+// Sets *is_address when it matched an address.
+Status CheckInterface(const std::string& name_or_address, bool* is_address = nullptr);
+std::vector<std::string> LocalInterfaceNames();
+
+// One peer per line; blank lines and '#' comments skipped. Unreadable or empty => error.
+Result<std::vector<std::string>> ReadHostsFile(const std::string& path);
+
+// The CycloneDDS XML document for these settings.
+std::string CycloneXml(const TransportSettings& t);
+
+// Sets CYCLONEDDS_URI to the inline XML (must run before the first participant of the
+// process is created) and, if `copy_path` is non-empty, writes the XML there too.
+Status ApplyTransport(const TransportSettings& t, const std::string& copy_path = "");
+
+}  // namespace ssc::dds

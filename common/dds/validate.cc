@@ -1,0 +1,264 @@
+#include "common/dds/validate.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "common/base/log.h"
+
+namespace ssc::dds {
+namespace {
+
+void SetDetail(std::string* out, std::string s) {
+  if (out) *out = std::move(s);
+}
+
+// Exact-length check: shorter (or any mismatch) is bad_length, longer is oversized.
+std::string_view LengthReason(uint64_t got, uint64_t want, std::string_view field, std::string* detail) {
+  if (got == want) return {};
+  SetDetail(detail, fmt::format("{} has {} elements, expected {}", field, got, want));
+  return got > want ? "oversized" : "bad_length";
+}
+
+template <class Seq>
+std::string_view Finite(const Seq& seq, std::string_view field, std::string* detail) {
+  for (float v : AsSpan(seq)) {
+    if (!std::isfinite(v)) {
+      SetDetail(detail, fmt::format("{} holds a non-finite value", field));
+      return "non_finite";
+    }
+  }
+  return {};
+}
+
+#define SSC_REJECT_IF(expr)            \
+  do {                                 \
+    std::string_view r_ = (expr);      \
+    if (!r_.empty()) return r_;        \
+  } while (0)
+
+std::string_view Schema(uint32_t schema, std::string* detail) {
+  if (schema == kSchemaVersion) return {};
+  SetDetail(detail, fmt::format("schema {} (this build speaks {})", schema, kSchemaVersion));
+  return "wrong_schema";
+}
+
+std::string_view Ordered(std::map<std::pair<uint32_t, uint64_t>, uint64_t>& last, uint32_t actor,
+                         uint64_t run, uint64_t seq, bool commit, std::string* detail) {
+  auto it = last.find({actor, run});
+  if (it != last.end() && seq <= it->second) {
+    SetDetail(detail, fmt::format("actor {} run {:x}: sequence {} after {}", actor, run, seq, it->second));
+    return "old_sequence";
+  }
+  if (commit) last[{actor, run}] = seq;
+  return {};
+}
+
+bool CountIfRejected(RejectCounters& counters, std::string_view topic, std::string_view reason,
+                     const std::string& detail) {
+  if (reason.empty()) return true;
+  counters.Count(topic, reason, detail);
+  return false;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- RejectCounters
+
+void RejectCounters::Count(std::string_view topic, std::string_view reason, std::string_view detail) {
+  bool first = false;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = counts_.find(reason);
+    if (it == counts_.end()) {
+      counts_.emplace(std::string(reason), 1);
+      first = true;
+    } else {
+      ++it->second;
+    }
+  }
+  if (first) {
+    log::Warn("dropping bad {} sample ({}): {} (further '{}' drops are only counted)", topic, reason,
+              detail, reason);
+  }
+}
+
+uint64_t RejectCounters::Get(std::string_view reason) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = counts_.find(reason);
+  return it == counts_.end() ? 0 : it->second;
+}
+
+uint64_t RejectCounters::Total() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  uint64_t n = 0;
+  for (const auto& [k, v] : counts_) n += v;
+  return n;
+}
+
+std::map<std::string, uint64_t> RejectCounters::Snapshot() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return {counts_.begin(), counts_.end()};
+}
+
+JsonObject RejectCounters::ToJson() const {
+  JsonObject o;
+  for (const auto& [k, v] : Snapshot()) o.Add(k, v);
+  return o;
+}
+
+// ---------------------------------------------------------------- Trajectory
+
+TrajectoryValidator::TrajectoryValidator(TrajectoryShape shape, std::shared_ptr<RejectCounters> counters)
+    : shape_(shape), counters_(std::move(counters)) {}
+
+std::string_view TrajectoryValidator::Check(const Trajectory& t, std::string* detail) {
+  const TrajectoryShape& s = shape_;
+  SSC_REJECT_IF(Schema(t.schema, detail));
+  if (t.obs_height != s.height || t.obs_width != s.width || t.obs_channels != s.channels ||
+      t.unroll_length != s.unroll_length || t.num_actions != s.num_actions || t.goal_dim != s.goal_dim ||
+      t.state_size != s.state_size) {
+    SetDetail(detail, fmt::format("header H,W,C,T,A,G,S = {},{},{},{},{},{},{}, expected {},{},{},{},{},{},{}",
+                                  t.obs_height, t.obs_width, t.obs_channels, t.unroll_length, t.num_actions,
+                                  t.goal_dim, t.state_size, s.height, s.width, s.channels, s.unroll_length,
+                                  s.num_actions, s.goal_dim, s.state_size));
+    return "bad_shape";
+  }
+  const uint64_t T = s.unroll_length, A = s.num_actions, G = s.goal_dim;
+  const uint64_t frame = uint64_t(s.height) * s.width * s.channels;
+  SSC_REJECT_IF(LengthReason(t.observations._length, (T + 1) * frame, "observations", detail));
+  SSC_REJECT_IF(LengthReason(t.actions._length, T, "actions", detail));
+  SSC_REJECT_IF(LengthReason(t.rewards._length, T, "rewards", detail));
+  SSC_REJECT_IF(LengthReason(t.discounts._length, T, "discounts", detail));
+  SSC_REJECT_IF(LengthReason(t.behaviour_logits._length, T * A, "behaviour_logits", detail));
+  SSC_REJECT_IF(LengthReason(t.goals._length, (T + 1) * G, "goals", detail));
+  SSC_REJECT_IF(LengthReason(t.episode_start._length, T + 1, "episode_start", detail));
+  SSC_REJECT_IF(LengthReason(t.initial_state._length, uint64_t(s.state_size), "initial_state", detail));
+  SSC_REJECT_IF(Finite(t.rewards, "rewards", detail));
+  SSC_REJECT_IF(Finite(t.discounts, "discounts", detail));
+  SSC_REJECT_IF(Finite(t.behaviour_logits, "behaviour_logits", detail));
+  SSC_REJECT_IF(Finite(t.goals, "goals", detail));
+  SSC_REJECT_IF(Finite(t.initial_state, "initial_state", detail));
+  for (float d : AsSpan(t.discounts)) {
+    if (d < 0.f || d > 1.f) {
+      SetDetail(detail, fmt::format("discount {} outside [0, 1]", d));
+      return "bad_discount";
+    }
+  }
+  for (int32_t a : AsSpan(t.actions)) {
+    if (a < 0 || a >= int32_t(A)) {
+      SetDetail(detail, fmt::format("action {} outside [0, {})", a, A));
+      return "bad_action";
+    }
+  }
+  return Ordered(last_sequence_, t.actor_id, t.run_id, t.sequence, /*commit=*/true, detail);
+}
+
+bool TrajectoryValidator::Accept(const Trajectory& t) {
+  std::string detail;
+  return CountIfRejected(*counters_, kTrajectoryTopic, Check(t, &detail), detail);
+}
+
+// ---------------------------------------------------------------- EpisodeResult
+
+EpisodeValidator::EpisodeValidator(EpisodeShape shape, std::shared_ptr<RejectCounters> counters)
+    : shape_(shape), counters_(std::move(counters)) {}
+
+std::string_view EpisodeValidator::Check(const EpisodeResult& e, std::string* detail) {
+  const EpisodeShape& s = shape_;
+  SSC_REJECT_IF(Schema(e.schema, detail));
+  const uint64_t frame = uint64_t(s.height) * s.width * s.channels;
+  if (e.first_observation._length != 0) {
+    if (e.obs_height != s.height || e.obs_width != s.width || e.obs_channels != s.channels) {
+      SetDetail(detail, fmt::format("first observation {}x{}x{}, expected {}x{}x{}", e.obs_height, e.obs_width,
+                                    e.obs_channels, s.height, s.width, s.channels));
+      return "bad_shape";
+    }
+    SSC_REJECT_IF(LengthReason(e.first_observation._length, frame, "first_observation", detail));
+  }
+  if (e.conditioning._length != 0) {
+    SSC_REJECT_IF(LengthReason(e.conditioning._length, uint64_t(s.cond_size), "conditioning", detail));
+  }
+  SSC_REJECT_IF(LengthReason(e.goal._length, uint64_t(s.goal_dim), "goal", detail));
+  if (e.has_achieved_goal || e.achieved_goal._length != 0) {
+    SSC_REJECT_IF(LengthReason(e.achieved_goal._length, uint64_t(s.goal_dim), "achieved_goal", detail));
+  }
+  SSC_REJECT_IF(Finite(e.conditioning, "conditioning", detail));
+  SSC_REJECT_IF(Finite(e.goal, "goal", detail));
+  SSC_REJECT_IF(Finite(e.achieved_goal, "achieved_goal", detail));
+  if (!std::isfinite(e.feasibility) || !std::isfinite(e.reward)) {
+    SetDetail(detail, "feasibility or reward is not finite");
+    return "non_finite";
+  }
+  if (e.feasibility < 0.f || e.feasibility > 1.f) {
+    SetDetail(detail, fmt::format("feasibility {} outside [0, 1]", e.feasibility));
+    return "bad_value";
+  }
+  if (e.goal_source > uint8_t(GoalSource::kGoalGan)) {
+    SetDetail(detail, fmt::format("goal_source {} unknown", int(e.goal_source)));
+    return "bad_value";
+  }
+  return Ordered(last_sequence_, e.actor_id, e.run_id, e.sequence, /*commit=*/true, detail);
+}
+
+bool EpisodeValidator::Accept(const EpisodeResult& e) {
+  std::string detail;
+  return CountIfRejected(*counters_, kEpisodeResultTopic, Check(e, &detail), detail);
+}
+
+// ---------------------------------------------------------------- Parameters
+
+ParametersValidator::ParametersValidator(uint64_t expected_layout_hash, size_t expected_size,
+                                         std::shared_ptr<RejectCounters> counters)
+    : expected_hash_(expected_layout_hash), expected_size_(expected_size), counters_(std::move(counters)) {}
+
+std::string_view ParametersValidator::Check(const Parameters& p, std::string* detail) {
+  SSC_REJECT_IF(Schema(p.schema, detail));
+  if (expected_hash_ != 0 && p.layout_hash != expected_hash_) {
+    SetDetail(detail, fmt::format("layout hash {:016x} of model '{}', expected {:016x}", p.layout_hash,
+                                  p.model ? p.model : "", expected_hash_));
+    return "layout_mismatch";
+  }
+  if (p.model == nullptr) {
+    SetDetail(detail, "model name is null");
+    return "missing_field";
+  }
+  if (expected_size_ != 0) SSC_REJECT_IF(LengthReason(p.blob._length, expected_size_, "blob", detail));
+  SSC_REJECT_IF(Finite(p.blob, "blob", detail));
+  auto it = last_version_.find(p.learner_run_id);
+  if (it != last_version_.end() && p.version <= it->second) {
+    SetDetail(detail, fmt::format("learner run {:x}: version {} after {}", p.learner_run_id, p.version, it->second));
+    return "old_version";
+  }
+  last_version_[p.learner_run_id] = p.version;
+  return {};
+}
+
+bool ParametersValidator::Accept(const Parameters& p) {
+  std::string detail;
+  return CountIfRejected(*counters_, "parameters", Check(p, &detail), detail);
+}
+
+// ---------------------------------------------------------------- Status
+
+StatusValidator::StatusValidator(std::shared_ptr<RejectCounters> counters) : counters_(std::move(counters)) {}
+
+std::string_view StatusValidator::Check(const StatusMessage& s, std::string* detail) {
+  SSC_REJECT_IF(Schema(s.schema, detail));
+  if (!s.role || !s.host || !s.counters_json || !s.last_error) {
+    SetDetail(detail, "a string field is null");
+    return "missing_field";
+  }
+  if (!std::isfinite(s.uptime_s)) {
+    SetDetail(detail, "uptime is not finite");
+    return "non_finite";
+  }
+  return {};
+}
+
+bool StatusValidator::Accept(const StatusMessage& s) {
+  std::string detail;
+  return CountIfRejected(*counters_, kStatusTopic, Check(s, &detail), detail);
+}
+
+}  // namespace ssc::dds
