@@ -1,8 +1,9 @@
 // plot_metrics: learning curves from metrics JSON lines, drawn with OpenCV (axes, ticks,
 // labels, a legend), one panel per --panel.
 //
-//   plot_metrics --out curve.png --x frames --panel eval_success,success.oracle \
-//                --panel loss.policy runs/exp/solver_learner.metrics.jsonl [more.jsonl[=label]]
+//   plot_metrics --out curve.png --x frames --panel "success.eval,success.oracle;loss.policy"
+//                runs/exp/solver_learner.metrics.jsonl [more.jsonl=label ...]
+// Panels are separated by ';', keys within a panel by ','.
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,0 +1,99 @@
+// Small accumulators for the progress reports and metrics of actors and learners: rates,
+// min/mean/max (policy lag), and success counts by goal source.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <string>
+
+#include "common/base/json.h"
+
+namespace ssc::rl {
+
+// min / mean / max of the values added since the last Reset.
+class MinMeanMax {
+ public:
+  void Add(double v) {
+    min_ = std::min(min_, v);
+    max_ = std::max(max_, v);
+    sum_ += v;
+    ++count_;
+  }
+  void Reset() { *this = MinMeanMax(); }
+  int64_t count() const { return count_; }
+  double min() const { return count_ ? min_ : 0.0; }
+  double max() const { return count_ ? max_ : 0.0; }
+  double mean() const { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
+  // {"min":..,"mean":..,"max":..} (all 0 when empty).
+  JsonObject Json() const { return JsonObject().Add("min", min()).Add("mean", mean()).Add("max", max()); }
+
+ private:
+  double min_ = std::numeric_limits<double>::infinity();
+  double max_ = -std::numeric_limits<double>::infinity();
+  double sum_ = 0.0;
+  int64_t count_ = 0;
+};
+
+// Events per second between two Take() calls, from a running total.
+class RateMeter {
+ public:
+  explicit RateMeter(double now = 0.0) : last_time_(now) {}
+  // Rate of `total` since the previous call (0 on a zero interval).
+  double Take(int64_t total, double now) {
+    const double dt = now - last_time_;
+    const double rate = dt > 0.0 ? static_cast<double>(total - last_total_) / dt : 0.0;
+    last_total_ = total;
+    last_time_ = now;
+    return rate;
+  }
+
+ private:
+  int64_t last_total_ = 0;
+  double last_time_ = 0.0;
+};
+
+// Episodes, successes and return per category ("oracle", "random", "eval"...).
+class EpisodeTally {
+ public:
+  void Add(const std::string& category, double episode_return, bool success) {
+    Entry& e = entries_[category];
+    ++e.episodes;
+    e.successes += success ? 1 : 0;
+    e.return_sum += episode_return;
+  }
+  void Reset() { entries_.clear(); }
+  int64_t episodes(const std::string& category) const {
+    auto it = entries_.find(category);
+    return it == entries_.end() ? 0 : it->second.episodes;
+  }
+  // Fraction of successes; -1 when there is no episode of this category.
+  double success_rate(const std::string& category) const {
+    auto it = entries_.find(category);
+    if (it == entries_.end() || it->second.episodes == 0) return -1.0;
+    return static_cast<double>(it->second.successes) / static_cast<double>(it->second.episodes);
+  }
+  // {"<category>":{"episodes":n,"success":x,"return":y}, ...}
+  JsonObject Json() const {
+    JsonObject o;
+    for (const auto& [name, e] : entries_) {
+      const double n = static_cast<double>(std::max<int64_t>(e.episodes, 1));
+      o.Add(name, JsonObject()
+                      .Add("episodes", e.episodes)
+                      .Add("success", static_cast<double>(e.successes) / n)
+                      .Add("return", e.return_sum / n));
+    }
+    return o;
+  }
+
+ private:
+  struct Entry {
+    int64_t episodes = 0;
+    int64_t successes = 0;
+    double return_sum = 0.0;
+  };
+  std::map<std::string, Entry> entries_;
+};
+
+}  // namespace ssc::rl
