@@ -47,6 +47,7 @@ constexpr ConfigKey kSchema[] = {
     {"actor.param_wait_report_s", T::kFloat, "5", "report 'waiting for learner' after this many seconds without parameters"},
     {"actor.eval_fraction", T::kFloat, "0", "fraction of episodes run on the fixed eval goal distribution"},
     {"actor.threads", T::kInt, "1", "compute threads for inference"},
+    {"actor.wait_for_params", T::kBool, "true", "wait for the learner's first parameters before acting (false: act with own initial parameters, version -1, never trained on)"},
 
     // --- solver learner (IMPALA, V-trace; REFERENCE.md defaults).
     {"learner.batch_size", T::kInt, "16", "trajectories per update (B)"},
@@ -64,6 +65,8 @@ constexpr ConfigKey kSchema[] = {
     {"learner.checkpoint_interval_s", T::kFloat, "60", "seconds between checkpoints (and one at shutdown)"},
     {"learner.max_updates", T::kInt, "0", "stop after this many updates (0: run until stopped)"},
     {"learner.threads", T::kInt, "1", "compute threads"},
+    {"learner.checkpoint_every_updates", T::kInt, "0", "also checkpoint every N updates (0: off; benchmarks evaluate these)"},
+    {"learner.keep_checkpoints", T::kInt, "3", "newest checkpoints kept on disk"},
 
     // --- setter learner (setter issue).
     {"setter.kind", T::kString, "flow", "flow | random | oracle | desired | goal_gan"},
