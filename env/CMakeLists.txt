@@ -3,6 +3,8 @@
 add_library(ssc_env
   env.cc
   builtin_envs.cc
+  alchemy/alchemy.cc
+  location2d/location2d.cc
   trivial/trivial.cc
 )
 add_library(ssc::env ALIAS ssc_env)

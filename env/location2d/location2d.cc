@@ -1,0 +1,158 @@
+#include "env/location2d/location2d.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/base/check.h"
+
+namespace ssc::env {
+namespace {
+constexpr uint8_t kOutside[3] = {16, 16, 16};
+constexpr uint8_t kFloor[3] = {128, 128, 128};
+constexpr uint8_t kAgent[3] = {255, 255, 255};
+constexpr int kDx[4] = {0, 0, -1, 1};  // up, down, left, right
+constexpr int kDy[4] = {1, -1, 0, 0};
+}  // namespace
+
+Location2dEnv::Location2dEnv(int size, int room, int cell_px, int max_steps)
+    : Env(EnvSpec{/*name=*/"location2d", /*height=*/size * cell_px, /*width=*/size * cell_px, /*channels=*/3,
+                  /*num_actions=*/4,
+                  /*goal=*/GoalSpace{2, {0, 0}, {static_cast<float>(size), static_cast<float>(size)}},
+                  /*max_steps=*/max_steps}),
+      size_(size),
+      room_(room),
+      cell_px_(cell_px) {
+  SSC_CHECK_GE(room, 2);
+  SSC_CHECK_LE(room, size);
+  for (int y = 0; y < size_; ++y)
+    for (int x = 0; x < size_; ++x)
+      if (InRoom(x, y)) {
+        room_cells_.emplace_back(x, y);
+        if (y >= room_ / 2) desired_cells_.emplace_back(x, y);
+      }
+  image_.assign(spec().obs_size(), 0);
+  for (int y = 0; y < size_; ++y)
+    for (int x = 0; x < size_; ++x) DrawCell(x, y, InRoom(x, y) ? kFloor : kOutside);
+  background_ = image_;
+}
+
+bool Location2dEnv::InRoom(int x, int y) const {
+  const int half = room_ / 2;
+  return x >= 0 && y >= 0 && x < room_ && y < room_ && !(x >= half && y >= half);
+}
+
+void Location2dEnv::DrawCell(int x, int y, const uint8_t* rgb) {
+  const int w = size_ * cell_px_;
+  const int row0 = (size_ - 1 - y) * cell_px_;  // image row 0 is the top (largest y)
+  for (int dy = 0; dy < cell_px_; ++dy) {
+    uint8_t* px = &image_[((row0 + dy) * w + x * cell_px_) * 3];
+    for (int dx = 0; dx < cell_px_; ++dx, px += 3) px[0] = rgb[0], px[1] = rgb[1], px[2] = rgb[2];
+  }
+}
+
+void Location2dEnv::DoReset(Rng& rng) {
+  std::copy(background_.begin(), background_.end(), image_.begin());
+  const auto& cell = room_cells_[rng.UniformInt(room_cells_.size())];
+  x_ = cell.first;
+  y_ = cell.second;
+  DrawCell(x_, y_, kAgent);
+}
+
+void Location2dEnv::DoStep(int action) {
+  const int nx = x_ + kDx[action], ny = y_ + kDy[action];
+  if (!InRoom(nx, ny)) return;  // walls block
+  DrawCell(x_, y_, kFloor);
+  x_ = nx;
+  y_ = ny;
+  DrawCell(x_, y_, kAgent);
+}
+
+void Location2dEnv::DoObserve(std::span<uint8_t> out) const { std::copy(image_.begin(), image_.end(), out.begin()); }
+
+bool Location2dEnv::DoAchievedGoal(std::span<float> out) const {
+  out[0] = static_cast<float>(x_) + 0.5f;
+  out[1] = static_cast<float>(y_) + 0.5f;
+  return true;
+}
+
+bool Location2dEnv::DoGoalMatches(std::span<const float> achieved, std::span<const float> goal) const {
+  return std::floor(achieved[0]) == std::floor(goal[0]) && std::floor(achieved[1]) == std::floor(goal[1]);
+}
+
+void Location2dEnv::UniformInCell(Rng& rng, const std::pair<int, int>& cell, std::span<float> out) const {
+  // UniformF is in [0, 1): the point stays inside the cell.
+  out[0] = static_cast<float>(cell.first) + rng.UniformF();
+  out[1] = static_cast<float>(cell.second) + rng.UniformF();
+}
+
+// Oracle: a uniform point in a uniform room cell.
+bool Location2dEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
+  UniformInCell(rng, room_cells_[rng.UniformInt(room_cells_.size())], out);
+  return true;
+}
+
+// Desired: the upper arm of the L (y >= room/2), uniform.
+void Location2dEnv::DoSampleDesiredGoal(Rng& rng, std::span<float> out) const {
+  UniformInCell(rng, desired_cells_[rng.UniformInt(desired_cells_.size())], out);
+}
+
+// Eval: uniform over the room (the same law as the oracle, from the caller's eval stream).
+void Location2dEnv::DoSampleEvalGoal(Rng& rng, std::span<float> out) const {
+  UniformInCell(rng, room_cells_[rng.UniformInt(room_cells_.size())], out);
+}
+
+void Location2dEnv::Distances(int tx, int ty, std::vector<int>& dist) const {
+  dist.assign(size_ * size_, -1);
+  std::vector<int> queue;
+  queue.reserve(size_ * size_);
+  dist[ty * size_ + tx] = 0;
+  queue.push_back(ty * size_ + tx);
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int cell = queue[head];
+    const int x = cell % size_, y = cell / size_;
+    for (int a = 0; a < 4; ++a) {
+      const int nx = x + kDx[a], ny = y + kDy[a];
+      if (!InRoom(nx, ny) || dist[ny * size_ + nx] >= 0) continue;
+      dist[ny * size_ + nx] = dist[cell] + 1;
+      queue.push_back(ny * size_ + nx);
+    }
+  }
+}
+
+int Location2dEnv::DistanceTo(int x, int y) const {
+  if (!InRoom(x, y)) return -1;
+  std::vector<int> dist;
+  Distances(x, y, dist);
+  return dist[y_ * size_ + x_];
+}
+
+int Location2dEnv::FirstActionTo(int x, int y) const {
+  if (!InRoom(x, y) || (x == x_ && y == y_)) return -1;
+  std::vector<int> dist;
+  Distances(x, y, dist);
+  const int here = dist[y_ * size_ + x_];
+  for (int a = 0; a < 4; ++a) {
+    const int nx = x_ + kDx[a], ny = y_ + kDy[a];
+    if (InRoom(nx, ny) && dist[ny * size_ + nx] == here - 1) return a;
+  }
+  return -1;
+}
+
+EnvRegistration Location2dRegistration() {
+  return {/*name=*/"location2d",
+          /*doc=*/"2D location finding: reach the cell holding goal (x, y) in an L-shaped room",
+          /*params=*/{{"size", "16", "bounding box side in cells; goals live in [0, size]^2"},
+                      {"room", "10", "the L's extent in cells (2..size); its upper-right quadrant is cut"},
+                      {"cell_px", "2", "pixels per cell in the observation (1..8)"},
+                      {"max_steps", "50", "step limit"}},
+          /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
+            SSC_ASSIGN_OR_RETURN(int64_t size, p.Int("size", 2, 256));
+            SSC_ASSIGN_OR_RETURN(int64_t room, p.Int("room", 2, size));
+            SSC_ASSIGN_OR_RETURN(int64_t cell_px, p.Int("cell_px", 1, 8));
+            SSC_ASSIGN_OR_RETURN(int64_t max_steps, p.Int("max_steps", 1, 1000000));
+            return std::unique_ptr<Env>(new Location2dEnv(static_cast<int>(size), static_cast<int>(room),
+                                                          static_cast<int>(cell_px), static_cast<int>(max_steps)));
+          }};
+}
+
+}  // namespace ssc::env
