@@ -1,0 +1,176 @@
+#include "common/nn/graph.h"
+
+#include <Eigen/Core>
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <ostream>
+#include <sstream>
+
+#include "common/nn/params.h"
+
+namespace ssc::nn {
+
+std::string Shape::ToString() const {
+  std::ostringstream os;
+  os << "[";
+  for (int i = 0; i < rank_; ++i) os << (i ? "," : "") << dims_[i];
+  os << "]";
+  return os.str();
+}
+
+std::ostream& operator<<(std::ostream& os, const Shape& s) { return os << s.ToString(); }
+
+const Shape& Tensor::shape() const { return graph_->node(id_).shape; }
+bool Tensor::requires_grad() const { return graph_->node(id_).requires_grad; }
+float* Tensor::data() const { return graph_->node(id_).value; }
+float* Tensor::grad() const { return graph_->node(id_).grad; }
+MatrixMap Tensor::GradMatrix() const {
+  SSC_CHECK_MSG(grad() != nullptr, "tensor has no gradient");
+  return MatrixMap(grad(), shape().rows(), shape().last());
+}
+
+void Arena::Free::operator()(void* p) const { std::free(p); }
+
+void* Arena::Alloc(int64_t bytes) {
+  SSC_CHECK_GE(bytes, 0);
+  // Never hand out a null or zero-size buffer; round up to whole cache lines.
+  const int64_t need = std::max<int64_t>(64, (bytes + 63) / 64 * 64);
+  if (cursor_ < slots_.size()) {
+    Slot& slot = slots_[cursor_++];
+    if (slot.capacity < need) {
+      allocated_bytes_ -= slot.capacity;
+      slot.ptr.reset(std::aligned_alloc(64, static_cast<size_t>(need)));
+      SSC_CHECK_MSG(slot.ptr != nullptr, "out of memory");
+      slot.capacity = need;
+      allocated_bytes_ += need;
+    }
+    return slot.ptr.get();
+  }
+  Slot slot;
+  slot.ptr.reset(std::aligned_alloc(64, static_cast<size_t>(need)));
+  SSC_CHECK_MSG(slot.ptr != nullptr, "out of memory");
+  slot.capacity = need;
+  allocated_bytes_ += need;
+  slots_.push_back(std::move(slot));
+  ++cursor_;
+  return slots_.back().ptr.get();
+}
+
+void Graph::Reset() {
+  nodes_.clear();
+  arena_.Reset();
+  backward_done_ = false;
+}
+
+Tensor Graph::NewNode(const Shape& shape, std::initializer_list<Tensor> inputs, BackwardFn backward) {
+  Node n;
+  n.shape = shape;
+  n.value = arena_.AllocFloats(shape.size());
+  SSC_CHECK_LE(static_cast<int>(inputs.size()), Node::kMaxInputs);
+  bool any = false;
+  for (const Tensor& t : inputs) {
+    SSC_CHECK_MSG(t.graph() == this, "op input belongs to another graph (or is empty)");
+    n.inputs[n.num_inputs++] = t.id();
+    any = any || node(t.id()).requires_grad;
+  }
+  n.requires_grad = grad_enabled_ && any && backward != nullptr;
+  n.backward = n.requires_grad ? backward : nullptr;
+  nodes_.push_back(n);
+  return Tensor(this, static_cast<int32_t>(nodes_.size() - 1));
+}
+
+Tensor Graph::NewView(Tensor input, const Shape& shape, int64_t offset) {
+  SSC_CHECK_MSG(input.graph() == this, "op input belongs to another graph (or is empty)");
+  const Node& in = node(input.id());
+  SSC_CHECK_LE(offset + shape.size(), in.shape.size());
+  Node n;
+  n.shape = shape;
+  n.value = in.value + offset;
+  n.requires_grad = in.requires_grad;
+  n.view_of = input.id();
+  n.view_offset = offset;
+  n.inputs[n.num_inputs++] = input.id();
+  nodes_.push_back(n);
+  return Tensor(this, static_cast<int32_t>(nodes_.size() - 1));
+}
+
+Tensor Graph::Input(const Shape& shape) {
+  Node n;
+  n.shape = shape;
+  n.value = arena_.AllocFloats(shape.size());
+  nodes_.push_back(n);
+  return Tensor(this, static_cast<int32_t>(nodes_.size() - 1));
+}
+
+Tensor Graph::Constant(const Shape& shape, std::span<const float> values) {
+  SSC_CHECK_EQ(static_cast<int64_t>(values.size()), shape.size());
+  Tensor t = Input(shape);
+  if (!values.empty()) std::memcpy(t.data(), values.data(), values.size() * sizeof(float));
+  return t;
+}
+
+Tensor Graph::Full(const Shape& shape, float value) {
+  Tensor t = Input(shape);
+  std::fill_n(t.data(), shape.size(), value);
+  return t;
+}
+
+Tensor Graph::Variable(const Shape& shape, std::span<const float> values) {
+  Tensor t = Constant(shape, values);
+  node(t).requires_grad = grad_enabled_;
+  return t;
+}
+
+Tensor Graph::Param(ParamStore& store, int index) {
+  SSC_CHECK(index >= 0 && index < store.size());
+  Node n;
+  n.shape = store.entry(index).shape;
+  n.value = store.value(index);
+  if (grad_enabled_) {
+    n.requires_grad = true;
+    n.grad = store.grad(index);
+  }
+  nodes_.push_back(n);
+  return Tensor(this, static_cast<int32_t>(nodes_.size() - 1));
+}
+
+void Graph::Backward(Tensor loss) {
+  SSC_CHECK_MSG(loss.graph() == this, "loss belongs to another graph");
+  SSC_CHECK_MSG(!backward_done_, "Backward() called twice without Reset()");
+  SSC_CHECK_EQ(loss.size(), 1);
+  SSC_CHECK_MSG(loss.requires_grad(), "loss does not depend on any parameter or variable (or gradients are disabled)");
+  backward_done_ = true;
+  const int32_t last = loss.id();
+  for (int32_t i = 0; i <= last; ++i) {
+    Node& n = nodes_[static_cast<size_t>(i)];
+    if (!n.requires_grad || n.grad != nullptr) continue;
+    if (n.view_of >= 0) {
+      n.grad = node(n.view_of).grad + n.view_offset;
+    } else {
+      const int64_t size = n.shape.size();
+      n.grad = arena_.AllocFloats(size);
+      std::memset(n.grad, 0, static_cast<size_t>(size) * sizeof(float));
+    }
+  }
+  node(last).grad[0] += 1.f;
+  for (int32_t i = last; i >= 0; --i) {
+    Node& n = nodes_[static_cast<size_t>(i)];
+    if (n.requires_grad && n.backward != nullptr) n.backward(*this, n);
+  }
+}
+
+namespace {
+std::atomic<int> g_num_threads{1};
+}  // namespace
+
+void SetNumThreads(int n) {
+  SSC_CHECK_GE(n, 1);
+  g_num_threads = n;
+  Eigen::setNbThreads(n);
+}
+
+int NumThreads() { return g_num_threads; }
+
+}  // namespace ssc::nn
