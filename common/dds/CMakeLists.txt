@@ -9,3 +9,5 @@ add_library(ssc::dds ALIAS ssc_dds)
 target_link_libraries(ssc_dds
   PUBLIC ssc::base ssc::idl CycloneDDS::ddsc
   PRIVATE ssc_warnings ssc_arch)
+
+add_subdirectory(tools)

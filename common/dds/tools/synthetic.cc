@@ -1,0 +1,190 @@
+#include "common/dds/tools/synthetic.h"
+
+#include <cstring>
+
+#include <fmt/format.h>
+
+namespace ssc::dds {
+namespace {
+
+uint64_t Mix(uint64_t x) {  // splitmix64 finaliser
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+float Unit(uint64_t a, uint64_t b) { return float(Mix(a * 1000003u + b) >> 40) / float(1 << 24); }
+
+template <class Seq, class Vec>
+bool SameSeq(const Seq& got, const Vec& want) {
+  using E = SeqElement<Seq>;
+  if (got._length != want.size()) return false;
+  if (want.empty()) return true;
+  return std::memcmp(got._buffer, want.data(), want.size() * sizeof(E)) == 0;
+}
+
+}  // namespace
+
+uint64_t Fnv1a(const void* data, size_t n, uint64_t h) {
+  const auto* p = static_cast<const uint8_t*>(data);
+  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+SyntheticTrajectory::SyntheticTrajectory(const TrajectoryShape& s, uint32_t actor_id)
+    : shape(s), actor_id_(actor_id) {
+  const size_t T = size_t(s.unroll_length);
+  const size_t n = (T + 1) * size_t(s.height) * s.width * s.channels;
+  frame_pattern.resize(n);
+  uint64_t state = Mix(actor_id + 17);
+  for (size_t i = 0; i < n; i += 8) {
+    state = Mix(state);
+    std::memcpy(frame_pattern.data() + i, &state, std::min<size_t>(8, n - i));
+  }
+  observations.resize(n);
+  actions.resize(T);
+  rewards.resize(T);
+  discounts.resize(T);
+  behaviour_logits.resize(T * s.num_actions);
+  goals.resize((T + 1) * s.goal_dim);
+  episode_start.resize(T + 1);
+  initial_state.resize(s.state_size);
+}
+
+const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint16_t env_index) {
+  const TrajectoryShape& s = shape;
+  const int T = s.unroll_length;
+  std::memcpy(observations.data(), frame_pattern.data(), observations.size());
+  // Stamp the sequence into the first bytes so every sample differs.
+  std::memcpy(observations.data(), &seq, std::min<size_t>(sizeof seq, observations.size()));
+  for (int t = 0; t < T; ++t) {
+    actions[t] = s.num_actions > 0 ? int32_t((seq + t) % uint64_t(s.num_actions)) : 0;
+    rewards[t] = float((seq + t) % 7 == 0);
+    discounts[t] = (seq + t) % 11 == 0 ? 0.f : 1.f;
+    for (int a = 0; a < s.num_actions; ++a) behaviour_logits[t * s.num_actions + a] = Unit(seq, t * 64 + a) - 0.5f;
+  }
+  for (size_t i = 0; i < goals.size(); ++i) goals[i] = Unit(seq + 1, i);
+  for (int t = 0; t <= T; ++t) episode_start[t] = (t == 0 || (seq + t - 1) % 11 == 0) ? 1 : 0;
+  for (size_t i = 0; i < initial_state.size(); ++i) initial_state[i] = Unit(seq + 2, i) * 0.1f;
+
+  msg = Trajectory{};
+  msg.actor_id = actor_id_;
+  msg.env_index = env_index;
+  msg.run_id = run_id;
+  msg.sequence = seq;
+  msg.policy_version = int64_t(seq / 4);
+  msg.obs_height = uint16_t(s.height);
+  msg.obs_width = uint16_t(s.width);
+  msg.obs_channels = uint16_t(s.channels);
+  msg.unroll_length = uint16_t(T);
+  msg.num_actions = uint16_t(s.num_actions);
+  msg.goal_dim = uint16_t(s.goal_dim);
+  msg.state_size = uint16_t(s.state_size);
+  Borrow(msg.observations, observations);
+  Borrow(msg.actions, actions);
+  Borrow(msg.rewards, rewards);
+  Borrow(msg.discounts, discounts);
+  Borrow(msg.behaviour_logits, behaviour_logits);
+  Borrow(msg.goals, goals);
+  BorrowBools(msg.episode_start, episode_start);
+  Borrow(msg.initial_state, initial_state);
+  msg.schema = kSchemaVersion;
+  return msg;
+}
+
+size_t SyntheticTrajectory::PayloadBytes() const {
+  return observations.size() + 4 * (actions.size() + rewards.size() + discounts.size() + behaviour_logits.size() +
+                                    goals.size() + initial_state.size()) +
+         episode_start.size();
+}
+
+std::string CompareSynthetic(const Trajectory& got, SyntheticTrajectory& want) {
+  const Trajectory& w = want.Make(got.run_id, got.sequence, got.env_index);
+  if (got.actor_id != w.actor_id) return "actor_id";
+  if (got.policy_version != w.policy_version) return "policy_version";
+  if (!SameSeq(got.observations, want.observations)) return "observations";
+  if (!SameSeq(got.actions, want.actions)) return "actions";
+  if (!SameSeq(got.rewards, want.rewards)) return "rewards";
+  if (!SameSeq(got.discounts, want.discounts)) return "discounts";
+  if (!SameSeq(got.behaviour_logits, want.behaviour_logits)) return "behaviour_logits";
+  if (!SameSeq(got.goals, want.goals)) return "goals";
+  if (got.episode_start._length != want.episode_start.size()) return "episode_start";
+  for (size_t i = 0; i < want.episode_start.size(); ++i) {
+    if (got.episode_start._buffer[i] != bool(want.episode_start[i])) return "episode_start";
+  }
+  if (!SameSeq(got.initial_state, want.initial_state)) return "initial_state";
+  return "";
+}
+
+SyntheticEpisode::SyntheticEpisode(const EpisodeShape& s, uint32_t actor_id) : shape(s), actor_id_(actor_id) {
+  first_observation.resize(size_t(s.height) * s.width * s.channels);
+  conditioning.resize(s.cond_size);
+  goal.resize(s.goal_dim);
+  achieved_goal.resize(s.goal_dim);
+}
+
+const EpisodeResult& SyntheticEpisode::Make(uint64_t run_id, uint64_t seq) {
+  for (size_t i = 0; i < first_observation.size(); ++i) first_observation[i] = uint8_t(Mix(seq * 7919 + i + actor_id_));
+  for (size_t i = 0; i < conditioning.size(); ++i) conditioning[i] = Unit(seq + 3, i);
+  for (size_t i = 0; i < goal.size(); ++i) goal[i] = Unit(seq + 4, i) * 2 - 1;
+  const bool achieved = seq % 3 != 0;
+  for (size_t i = 0; i < achieved_goal.size(); ++i) achieved_goal[i] = Unit(seq + 5, i);
+  msg = EpisodeResult{};
+  msg.actor_id = actor_id_;
+  msg.run_id = run_id;
+  msg.sequence = seq;
+  msg.schema = kSchemaVersion;
+  msg.obs_height = uint16_t(shape.height);
+  msg.obs_width = uint16_t(shape.width);
+  msg.obs_channels = uint16_t(shape.channels);
+  Borrow(msg.first_observation, first_observation);
+  Borrow(msg.conditioning, conditioning);
+  Borrow(msg.goal, goal);
+  msg.feasibility = Unit(seq, 99);
+  msg.reward = float(seq % 2);
+  msg.has_achieved_goal = achieved;
+  if (achieved) Borrow(msg.achieved_goal, achieved_goal);
+  msg.setter_version = int64_t(seq / 3);
+  msg.solver_version = int64_t(seq / 2);
+  msg.episode_length = uint32_t(10 + seq % 50);
+  msg.goal_source = uint8_t(seq % 5);
+  msg.eval = seq % 4 == 0;
+  return msg;
+}
+
+std::string CompareSynthetic(const EpisodeResult& got, SyntheticEpisode& want) {
+  const EpisodeResult& w = want.Make(got.run_id, got.sequence);
+  if (got.actor_id != w.actor_id) return "actor_id";
+  if (got.obs_height != w.obs_height || got.obs_width != w.obs_width || got.obs_channels != w.obs_channels) return "obs shape";
+  if (!SameSeq(got.first_observation, want.first_observation)) return "first_observation";
+  if (!SameSeq(got.conditioning, want.conditioning)) return "conditioning";
+  if (!SameSeq(got.goal, want.goal)) return "goal";
+  if (got.has_achieved_goal != w.has_achieved_goal) return "has_achieved_goal";
+  if (w.has_achieved_goal && !SameSeq(got.achieved_goal, want.achieved_goal)) return "achieved_goal";
+  if (got.feasibility != w.feasibility || got.reward != w.reward) return "feasibility/reward";
+  if (got.setter_version != w.setter_version || got.solver_version != w.solver_version) return "versions";
+  if (got.episode_length != w.episode_length || got.goal_source != w.goal_source || got.eval != w.eval) return "scalars";
+  return "";
+}
+
+const Parameters& SyntheticParameters::Make(uint64_t learner_run_id, int64_t version, uint64_t layout_hash) {
+  for (size_t i = 0; i < blob.size(); ++i) blob[i] = float((i * 2654435761ull + uint64_t(version)) % 1000) * 1e-3f;
+  msg = Parameters{};
+  msg.learner_run_id = learner_run_id;
+  msg.version = version;
+  msg.schema = kSchemaVersion;
+  msg.layout_hash = layout_hash;
+  Borrow(msg.model, model);
+  Borrow(msg.blob, blob);
+  return msg;
+}
+
+std::string CompareSynthetic(const Parameters& got, SyntheticParameters& want) {
+  const Parameters& w = want.Make(got.learner_run_id, got.version, got.layout_hash);
+  if (!got.model || std::string(got.model) != w.model) return "model";
+  if (!SameSeq(got.blob, want.blob)) return "blob";
+  return "";
+}
+
+}  // namespace ssc::dds
