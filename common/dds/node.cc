@@ -1,5 +1,6 @@
 #include "common/dds/node.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -21,6 +22,20 @@ uint64_t RandomRunId() {
   const uint64_t t = static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
   uint64_t v = (uint64_t(rd()) << 32) ^ rd() ^ (t * 0x9E3779B97F4A7C15ull) ^ uint64_t(getpid());
   return v == 0 ? 1 : v;
+}
+
+// Multi-megabyte samples are serialised into, and received into, fresh heap buffers. With
+// glibc's defaults each such buffer is a new mmap and its first touch page-faults 512 times
+// per 2 MB: measured here, that cut trajectory throughput to a quarter. Serving them from the
+// (reused) heap instead keeps the pages mapped. Process-wide, once; the heap's peak size is
+// still bounded by the bounded DDS queues.
+void TuneMallocForLargeSamples() {
+  static const bool once = [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc maximum on 64-bit
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    return true;
+  }();
+  (void)once;
 }
 
 }  // namespace
@@ -45,6 +60,7 @@ Result<std::unique_ptr<Node>> Node::Create(const Config& cfg, std::string role, 
   n->limits_.episode_queue = static_cast<int>(cfg.Int("transport.episode_queue"));
   n->limits_.write_timeout_s = cfg.Float("transport.write_timeout_s");
   SSC_RETURN_IF_ERROR(ApplyTransport(n->transport_, options.xml_copy_path));
+  TuneMallocForLargeSamples();
 
   SSC_ASSIGN_OR_RETURN(
       n->participant_,
