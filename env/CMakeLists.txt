@@ -3,6 +3,7 @@
 add_library(ssc_env
   env.cc
   builtin_envs.cc
+  experts.cc
   alchemy/alchemy.cc
   location2d/location2d.cc
   trivial/trivial.cc

@@ -1,0 +1,3 @@
+ssc_unit_test(env_test
+  SOURCES conformance_test.cc registry_test.cc alchemy_test.cc location2d_test.cc
+  LIBS ssc::env)

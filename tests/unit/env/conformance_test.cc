@@ -1,0 +1,224 @@
+// Conformance suite: every registered env, with default params, must satisfy these.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "env/env.h"
+#include "env/experts.h"
+
+namespace ssc::env {
+namespace {
+
+std::unique_ptr<Env> Make(const std::string& name) {
+  auto env = MakeEnv(name, {});
+  EXPECT_TRUE(env.ok()) << env.status().message();
+  return std::move(env).value();
+}
+
+void ExpectInBounds(const EnvSpec& spec, std::span<const float> g) {
+  for (int i = 0; i < spec.goal.dim; ++i) {
+    EXPECT_GE(g[i], spec.goal.low[i]);
+    EXPECT_LE(g[i], spec.goal.high[i]);
+  }
+}
+
+class ConformanceTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ConformanceTest, SpecShapesMatchObservations) {
+  auto env = Make(GetParam());
+  const EnvSpec& spec = env->spec();
+  EXPECT_EQ(spec.name, GetParam());
+  EXPECT_EQ(spec.obs_size(), spec.height * spec.width * spec.channels);
+  EXPECT_GT(spec.num_actions, 0);
+  EXPECT_GT(spec.max_steps, 0);
+  ASSERT_EQ(static_cast<int>(spec.goal.low.size()), spec.goal.dim);
+  for (int i = 0; i < spec.goal.dim; ++i) EXPECT_LT(spec.goal.low[i], spec.goal.high[i]);
+  env->Reset(3);
+  std::vector<uint8_t> obs(spec.obs_size()), first(spec.obs_size());
+  env->Observe(obs);
+  env->FirstObservation(first);
+  EXPECT_EQ(obs, first);
+  std::vector<float> achieved(spec.goal.dim);
+  if (env->AchievedGoal(achieved)) ExpectInBounds(spec, achieved);
+}
+
+// Same seed and actions give the same observations, rewards and achieved goals.
+TEST_P(ConformanceTest, DeterministicUnderSeed) {
+  auto a = Make(GetParam());
+  auto b = Make(GetParam());
+  const EnvSpec& spec = a->spec();
+  std::vector<uint8_t> oa(spec.obs_size()), ob(spec.obs_size());
+  std::vector<float> goal(spec.goal.dim), ga(spec.goal.dim), gb(spec.goal.dim);
+  Rng actions(11), goals_a(5), goals_b(5);
+  for (uint64_t seed = 100; seed < 120; ++seed) {
+    a->Reset(seed);
+    b->Reset(seed);
+    a->SampleEvalGoal(goals_a, goal);
+    a->SetGoal(goal);
+    b->SampleEvalGoal(goals_b, ga);
+    ASSERT_EQ(goal, ga);
+    b->SetGoal(ga);
+    while (!a->episode_done()) {
+      const int act = static_cast<int>(actions.UniformInt(spec.num_actions));
+      const StepResult ra = a->Step(act), rb = b->Step(act);
+      ASSERT_EQ(ra.reward, rb.reward);
+      ASSERT_EQ(ra.done, rb.done);
+      ASSERT_EQ(ra.truncated, rb.truncated);
+      a->Observe(oa);
+      b->Observe(ob);
+      ASSERT_EQ(oa, ob);
+      ASSERT_EQ(a->AchievedGoal(ga), b->AchievedGoal(gb));
+    }
+    EXPECT_TRUE(b->episode_done());
+  }
+}
+
+// Different seeds give different episodes (new layouts / start positions).
+TEST_P(ConformanceTest, SeedsVaryTheEpisode) {
+  auto env = Make(GetParam());
+  std::vector<uint8_t> first(env->spec().obs_size()), obs(env->spec().obs_size());
+  env->Reset(0);
+  env->Observe(first);
+  int different = 0;
+  for (uint64_t seed = 1; seed < 20; ++seed) {
+    env->Reset(seed);
+    env->Observe(obs);
+    different += obs != first;
+  }
+  EXPECT_GT(different, 5);
+}
+
+// 10,000 random steps with resets at done; the base's bookkeeping and the reward rule hold.
+TEST_P(ConformanceTest, RandomRolloutInvariants) {
+  auto env = Make(GetParam());
+  const EnvSpec& spec = env->spec();
+  std::vector<uint8_t> obs(spec.obs_size());
+  std::vector<float> goal(spec.goal.dim), achieved(spec.goal.dim);
+  Rng rng(1234);
+  uint64_t seed = 0;
+  int episodes = 0, successes = 0;
+  env->Reset(seed++);
+  auto new_goal = [&] {
+    // Alternate the three distributions so each is exercised.
+    switch (episodes % 3) {
+      case 0: if (!env->SampleValidGoal(rng, goal)) env->SampleEvalGoal(rng, goal); break;
+      case 1: env->SampleDesiredGoal(rng, goal); break;
+      default: env->SampleEvalGoal(rng, goal); break;
+    }
+    ExpectInBounds(spec, goal);
+    env->SetGoal(goal);
+  };
+  new_goal();
+  for (int i = 0; i < 10000; ++i) {
+    const StepResult r = env->Step(static_cast<int>(rng.UniformInt(spec.num_actions)));
+    ASSERT_TRUE(r.reward == 0.0f || r.reward == 1.0f);
+    env->Observe(obs);
+    const bool has_achieved = env->AchievedGoal(achieved);
+    if (has_achieved) ExpectInBounds(spec, achieved);
+    if (r.reward == 1.0f) {
+      ASSERT_TRUE(has_achieved);
+      ASSERT_TRUE(env->GoalMatches(achieved, goal));
+      ASSERT_TRUE(r.done);
+      ASSERT_FALSE(r.truncated);
+      ASSERT_TRUE(env->success());
+    } else {
+      ASSERT_FALSE(has_achieved && env->GoalMatches(achieved, goal));
+      ASSERT_EQ(r.done, env->steps() == spec.max_steps);
+      ASSERT_EQ(r.truncated, r.done);
+    }
+    ASSERT_LE(env->steps(), spec.max_steps);
+    ASSERT_EQ(env->episode_done(), r.done);
+    if (r.done) {
+      ++episodes;
+      successes += r.reward == 1.0f;
+      env->Reset(seed++);
+      ASSERT_EQ(env->steps(), 0);
+      ASSERT_FALSE(env->has_goal());
+      new_goal();
+    }
+  }
+  EXPECT_GT(episodes, 10);
+}
+
+TEST_P(ConformanceTest, GoalDistributionsDeterministicUnderSeed) {
+  auto env = Make(GetParam());
+  const int dim = env->spec().goal.dim;
+  auto draw = [&](uint64_t env_seed, uint64_t rng_seed) {
+    env->Reset(env_seed);
+    Rng rng(rng_seed);
+    std::vector<float> all, g(dim);
+    for (int i = 0; i < 50; ++i) {
+      env->SampleEvalGoal(rng, g);
+      ExpectInBounds(env->spec(), g);
+      all.insert(all.end(), g.begin(), g.end());
+      env->SampleDesiredGoal(rng, g);
+      ExpectInBounds(env->spec(), g);
+      all.insert(all.end(), g.begin(), g.end());
+      if (env->SampleValidGoal(rng, g)) ExpectInBounds(env->spec(), g);
+      all.insert(all.end(), g.begin(), g.end());
+    }
+    return all;
+  };
+  const auto a = draw(7, 99);
+  EXPECT_EQ(a, draw(7, 99));
+  EXPECT_NE(a, draw(7, 100));
+}
+
+TEST_P(ConformanceTest, ConditioningObservationIs4x4x3InUnitRange) {
+  auto env = Make(GetParam());
+  const EnvSpec& spec = env->spec();
+  env->Reset(42);
+  std::vector<float> cond(kConditioningSize, -1.0f), again(kConditioningSize);
+  env->ConditioningObservation(cond);
+  ASSERT_EQ(cond.size(), 48u);
+  for (float v : cond) {
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, 1.0f);
+  }
+  // INTER_AREA preserves the mean colour of each channel (up to rounding).
+  std::vector<uint8_t> first(spec.obs_size());
+  env->FirstObservation(first);
+  if (spec.channels == 3) {
+    for (int ch = 0; ch < 3; ++ch) {
+      double img = 0, small = 0;
+      for (int p = 0; p < spec.height * spec.width; ++p) img += first[p * 3 + ch] / 255.0;
+      for (int p = 0; p < 16; ++p) small += cond[p * 3 + ch];
+      EXPECT_NEAR(img / (spec.height * spec.width), small / 16, 0.02) << "channel " << ch;
+    }
+  }
+  // It is a function of the first observation only: unchanged by steps.
+  std::vector<float> goal(spec.goal.dim);
+  Rng rng(1);
+  env->SampleEvalGoal(rng, goal);
+  env->SetGoal(goal);
+  for (int i = 0; i < 5 && !env->episode_done(); ++i) env->Step(static_cast<int>(rng.UniformInt(spec.num_actions)));
+  env->ConditioningObservation(again);
+  EXPECT_EQ(cond, again);
+}
+
+// Where an expert exists, it reaches every sampled oracle goal.
+TEST_P(ConformanceTest, ExpertReachesOracleGoals) {
+  auto env = Make(GetParam());
+  if (!HasExpert(*env)) GTEST_SKIP() << "no expert for " << GetParam();
+  std::vector<float> goal(env->spec().goal.dim);
+  Rng rng(77);
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    env->Reset(seed);
+    ASSERT_TRUE(env->SampleValidGoal(rng, goal));
+    env->SetGoal(goal);
+    while (!env->episode_done()) {
+      auto a = ExpertAction(*env);
+      ASSERT_TRUE(a.ok()) << a.status().message();
+      env->Step(*a);
+    }
+    EXPECT_TRUE(env->success()) << "seed " << seed;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEnvs, ConformanceTest, ::testing::ValuesIn(RegisteredEnvs()),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace ssc::env
