@@ -1,1 +1,14 @@
-# Targets of common/models are added by the issue that builds it.
+# ssc::models: the paper's networks (appendix A) built from ssc::nn: solver ResNet+LSTM,
+# setter RealNVP flow, judge, Wasserstein critic, Goal GAN, conditioning ResNet.
+add_library(ssc_models
+  extra_ops.cc
+  layers.cc
+  real_nvp.cc
+  setter_models.cc
+  solver_net.cc
+)
+add_library(ssc::models ALIAS ssc_models)
+target_include_directories(ssc_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ssc_models
+  PUBLIC ssc::nn ssc::base
+  PRIVATE ssc_warnings ssc_arch)

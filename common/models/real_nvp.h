@@ -1,0 +1,81 @@
+// The setter: a conditional RealNVP flow over goals (paper section 3.3 and appendix A; the
+// authors' released building blocks). Maps a latent z ~ N(0, I_d) and a desired feasibility
+// f (plus optional observation features) to a bounded goal g, with exact log-densities.
+//
+//   z --[block 1 .. block K: affine couplings]--> x --(2/pi) atan--> y in (-1,1) --affine--> g in (low, high)
+//
+// Each block holds up to three affine couplings: over halves left->right (the right half
+// is transformed, conditioned on the left), right->left, and an interlaced split (odd
+// indices transformed, conditioned on even ones). A coupling transforms x_t <- x_t * s + m,
+// with s = min_scale + softplus(.) and m from two separate highway networks (layers.h) of
+// [x_cond, f, feature_scale * features]. Couplings that would transform no coordinate are
+// left out, so for d = 1 each block is one affine map of x whose scale and shift depend only
+// on the conditioning (still invertible, exact log-det).
+//
+// log p(g | f) = log N(z; 0, I) - sum over couplings of sum log s
+//                - sum_d [log(2/pi) - log(1 + x_d^2)] - sum_d log((high_d - low_d) / 2).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/base/config.h"
+#include "common/models/layers.h"
+#include "common/nn/nn.h"
+
+namespace ssc::models {
+
+struct RealNvpConfig {
+  int goal_dim = 1;                  // d, 1..8
+  std::vector<float> low, high;      // goal bounds per dimension (low < high)
+  int feature_dim = 0;               // observation features beside f (0: f only)
+  float feature_scale = 0.1f;        // paper: 0.1 for the setter's visual input
+  int blocks = 3;                    // setter.blocks
+  int hidden = 32;                   // setter.hidden (paper: 32 / 128 / 512)
+  int highway_layers = 1;            // highway blocks between the in and out layers
+  float min_scale = 0.01f;           // s >= min_scale keeps every coupling invertible
+
+  // setter.blocks and setter.hidden from the config; the rest from the env's goal space.
+  static Result<RealNvpConfig> FromConfig(const Config& config, std::vector<float> low, std::vector<float> high,
+                                          int feature_dim);
+  Status Validate() const;
+};
+
+class RealNvp {
+ public:
+  RealNvp(const RealNvpConfig& config, nn::ParamStore& store, const std::string& prefix = "setter");
+
+  struct Output {
+    nn::Tensor value;     // Generate: the goal g [N, d]; Invert: the latent z [N, d]
+    nn::Tensor log_prob;  // log p(g | f) [N, 1]
+  };
+  // g = S(z, f). z [N, d], f [N, 1], features [N, feature_dim] (omit when feature_dim = 0).
+  // Differentiable w.r.t. parameters and all inputs (feasibility and coverage losses).
+  Output Generate(nn::Graph& g, nn::Tensor z, nn::Tensor f, nn::Tensor features = {}) const;
+  // z = S^-1(g, f) with log p(g | f) (validity loss). Goals are clamped into the open box
+  // (at 1e-6 of the half-range from the bounds) so that the inverse squashing stays finite;
+  // outside that margin the gradient w.r.t. g is zero.
+  Output Invert(nn::Graph& g, nn::Tensor goal, nn::Tensor f, nn::Tensor features = {}) const;
+
+  const RealNvpConfig& config() const { return config_; }
+  int num_couplings() const { return static_cast<int>(couplings_.size()); }
+
+ private:
+  struct Coupling {
+    std::vector<int> cond, trans;
+    Highway scale, shift;
+  };
+  nn::Tensor Conditioning(nn::Graph& g, nn::Tensor f, nn::Tensor features, int64_t rows) const;
+  // (s, m) of coupling k for the current x.
+  std::pair<nn::Tensor, nn::Tensor> ScaleShift(nn::Graph& g, const Coupling& k, nn::Tensor x,
+                                               nn::Tensor conditioning) const;
+  // sum_d of the log-Jacobian of squash + affine at pre-squash x: [N, 1].
+  nn::Tensor SquashLogDet(nn::Graph& g, nn::Tensor x) const;
+
+  RealNvpConfig config_;
+  std::vector<Coupling> couplings_;
+  std::vector<float> half_range_, mid_;
+  float log_half_range_sum_ = 0.f;
+};
+
+}  // namespace ssc::models
