@@ -1,1 +1,20 @@
-# Targets of solver_learner are added by the issue that builds it.
+# solver_learner: IMPALA / V-trace learner of the solver (a library with the loop, a thin main).
+if(NOT TARGET ssc::models OR NOT TARGET ssc::dds)
+  # Until common/models lands (built in parallel), the solver_learner cannot be built.
+  message(STATUS "solver_learner: ssc::models or ssc::dds missing, not built")
+  return()
+endif()
+add_library(ssc_solver_learner
+  batch.cc
+  impala_loss.cc
+  learner.cc
+  trainer.cc
+)
+add_library(ssc::solver_learner ALIAS ssc_solver_learner)
+target_include_directories(ssc_solver_learner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ssc_solver_learner
+  PUBLIC ssc::base ssc::rl ssc::nn ssc::models
+  PRIVATE ssc::env ssc::dds ssc_warnings ssc_arch)
+
+add_executable(solver_learner main.cc)
+target_link_libraries(solver_learner PRIVATE ssc::solver_learner ssc::base ssc_warnings ssc_arch)

@@ -1,0 +1,61 @@
+#include "actor/unroll.h"
+
+#include <algorithm>
+
+#include "common/base/check.h"
+
+namespace ssc::actor {
+
+UnrollBuffer::UnrollBuffer(const UnrollShape& s)
+    : shape_(s),
+      observations_(static_cast<size_t>(s.unroll_length + 1) * s.obs_size),
+      goals_(static_cast<size_t>(s.unroll_length + 1) * s.goal_dim),
+      actions_(static_cast<size_t>(s.unroll_length)),
+      rewards_(static_cast<size_t>(s.unroll_length)),
+      discounts_(static_cast<size_t>(s.unroll_length)),
+      logits_(static_cast<size_t>(s.unroll_length) * s.num_actions),
+      episode_start_(static_cast<size_t>(s.unroll_length + 1)),
+      initial_state_(static_cast<size_t>(s.state_size)) {
+  SSC_CHECK_GT(s.unroll_length, 0);
+  SSC_CHECK_GT(s.obs_size, 0);
+  SSC_CHECK_GT(s.num_actions, 0);
+}
+
+std::span<uint8_t> UnrollBuffer::ObsSlot(int t) {
+  SSC_CHECK(t >= 0 && t <= shape_.unroll_length);
+  return std::span<uint8_t>(observations_).subspan(static_cast<size_t>(t) * shape_.obs_size, shape_.obs_size);
+}
+
+std::span<float> UnrollBuffer::GoalSlot(int t) {
+  SSC_CHECK(t >= 0 && t <= shape_.unroll_length);
+  return std::span<float>(goals_).subspan(static_cast<size_t>(t) * shape_.goal_dim, shape_.goal_dim);
+}
+
+void UnrollBuffer::SetEpisodeStart(int t, bool start) {
+  SSC_CHECK(t >= 0 && t <= shape_.unroll_length);
+  episode_start_[static_cast<size_t>(t)] = start ? 1 : 0;
+}
+
+void UnrollBuffer::RecordStep(int action, float reward, float discount, std::span<const float> logits) {
+  SSC_CHECK_LT(t_, shape_.unroll_length);
+  SSC_CHECK_EQ(static_cast<int>(logits.size()), shape_.num_actions);
+  actions_[static_cast<size_t>(t_)] = action;
+  rewards_[static_cast<size_t>(t_)] = reward;
+  discounts_[static_cast<size_t>(t_)] = discount;
+  std::copy(logits.begin(), logits.end(), logits_.begin() + static_cast<std::ptrdiff_t>(t_) * shape_.num_actions);
+  ++t_;
+}
+
+void UnrollBuffer::StartNext(std::span<const float> state) {
+  SSC_CHECK(full());
+  SSC_CHECK_EQ(static_cast<int>(state.size()), shape_.state_size);
+  const int T = shape_.unroll_length;
+  std::copy_n(observations_.begin() + static_cast<std::ptrdiff_t>(T) * shape_.obs_size, shape_.obs_size,
+              observations_.begin());
+  std::copy_n(goals_.begin() + static_cast<std::ptrdiff_t>(T) * shape_.goal_dim, shape_.goal_dim, goals_.begin());
+  episode_start_[0] = episode_start_[static_cast<size_t>(T)];
+  std::copy(state.begin(), state.end(), initial_state_.begin());
+  t_ = 0;
+}
+
+}  // namespace ssc::actor
