@@ -1,0 +1,114 @@
+// The Cyclone XML is generated from the config: interface, peers, participant index, the
+// large-sample settings; every bad transport value is a one-line error naming it.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "common/dds/transport_config.h"
+
+namespace ssc::dds {
+namespace {
+
+Config Cfg(const std::vector<std::string>& overrides) {
+  auto c = Config::FromYaml("", overrides);
+  EXPECT_TRUE(c.ok()) << c.status().message();
+  return *c;
+}
+
+bool Contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string TempFile(const std::string& content) {
+  char path[] = "/tmp/ssc_hosts_XXXXXX";
+  int fd = mkstemp(path);
+  EXPECT_GE(fd, 0);
+  close(fd);
+  std::ofstream(path) << content;
+  return path;
+}
+
+TEST(TransportConfigTest, LocalhostDefaults) {
+  auto t = TransportFromConfig(Cfg({"experiment.name=exp1", "transport.domain_id=5", "transport.max_participants=40"}));
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  EXPECT_EQ(t->partition, "ssc.exp1");
+  const std::string xml = CycloneXml(*t);
+  EXPECT_TRUE(Contains(xml, "<Domain id=\"5\">"));
+  EXPECT_TRUE(Contains(xml, "<NetworkInterface name=\"lo\"/>"));
+  EXPECT_TRUE(Contains(xml, "<AllowMulticast>false</AllowMulticast>"));
+  EXPECT_TRUE(Contains(xml, "<Peers><Peer address=\"127.0.0.1\"/></Peers>"));
+  EXPECT_TRUE(Contains(xml, "<ParticipantIndex>auto</ParticipantIndex>"));
+  EXPECT_TRUE(Contains(xml, "<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>"));
+  EXPECT_TRUE(Contains(xml, "<MaxMessageSize>65500B</MaxMessageSize>"));
+  EXPECT_TRUE(Contains(xml, "<FragmentSize>62000B</FragmentSize>"));
+  EXPECT_TRUE(Contains(xml, "<WhcHigh>8MB</WhcHigh>"));
+  EXPECT_TRUE(Contains(xml, "<SocketReceiveBufferSize min=\"default\" max=\"8MiB\"/>"));
+  EXPECT_TRUE(Contains(xml, "<LeaseDuration>10.000s</LeaseDuration>"));
+}
+
+TEST(TransportConfigTest, InterfaceByAddress) {
+  auto t = TransportFromConfig(Cfg({"transport.interface=127.0.0.1"}));
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  EXPECT_TRUE(t->interface_is_address);
+  EXPECT_TRUE(Contains(CycloneXml(*t), "<NetworkInterface address=\"127.0.0.1\"/>"));
+}
+
+TEST(TransportConfigTest, UnknownInterfaceNamed) {
+  auto t = TransportFromConfig(Cfg({"transport.interface=nosuch0"}));
+  ASSERT_FALSE(t.ok());
+  EXPECT_TRUE(Contains(t.status().message(), "'nosuch0'")) << t.status().message();
+  EXPECT_FALSE(Contains(t.status().message(), "\n"));
+}
+
+TEST(TransportConfigTest, HostsFileGivesOnePeerPerLine) {
+  const std::string path = TempFile("# cluster\nnode-a\n\n  10.0.0.2  \nnode-c # gpu box\n");
+  auto t = TransportFromConfig(Cfg({"transport.hosts_file=" + path}));
+  std::remove(path.c_str());
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  ASSERT_EQ(t->peers, (std::vector<std::string>{"node-a", "10.0.0.2", "node-c"}));
+  EXPECT_TRUE(Contains(CycloneXml(*t), "<Peers><Peer address=\"node-a\"/><Peer address=\"10.0.0.2\"/><Peer address=\"node-c\"/></Peers>"));
+}
+
+TEST(TransportConfigTest, UnreadableOrEmptyHostsFile) {
+  auto t = TransportFromConfig(Cfg({"transport.hosts_file=/nonexistent/hosts.txt"}));
+  ASSERT_FALSE(t.ok());
+  EXPECT_TRUE(Contains(t.status().message(), "/nonexistent/hosts.txt")) << t.status().message();
+  const std::string path = TempFile("# nothing\n\n");
+  t = TransportFromConfig(Cfg({"transport.hosts_file=" + path}));
+  std::remove(path.c_str());
+  ASSERT_FALSE(t.ok());
+  EXPECT_TRUE(Contains(t.status().message(), "lists no hosts")) << t.status().message();
+}
+
+TEST(TransportConfigTest, RangeErrorsNameTheKey) {
+  for (const auto& [kv, key] : std::vector<std::pair<std::string, std::string>>{
+           {"transport.domain_id=233", "transport.domain_id"},
+           {"transport.domain_id=-1", "transport.domain_id"},
+           {"transport.max_participants=120", "transport.max_participants"},
+           {"transport.max_participants=0", "transport.max_participants"},
+           {"transport.lease_s=0", "transport.lease_s"},
+           {"transport.trajectory_queue=0", "transport.trajectory_queue"},
+           {"transport.write_timeout_s=0", "transport.write_timeout_s"}}) {
+    auto t = TransportFromConfig(Cfg({kv}));
+    ASSERT_FALSE(t.ok()) << kv;
+    EXPECT_TRUE(Contains(t.status().message(), key)) << t.status().message();
+  }
+  EXPECT_TRUE(TransportFromConfig(Cfg({"transport.domain_id=232"})).ok());
+}
+
+TEST(TransportConfigTest, ApplySetsUriAndWritesCopy) {
+  auto t = TransportFromConfig(Cfg({}));
+  ASSERT_TRUE(t.ok());
+  const std::string path = TempFile("");
+  ASSERT_TRUE(ApplyTransport(*t, path).ok());
+  std::ifstream in(path);
+  std::string content((std::istreambuf_iterator<char>(in)), {});
+  std::remove(path.c_str());
+  EXPECT_EQ(content, CycloneXml(*t) + "\n");
+  ASSERT_NE(getenv("CYCLONEDDS_URI"), nullptr);
+  EXPECT_EQ(std::string(getenv("CYCLONEDDS_URI")), CycloneXml(*t));
+}
+
+}  // namespace
+}  // namespace ssc::dds

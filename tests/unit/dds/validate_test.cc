@@ -1,0 +1,201 @@
+// Every received sample passes a validator: good ones are accepted, each kind of bad one is
+// rejected with its own counter, and nothing aborts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "common/dds/tools/synthetic.h"
+#include "common/dds/validate.h"
+
+namespace ssc::dds {
+namespace {
+
+const TrajectoryShape kShape{/*height=*/6, /*width=*/5, /*channels=*/3, /*unroll_length=*/4,
+                             /*num_actions=*/3, /*goal_dim=*/2, /*state_size=*/8};
+
+class TrajectoryValidatorTest : public ::testing::Test {
+ protected:
+  std::shared_ptr<RejectCounters> counters_ = std::make_shared<RejectCounters>();
+  TrajectoryValidator validator_{kShape, counters_};
+  SyntheticTrajectory synth_{kShape, /*actor_id=*/7};
+  // A good sample (sequence `seq`) whose buffers the test may then corrupt.
+  Trajectory Good(uint64_t seq, uint64_t run = 1) { return synth_.Make(run, seq); }
+  void ExpectRejected(const Trajectory& t, const char* reason) {
+    const uint64_t before = counters_->Get(reason);
+    EXPECT_FALSE(validator_.Accept(t)) << reason;
+    EXPECT_EQ(counters_->Get(reason), before + 1) << reason;
+  }
+};
+
+TEST_F(TrajectoryValidatorTest, AcceptsGoodSamplesInOrder) {
+  for (uint64_t s = 0; s < 5; ++s) EXPECT_TRUE(validator_.Accept(Good(s)));
+  EXPECT_EQ(counters_->Total(), 0u);
+}
+
+TEST_F(TrajectoryValidatorTest, RejectsWrongSchema) {
+  Trajectory t = Good(0);
+  t.schema = kSchemaVersion + 1;
+  ExpectRejected(t, "wrong_schema");
+}
+
+TEST_F(TrajectoryValidatorTest, RejectsHeaderShapeMismatch) {
+  Trajectory t = Good(0);
+  t.obs_width = 6;
+  ExpectRejected(t, "bad_shape");
+}
+
+TEST_F(TrajectoryValidatorTest, RejectsShortAndOversizedSequences) {
+  Trajectory t = Good(0);
+  t.observations._length -= 1;
+  ExpectRejected(t, "bad_length");
+  t = Good(0);
+  t.rewards._length = 3;
+  ExpectRejected(t, "bad_length");
+  // Longer than the shape allows: a separate reason (memory safety of consumers).
+  std::vector<float> big(100, 0.f);
+  t = Good(0);
+  Borrow(t.behaviour_logits, big);
+  ExpectRejected(t, "oversized");
+  t = Good(0);
+  std::vector<uint8_t> flags(kShape.unroll_length + 2, 0);
+  BorrowBools(t.episode_start, flags);
+  ExpectRejected(t, "oversized");
+}
+
+TEST_F(TrajectoryValidatorTest, RejectsNonFiniteFloats) {
+  Trajectory t = Good(0);
+  synth_.rewards[1] = std::numeric_limits<float>::quiet_NaN();
+  ExpectRejected(t, "non_finite");
+  t = Good(0);
+  synth_.initial_state[3] = std::numeric_limits<float>::infinity();
+  ExpectRejected(t, "non_finite");
+}
+
+TEST_F(TrajectoryValidatorTest, RejectsDiscountOutOfRangeAndBadAction) {
+  Trajectory t = Good(0);
+  synth_.discounts[0] = 1.5f;
+  ExpectRejected(t, "bad_discount");
+  t = Good(0);
+  synth_.actions[2] = kShape.num_actions;
+  ExpectRejected(t, "bad_action");
+  t = Good(0);
+  synth_.actions[2] = -1;
+  ExpectRejected(t, "bad_action");
+}
+
+TEST_F(TrajectoryValidatorTest, SequenceStrictlyIncreasingPerWriterRun) {
+  EXPECT_TRUE(validator_.Accept(Good(3)));
+  ExpectRejected(Good(3), "old_sequence");
+  ExpectRejected(Good(2), "old_sequence");
+  EXPECT_TRUE(validator_.Accept(Good(5)));  // gaps are fine (a writer may drop on timeout)
+  // A restarted actor (new run_id) starts again from 0.
+  EXPECT_TRUE(validator_.Accept(Good(0, /*run=*/2)));
+  // A rejected sample does not advance the sequence.
+  Trajectory bad = Good(9);
+  bad.schema = 0;
+  EXPECT_FALSE(validator_.Accept(bad));
+  EXPECT_TRUE(validator_.Accept(Good(6)));
+}
+
+TEST(RejectCountersTest, JsonListsEveryReason) {
+  RejectCounters c;
+  c.Count("t", "bad_length", "x");
+  c.Count("t", "bad_length", "y");
+  c.Count("t", "non_finite", "z");
+  EXPECT_EQ(c.Get("bad_length"), 2u);
+  EXPECT_EQ(c.Total(), 3u);
+  EXPECT_EQ(c.ToJson().Str(), "{\"bad_length\":2,\"non_finite\":1}");
+}
+
+TEST(EpisodeValidatorTest, AcceptsGoodAndRejectsBad) {
+  auto counters = std::make_shared<RejectCounters>();
+  const EpisodeShape shape{/*height=*/4, /*width=*/4, /*channels=*/3, /*cond_size=*/48, /*goal_dim=*/3};
+  EpisodeValidator v(shape, counters);
+  SyntheticEpisode synth(shape, /*actor_id=*/2);
+  for (uint64_t s = 0; s < 4; ++s) EXPECT_TRUE(v.Accept(synth.Make(1, s)));
+  EXPECT_EQ(counters->Total(), 0u);
+
+  EpisodeResult e = synth.Make(1, 10);
+  e.first_observation._length = 0;  // may be empty
+  e.conditioning._length = 0;       // may be empty
+  EXPECT_TRUE(v.Accept(e));
+
+  e = synth.Make(1, 11);
+  e.goal._length = 2;
+  EXPECT_FALSE(v.Accept(e));
+  EXPECT_EQ(counters->Get("bad_length"), 1u);
+
+  e = synth.Make(1, 12);
+  e.feasibility = std::nanf("");
+  EXPECT_FALSE(v.Accept(e));
+  EXPECT_EQ(counters->Get("non_finite"), 1u);
+
+  e = synth.Make(1, 13);
+  e.feasibility = 1.5f;
+  EXPECT_FALSE(v.Accept(e));
+  e = synth.Make(1, 14);
+  e.goal_source = 9;
+  EXPECT_FALSE(v.Accept(e));
+  EXPECT_EQ(counters->Get("bad_value"), 2u);
+
+  EXPECT_FALSE(v.Accept(synth.Make(1, 3)));
+  EXPECT_EQ(counters->Get("old_sequence"), 1u);
+
+  e = synth.Make(1, 20);
+  e.schema = 0;
+  EXPECT_FALSE(v.Accept(e));
+  EXPECT_EQ(counters->Get("wrong_schema"), 1u);
+}
+
+TEST(ParametersValidatorTest, LayoutVersionAndContent) {
+  auto counters = std::make_shared<RejectCounters>();
+  ParametersValidator v(/*expected_layout_hash=*/42, /*expected_size=*/16, counters);
+  SyntheticParameters p(16);
+  EXPECT_TRUE(v.Accept(p.Make(/*learner_run_id=*/1, /*version=*/1, 42)));
+  EXPECT_TRUE(v.Accept(p.Make(1, 3, 42)));
+
+  EXPECT_FALSE(v.Accept(p.Make(1, 3, 42)));
+  EXPECT_FALSE(v.Accept(p.Make(1, 2, 42)));
+  EXPECT_EQ(counters->Get("old_version"), 2u);
+  // A restarted learner (new run id) resumes its version counter from a checkpoint.
+  EXPECT_TRUE(v.Accept(p.Make(2, 3, 42)));
+
+  EXPECT_FALSE(v.Accept(p.Make(1, 9, 43)));
+  EXPECT_EQ(counters->Get("layout_mismatch"), 1u);
+
+  Parameters bad = p.Make(1, 10, 42);
+  p.blob[5] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(v.Accept(bad));
+  EXPECT_EQ(counters->Get("non_finite"), 1u);
+
+  SyntheticParameters big(17);
+  EXPECT_FALSE(v.Accept(big.Make(1, 11, 42)));
+  EXPECT_EQ(counters->Get("oversized"), 1u);
+
+  bad = p.Make(1, 12, 42);
+  bad.schema = 7;
+  EXPECT_FALSE(v.Accept(bad));
+  EXPECT_EQ(counters->Get("wrong_schema"), 1u);
+  // The rejected versions did not advance the counter.
+  EXPECT_TRUE(v.Accept(p.Make(1, 4, 42)));
+}
+
+TEST(StatusValidatorTest, NullStringsRejected) {
+  auto counters = std::make_shared<RejectCounters>();
+  StatusValidator v(counters);
+  std::string role = "actor", host = "h", counters_json = "{}", err = "";
+  StatusMessage s{};
+  Borrow(s.role, role);
+  Borrow(s.host, host);
+  Borrow(s.counters_json, counters_json);
+  Borrow(s.last_error, err);
+  s.schema = kSchemaVersion;
+  EXPECT_TRUE(v.Accept(s));
+  s.host = nullptr;
+  EXPECT_FALSE(v.Accept(s));
+  EXPECT_EQ(counters->Get("missing_field"), 1u);
+}
+
+}  // namespace
+}  // namespace ssc::dds
