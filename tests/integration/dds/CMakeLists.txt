@@ -1,0 +1,6 @@
+# Real processes on localhost over DDS (dds_probe); each case has its own domain id and partition.
+foreach(case trajectory episode params_late_joiner discovery12 partition sigterm bad_input)
+  add_test(NAME dds_integration_${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds_integration.sh $<TARGET_FILE:dds_probe> ${case})
+  set_tests_properties(dds_integration_${case} PROPERTIES LABELS integration TIMEOUT 120)
+endforeach()
