@@ -13,3 +13,4 @@ target_include_directories(ssc_env PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_env
   PUBLIC ssc::base
   PRIVATE opencv_core opencv_imgproc ssc_warnings ssc_arch)
+add_subdirectory(tools)
