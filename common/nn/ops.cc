@@ -159,8 +159,8 @@ template <BinOp kOp>
 Tensor Binary(Tensor a, Tensor b) {
   Graph& g = G(a);
   SameGraph(a, b);
-  const Shape& sa = a.shape();
-  const Shape& sb = b.shape();
+  const Shape sa = a.shape();
+  const Shape sb = b.shape();
   const Shape out = sa.size() >= sb.size() ? sa : sb;
   const Strides st_a = BroadcastStrides(sa, out), st_b = BroadcastStrides(sb, out);
   SSC_CHECK_MSG(st_a.row >= 0 && st_b.row >= 0,
@@ -484,7 +484,7 @@ Tensor Concat(std::span<const Tensor> xs, int axis) {
   SSC_CHECK_MSG(!xs.empty(), "concat of no tensors");
   SSC_CHECK_MSG(axis == 0 || axis == -1, "concat supports axis 0 and -1, got " + std::to_string(axis));
   Graph& g = G(xs[0]);
-  const Shape& s0 = xs[0].shape();
+  const Shape s0 = xs[0].shape();
   const int ax = axis == 0 ? 0 : s0.rank() - 1;
   int64_t total = 0;
   bool any = false;
@@ -528,7 +528,7 @@ Tensor Concat(std::span<const Tensor> xs, int axis) {
 Tensor Slice(Tensor x, int axis, int64_t start, int64_t len) {
   Graph& g = G(x);
   SSC_CHECK_MSG(axis == 0 || axis == -1, "slice supports axis 0 and -1, got " + std::to_string(axis));
-  const Shape& s = x.shape();
+  const Shape s = x.shape();
   const int ax = axis == 0 ? 0 : s.rank() - 1;
   SSC_CHECK_MSG(start >= 0 && len >= 0 && start + len <= s.dim(ax),
                 "slice [" + std::to_string(start) + "," + std::to_string(start + len) + ") out of " + s.ToString());
@@ -568,7 +568,7 @@ Tensor Softmax(Tensor logits) {
 
 Tensor CategoricalEntropy(Tensor logits) {
   Graph& g = G(logits);
-  const Shape& s = logits.shape();
+  const Shape s = logits.shape();
   const int64_t rows = s.rows(), cols = s.last();
   Tensor y = g.NewNode(s.rank() <= 1 ? Shape{1} : s.WithDim(-1, 1), {logits}, &EntropyBw);
   float* lp = g.arena().AllocFloats(rows * cols);
@@ -585,7 +585,7 @@ Tensor CategoricalEntropy(Tensor logits) {
 
 Tensor LogProbOf(Tensor logits, std::span<const int32_t> actions) {
   Graph& g = G(logits);
-  const Shape& s = logits.shape();
+  const Shape s = logits.shape();
   const int64_t rows = s.rows(), cols = s.last();
   int32_t* idx = CopyIndices(g, actions, rows, cols, "LogProbOf");
   Tensor y = g.NewNode(s.rank() <= 1 ? Shape{1} : s.WithDim(-1, 1), {logits}, &LogProbOfBw);
@@ -602,7 +602,7 @@ Tensor LogProbOf(Tensor logits, std::span<const int32_t> actions) {
 
 Tensor Gather(Tensor x, std::span<const int32_t> index) {
   Graph& g = G(x);
-  const Shape& s = x.shape();
+  const Shape s = x.shape();
   const int64_t rows = s.rows(), cols = s.last();
   int32_t* idx = CopyIndices(g, index, rows, cols, "Gather");
   Tensor y = g.NewNode(s.rank() <= 1 ? Shape{1} : s.WithDim(-1, 1), {x}, &GatherBw);

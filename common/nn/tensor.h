@@ -1,4 +1,6 @@
 // Shapes and tensor handles of the autodiff graph (see nn.h for the overview).
+// Note for op writers: Tensor::shape()/data() look the node up; a reference to a node or its
+// shape is invalidated by the next node created (copy a Shape before calling NewNode).
 //
 // Layout: every tensor is float32, row-major and contiguous. Images are NHWC. A tensor of
 // rank r is also seen as a matrix [rows = product of all dims but the last, cols = last dim]

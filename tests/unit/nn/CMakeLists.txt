@@ -1,0 +1,2 @@
+ssc_unit_test(nn_test SOURCES grad_check_test.cc graph_test.cc optim_test.cc checkpoint_test.cc conv_test.cc
+  LIBS ssc::nn)
