@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Transport benchmark: synthetic trajectories of the real sizes (100 x 72x96x3 uint8 ~2.1 MB and
+# 100 x 22x22x3 ~150 kB) from 1 and from 4 writer processes into one reader process over
+# loopback, and in the same run ddsperf (the Cyclone DDS ceiling) with the same payload size,
+# the same generated XML and the same process layout. Prints one JSON line.
+#   usage: run_transport_bench.sh [BUILD_DIR]   (default build/release)
+set -u
+build="${1:-build/release}"
+probe="$build/bin/dds_probe"
+[ -x "$probe" ] || { echo "run_transport_bench: $probe not found (build dds_probe first)" >&2; exit 2; }
+command -v ddsperf >/dev/null || { echo "run_transport_bench: ddsperf not installed (cyclonedds-tools)" >&2; exit 2; }
+tmp=$(mktemp -d /tmp/ssc_bench.XXXXXX)
+pids=()
+trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; rm -rf "$tmp"' EXIT
+domain=150
+common=(--set "experiment.name=bench_$$" --set "transport.domain_id=$domain" --set "experiment.run_root=$tmp/runs")
+"$probe" xml "${common[@]}" >"$tmp/cyclonedds.xml" || exit 2
+
+# run_case NAME H W WRITERS COUNT_PER_WRITER -> $tmp/NAME.sub.json
+run_case() {
+  local name=$1 h=$2 w=$3 writers=$4 count=$5
+  local shape=(--size-steps 100 --height "$h" --width "$w")
+  timeout 120 "$probe" sub "${common[@]}" "${shape[@]}" --expect $((writers * count)) --seconds 100 \
+    >"$tmp/$name.sub.json" 2>"$tmp/$name.sub.err" &
+  local sub=$!
+  local pubs=()
+  for i in $(seq 1 "$writers"); do
+    timeout 120 "$probe" pub "${common[@]}" "${shape[@]}" --actor-id "$i" --count "$count" \
+      >"$tmp/$name.pub$i.json" 2>"$tmp/$name.pub$i.err" &
+    pubs+=($!)
+  done
+  for p in "${pubs[@]}"; do wait "$p"; done
+  wait $sub || { echo "run_transport_bench: case $name failed: $(cat "$tmp/$name.sub.err")" >&2; exit 1; }
+}
+
+# ddsperf_case NAME BYTES WRITERS SECONDS -> $tmp/NAME.ddsperf (subscriber output)
+ddsperf_case() {
+  local name=$1 bytes=$2 writers=$3 secs=$4
+  CYCLONEDDS_URI="file://$tmp/cyclonedds.xml" timeout $((secs + 20)) ddsperf -i $domain -D $((secs + 2)) \
+    -Qminmatch:$writers -Qinitwait:10 sub >"$tmp/$name.ddsperf" 2>&1 &
+  local sub=$!
+  local pubs=()
+  for _ in $(seq 1 "$writers"); do
+    CYCLONEDDS_URI="file://$tmp/cyclonedds.xml" timeout $((secs + 20)) ddsperf -i $domain -D "$secs" \
+      -Qminmatch:1 -Qinitwait:10 pub size "$bytes" >/dev/null 2>&1 &
+    pubs+=($!)
+  done
+  for p in "${pubs[@]}"; do wait "$p"; done
+  wait $sub
+}
+
+payload() { python3 -c 'import json,sys; print(int(json.loads(open(sys.argv[1]).read())["payload_bytes"]))' "$1"; }
+
+run_case big1 72 96 1 1500
+ddsperf_case big1 "$(payload "$tmp/big1.sub.json")" 1 6
+run_case big4 72 96 4 400
+ddsperf_case big4 "$(payload "$tmp/big4.sub.json")" 4 6
+run_case small1 22 22 1 10000
+ddsperf_case small1 "$(payload "$tmp/small1.sub.json")" 1 6
+run_case small4 22 22 4 3000
+ddsperf_case small4 "$(payload "$tmp/small4.sub.json")" 4 6
+
+python3 - "$tmp" <<'PY'
+import json, re, statistics, sys
+tmp = sys.argv[1]
+out = {"bench": "transport", "unit_bytes_per_s": "payload bytes per second received by one reader process"}
+for name, label in [("big1", "2MB_1writer"), ("big4", "2MB_4writers"), ("small1", "150kB_1writer"), ("small4", "150kB_4writers")]:
+    sub = json.load(open(f"{tmp}/{name}.sub.json"))
+    # ddsperf sub prints one line per second: "... delta N lost L rate R kS/s M Mb/s (...)".
+    rates = []
+    for line in open(f"{tmp}/{name}.ddsperf"):
+        m = re.search(r"delta (\d+) lost \d+ rate ([\d.]+) kS/s ([\d.]+) Mb/s", line)
+        if m and int(m.group(1)) > 0:
+            rates.append(float(m.group(3)) * 1e6 / 8)
+    # Drop the ramp-up and the tail second; the median of the steady seconds is the ceiling.
+    steady = rates[1:-1] if len(rates) > 3 else rates
+    ddsperf = statistics.median(steady) if steady else 0.0
+    out[label] = {
+        "payload_bytes": int(sub["payload_bytes"]),
+        "samples": sub["received"],
+        "samples_per_s": round(sub["samples_per_s"], 1),
+        "bytes_per_s": round(sub["bytes_per_s"]),
+        "ddsperf_bytes_per_s": round(ddsperf),
+        "ratio": round(sub["bytes_per_s"] / ddsperf, 3) if ddsperf else None,
+        "rejected": sub["rejected"],
+    }
+print(json.dumps(out))
+PY
