@@ -42,7 +42,7 @@ SyntheticTrajectory::SyntheticTrajectory(const TrajectoryShape& s, uint32_t acto
     state = Mix(state);
     std::memcpy(frame_pattern.data() + i, &state, std::min<size_t>(8, n - i));
   }
-  observations.resize(n);
+  observations = frame_pattern;  // Make() only re-stamps the first bytes
   actions.resize(T);
   rewards.resize(T);
   discounts.resize(T);
@@ -55,8 +55,8 @@ SyntheticTrajectory::SyntheticTrajectory(const TrajectoryShape& s, uint32_t acto
 const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint16_t env_index) {
   const TrajectoryShape& s = shape;
   const int T = s.unroll_length;
-  std::memcpy(observations.data(), frame_pattern.data(), observations.size());
-  // Stamp the sequence into the first bytes so every sample differs.
+  // The bulk stays the actor's pattern (set once); stamping the sequence into the first
+  // bytes makes every sample differ without a 2 MB copy per sample.
   std::memcpy(observations.data(), &seq, std::min<size_t>(sizeof seq, observations.size()));
   for (int t = 0; t < T; ++t) {
     actions[t] = s.num_actions > 0 ? int32_t((seq + t) % uint64_t(s.num_actions)) : 0;
