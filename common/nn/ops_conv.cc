@@ -1,10 +1,25 @@
 // Convolution and pooling over NHWC images.
 //
-// Conv2d3x3 is an im2col + GEMM done in chunks of output pixels, so that the column buffer
-// of a chunk stays in cache: cols [P, 9*C] x w [9*C, Cout] = out [P, Cout] (NHWC rows).
+// Conv2d3x3 has two paths:
+// - direct (AVX-512, Cout a multiple of 16 up to 64): the input is copied once into a
+//   zero-padded [N, H+2, W+2, C] buffer; a register tile of P output pixels x Cout channels
+//   accumulates over the 9 taps and C input channels (broadcast input x weight row), no
+//   im2col. The input gradient is the same kernel run over the padded output gradient with
+//   flipped, transposed weights; the weight gradient is 9 GEMMs (one per tap) of shifted
+//   views of the padded input against the output gradient laid out on the same padded grid.
+// - im2col + GEMM otherwise, in chunks of output pixels so the column buffer stays in cache:
+//   cols [P, 9*C] x w [9*C, Cout] = out [P, Cout] (NHWC rows).
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <utility>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#define SSC_NN_DIRECT_CONV 1
+#else
+#define SSC_NN_DIRECT_CONV 0
+#endif
 
 #include "common/nn/ops.h"
 
@@ -63,7 +78,152 @@ void Col2ImAdd(const ConvGeom& gm, const float* dcols, int64_t p0, int64_t p1, f
   }
 }
 
-// inputs: x, w, b. aux: column scratch [kChunkPixels, 9C].
+
+#if SSC_NN_DIRECT_CONV
+bool UseDirect(int64_t cout) { return cout % 16 == 0 && cout >= 16 && cout <= 64; }
+
+// x [N,H,W,C] -> pad [N,H+2,W+2,C] with a zero border.
+void PadInput(const ConvGeom& gm, const float* x, float* pad) {
+  const int64_t wp = gm.w + 2, c = gm.c;
+  const size_t pixel = static_cast<size_t>(c) * sizeof(float);
+  for (int64_t n = 0; n < gm.n; ++n)
+    for (int64_t yp = 0; yp < gm.h + 2; ++yp) {
+      float* row = pad + (n * (gm.h + 2) + yp) * wp * c;
+      if (yp == 0 || yp == gm.h + 1) {
+        std::memset(row, 0, wp * pixel);
+        continue;
+      }
+      std::memset(row, 0, pixel);
+      std::memcpy(row + c, x + (n * gm.h + yp - 1) * gm.w * c, gm.w * pixel);
+      std::memset(row + (gm.w + 1) * c, 0, pixel);
+    }
+}
+
+// A register tile: P output pixels x 16V channels. `in` is the tile's top-left input pixel
+// in the padded image, `row_stride` the padded row length in floats. With a bias the tile
+// starts from it, without one it accumulates onto `out`.
+template <int V, int P>
+inline void Tile(const float* in, int64_t row_stride, int64_t c, const float* w, const float* bias, float* out) {
+  constexpr int kCo = 16 * V;
+  __m512 acc[P][V];
+  if (bias != nullptr) {
+#pragma GCC unroll 4
+    for (int v = 0; v < V; ++v) {
+      const __m512 b = _mm512_loadu_ps(bias + 16 * v);
+#pragma GCC unroll 16
+      for (int p = 0; p < P; ++p) acc[p][v] = b;
+    }
+  } else {
+#pragma GCC unroll 16
+    for (int p = 0; p < P; ++p)
+#pragma GCC unroll 4
+      for (int v = 0; v < V; ++v) acc[p][v] = _mm512_loadu_ps(out + p * kCo + 16 * v);
+  }
+  for (int ky = 0; ky < 3; ++ky)
+    for (int kx = 0; kx < 3; ++kx) {
+      const float* src = in + ky * row_stride + kx * c;
+      const float* wt = w + (ky * 3 + kx) * c * kCo;
+      for (int64_t ci = 0; ci < c; ++ci) {
+        __m512 wv[V];
+#pragma GCC unroll 4
+        for (int v = 0; v < V; ++v) wv[v] = _mm512_loadu_ps(wt + ci * kCo + 16 * v);
+#pragma GCC unroll 16
+        for (int p = 0; p < P; ++p) {
+          const __m512 xb = _mm512_set1_ps(src[p * c + ci]);
+#pragma GCC unroll 4
+          for (int v = 0; v < V; ++v) acc[p][v] = _mm512_fmadd_ps(xb, wv[v], acc[p][v]);
+        }
+      }
+    }
+#pragma GCC unroll 16
+  for (int p = 0; p < P; ++p)
+#pragma GCC unroll 4
+    for (int v = 0; v < V; ++v) _mm512_storeu_ps(out + p * kCo + 16 * v, acc[p][v]);
+}
+
+// Pixels per tile: as many accumulators as the 32 vector registers allow.
+template <int V>
+constexpr int kTilePixels = V == 1 ? 14 : (V == 2 ? 12 : (V == 3 ? 8 : 6));
+
+template <int V, size_t... Ps>
+void TileRemainder(int p, std::index_sequence<Ps...>, const float* in, int64_t row_stride, int64_t c,
+                   const float* w, const float* bias, float* out) {
+  (void)((p == static_cast<int>(Ps) + 1 && (Tile<V, static_cast<int>(Ps) + 1>(in, row_stride, c, w, bias, out), true)) ||
+         ...);
+}
+
+template <int V>
+void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const float* bias, float* out) {
+  constexpr int kP = kTilePixels<V>;
+  constexpr int64_t kCo = 16 * V;
+  const int64_t wp = gm.w + 2, row_stride = wp * gm.c;
+  for (int64_t n = 0; n < gm.n; ++n)
+    for (int64_t y = 0; y < gm.h; ++y) {
+      const float* in_row = pad + (n * (gm.h + 2) + y) * row_stride;
+      float* out_row = out + (n * gm.h + y) * gm.w * kCo;
+      int64_t x = 0;
+      for (; x + kP <= gm.w; x += kP) Tile<V, kP>(in_row + x * gm.c, row_stride, gm.c, w, bias, out_row + x * kCo);
+      if (x < gm.w)
+        TileRemainder<V>(static_cast<int>(gm.w - x), std::make_index_sequence<kP - 1>{}, in_row + x * gm.c,
+                         row_stride, gm.c, w, bias, out_row + x * kCo);
+    }
+}
+
+// out [N,H,W,Cout] = (or += without bias) conv of the padded input with w [9*C, Cout].
+void DirectConv(const ConvGeom& gm, const float* pad, const float* w, const float* bias, float* out) {
+  switch (gm.cout / 16) {
+    case 1: DirectConvImpl<1>(gm, pad, w, bias, out); break;
+    case 2: DirectConvImpl<2>(gm, pad, w, bias, out); break;
+    case 3: DirectConvImpl<3>(gm, pad, w, bias, out); break;
+    case 4: DirectConvImpl<4>(gm, pad, w, bias, out); break;
+    default: SSC_CHECK_MSG(false, "direct conv needs Cout in {16,32,48,64}");
+  }
+}
+
+// Backward of the direct path. aux: the padded input.
+void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
+  const int64_t wp = gm.w + 2, hp = gm.h + 2, co = gm.cout, c = gm.c;
+  // The output gradient on the padded grid (zero border), shared by both gradients.
+  const int64_t grid = gm.n * hp * wp;
+  float* gpad = g.arena().AllocFloats(grid * co);
+  PadInput({gm.n, gm.h, gm.w, co, 0}, n.grad, gpad);
+  if (w.requires_grad) {
+    // dW[(ky,kx), c, o] = sum_q pad[q + ky*wp + kx, c] * dY_ext[q, o], where dY_ext (q on the
+    // padded grid, zero off the image) is gpad shifted by one row and one column.
+    const int64_t rows = grid - 2 * wp - 2;
+    ConstMatrixMap dy_ext(gpad + (wp + 1) * co, rows, co);
+    for (int ky = 0; ky < 3; ++ky)
+      for (int kx = 0; kx < 3; ++kx) {
+        const int64_t tap = ky * 3 + kx;
+        MatrixMap(w.grad + tap * c * co, c, co).noalias() +=
+            ConstMatrixMap(n.aux + (ky * wp + kx) * c, rows, c).transpose() * dy_ext;
+      }
+  }
+  if (!x.requires_grad) return;
+  if (UseDirect(c)) {
+    // dX = conv of the padded dY with wf[(ky,kx), o, c] = w[(2-ky, 2-kx), c, o].
+    float* wf = g.arena().AllocFloats(9 * co * c);
+    for (int tap = 0; tap < 9; ++tap)
+      for (int64_t o = 0; o < co; ++o)
+        for (int64_t ci = 0; ci < c; ++ci) wf[(tap * co + o) * c + ci] = w.value[((8 - tap) * c + ci) * co + o];
+    DirectConv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, x.grad);
+    return;
+  }
+  // Few input channels (e.g. RGB): dcols = dY w^T, scattered back.
+  float* dcols = g.arena().AllocFloats(std::min(gm.pixels(), kChunkPixels) * gm.k());
+  ConstMatrixMap wm(w.value, gm.k(), co);
+  for (int64_t p0 = 0; p0 < gm.pixels(); p0 += kChunkPixels) {
+    const int64_t p1 = std::min(gm.pixels(), p0 + kChunkPixels), rows = p1 - p0;
+    MatrixMap(dcols, rows, gm.k()).noalias() = ConstMatrixMap(n.grad + p0 * co, rows, co) * wm.transpose();
+    Col2ImAdd(gm, dcols, p0, p1, x.grad);
+  }
+}
+#else
+bool UseDirect(int64_t) { return false; }
+#endif
+
+// inputs: x, w, b. iparam[0]: 1 for the direct path (aux: padded input), else im2col
+// (aux: column scratch [kChunkPixels, 9C]).
 void Conv2dBw(Graph& g, Node& n) {
   Node& x = g.node(n.inputs[0]);
   Node& w = g.node(n.inputs[1]);
@@ -75,6 +235,12 @@ void Conv2dBw(Graph& g, Node& n) {
     db += ConstMatrixMap(n.grad, pixels, gm.cout).colwise().sum();
   }
   if (!x.requires_grad && !w.requires_grad) return;
+#if SSC_NN_DIRECT_CONV
+  if (n.iparam[0] == 1) {
+    DirectConvBw(g, n, x, w, gm);
+    return;
+  }
+#endif
   float* cols = n.aux;
   float* dcols = x.requires_grad ? g.arena().AllocFloats(std::min(pixels, kChunkPixels) * k) : nullptr;
   ConstMatrixMap wm(w.value, k, gm.cout);
@@ -116,6 +282,17 @@ Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b) {
   const ConvGeom gm = GeomOf(x.shape(), w.shape());
   Tensor y = g.NewNode(x.shape().WithDim(3, gm.cout), {x, w, b}, &Conv2dBw);
   const int64_t k = gm.k(), pixels = gm.pixels();
+#if SSC_NN_DIRECT_CONV
+  if (UseDirect(gm.cout)) {
+    float* pad = g.arena().AllocFloats(gm.n * (gm.h + 2) * (gm.w + 2) * gm.c);
+    Node& node = g.node(y);
+    node.aux = pad;
+    node.iparam[0] = 1;
+    PadInput(gm, x.data(), pad);
+    DirectConv(gm, pad, w.data(), b.data(), y.data());
+    return y;
+  }
+#endif
   float* cols = g.arena().AllocFloats(std::min(pixels, kChunkPixels) * k);
   g.node(y).aux = cols;
   ConstMatrixMap wm(w.data(), k, gm.cout);

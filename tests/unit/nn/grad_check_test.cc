@@ -188,6 +188,13 @@ std::vector<GradCase> Cases() {
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }});
   cs.push_back({"conv2d_wide", {S({1, 3, 3, 16}), S({144, 16}), S({16})}, {},
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  // The direct (AVX-512) path: Cout 16/32, rows not a multiple of the tile, RGB input.
+  cs.push_back({"conv2d_direct_rgb", {S({1, 3, 5, 3}), S({27, 16}), S({16})}, {},
+                [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  cs.push_back({"conv2d_direct_32", {S({2, 2, 15, 16}), S({144, 32}), S({32})}, {},
+                [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  cs.push_back({"conv2d_direct_32to16", {S({1, 3, 2, 32}), S({288, 16}), S({16})}, {},
+                [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
   // Distinct values 0.05 apart, step 1e-3: the arg-max never changes.
   cs.push_back({"maxpool", {S({2, 5, 6, 3})}, {D}, [](T t) { return MaxPool3x3s2(t[0]); }, 1e-3f});
   cs.push_back({"maxpool_even", {S({1, 4, 4, 2})}, {D}, [](T t) { return MaxPool3x3s2(t[0]); }, 1e-3f});
