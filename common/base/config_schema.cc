@@ -21,7 +21,7 @@ constexpr ConfigKey kSchema[] = {
     {"transport.interface", T::kString, "lo", "network interface name or address (lo for localhost)"},
     {"transport.hosts_file", T::kString, "", "file with one peer host per line (multi-host); empty: localhost only"},
     {"transport.max_participants", T::kInt, "100", "MaxAutoParticipantIndex: processes per host (< 120)"},
-    {"transport.trajectory_queue", T::kInt, "8", "trajectory samples a reader buffers per writer before backpressure"},
+    {"transport.trajectory_queue", T::kInt, "32", "trajectory samples a reader buffers per writer before backpressure (8 makes small samples round-trip bound: 1.8k/s vs 6.4k/s at 150 kB)"},
     {"transport.episode_queue", T::kInt, "256", "episode-result samples buffered per writer before backpressure"},
     {"transport.lease_s", T::kFloat, "10", "liveliness lease: how soon peers notice a killed process"},
     {"transport.write_timeout_s", T::kFloat, "5", "max_blocking_time: how long a reliable write waits for reader capacity before it counts a drop"},

@@ -21,7 +21,7 @@ enum class Profile { kTrajectory, kEpisodeResult, kParameters, kStatus };
 const char* ProfileName(Profile p);
 
 struct QosLimits {
-  int trajectory_queue = 8;   // transport.trajectory_queue
+  int trajectory_queue = 32;  // transport.trajectory_queue
   int episode_queue = 256;    // transport.episode_queue
   double write_timeout_s = 5; // transport.write_timeout_s: max_blocking_time of reliable writers
 };
