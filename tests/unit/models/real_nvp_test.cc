@@ -1,0 +1,253 @@
+#include "common/models/real_nvp.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "common/models/extra_ops.h"
+#include "tests/unit/models/grad_check.h"
+
+namespace ssc::models {
+namespace {
+
+using testing::CoordsPerEntry;
+using testing::ExpectGradientsMatch;
+using testing::RandomVector;
+using testing::WeightedSum;
+
+RealNvpConfig FlowConfig(int d, int feature_dim = 0, int hidden = 16) {
+  RealNvpConfig c;
+  c.goal_dim = d;
+  for (int i = 0; i < d; ++i) {
+    c.low.push_back(-1.f - 0.5f * static_cast<float>(i));
+    c.high.push_back(2.f + 0.25f * static_cast<float>(i));
+  }
+  c.feature_dim = feature_dim;
+  c.hidden = hidden;
+  return c;
+}
+
+// A flow that is far from the identity: initialised, then every parameter jittered.
+void Randomize(nn::ParamStore& store, uint64_t seed, double jitter) {
+  store.Initialize(seed);
+  Rng rng(seed + 100);
+  for (float& v : store.values()) v += static_cast<float>(jitter * rng.Normal());
+}
+
+std::vector<float> Normals(size_t n, Rng& rng) {
+  std::vector<float> v(n);
+  for (float& x : v) x = static_cast<float>(rng.Normal());
+  return v;
+}
+
+TEST(RealNvpConfigTest, ValidatesBoundsAndDimension) {
+  RealNvpConfig c = FlowConfig(2);
+  EXPECT_TRUE(c.Validate().ok());
+  c.high[1] = c.low[1];
+  EXPECT_FALSE(c.Validate().ok());
+  RealNvpConfig nine = FlowConfig(2);
+  nine.goal_dim = 9;
+  EXPECT_FALSE(nine.Validate().ok());
+  Config config;
+  ASSERT_TRUE(config.Set("setter.hidden", "128").ok());
+  auto fc = RealNvpConfig::FromConfig(config, {0.f, 0.f}, {1.f, 1.f}, 0);
+  ASSERT_TRUE(fc.ok()) << fc.status().message();
+  EXPECT_EQ(fc->hidden, 128);
+  EXPECT_EQ(fc->blocks, 3);
+}
+
+TEST(RealNvpTest, CouplingCountPerDimension) {
+  for (auto [d, expected] : {std::pair{1, 3}, {2, 9}, {5, 9}}) {
+    nn::ParamStore store;
+    RealNvp flow(FlowConfig(d), store);
+    EXPECT_EQ(flow.num_couplings(), expected) << "d = " << d;
+  }
+}
+
+class RealNvpDimTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(RealNvpDimTest, InverseUndoesGenerate) {
+  const int d = GetParam();
+  for (int features : {0, 3}) {
+    nn::ParamStore store;
+    RealNvp flow(FlowConfig(d, features), store);
+    // Jitter 0.15: far from the identity yet well conditioned in float32 (at 0.3 and d = 8
+    // some random flows amplify round-off past 1e-5).
+    Randomize(store, 10 + d, 0.15);
+    Rng rng(d);
+    const int n = 64;
+    nn::Graph g;
+    nn::NoGradGuard no_grad(g);
+    const nn::Tensor z = g.Constant({n, d}, Normals(static_cast<size_t>(n * d), rng));
+    const nn::Tensor f = g.Constant({n, 1}, RandomVector(n, rng, 0.02, 0.98));
+    const nn::Tensor feat = features ? g.Constant({n, features}, RandomVector(static_cast<size_t>(n * features), rng))
+                                     : nn::Tensor();
+    const auto fwd = flow.Generate(g, z, f, feat);
+    const auto inv = flow.Invert(g, fwd.value, f, feat);
+    for (int i = 0; i < n * d; ++i) {
+      const float lo = flow.config().low[static_cast<size_t>(i % d)], hi = flow.config().high[static_cast<size_t>(i % d)];
+      EXPECT_GT(fwd.value.data()[i], lo);
+      EXPECT_LT(fwd.value.data()[i], hi);
+      EXPECT_NEAR(inv.value.data()[i], z.data()[i], 1e-5) << "d " << d << " features " << features << " i " << i;
+    }
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(inv.log_prob.data()[i], fwd.log_prob.data()[i], 1e-3) << i;
+  }
+}
+
+// log p(g | f) = log N(z) - log |det dS/dz|, with the Jacobian from central differences.
+TEST_P(RealNvpDimTest, LogProbMatchesNumericalJacobian) {
+  const int d = GetParam();
+  nn::ParamStore store;
+  RealNvp flow(FlowConfig(d, 2), store);
+  Randomize(store, 20 + d, 0.15);
+  Rng rng(100 + d);
+  nn::Graph g;
+  nn::NoGradGuard no_grad(g);
+  for (int trial = 0; trial < 4; ++trial) {
+    const std::vector<float> z0 = Normals(static_cast<size_t>(d), rng);
+    const std::vector<float> f = {static_cast<float>(rng.Uniform(0.05, 0.95))};
+    const std::vector<float> feat = RandomVector(2, rng);
+    auto goal_of = [&](const std::vector<float>& z) {
+      g.Reset();
+      const auto out = flow.Generate(g, g.Constant({1, d}, z), g.Constant({1, 1}, f), g.Constant({1, 2}, feat));
+      return std::pair{Eigen::VectorXd(Eigen::Map<const Eigen::VectorXf>(out.value.data(), d).cast<double>()),
+                       static_cast<double>(out.log_prob.item())};
+    };
+    const double log_prob = goal_of(z0).second;
+    Eigen::MatrixXd jac(d, d);
+    const float h = 3e-3f;
+    for (int j = 0; j < d; ++j) {
+      std::vector<float> zp = z0, zm = z0;
+      zp[static_cast<size_t>(j)] += h;
+      zm[static_cast<size_t>(j)] -= h;
+      const double step = static_cast<double>(zp[static_cast<size_t>(j)]) - zm[static_cast<size_t>(j)];
+      jac.col(j) = (goal_of(zp).first - goal_of(zm).first) / step;
+    }
+    double base = -0.5 * d * std::log(2 * M_PI);
+    for (float v : z0) base -= 0.5 * static_cast<double>(v) * v;
+    const double log_det = std::log(std::abs(jac.determinant()));
+    EXPECT_NEAR(log_prob, base - log_det, 5e-3) << "d " << d << " trial " << trial;
+  }
+}
+
+TEST_P(RealNvpDimTest, GradientsMatchFiniteDifferences) {
+  const int d = GetParam();
+  const int features = 2, n = 3;
+  nn::ParamStore store;
+  RealNvp flow(FlowConfig(d, features, /*hidden=*/6), store);
+  Randomize(store, 30 + d, 0.2);
+  Rng rng(200 + d);
+  std::vector<float> z = Normals(static_cast<size_t>(n * d), rng);
+  std::vector<float> f = RandomVector(n, rng, 0.1, 0.9);
+  std::vector<float> feat = RandomVector(static_cast<size_t>(n * features), rng);
+  // Goals strictly inside the box, for the inverse direction.
+  std::vector<float> goal(static_cast<size_t>(n * d));
+  for (int i = 0; i < n * d; ++i) {
+    const float lo = flow.config().low[static_cast<size_t>(i % d)], hi = flow.config().high[static_cast<size_t>(i % d)];
+    goal[static_cast<size_t>(i)] = lo + (hi - lo) * static_cast<float>(rng.Uniform(0.2, 0.8));
+  }
+  nn::Graph g;
+  struct Vars { nn::Tensor z, f, feat, goal; };
+  // Both directions in one loss: the setter's feasibility/coverage use Generate (goal and
+  // log-prob), validity uses Invert (log-prob).
+  auto build = [&](bool grad, Vars* vars) {
+    g.Reset();
+    g.SetGradEnabled(grad);
+    Vars v{g.Variable({n, d}, z), g.Variable({n, 1}, f), g.Variable({n, features}, feat), g.Variable({n, d}, goal)};
+    const auto fwd = flow.Generate(g, v.z, v.f, v.feat);
+    const auto inv = flow.Invert(g, v.goal, v.f, v.feat);
+    const nn::Tensor loss = WeightedSum(g, fwd.value, 1) + WeightedSum(g, fwd.log_prob, 2) +
+                            WeightedSum(g, inv.log_prob, 3) + WeightedSum(g, inv.value, 4);
+    if (vars) *vars = v;
+    return loss;
+  };
+  auto eval = [&] {
+    const double l = build(false, nullptr).item();
+    g.SetGradEnabled(true);
+    return l;
+  };
+  store.ZeroGrad();
+  Vars v;
+  g.Backward(build(true, &v));
+  auto grad_of = [](nn::Tensor t) { return std::vector<float>(t.grad(), t.grad() + t.size()); };
+  // The flow is smooth everywhere (no relu, the clamp inactive inside the box): no kink
+  // skipping, and a larger step keeps float round-off small against the difference.
+  const testing::GradCheckOptions smooth{.eps = 1e-2, .kinks = false};
+  const std::vector<float> gp(store.grads().begin(), store.grads().end());
+  const auto gz = grad_of(v.z), gf = grad_of(v.f), gfeat = grad_of(v.feat), ggoal = grad_of(v.goal);
+  ExpectGradientsMatch("flow params", store.values(), gp, eval, CoordsPerEntry(store, 1, 5), smooth);
+  ExpectGradientsMatch("flow z", z, gz, eval, {}, smooth);
+  ExpectGradientsMatch("flow f", f, gf, eval, {}, smooth);
+  ExpectGradientsMatch("flow features", feat, gfeat, eval, {}, smooth);
+  ExpectGradientsMatch("flow goal", goal, ggoal, eval, {}, smooth);
+}
+
+INSTANTIATE_TEST_SUITE_P(Dims, RealNvpDimTest, ::testing::Values(1, 2, 4, 8));
+
+// The density over the goal box integrates to 1: midpoint rule in t in (-1, 1)^d with
+// g = mid + half * sin(pi/2 t) per dimension, which puts more points near the bounds where
+// the atan squashing piles up mass (Jacobian half * pi/2 * cos(pi/2 t)).
+double IntegrateDensity(const RealNvp& flow, int cells_per_dim) {
+  const int d = flow.config().goal_dim;
+  int64_t n = 1;
+  for (int i = 0; i < d; ++i) n *= cells_per_dim;
+  std::vector<float> goals(static_cast<size_t>(n * d));
+  std::vector<double> weight(static_cast<size_t>(n), 1.0);
+  const double dt = 2.0 / cells_per_dim;
+  for (int64_t k = 0; k < n; ++k) {
+    int64_t r = k;
+    for (int i = 0; i < d; ++i) {
+      const double lo = flow.config().low[static_cast<size_t>(i)], hi = flow.config().high[static_cast<size_t>(i)];
+      const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+      const double t = -1.0 + dt * (static_cast<double>(r % cells_per_dim) + 0.5);
+      goals[static_cast<size_t>(k * d + i)] = static_cast<float>(mid + half * std::sin(M_PI / 2 * t));
+      weight[static_cast<size_t>(k)] *= half * M_PI / 2 * std::cos(M_PI / 2 * t) * dt;
+      r /= cells_per_dim;
+    }
+  }
+  nn::Graph g;
+  nn::NoGradGuard no_grad(g);
+  const auto out = flow.Invert(g, g.Constant({n, d}, goals), g.Full({n, 1}, 0.3f));
+  double total = 0;
+  for (int64_t k = 0; k < n; ++k)
+    total += std::exp(static_cast<double>(out.log_prob.data()[k])) * weight[static_cast<size_t>(k)];
+  return total;
+}
+
+TEST(RealNvpTest, DensityIntegratesToOne1D) {
+  nn::ParamStore store;
+  RealNvp flow(FlowConfig(1), store);
+  Randomize(store, 41, 0.3);
+  EXPECT_NEAR(IntegrateDensity(flow, 2000), 1.0, 0.01);
+}
+
+TEST(RealNvpTest, DensityIntegratesToOne2D) {
+  nn::ParamStore store;
+  RealNvp flow(FlowConfig(2), store);
+  Randomize(store, 42, 0.3);
+  EXPECT_NEAR(IntegrateDensity(flow, 200), 1.0, 0.01);
+}
+
+TEST(ExtraOpsTest, TanGradient) {
+  std::vector<float> x = {-1.2f, -0.3f, 0.f, 0.7f, 1.3f};
+  nn::Graph g;
+  auto build = [&](nn::Tensor* var, nn::Tensor* y) {
+    g.Reset();
+    *var = g.Variable({5}, x);
+    *y = Tan(*var);
+    return WeightedSum(g, *y, 3);
+  };
+  nn::Tensor var, y;
+  const nn::Tensor loss = build(&var, &y);
+  for (size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(y.data()[i], std::tan(x[i]), 1e-6);
+  g.Backward(loss);
+  const std::vector<float> grad(var.grad(), var.grad() + x.size());
+  ExpectGradientsMatch("tan", x, grad, [&] {
+    nn::Tensor a, b;
+    return static_cast<double>(build(&a, &b).item());
+  }, {}, {.eps = 1e-3});
+}
+
+}  // namespace
+}  // namespace ssc::models
