@@ -22,9 +22,13 @@
 #endif
 
 #include "common/nn/ops.h"
+#include "common/nn/parallel.h"
 
 namespace ssc::nn {
 namespace {
+
+// Below this many multiply-adds a conv runs on one thread (thread start-up would dominate).
+constexpr double kMinParallelMacs = 2e7;
 
 // Output pixels per im2col chunk.
 constexpr int64_t kChunkPixels = 512;
@@ -157,16 +161,19 @@ void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const 
   constexpr int kP = kTilePixels<V>;
   constexpr int64_t kCo = 16 * V;
   const int64_t wp = gm.w + 2, row_stride = wp * gm.c;
-  for (int64_t n = 0; n < gm.n; ++n)
-    for (int64_t y = 0; y < gm.h; ++y) {
-      const float* in_row = pad + (n * (gm.h + 2) + y) * row_stride;
-      float* out_row = out + (n * gm.h + y) * gm.w * kCo;
-      int64_t x = 0;
-      for (; x + kP <= gm.w; x += kP) Tile<V, kP>(in_row + x * gm.c, row_stride, gm.c, w, bias, out_row + x * kCo);
-      if (x < gm.w)
-        TileRemainder<V>(static_cast<int>(gm.w - x), std::make_index_sequence<kP - 1>{}, in_row + x * gm.c,
-                         row_stride, gm.c, w, bias, out_row + x * kCo);
-    }
+  const bool split = static_cast<double>(gm.pixels()) * static_cast<double>(gm.k() * kCo) >= kMinParallelMacs;
+  internal::ParallelFor(gm.n, split, [&](int, int64_t n0, int64_t n1) {
+    for (int64_t n = n0; n < n1; ++n)
+      for (int64_t y = 0; y < gm.h; ++y) {
+        const float* in_row = pad + (n * (gm.h + 2) + y) * row_stride;
+        float* out_row = out + (n * gm.h + y) * gm.w * kCo;
+        int64_t x = 0;
+        for (; x + kP <= gm.w; x += kP) Tile<V, kP>(in_row + x * gm.c, row_stride, gm.c, w, bias, out_row + x * kCo);
+        if (x < gm.w)
+          TileRemainder<V>(static_cast<int>(gm.w - x), std::make_index_sequence<kP - 1>{}, in_row + x * gm.c,
+                           row_stride, gm.c, w, bias, out_row + x * kCo);
+      }
+  });
 }
 
 // out [N,H,W,Cout] = (or += without bias) conv of the padded input with w [9*C, Cout].
@@ -180,26 +187,109 @@ void DirectConv(const ConvGeom& gm, const float* pad, const float* w, const floa
   }
 }
 
+// Weight-gradient tile: dW rows [ky*3C + j0, +G) (+= over a block of image rows), i.e. the
+// (kx, c) pairs j0..j0+G of one kernel row ky, which are contiguous both in dW and in the
+// padded input. acc[g] += pad[y+ky, x + (j0+g)/C, (j0+g)%C] * dY[y, x, :].
+template <int V, int G>
+inline void WGradTile(const float* pad, int64_t pad_row, int64_t c, const float* dy, int64_t dy_row, int64_t w,
+                      int64_t rows, float* dw) {
+  constexpr int kCo = 16 * V;
+  __m512 acc[G][V];
+#pragma GCC unroll 32
+  for (int g = 0; g < G; ++g)
+#pragma GCC unroll 4
+    for (int v = 0; v < V; ++v) acc[g][v] = _mm512_setzero_ps();
+  for (int64_t r = 0; r < rows; ++r) {
+    const float* pr = pad + r * pad_row;
+    const float* dr = dy + r * dy_row;
+    for (int64_t x = 0; x < w; ++x) {
+      __m512 dv[V];
+#pragma GCC unroll 4
+      for (int v = 0; v < V; ++v) dv[v] = _mm512_loadu_ps(dr + x * kCo + 16 * v);
+      const float* px = pr + x * c;
+#pragma GCC unroll 32
+      for (int g = 0; g < G; ++g) {
+        const __m512 xb = _mm512_set1_ps(px[g]);
+#pragma GCC unroll 4
+        for (int v = 0; v < V; ++v) acc[g][v] = _mm512_fmadd_ps(xb, dv[v], acc[g][v]);
+      }
+    }
+  }
+#pragma GCC unroll 32
+  for (int g = 0; g < G; ++g)
+#pragma GCC unroll 4
+    for (int v = 0; v < V; ++v) {
+      float* d = dw + g * kCo + 16 * v;
+      _mm512_storeu_ps(d, _mm512_add_ps(_mm512_loadu_ps(d), acc[g][v]));
+    }
+}
+
+template <int V>
+constexpr int kWGradRows = 24 / V;
+
+template <int V, size_t... Gs>
+void WGradRemainder(int g, std::index_sequence<Gs...>, const float* pad, int64_t pad_row, int64_t c, const float* dy,
+                    int64_t dy_row, int64_t w, int64_t rows, float* dw) {
+  (void)((g == static_cast<int>(Gs) + 1 &&
+          (WGradTile<V, static_cast<int>(Gs) + 1>(pad, pad_row, c, dy, dy_row, w, rows, dw), true)) ||
+         ...);
+}
+
+// dW [9C, Cout] += sum over the images [n0, n1) of the padded input's 3x3 neighbourhood x dY.
+template <int V>
+void WGradImpl(const ConvGeom& gm, int64_t n0, int64_t n1, const float* pad, const float* dy, float* dw) {
+  constexpr int kG = kWGradRows<V>;
+  constexpr int64_t kCo = 16 * V;
+  const int64_t c = gm.c, wp = gm.w + 2, pad_row = wp * c, dy_row = gm.w * kCo, span = 3 * c;
+  // Image rows per block: ~512 pixels, so the block's dY and input rows stay in cache.
+  const int64_t block = std::max<int64_t>(1, 512 / std::max<int64_t>(gm.w, 1));
+  for (int64_t n = n0; n < n1; ++n)
+    for (int64_t y0 = 0; y0 < gm.h; y0 += block) {
+      const int64_t rows = std::min(block, gm.h - y0);
+      const float* dyb = dy + (n * gm.h + y0) * dy_row;
+      for (int ky = 0; ky < 3; ++ky) {
+        const float* pb = pad + (n * (gm.h + 2) + y0 + ky) * pad_row;
+        float* dwk = dw + ky * span * kCo;
+        int64_t j = 0;
+        for (; j + kG <= span; j += kG) WGradTile<V, kG>(pb + j, pad_row, c, dyb, dy_row, gm.w, rows, dwk + j * kCo);
+        if (j < span)
+          WGradRemainder<V>(static_cast<int>(span - j), std::make_index_sequence<kG - 1>{}, pb + j, pad_row, c, dyb,
+                            dy_row, gm.w, rows, dwk + j * kCo);
+      }
+    }
+}
+
+void WGradRange(const ConvGeom& gm, int64_t n0, int64_t n1, const float* pad, const float* dy, float* dw) {
+  switch (gm.cout / 16) {
+    case 1: WGradImpl<1>(gm, n0, n1, pad, dy, dw); break;
+    case 2: WGradImpl<2>(gm, n0, n1, pad, dy, dw); break;
+    case 3: WGradImpl<3>(gm, n0, n1, pad, dy, dw); break;
+    case 4: WGradImpl<4>(gm, n0, n1, pad, dy, dw); break;
+    default: SSC_CHECK_MSG(false, "direct conv needs Cout in {16,32,48,64}");
+  }
+}
+
+// Threads other than the first accumulate into zeroed scratch copies, summed at the end.
+void WGrad(Graph& g, const ConvGeom& gm, const float* pad, const float* dy, float* dw) {
+  const int64_t size = gm.k() * gm.cout;
+  const bool split = static_cast<double>(gm.pixels()) * static_cast<double>(size) >= kMinParallelMacs;
+  const int parts = internal::Parts(gm.n, split);
+  float* scratch = parts > 1 ? g.arena().AllocFloats((parts - 1) * size) : nullptr;
+  if (scratch) std::memset(scratch, 0, static_cast<size_t>((parts - 1) * size) * sizeof(float));
+  internal::ParallelFor(gm.n, split, [&](int part, int64_t n0, int64_t n1) {
+    WGradRange(gm, n0, n1, pad, dy, part == 0 ? dw : scratch + (part - 1) * size);
+  });
+  for (int p = 1; p < parts; ++p)
+    for (int64_t i = 0; i < size; ++i) dw[i] += scratch[(p - 1) * size + i];
+}
+
 // Backward of the direct path. aux: the padded input.
 void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
   const int64_t wp = gm.w + 2, hp = gm.h + 2, co = gm.cout, c = gm.c;
-  // The output gradient on the padded grid (zero border), shared by both gradients.
-  const int64_t grid = gm.n * hp * wp;
-  float* gpad = g.arena().AllocFloats(grid * co);
-  PadInput({gm.n, gm.h, gm.w, co, 0}, n.grad, gpad);
-  if (w.requires_grad) {
-    // dW[(ky,kx), c, o] = sum_q pad[q + ky*wp + kx, c] * dY_ext[q, o], where dY_ext (q on the
-    // padded grid, zero off the image) is gpad shifted by one row and one column.
-    const int64_t rows = grid - 2 * wp - 2;
-    ConstMatrixMap dy_ext(gpad + (wp + 1) * co, rows, co);
-    for (int ky = 0; ky < 3; ++ky)
-      for (int kx = 0; kx < 3; ++kx) {
-        const int64_t tap = ky * 3 + kx;
-        MatrixMap(w.grad + tap * c * co, c, co).noalias() +=
-            ConstMatrixMap(n.aux + (ky * wp + kx) * c, rows, c).transpose() * dy_ext;
-      }
-  }
+  if (w.requires_grad) WGrad(g, gm, n.aux, n.grad, w.grad);
   if (!x.requires_grad) return;
+  float* gpad = g.arena().AllocFloats(gm.n * hp * wp * co);  // dY with a zero border
+  PadInput({gm.n, gm.h, gm.w, co, 0}, n.grad, gpad);
   if (UseDirect(c)) {
     // dX = conv of the padded dY with wf[(ky,kx), o, c] = w[(2-ky, 2-kx), c, o].
     float* wf = g.arena().AllocFloats(9 * co * c);
@@ -231,8 +321,11 @@ void Conv2dBw(Graph& g, Node& n) {
   const ConvGeom gm = GeomOf(x.shape, w.shape);
   const int64_t k = gm.k(), pixels = gm.pixels();
   if (b.requires_grad) {
-    Eigen::Map<Eigen::RowVectorXf> db(b.grad, gm.cout);
-    db += ConstMatrixMap(n.grad, pixels, gm.cout).colwise().sum();
+    // Row by row (a column-wise Eigen sum over a row-major matrix strides badly).
+    float* __restrict db = b.grad;
+    const float* __restrict dy = n.grad;
+    for (int64_t p = 0; p < pixels; ++p)
+      for (int64_t o = 0; o < gm.cout; ++o) db[o] += dy[p * gm.cout + o];
   }
   if (!x.requires_grad && !w.requires_grad) return;
 #if SSC_NN_DIRECT_CONV
@@ -338,11 +431,15 @@ Tensor MaxPool3x3s2(Tensor x) {
               first = false;
               continue;
             }
-            for (int64_t j = 0; j < c; ++j)
-              if (src[j] > dst[j]) {
-                dst[j] = src[j];
-                if (am) am[j] = static_cast<int32_t>(base + j);
+            if (am) {
+              for (int64_t j = 0; j < c; ++j) {  // branch-free so it vectorises
+                const bool gt = src[j] > dst[j];
+                dst[j] = gt ? src[j] : dst[j];
+                am[j] = gt ? static_cast<int32_t>(base + j) : am[j];
               }
+            } else {
+              for (int64_t j = 0; j < c; ++j) dst[j] = std::max(dst[j], src[j]);
+            }
           }
       }
   return y;

@@ -2,6 +2,9 @@
 // the solver's layer shapes, and frames/s of the solver's ResNet torso (3 sections of
 // 16/32/32 channels: conv3x3 + maxpool 3x3/2 + 2 residual blocks) for batch-16 inference and
 // a T=20 x B=16 forward+backward. Prints one JSON line.
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -15,19 +18,28 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Runs fn repeatedly for at least min_seconds (after one warm-up); returns seconds per call.
+long MinorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+// Runs fn after one warm-up at least 3 times and for at least min_seconds; returns the
+// fastest call's seconds (the 2 cores are shared, so the minimum is the stable figure).
 template <typename F>
 double TimePerCall(F&& fn, double min_seconds = 1.0) {
   fn();
   int calls = 0;
-  const auto t0 = Clock::now();
-  double elapsed = 0.0;
+  double best = 1e30, total = 0.0;
   do {
+    const auto t0 = Clock::now();
     fn();
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    best = std::min(best, dt);
+    total += dt;
     ++calls;
-    elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-  } while (elapsed < min_seconds);
-  return elapsed / calls;
+  } while (calls < 3 || total < min_seconds);
+  return best;
 }
 
 struct Torso {
@@ -99,7 +111,9 @@ std::string ConvLayer(const char* name, int64_t n, int64_t h, int64_t w, int64_t
   // Forward + backward (input gradient and weight gradient); backward = total - forward.
   const double both = TimePerCall([&] {
     g.Reset();
-    Tensor y = Conv2d3x3(g.Variable({n, h, w, c}, x), g.Param(s, wi), g.Param(s, bi));
+    // As in the torso: the RGB input needs no gradient, every later one does.
+    Tensor in = c >= 16 ? g.Variable({n, h, w, c}, x) : g.Constant({n, h, w, c}, x);
+    Tensor y = Conv2d3x3(in, g.Param(s, wi), g.Param(s, bi));
     g.Backward(Sum(y));
   }, 0.5);
   const double flops = ConvFlops(n, h, w, c, co);
@@ -123,19 +137,24 @@ std::string TorsoFigures(const char* name, int64_t h, int64_t w) {
     NoGradGuard ng(g);
     torso.Forward(g, s, g.Constant({infer_batch, h, w, 3}, std::span<const float>(x).first(infer_batch * h * w * 3)));
   });
-  const double train = TimePerCall([&] {
+  auto train_step = [&] {
     g.Reset();
     s.ZeroGrad();
     Tensor y = torso.Forward(g, s, g.Constant({train_batch, h, w, 3}, x));
     g.Backward(Mean(y));
-  }, 2.0);
+  };
+  const double train = TimePerCall(train_step, 2.0);
+  // Page faults of one more step: ~0 when the arena reuses its buffers.
+  const long faults0 = MinorFaults();
+  train_step();
+  const long faults = MinorFaults() - faults0;
   const double flops = TorsoFlopsPerFrame(h, w);
   char buf[320];
   std::snprintf(buf, sizeof(buf),
                 "\"torso_%s\":{\"infer_b16_fps\":%.0f,\"infer_gflops\":%.1f,\"train_t20b16_fps\":%.0f,"
-                "\"train_gflops\":%.1f}",
+                "\"train_gflops\":%.1f,\"train_step_page_faults\":%ld}",
                 name, infer_batch / infer, infer_batch * flops / infer * 1e-9, train_batch / train,
-                3 * train_batch * flops / train * 1e-9);
+                3 * train_batch * flops / train * 1e-9, faults);
   return buf;
 }
 

@@ -90,3 +90,33 @@ TEST(MaxPool, TieGradientGoesToOneElement) {
 
 }  // namespace
 }  // namespace ssc::nn
+
+namespace ssc::nn {
+namespace {
+
+// Two threads split the batch: forward and input gradient are identical, the weight
+// gradient differs only by summation order.
+TEST(Conv, TwoThreadsMatchOne) {
+  Rng rng(8);
+  const auto x = Random(8 * 36 * 48 * 16, rng), w = Random(144 * 16, rng), b = Random(16, rng);
+  auto run = [&](int threads, std::vector<float>* y, std::vector<float>* dx, std::vector<float>* dw) {
+    SetNumThreads(threads);
+    Graph g;
+    Tensor xt = g.Variable({8, 36, 48, 16}, x), wt = g.Variable({144, 16}, w);
+    Tensor out = Conv2d3x3(xt, wt, g.Constant({16}, b));
+    g.Backward(Sum(Square(out)));
+    y->assign(out.data(), out.data() + out.size());
+    dx->assign(xt.grad(), xt.grad() + xt.size());
+    dw->assign(wt.grad(), wt.grad() + wt.size());
+    SetNumThreads(1);
+  };
+  std::vector<float> y1, dx1, dw1, y2, dx2, dw2;
+  run(1, &y1, &dx1, &dw1);
+  run(2, &y2, &dx2, &dw2);
+  EXPECT_EQ(y1, y2);
+  EXPECT_EQ(dx1, dx2);
+  for (size_t i = 0; i < dw1.size(); ++i) ASSERT_NEAR(dw1[i], dw2[i], 1e-3f * (1.f + std::abs(dw1[i]))) << i;
+}
+
+}  // namespace
+}  // namespace ssc::nn
