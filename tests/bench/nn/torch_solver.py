@@ -78,13 +78,17 @@ class Solver(nn.Module):
         return self.pi(h), self.v(h).squeeze(1), torch.cat([h, c], 1)
 
 
-def timed(fn, min_iters, min_seconds):
-    fn()  # warm-up
-    n, start = 0, time.perf_counter()
-    while n < min_iters or time.perf_counter() - start < min_seconds:
+def best_seconds(fn, min_calls, min_seconds):
+    """One warm-up call, then at least min_calls calls and min_seconds; the fastest call
+    (the cores are shared: the minimum is the stable figure). Same rule as bench_nn."""
+    fn()
+    best, total, calls = float("inf"), 0.0, 0
+    while calls < min_calls or total < min_seconds:
+        t0 = time.perf_counter()
         fn()
-        n += 1
-    return n, time.perf_counter() - start
+        dt = time.perf_counter() - t0
+        best, total, calls = min(best, dt), total + dt, calls + 1
+    return best
 
 
 def loaded_blas():
@@ -104,7 +108,7 @@ def main():
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--shapes", default="72x96,22x22")
     ap.add_argument("--train_iters", type=int, default=3)
-    ap.add_argument("--infer_iters", type=int, default=50)
+    ap.add_argument("--infer_iters", type=int, default=20)
     ap.add_argument("--min_seconds", type=float, default=2.0)
     args = ap.parse_args()
     torch.manual_seed(1)
@@ -137,8 +141,8 @@ def main():
                 loss.backward()
                 opt.step()
 
-            n, sec = timed(train, args.train_iters, args.min_seconds)
-            out[f"train_{name}_t{threads}_fps"] = round(n * T * B / sec, 2)
+            sec = best_seconds(train, args.train_iters, args.min_seconds)
+            out[f"train_{name}_t{threads}_fps"] = round(T * B / sec, 2)
             iobs, igoal = obs[0].contiguous(), goals[0].contiguous()
             istart, istate = starts[0].contiguous(), torch.zeros(B, 2 * net.lstm_size)
 
@@ -146,8 +150,8 @@ def main():
                 with torch.no_grad():
                     net.step(iobs, igoal, istart, istate)
 
-            n, sec = timed(infer, args.infer_iters, args.min_seconds)
-            out[f"infer_{name}_t{threads}_fps"] = round(n * B / sec, 2)
+            sec = best_seconds(infer, args.infer_iters, args.min_seconds / 2)
+            out[f"infer_{name}_t{threads}_fps"] = round(B / sec, 2)
     print(json.dumps(out))
 
 
