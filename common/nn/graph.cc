@@ -131,9 +131,29 @@ Tensor Graph::Param(ParamStore& store, int index) {
   if (grad_enabled_) {
     n.requires_grad = true;
     n.grad = store.grad(index);
+    n.grad_ready = true;  // parameter gradients accumulate across steps until ZeroGrad()
   }
   nodes_.push_back(n);
   return Tensor(this, static_cast<int32_t>(nodes_.size() - 1));
+}
+
+float* Graph::EnsureGrad(Node& input) {
+  Node* root = &input;
+  while (root->view_of >= 0) root = &node(root->view_of);
+  if (!root->grad_ready) {
+    std::memset(root->grad, 0, static_cast<size_t>(root->shape.size()) * sizeof(float));
+    root->grad_ready = true;
+  }
+  return input.grad;
+}
+
+bool Graph::GradForAssign(Node& input) {
+  if (input.view_of >= 0 || input.grad_ready) {
+    EnsureGrad(input);
+    return false;
+  }
+  input.grad_ready = true;
+  return true;
 }
 
 void Graph::Backward(Tensor loss) {
@@ -149,15 +169,20 @@ void Graph::Backward(Tensor loss) {
     if (n.view_of >= 0) {
       n.grad = node(n.view_of).grad + n.view_offset;
     } else {
-      const int64_t size = n.shape.size();
-      n.grad = arena_.AllocFloats(size);
-      std::memset(n.grad, 0, static_cast<size_t>(size) * sizeof(float));
+      n.grad = arena_.AllocFloats(n.shape.size());  // uninitialised until first use
+      n.grad_ready = false;
     }
   }
-  node(last).grad[0] += 1.f;
+  EnsureGrad(node(last))[0] += 1.f;
   for (int32_t i = last; i >= 0; --i) {
     Node& n = nodes_[static_cast<size_t>(i)];
-    if (n.requires_grad && n.backward != nullptr) n.backward(*this, n);
+    // A node nothing wrote a gradient to does not lead to the loss: its gradient is zero.
+    if (n.requires_grad && n.backward != nullptr && n.grad_ready) n.backward(*this, n);
+  }
+  // Tensors off the path to the loss: zero gradient, readable like the others.
+  for (int32_t i = 0; i <= last; ++i) {
+    Node& n = nodes_[static_cast<size_t>(i)];
+    if (n.requires_grad) EnsureGrad(n);
   }
 }
 

@@ -57,6 +57,10 @@ struct Node {
   float* value = nullptr;
   float* grad = nullptr;
   bool requires_grad = false;
+  // The gradient buffer holds valid values (zeroed or written). Buffers are handed out
+  // uninitialised so that the first backward writing a whole gradient can assign instead of
+  // zero-then-add (Graph::GradForAssign).
+  bool grad_ready = false;
   // A view shares its input's value and gradient (at view_offset); it needs no backward.
   int32_t view_of = -1;
   int64_t view_offset = 0;
@@ -109,6 +113,12 @@ class Graph {
   Tensor NewNode(const Shape& shape, std::initializer_list<Tensor> inputs, BackwardFn backward);
   // A view of `input` (shares value and gradient) at `offset` elements.
   Tensor NewView(Tensor input, const Shape& shape, int64_t offset);
+  // For backward functions, before touching input.grad: zeroes it on first use (for views:
+  // their root's buffer). Returns input.grad.
+  float* EnsureGrad(Node& input);
+  // True if the caller is the first writer and must assign (=) every element of
+  // input.grad; false if it must accumulate (+=, the buffer is then valid).
+  bool GradForAssign(Node& input);
   Node& node(int32_t id) { return nodes_[static_cast<size_t>(id)]; }
   const Node& node(int32_t id) const { return nodes_[static_cast<size_t>(id)]; }
   Node& node(Tensor t) { return node(t.id()); }

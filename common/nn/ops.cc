@@ -15,7 +15,12 @@ Graph& G(Tensor t) {
   return *t.graph();
 }
 void SameGraph(Tensor a, Tensor b) { SSC_CHECK_MSG(a.graph() == b.graph(), "op inputs belong to different graphs"); }
-Node& In(Graph& g, const Node& n, int k) { return g.node(n.inputs[k]); }
+// Input k of n, its gradient (if any) made ready for accumulation.
+Node& In(Graph& g, const Node& n, int k) {
+  Node& x = g.node(n.inputs[k]);
+  if (x.requires_grad) g.EnsureGrad(x);
+  return x;
+}
 
 // ---------------------------------------------------------------------------------------
 // Unary element-wise ops: y = f(x); backward dx += dy * f'(x, y).
@@ -33,14 +38,18 @@ Tensor UnaryForward(Tensor x, BackwardFn bw, F f) {
 
 template <typename D>
 void UnaryBackward(Graph& g, Node& n, D d) {
-  Node& x = In(g, n, 0);
+  Node& x = g.node(n.inputs[0]);
   if (!x.requires_grad) return;
   const int64_t size = n.shape.size();
   const float* xv = x.value;
   const float* yv = n.value;
   const float* dy = n.grad;
   float* dx = x.grad;
-  for (int64_t i = 0; i < size; ++i) dx[i] += dy[i] * d(xv[i], yv[i]);
+  if (g.GradForAssign(x)) {
+    for (int64_t i = 0; i < size; ++i) dx[i] = dy[i] * d(xv[i], yv[i]);
+  } else {
+    for (int64_t i = 0; i < size; ++i) dx[i] += dy[i] * d(xv[i], yv[i]);
+  }
 }
 
 inline float StableSigmoid(float x) {
@@ -128,8 +137,8 @@ inline float DB(float a, float b) {
 
 template <BinOp kOp>
 void BinaryBw(Graph& g, Node& n) {
-  Node& a = In(g, n, 0);
-  Node& b = In(g, n, 1);
+  Node& a = g.node(n.inputs[0]);
+  Node& b = g.node(n.inputs[1]);
   const int64_t rows = n.shape.rows(), cols = n.shape.last();
   const int64_t ar = n.iparam[0], ac = n.iparam[1], br = n.iparam[2], bc = n.iparam[3];
   const float* av = a.value;
@@ -139,12 +148,27 @@ void BinaryBw(Graph& g, Node& n) {
   float* db = b.requires_grad ? b.grad : nullptr;
   if (ac == 1 && bc == 1 && ar == cols && br == cols) {  // same shape
     const int64_t size = rows * cols;
-    if (da)
-      for (int64_t i = 0; i < size; ++i) da[i] += dy[i] * DA<kOp>(av[i], bv[i]);
-    if (db)
-      for (int64_t i = 0; i < size; ++i) db[i] += dy[i] * DB<kOp>(av[i], bv[i]);
+    // a and b may be one node: b's flag is taken after a's, so b then accumulates.
+    const bool assign_a = da && g.GradForAssign(a);
+    const bool assign_b = db && g.GradForAssign(b);
+    if (da) {
+      if (assign_a) {
+        for (int64_t i = 0; i < size; ++i) da[i] = dy[i] * DA<kOp>(av[i], bv[i]);
+      } else {
+        for (int64_t i = 0; i < size; ++i) da[i] += dy[i] * DA<kOp>(av[i], bv[i]);
+      }
+    }
+    if (db) {
+      if (assign_b) {
+        for (int64_t i = 0; i < size; ++i) db[i] = dy[i] * DB<kOp>(av[i], bv[i]);
+      } else {
+        for (int64_t i = 0; i < size; ++i) db[i] += dy[i] * DB<kOp>(av[i], bv[i]);
+      }
+    }
     return;
   }
+  if (da) g.EnsureGrad(a);
+  if (db) g.EnsureGrad(b);
   for (int64_t r = 0; r < rows; ++r) {
     const float* dyr = dy + r * cols;
     for (int64_t c = 0; c < cols; ++c) {
@@ -198,7 +222,12 @@ void MatMulBw(Graph& g, Node& n) {
   if (b.requires_grad) MatrixMap(b.grad, k, m).noalias() += ConstMatrixMap(a.value, rows, k).transpose() * dy;
   if (n.num_inputs == 3) {
     Node& bias = In(g, n, 2);
-    if (bias.requires_grad) Eigen::Map<Eigen::RowVectorXf>(bias.grad, m) += dy.colwise().sum();
+    if (bias.requires_grad) {
+      float* __restrict db = bias.grad;
+      const float* __restrict d = n.grad;
+      for (int64_t r = 0; r < rows; ++r)
+        for (int64_t c = 0; c < m; ++c) db[c] += d[r * m + c];
+    }
   }
 }
 
@@ -234,6 +263,7 @@ void ConcatBw(Graph& g, Node& n) {
     for (int64_t k = 0; k < count; ++k) {
       Node& x = g.node(n.extra_inputs[k]);
       const int64_t size = x.shape.size();
+      if (x.requires_grad) g.EnsureGrad(x);
       if (x.requires_grad)
         for (int64_t i = 0; i < size; ++i) x.grad[i] += n.grad[offset + i];
       offset += size;
@@ -245,6 +275,7 @@ void ConcatBw(Graph& g, Node& n) {
   for (int64_t k = 0; k < count; ++k) {
     Node& x = g.node(n.extra_inputs[k]);
     const int64_t w = x.shape.last();
+    if (x.requires_grad) g.EnsureGrad(x);
     if (x.requires_grad)
       for (int64_t r = 0; r < rows; ++r)
         for (int64_t c = 0; c < w; ++c) x.grad[r * w + c] += n.grad[r * cols + col0 + c];

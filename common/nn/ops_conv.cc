@@ -104,10 +104,11 @@ void PadInput(const ConvGeom& gm, const float* x, float* pad) {
 }
 
 // A register tile: P output pixels x 16V channels. `in` is the tile's top-left input pixel
-// in the padded image, `row_stride` the padded row length in floats. With a bias the tile
-// starts from it, without one it accumulates onto `out`.
+// in the padded image, `row_stride` the padded row length in floats. The tile starts from the
+// bias if there is one, else from `out` (accumulate) or from zero.
 template <int V, int P>
-inline void Tile(const float* in, int64_t row_stride, int64_t c, const float* w, const float* bias, float* out) {
+inline void Tile(const float* in, int64_t row_stride, int64_t c, const float* w, const float* bias, bool accumulate,
+                 float* out) {
   constexpr int kCo = 16 * V;
   __m512 acc[P][V];
   if (bias != nullptr) {
@@ -117,11 +118,16 @@ inline void Tile(const float* in, int64_t row_stride, int64_t c, const float* w,
 #pragma GCC unroll 16
       for (int p = 0; p < P; ++p) acc[p][v] = b;
     }
-  } else {
+  } else if (accumulate) {
 #pragma GCC unroll 16
     for (int p = 0; p < P; ++p)
 #pragma GCC unroll 4
       for (int v = 0; v < V; ++v) acc[p][v] = _mm512_loadu_ps(out + p * kCo + 16 * v);
+  } else {
+#pragma GCC unroll 16
+    for (int p = 0; p < P; ++p)
+#pragma GCC unroll 4
+      for (int v = 0; v < V; ++v) acc[p][v] = _mm512_setzero_ps();
   }
   for (int ky = 0; ky < 3; ++ky)
     for (int kx = 0; kx < 3; ++kx) {
@@ -151,13 +157,15 @@ constexpr int kTilePixels = V == 1 ? 14 : (V == 2 ? 12 : (V == 3 ? 8 : 6));
 
 template <int V, size_t... Ps>
 void TileRemainder(int p, std::index_sequence<Ps...>, const float* in, int64_t row_stride, int64_t c,
-                   const float* w, const float* bias, float* out) {
-  (void)((p == static_cast<int>(Ps) + 1 && (Tile<V, static_cast<int>(Ps) + 1>(in, row_stride, c, w, bias, out), true)) ||
+                   const float* w, const float* bias, bool accumulate, float* out) {
+  (void)((p == static_cast<int>(Ps) + 1 &&
+          (Tile<V, static_cast<int>(Ps) + 1>(in, row_stride, c, w, bias, accumulate, out), true)) ||
          ...);
 }
 
 template <int V>
-void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const float* bias, float* out) {
+void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const float* bias, bool accumulate,
+                    float* out) {
   constexpr int kP = kTilePixels<V>;
   constexpr int64_t kCo = 16 * V;
   const int64_t wp = gm.w + 2, row_stride = wp * gm.c;
@@ -168,21 +176,23 @@ void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const 
         const float* in_row = pad + (n * (gm.h + 2) + y) * row_stride;
         float* out_row = out + (n * gm.h + y) * gm.w * kCo;
         int64_t x = 0;
-        for (; x + kP <= gm.w; x += kP) Tile<V, kP>(in_row + x * gm.c, row_stride, gm.c, w, bias, out_row + x * kCo);
+        for (; x + kP <= gm.w; x += kP) Tile<V, kP>(in_row + x * gm.c, row_stride, gm.c, w, bias, accumulate, out_row + x * kCo);
         if (x < gm.w)
           TileRemainder<V>(static_cast<int>(gm.w - x), std::make_index_sequence<kP - 1>{}, in_row + x * gm.c,
-                           row_stride, gm.c, w, bias, out_row + x * kCo);
+                           row_stride, gm.c, w, bias, accumulate, out_row + x * kCo);
       }
   });
 }
 
-// out [N,H,W,Cout] = (or += without bias) conv of the padded input with w [9*C, Cout].
-void DirectConv(const ConvGeom& gm, const float* pad, const float* w, const float* bias, float* out) {
+// out [N,H,W,Cout] = bias + conv of the padded input with w [9*C, Cout]; without a bias
+// out = conv, or out += conv when accumulating.
+void DirectConv(const ConvGeom& gm, const float* pad, const float* w, const float* bias, float* out,
+                bool accumulate = false) {
   switch (gm.cout / 16) {
-    case 1: DirectConvImpl<1>(gm, pad, w, bias, out); break;
-    case 2: DirectConvImpl<2>(gm, pad, w, bias, out); break;
-    case 3: DirectConvImpl<3>(gm, pad, w, bias, out); break;
-    case 4: DirectConvImpl<4>(gm, pad, w, bias, out); break;
+    case 1: DirectConvImpl<1>(gm, pad, w, bias, accumulate, out); break;
+    case 2: DirectConvImpl<2>(gm, pad, w, bias, accumulate, out); break;
+    case 3: DirectConvImpl<3>(gm, pad, w, bias, accumulate, out); break;
+    case 4: DirectConvImpl<4>(gm, pad, w, bias, accumulate, out); break;
     default: SSC_CHECK_MSG(false, "direct conv needs Cout in {16,32,48,64}");
   }
 }
@@ -296,10 +306,11 @@ void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
     for (int tap = 0; tap < 9; ++tap)
       for (int64_t o = 0; o < co; ++o)
         for (int64_t ci = 0; ci < c; ++ci) wf[(tap * co + o) * c + ci] = w.value[((8 - tap) * c + ci) * co + o];
-    DirectConv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, x.grad);
+    DirectConv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, x.grad, /*accumulate=*/!g.GradForAssign(x));
     return;
   }
   // Few input channels (e.g. RGB): dcols = dY w^T, scattered back.
+  g.EnsureGrad(x);
   float* dcols = g.arena().AllocFloats(std::min(gm.pixels(), kChunkPixels) * gm.k());
   ConstMatrixMap wm(w.value, gm.k(), co);
   for (int64_t p0 = 0; p0 < gm.pixels(); p0 += kChunkPixels) {
@@ -318,6 +329,8 @@ void Conv2dBw(Graph& g, Node& n) {
   Node& x = g.node(n.inputs[0]);
   Node& w = g.node(n.inputs[1]);
   Node& b = g.node(n.inputs[2]);
+  if (w.requires_grad) g.EnsureGrad(w);
+  if (b.requires_grad) g.EnsureGrad(b);
   const ConvGeom gm = GeomOf(x.shape, w.shape);
   const int64_t k = gm.k(), pixels = gm.pixels();
   if (b.requires_grad) {
@@ -334,6 +347,7 @@ void Conv2dBw(Graph& g, Node& n) {
     return;
   }
 #endif
+  if (x.requires_grad) g.EnsureGrad(x);
   float* cols = n.aux;
   float* dcols = x.requires_grad ? g.arena().AllocFloats(std::min(pixels, kChunkPixels) * k) : nullptr;
   ConstMatrixMap wm(w.value, k, gm.cout);
@@ -356,8 +370,9 @@ void Conv2dBw(Graph& g, Node& n) {
 void MaxPoolBw(Graph& g, Node& n) {
   Node& x = g.node(n.inputs[0]);
   if (!x.requires_grad) return;
+  float* dx = g.EnsureGrad(x);
   const int64_t size = n.shape.size();
-  for (int64_t i = 0; i < size; ++i) x.grad[n.iaux[i]] += n.grad[i];
+  for (int64_t i = 0; i < size; ++i) dx[n.iaux[i]] += n.grad[i];
 }
 
 }  // namespace

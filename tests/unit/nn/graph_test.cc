@@ -117,6 +117,31 @@ TEST(Graph, ParamGradientsAccumulateAcrossBackwards) {
   EXPECT_FLOAT_EQ(store.grad(w)[1], 12.f);
 }
 
+// Gradient buffers start uninitialised (the first writer assigns): off-path tensors must
+// still read zero, an unused branch must not leak into the inputs, x + x must count twice.
+TEST(Graph, FirstWriterAssignsAndOffPathIsZero) {
+  Graph g;
+  for (int round = 0; round < 2; ++round) {  // the 2nd round reuses dirty arena buffers
+    const float v[3] = {1.f, -2.f, 3.f};
+    Tensor x = g.Variable({3}, v);
+    Tensor unused = g.Variable({3}, v);
+    Tensor branch = Exp(x);  // computed but not part of the loss
+    (void)branch;
+    Tensor y = Relu(x) + x;
+    Tensor doubled = y + y;
+    Tensor off = Tanh(unused);
+    g.Backward(Sum(doubled));
+    const float expected[3] = {4.f, 2.f, 4.f};
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_FLOAT_EQ(x.grad()[i], expected[i]);
+      EXPECT_EQ(unused.grad()[i], 0.f);
+      EXPECT_EQ(off.grad()[i], 0.f);
+      EXPECT_EQ(branch.grad()[i], 0.f);
+    }
+    g.Reset();
+  }
+}
+
 TEST(Params, InitialisersAreDeterministicAndShaped) {
   auto make = [](uint64_t seed) {
     ParamStore s;
