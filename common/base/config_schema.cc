@@ -47,6 +47,7 @@ constexpr ConfigKey kSchema[] = {
     {"actor.param_wait_report_s", T::kFloat, "5", "report 'waiting for learner' after this many seconds without parameters"},
     {"actor.eval_fraction", T::kFloat, "0", "fraction of episodes run on the fixed eval goal distribution"},
     {"actor.threads", T::kInt, "1", "compute threads for inference"},
+    {"actor.max_unacked_unrolls", T::kInt, "2", "unrolls published before waiting for the learner to acknowledge them (bounds policy lag)"},
     {"actor.wait_for_params", T::kBool, "true", "wait for the learner's first parameters before acting (false: act with own initial parameters, version -1, never trained on)"},
 
     // --- solver learner (IMPALA, V-trace; REFERENCE.md defaults).
