@@ -177,7 +177,14 @@ void Graph::Backward(Tensor loss) {
   for (int32_t i = last; i >= 0; --i) {
     Node& n = nodes_[static_cast<size_t>(i)];
     // A node nothing wrote a gradient to does not lead to the loss: its gradient is zero.
-    if (n.requires_grad && n.backward != nullptr && n.grad_ready) n.backward(*this, n);
+    if (!n.requires_grad || n.backward == nullptr || !n.grad_ready) continue;
+    if (!n.assigns_grads) {
+      for (int k = 0; k < n.num_inputs; ++k) {
+        Node& in = node(n.inputs[k]);
+        if (in.requires_grad) EnsureGrad(in);
+      }
+    }
+    n.backward(*this, n);
   }
   // Tensors off the path to the loss: zero gradient, readable like the others.
   for (int32_t i = 0; i <= last; ++i) {

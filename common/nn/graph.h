@@ -70,6 +70,10 @@ struct Node {
   int num_inputs = 0;
   int64_t iparam[4] = {0, 0, 0, 0};
   float fparam[2] = {0.f, 0.f};
+  // Contract for backward functions: they add (+=) into input.grad, which the graph zeroes
+  // before the call. An op that sets assigns_grads instead prepares its inputs itself with
+  // Graph::GradForAssign / EnsureGrad (to assign on first write and skip the zeroing).
+  bool assigns_grads = false;
   // Saved intermediates (arena memory), op-specific.
   float* aux = nullptr;
   int32_t* iaux = nullptr;

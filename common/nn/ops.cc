@@ -29,6 +29,7 @@ template <typename F>
 Tensor UnaryForward(Tensor x, BackwardFn bw, F f) {
   Graph& g = G(x);
   Tensor y = g.NewNode(x.shape(), {x}, bw);
+  g.node(y).assigns_grads = true;
   const float* a = x.data();
   float* o = y.data();
   const int64_t n = x.size();
@@ -191,6 +192,7 @@ Tensor Binary(Tensor a, Tensor b) {
                 "shapes do not broadcast: " + sa.ToString() + " and " + sb.ToString());
   Tensor y = g.NewNode(out, {a, b}, &BinaryBw<kOp>);
   Node& n = g.node(y);
+  n.assigns_grads = true;
   n.iparam[0] = st_a.row;
   n.iparam[1] = st_a.col;
   n.iparam[2] = st_b.row;

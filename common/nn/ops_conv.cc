@@ -389,6 +389,7 @@ Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b) {
                                           " output channels");
   const ConvGeom gm = GeomOf(x.shape(), w.shape());
   Tensor y = g.NewNode(x.shape().WithDim(3, gm.cout), {x, w, b}, &Conv2dBw);
+  g.node(y).assigns_grads = true;
   const int64_t k = gm.k(), pixels = gm.pixels();
 #if SSC_NN_DIRECT_CONV
   if (UseDirect(gm.cout)) {

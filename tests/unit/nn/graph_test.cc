@@ -142,6 +142,30 @@ TEST(Graph, FirstWriterAssignsAndOffPathIsZero) {
   }
 }
 
+// An op written outside the library with the plain contract (+= into input.grad).
+void TripleBw(Graph& g, Node& n) {
+  Node& x = g.node(n.inputs[0]);
+  for (int64_t i = 0; i < n.shape.size(); ++i) x.grad[i] += 3.f * n.grad[i];
+}
+Tensor Triple(Tensor x) {
+  Tensor y = x.graph()->NewNode(x.shape(), {x}, &TripleBw);
+  for (int64_t i = 0; i < x.size(); ++i) y.data()[i] = 3.f * x.data()[i];
+  return y;
+}
+
+TEST(Graph, ExternalOpsGetZeroedGradients) {
+  Graph g;
+  for (int round = 0; round < 3; ++round) {
+    g.Reset();
+    const float v[2] = {1.f, 2.f};
+    Tensor x = g.Variable({2}, v);
+    Tensor h = Exp(x);  // h's gradient buffer is written first by the external op
+    g.Backward(Sum(Triple(h)));
+    EXPECT_FLOAT_EQ(x.grad()[0], 3.f * std::exp(1.f));
+    EXPECT_FLOAT_EQ(x.grad()[1], 3.f * std::exp(2.f));
+  }
+}
+
 TEST(Params, InitialisersAreDeterministicAndShaped) {
   auto make = [](uint64_t seed) {
     ParamStore s;
