@@ -89,6 +89,8 @@ class Actor {
   int64_t frames_ = 0, episodes_ = 0;
   uint64_t traj_drops_ = 0, episode_drops_ = 0;
   double inference_s_ = 0.0, publish_s_ = 0.0;
+  double ack_timeout_s_ = 1.0;
+  int max_unacked_unrolls_ = 2, unacked_unrolls_ = 0;
 
   // Reporting.
   double start_s_ = 0.0, last_report_s_ = 0.0, report_interval_s_ = 5.0;
@@ -103,6 +105,8 @@ Status Actor::Init() {
   max_frames_ = cfg_.Int("actor.max_frames");
   eval_fraction_ = cfg_.Float("actor.eval_fraction");
   report_interval_s_ = cfg_.Float("metrics.report_interval_s");
+  max_unacked_unrolls_ = static_cast<int>(cfg_.Int("actor.max_unacked_unrolls"));
+  if (max_unacked_unrolls_ < 1) return InvalidArgument("actor.max_unacked_unrolls must be >= 1");
   if (num_envs_ < 1 || num_envs_ > 4096) return InvalidArgument("actor.num_envs must be in [1, 4096], got " + std::to_string(num_envs_));
   if (unroll_length_ < 1 || unroll_length_ > 10000) return InvalidArgument("actor.unroll_length must be in [1, 10000], got " + std::to_string(unroll_length_));
   if (eval_fraction_ < 0.0 || eval_fraction_ > 1.0) return InvalidArgument("actor.eval_fraction must be in [0, 1]");
@@ -387,6 +391,14 @@ Status Actor::Run() {
       Slot& s = slots_[static_cast<size_t>(k)];
       SSC_RETURN_IF_ERROR(PublishUnroll(s, k));
       s.unroll.StartNext(std::span<const float>(state_.data() + static_cast<size_t>(k) * S, static_cast<size_t>(S)));
+    }
+    // Bound the trajectories in flight to what the learner's reader holds: without this, a
+    // fast actor fills the writer history cache (up to WhcHigh bytes, thousands of small
+    // unrolls) and the policy lag grows without bound. A timeout just means the learner is
+    // slow or gone: keep acting.
+    if (++unacked_unrolls_ >= max_unacked_unrolls_) {
+      if (traj_writer_->MatchedReaders() > 0) (void)traj_writer_->WaitForAcks(ack_timeout_s_);
+      unacked_unrolls_ = 0;
     }
     publish_s_ += MonotonicSeconds() - t0;
     // Between unrolls: newest solver parameters (non-blocking), then the goal source's hook.

@@ -1,11 +1,8 @@
 #include "solver_learner/learner.h"
 
 #include <algorithm>
-#include <atomic>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "common/base/json.h"
@@ -46,47 +43,38 @@ TrajectoryView ViewOf(const dds::Trajectory& t) {
   return v;
 }
 
-// Success by goal source from every actor's episode results, on its own thread.
+// Success by goal source from every actor's episode results. Drained between updates on the
+// learner's own thread (non-blocking), so episode counts line up with update counts.
 class EpisodeMonitor {
  public:
-  explicit EpisodeMonitor(dds::TopicReader<dds::EpisodeResult> reader) : reader_(std::move(reader)) {
-    thread_ = std::thread([this] { Loop(); });
-  }
-  ~EpisodeMonitor() {
-    stop_ = true;
-    reader_.Wake();
-    thread_.join();
+  explicit EpisodeMonitor(dds::TopicReader<dds::EpisodeResult> reader) : reader_(std::move(reader)) {}
+  // Takes whatever has arrived (never waits).
+  Status Drain() {
+    for (int round = 0; round < 16; ++round) {
+      got_.clear();
+      SSC_ASSIGN_OR_RETURN(int n, reader_.Take(got_, 256, 0.0));
+      for (const auto& e : got_) {
+        tally_.Add(e->eval ? "eval" : SourceName(e->goal_source), e->reward, e->reward > 0.5f);
+        ++episodes_;
+      }
+      got_.clear();
+      if (n < 256) break;
+    }
+    return Status::Ok();
   }
   // The tally since the previous call.
   rl::EpisodeTally TakeTally() {
-    std::lock_guard<std::mutex> lock(mu_);
     rl::EpisodeTally out = tally_;
     tally_.Reset();
     return out;
   }
-  int64_t episodes() const { return episodes_.load(); }
+  int64_t episodes() const { return episodes_; }
 
  private:
-  void Loop() {
-    std::vector<dds::Loaned<dds::EpisodeResult>> got;
-    while (!stop_ && !Shutdown::Requested()) {
-      got.clear();
-      Result<int> n = reader_.Take(got, 256, 0.5);
-      if (!n.ok()) break;  // cancelled on shutdown
-      std::lock_guard<std::mutex> lock(mu_);
-      for (const auto& e : got) {
-        tally_.Add(e->eval ? "eval" : SourceName(e->goal_source), e->reward, e->reward > 0.5f);
-        ++episodes_;
-      }
-    }
-  }
-
   dds::TopicReader<dds::EpisodeResult> reader_;
-  std::atomic<bool> stop_{false};
-  std::atomic<int64_t> episodes_{0};
-  std::mutex mu_;
+  std::vector<dds::Loaned<dds::EpisodeResult>> got_;
+  int64_t episodes_ = 0;
   rl::EpisodeTally tally_;
-  std::thread thread_;
 };
 
 class Learner {
@@ -316,11 +304,16 @@ Status Learner::Run() {
       }
       batch_start = MonotonicSeconds();
     }
+    if (Status d = episodes_->Drain(); !d.ok() && d.code() != StatusCode::kCancelled) {
+      result = d;
+      break;
+    }
     const double now = MonotonicSeconds();
     if (now - last_ckpt_s_ >= checkpoint_interval_s_) SSC_RETURN_IF_ERROR(SaveCheckpoint("interval"));
     if (now - last_report_s_ >= report_interval_s_) Report(false);
   }
   loans.clear();
+  (void)episodes_->Drain();
   if (published_version_ != trainer_->updates()) (void)Publish();
   Report(true);
   SSC_RETURN_IF_ERROR(SaveCheckpoint(Shutdown::Requested() ? "shutdown" : "end"));
@@ -333,9 +326,13 @@ Status Learner::Run() {
 }  // namespace
 
 Status RunSolverLearner(const Config& cfg, const LearnerFlags& flags) {
-  Learner learner(cfg, flags);
-  SSC_RETURN_IF_ERROR(learner.Init());
-  return learner.Run();
+  // Deliberately never destroyed: deleting the reliable keep-all trajectory / episode readers
+  // while actors keep writing blocks forever inside dds_delete (Cyclone DDS 0.10, seen on every
+  // stop with live actors). The checkpoint, metrics and logs are complete when Run returns;
+  // main() then leaves with _Exit and peers see the learner go after the lease.
+  auto* learner = new Learner(cfg, flags);
+  SSC_RETURN_IF_ERROR(learner->Init());
+  return learner->Run();
 }
 
 }  // namespace ssc::solver

@@ -1,5 +1,9 @@
 // solver_learner: IMPALA / V-trace learner of the solver (see solver_learner/learner.h).
+#include <cstdio>
+#include <cstdlib>
+
 #include "common/base/flags.h"
+#include "common/base/log.h"
 #include "solver_learner/learner.h"
 
 int main(int argc, char** argv) {
@@ -8,5 +12,9 @@ int main(int argc, char** argv) {
   if (ssc::Status s = flags.Parse(argc, argv); !s.ok()) return ssc::ExitWithError("solver_learner", s);
   ssc::Result<ssc::Config> cfg = flags.LoadConfig();
   if (!cfg.ok()) return ssc::ExitWithError("solver_learner", cfg.status());
-  return ssc::ExitWithError("solver_learner", ssc::solver::RunSolverLearner(*cfg, {/*resume=*/flags.Has("resume")}));
+  const int code = ssc::ExitWithError("solver_learner", ssc::solver::RunSolverLearner(*cfg, {/*resume=*/flags.Has("resume")}));
+  // No DDS teardown (see RunSolverLearner): flush and leave.
+  ssc::log::Flush();
+  std::fflush(nullptr);
+  std::_Exit(code);
 }

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# The main job on one machine: 1 solver_learner + N actors on localhost, in the DDS partition
+# of experiment.name. Shows the learner's progress, stops everything at the end (the learner
+# reaching learner.max_updates, or every actor reaching actor.max_frames) or on Ctrl-C, and
+# leaves metrics, logs and runs/<name>/learning_curve.png.
+#
+#   deploy/run_local.sh CONFIG [--actors N] [--resume] [--set key=value ...]
+#
+# Binaries: $SSC_BIN (default: build/release/bin, else build/ci/bin).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+usage() { echo "usage: $0 CONFIG [--actors N] [--resume] [--set key=value ...]" >&2; exit 2; }
+[[ $# -ge 1 ]] || usage
+config=$1; shift
+[[ -f "$config" ]] || { echo "run_local: config '$config' not found" >&2; exit 2; }
+actors=2
+resume=()
+sets=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --actors) [[ $# -ge 2 ]] || usage; actors=$2; shift 2 ;;
+    --actors=*) actors=${1#--actors=}; shift ;;
+    --resume) resume=(--resume); shift ;;
+    --set) [[ $# -ge 2 ]] || usage; sets+=(--set "$2"); shift 2 ;;
+    --set=*) sets+=(--set "${1#--set=}"); shift ;;
+    *) echo "run_local: unknown argument '$1'" >&2; usage ;;
+  esac
+done
+[[ "$actors" =~ ^[0-9]+$ && "$actors" -ge 1 && "$actors" -le 64 ]] || { echo "run_local: --actors must be 1..64, got '$actors'" >&2; exit 2; }
+
+bin=${SSC_BIN:-}
+if [[ -z "$bin" ]]; then
+  for d in build/release/bin build/ci/bin; do [[ -x "$d/solver_learner" ]] && { bin=$d; break; }; done
+fi
+for exe in solver_learner actor plot_metrics; do
+  [[ -x "$bin/$exe" ]] || { echo "run_local: '$bin/$exe' missing: build first (cmake --preset release && cmake --build --preset release) or set SSC_BIN" >&2; exit 2; }
+done
+
+# experiment.name / experiment.run_root: the last --set wins, else the YAML's experiment block.
+yaml_key() {  # yaml_key SECTION KEY: value of "KEY:" inside the top-level "SECTION:" block
+  awk -v sec="$1" -v key="$2" '
+    /^[^ #][^:]*:/ { insec = ($0 ~ "^" sec ":") }
+    insec && $0 ~ "^[ ]+" key ":" { sub("^[ ]+" key ":[ ]*", ""); sub("[ ]*#.*$", ""); gsub("\"", ""); print; exit }
+  ' "$config"
+}
+name=$(yaml_key experiment name); root=$(yaml_key experiment run_root)
+for ((i = 1; i < ${#sets[@]}; i += 2)); do
+  case "${sets[i]}" in
+    experiment.name=*) name=${sets[i]#experiment.name=} ;;
+    experiment.run_root=*) root=${sets[i]#experiment.run_root=} ;;
+  esac
+done
+name=${name:-default}; root=${root:-runs}
+run_dir="$root/$name"
+mkdir -p "$run_dir"
+echo "run_local: experiment '$name' -> $run_dir, 1 solver_learner + $actors actors"
+
+pids=()
+stop_all() {
+  local sig=$1
+  for p in "${pids[@]}"; do kill -"$sig" "$p" 2>/dev/null || true; done
+}
+finish() {
+  # SIGTERM everyone, wait up to 10 s, then SIGKILL what is left.
+  stop_all TERM
+  for _ in $(seq 100); do
+    local alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [[ $alive -eq 0 ]] && break
+    sleep 0.1
+  done
+  stop_all KILL
+  wait 2>/dev/null || true
+}
+trap 'echo "run_local: interrupted, stopping"; finish; exit 130' INT TERM
+
+"$bin/solver_learner" --config "$config" "${sets[@]}" "${resume[@]}" 2> >(tee -a "$run_dir/solver_learner.stderr" >&2) &
+learner=$!
+pids+=("$learner")
+actor_pids=()
+for ((i = 0; i < actors; i++)); do
+  "$bin/actor" --config "$config" "${sets[@]}" --id "$i" 2>>"$run_dir/actor_$i.stderr" &
+  actor_pids+=($!)
+  pids+=($!)
+done
+
+# Ends when the learner exits (max_updates) or every actor has (max_frames).
+status=0
+while true; do
+  if ! kill -0 "$learner" 2>/dev/null; then
+    wait "$learner" || status=$?
+    echo "run_local: solver_learner finished (exit $status), stopping actors"
+    break
+  fi
+  alive=0
+  for p in "${actor_pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=$((alive + 1)); done
+  if [[ $alive -eq 0 ]]; then
+    echo "run_local: every actor finished its frame budget, stopping the learner"
+    break
+  fi
+  sleep 1
+done
+finish
+
+"$bin/plot_metrics" --out "$run_dir/learning_curve.png" --x frames --title "$name" \
+  --panel "success_oracle,success_random,success_setter,success_eval;loss.total,loss.policy,loss.baseline;entropy;policy_lag.mean,policy_lag.max" \
+  "$run_dir/solver_learner.metrics.jsonl" || echo "run_local: no learning curve (no learner metrics yet)"
+echo "run_local: metrics and logs in $run_dir/"
+exit "$status"
