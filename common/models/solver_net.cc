@@ -85,8 +85,14 @@ Tensor SolverNet::Features(Graph& g, Tensor image, Tensor goals) const {
 
 SolverNet::UnrollOutputs SolverNet::Core(Graph& g, int t1, int batch, Tensor features,
                                          std::span<const uint8_t> episode_start, Tensor h, Tensor c) const {
+  // The LSTM weight is [x rows; h rows] x 4H (gates i, f, g, o), as nn::LstmCell's. The
+  // input projection of all T1*B rows is one large GEMM up front; each step then only adds
+  // h W_h (the recurrence), which keeps the per-step GEMMs small.
+  const int in = feature_size(), hidden = config_.lstm;
   const Tensor w = g.Param(*store_, lstm_w_);
-  const Tensor b = g.Param(*store_, lstm_b_);
+  const Tensor w_x = nn::Slice(w, 0, 0, in);
+  const Tensor w_h = nn::Slice(w, 0, in, hidden);
+  const Tensor gates_x = nn::Linear(features, w_x, g.Param(*store_, lstm_b_));  // [T1*B, 4H]
   // Step() calls this with t1 == 1 and no flags: that path must not allocate (vectors stay
   // empty; graph memory comes from the reused arena).
   std::vector<Tensor> outputs;
@@ -107,9 +113,13 @@ SolverNet::UnrollOutputs SolverNet::Core(Graph& g, int t1, int batch, Tensor fea
         c = c * mask;
       }
     }
-    const nn::LstmState s = nn::LstmCell(nn::Slice(features, 0, int64_t{t} * batch, batch), {h, c}, w, b);
-    h = s.h;
-    c = s.c;
+    const Tensor gates = nn::Slice(gates_x, 0, int64_t{t} * batch, batch) + nn::MatMul(h, w_h);
+    const Tensor in_gate = nn::Sigmoid(nn::Slice(gates, -1, 0, hidden));
+    const Tensor forget = nn::Sigmoid(nn::Slice(gates, -1, hidden, hidden));
+    const Tensor cell = nn::Tanh(nn::Slice(gates, -1, 2 * hidden, hidden));
+    const Tensor out_gate = nn::Sigmoid(nn::Slice(gates, -1, 3 * hidden, hidden));
+    c = forget * c + in_gate * cell;
+    h = out_gate * nn::Tanh(c);
     if (t1 > 1) outputs.push_back(h);
   }
   const Tensor core = t1 == 1 ? h : nn::Concat(outputs, 0);  // [T1*B, lstm]
@@ -137,18 +147,29 @@ SolverNet::UnrollOutputs SolverNet::Unroll(Graph& g, int t1, int batch, std::spa
   SSC_CHECK_GT(t1, 0);
   SSC_CHECK_GT(batch, 0);
   const int64_t rows = int64_t{t1} * batch;
-  const int lstm = config_.lstm;
   SSC_CHECK_MSG(goals.shape() == (nn::Shape{rows, config_.goal_dim}),
                 "unroll goals " + goals.shape().ToString() + ", expected [" + std::to_string(rows) + "," +
                     std::to_string(config_.goal_dim) + "]");
   SSC_CHECK_MSG(static_cast<int64_t>(episode_start.size()) == rows,
                 "unroll episode_start: " + std::to_string(episode_start.size()) + " flags, expected " +
                     std::to_string(rows));
+  const Tensor image = ImageInput(g, obs, rows, config_.height, config_.width, config_.channels_in);
+  return UnrollFromFeatures(g, t1, batch, Features(g, image, goals), episode_start, initial_state);
+}
+
+SolverNet::UnrollOutputs SolverNet::UnrollFromFeatures(Graph& g, int t1, int batch, Tensor features,
+                                                       std::span<const uint8_t> episode_start,
+                                                       std::span<const float> initial_state) const {
+  const int lstm = config_.lstm;
+  SSC_CHECK_MSG(features.shape() == (nn::Shape{int64_t{t1} * batch, feature_size()}),
+                "unroll features " + features.shape().ToString() + " for T+1 = " + std::to_string(t1) +
+                    ", B = " + std::to_string(batch));
+  SSC_CHECK_MSG(static_cast<int64_t>(episode_start.size()) == int64_t{t1} * batch,
+                "unroll episode_start: " + std::to_string(episode_start.size()) + " flags, expected " +
+                    std::to_string(int64_t{t1} * batch));
   SSC_CHECK_MSG(static_cast<int64_t>(initial_state.size()) == int64_t{batch} * 2 * lstm,
                 "unroll initial state: " + std::to_string(initial_state.size()) + " floats, expected " +
                     std::to_string(int64_t{batch} * 2 * lstm));
-  const Tensor image = ImageInput(g, obs, rows, config_.height, config_.width, config_.channels_in);
-  const Tensor features = Features(g, image, goals);
   const Tensor state = g.Constant({batch, 2 * lstm}, initial_state);
   return Core(g, t1, batch, features, episode_start, nn::Slice(state, -1, 0, lstm), nn::Slice(state, -1, lstm, lstm));
 }

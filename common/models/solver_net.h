@@ -90,6 +90,12 @@ class SolverNet {
                        nn::Tensor goals, std::span<const uint8_t> episode_start,
                        std::span<const float> initial_state) const;
 
+  // The recurrent part alone, from features [T1*B, torso + goal_embed] (what the torso and
+  // goal embedding produce): for benchmarks and tests of the core.
+  UnrollOutputs UnrollFromFeatures(nn::Graph& g, int time_steps_plus_one, int batch, nn::Tensor features,
+                                   std::span<const uint8_t> episode_start, std::span<const float> initial_state) const;
+  int feature_size() const { return config_.torso + config_.goal_embed; }
+
   // Forward FLOPs (2 x multiply-adds) of convolutions and linear layers for one frame,
   // including the LSTM and heads (for the benchmark's GFLOP/s figure).
   double ForwardFlopsPerFrame() const;

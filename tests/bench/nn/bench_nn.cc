@@ -2,7 +2,8 @@
 // with PyTorch in the same run): the training step (unroll forward over (T+1) x B frames,
 // backward, RMSProp) at T=20, B=16 on 72x96 and 22x22 observations, batch-16 inference
 // (SolverNet::Step), for 1 and 2 threads; where a training step's time goes (CNN forward,
-// the rest of the forward, backward, optimizer; CNN forward+backward measured alone); the
+// the rest of the forward, backward, optimizer; the CNN torso's forward(+backward) and the
+// LSTM core + heads' forward+backward measured alone); the
 // achieved GFLOP/s (convolution + linear + LSTM FLOPs) against an Eigen 1024^3 SGEMM measured
 // here. Prints one JSON line. Shapes must match torch_solver.py's SHAPES.
 //
@@ -181,6 +182,21 @@ int Main(int argc, char** argv) {
         }
       };
       const double cnn_fwd_bwd = BestSeconds([&] { cnn(true); }, 2, args.min_seconds / 2);
+      // The LSTM core and heads alone (forward + backward) from given features.
+      std::vector<float> feats(static_cast<size_t>(T1 * B * net.feature_size()));
+      for (float& v : feats) v = rng.UniformF();
+      nn::Graph rg;
+      const double core_fwd_bwd = BestSeconds(
+          [&] {
+            rg.Reset();
+            const nn::Tensor f = rg.Variable({int64_t{T1} * B, net.feature_size()}, feats);
+            const auto u = net.UnrollFromFeatures(rg, T1, B, f, starts, state);
+            const nn::Tensor loss = nn::Sum(u.logits * rg.Constant(u.logits.shape(), loss_w)) +
+                                    nn::Sum(nn::Square(u.values)) * 0.5f;
+            store.ZeroGrad();
+            rg.Backward(loss);
+          },
+          3, args.min_seconds / 4);
       out.Add("train_" + key + "_ms", JsonObject()
                                           .Add("step", 1e3 * train_sec)
                                           .Add("forward", 1e3 * fwd)
@@ -188,7 +204,7 @@ int Main(int argc, char** argv) {
                                           .Add("rmsprop", 1e3 * optim)
                                           .Add("cnn_forward", 1e3 * cnn_fwd)
                                           .Add("cnn_forward_backward", 1e3 * cnn_fwd_bwd)
-                                          .Add("rest_forward_backward", 1e3 * (fwd + bwd - cnn_fwd_bwd)));
+                                          .Add("lstm_heads_forward_backward", 1e3 * core_fwd_bwd));
       // Training FLOPs: forward, plus input and weight gradients (~2x forward).
       const double train_flops = 3.0 * net.ForwardFlopsPerFrame() * T1 * B;
       out.Add("train_" + key + "_gflops", train_flops / train_sec / 1e9);
