@@ -6,6 +6,7 @@ if(NOT TARGET ssc::models OR NOT TARGET ssc::dds)
 endif()
 add_library(ssc_actor
   actor.cc
+  evaluate.cc
   goal_source.cc
   policy.cc
   unroll.cc
@@ -18,3 +19,6 @@ target_link_libraries(ssc_actor
 
 add_executable(actor main.cc)
 target_link_libraries(actor PRIVATE ssc::actor ssc::base ssc_warnings ssc_arch)
+
+add_executable(solver_eval solver_eval_main.cc)
+target_link_libraries(solver_eval PRIVATE ssc::actor ssc::base ssc::env ssc::nn ssc_warnings ssc_arch)

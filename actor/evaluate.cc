@@ -1,0 +1,75 @@
+#include "actor/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "common/base/rng.h"
+#include "env/env.h"
+
+namespace ssc::actor {
+
+Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed) {
+  if (episodes < 1) return InvalidArgument("need at least one eval episode");
+  const int K = static_cast<int>(std::min<int64_t>(cfg.Int("actor.num_envs"), episodes));
+  std::vector<std::unique_ptr<env::Env>> envs;
+  for (int k = 0; k < K; ++k) {
+    SSC_ASSIGN_OR_RETURN(std::unique_ptr<env::Env> e, env::MakeEnv(cfg.Str("env.name"), cfg.Map("env.params")));
+    envs.push_back(std::move(e));
+  }
+  const env::EnvSpec spec = envs[0]->spec();
+  const int O = spec.obs_size(), G = spec.goal.dim, A = spec.num_actions, S = policy.state_size();
+  std::vector<uint8_t> obs(static_cast<size_t>(K) * O), start(static_cast<size_t>(K), 1), active(static_cast<size_t>(K), 0);
+  std::vector<float> goals(static_cast<size_t>(K) * G), state(static_cast<size_t>(K) * S, 0.f);
+  std::vector<float> logits(static_cast<size_t>(K) * A), values(static_cast<size_t>(K));
+  Rng episode_rng(DeriveSeed(seed, 1)), action_rng(DeriveSeed(seed, 2));
+  EvalResult r;
+  int64_t started = 0;
+  auto begin = [&](int k) {
+    env::Env& e = *envs[static_cast<size_t>(k)];
+    e.Reset(episode_rng.Next());
+    std::span<float> g(goals.data() + static_cast<size_t>(k) * G, static_cast<size_t>(G));
+    e.SampleEvalGoal(episode_rng, g);
+    e.SetGoal(g);
+    e.Observe({obs.data() + static_cast<size_t>(k) * O, static_cast<size_t>(O)});
+    start[static_cast<size_t>(k)] = 1;
+    active[static_cast<size_t>(k)] = 1;
+    ++started;
+  };
+  for (int k = 0; k < K; ++k) begin(k);
+  while (r.episodes < episodes) {
+    policy.Step(obs, goals, start, state, logits, values);
+    for (int k = 0; k < K; ++k) {
+      if (!active[static_cast<size_t>(k)]) continue;
+      env::Env& e = *envs[static_cast<size_t>(k)];
+      const float* lg = logits.data() + static_cast<size_t>(k) * A;
+      const float mx = *std::max_element(lg, lg + A);
+      double total = 0.0;
+      for (int a = 0; a < A; ++a) total += std::exp(static_cast<double>(lg[a] - mx));
+      double u = action_rng.Uniform() * total;
+      int action = A - 1;
+      for (int a = 0; a < A; ++a) {
+        u -= std::exp(static_cast<double>(lg[a] - mx));
+        if (u < 0.0) {
+          action = a;
+          break;
+        }
+      }
+      const env::StepResult s = e.Step(action);
+      ++r.steps;
+      start[static_cast<size_t>(k)] = 0;
+      if (s.done) {
+        ++r.episodes;
+        r.successes += e.success() ? 1 : 0;
+        active[static_cast<size_t>(k)] = 0;
+        if (started < episodes) begin(k);
+      } else {
+        e.Observe({obs.data() + static_cast<size_t>(k) * O, static_cast<size_t>(O)});
+      }
+    }
+  }
+  return r;
+}
+
+}  // namespace ssc::actor

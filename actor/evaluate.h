@@ -1,0 +1,25 @@
+// Offline evaluation of solver parameters: episodes on the env's fixed eval goal distribution
+// (SampleEvalGoal) with batched inference, no DDS. Used by tools/benchmarks on checkpoints.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "actor/policy.h"
+#include "common/base/config.h"
+#include "common/base/status.h"
+
+namespace ssc::actor {
+
+struct EvalResult {
+  int64_t episodes = 0;
+  int64_t successes = 0;
+  int64_t steps = 0;
+  double success_rate() const { return episodes ? static_cast<double>(successes) / static_cast<double>(episodes) : 0.0; }
+};
+
+// Runs `episodes` eval episodes over actor.num_envs environments, seeds derived from `seed`
+// only (the same episodes and goals for every set of parameters).
+Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed);
+
+}  // namespace ssc::actor

@@ -1,0 +1,45 @@
+// solver_eval: success rate of solver checkpoints on the env's fixed eval goal distribution.
+// Prints one JSON line per checkpoint: {"checkpoint":..,"updates":..,"frames":..,"episodes":..,"success":..}.
+//   solver_eval --config CFG [--episodes 500] [--seed 7] CKPT...
+#include <cstdio>
+
+#include "actor/evaluate.h"
+#include "actor/policy.h"
+#include "common/base/flags.h"
+#include "common/base/json.h"
+#include "common/nn/checkpoint.h"
+#include "env/env.h"
+
+namespace {
+
+ssc::Status Run(int argc, char** argv) {
+  ssc::Flags flags("solver_eval", "eval success of solver checkpoints (no DDS)");
+  flags.Value("episodes", "500", "eval episodes per checkpoint").Value("seed", "7", "eval seed").AllowPositional();
+  SSC_RETURN_IF_ERROR(flags.Parse(argc, argv));
+  SSC_ASSIGN_OR_RETURN(ssc::Config cfg, flags.LoadConfig());
+  SSC_ASSIGN_OR_RETURN(int64_t episodes, ssc::ParseInt(flags.Get("episodes")));
+  SSC_ASSIGN_OR_RETURN(int64_t seed, ssc::ParseInt(flags.Get("seed")));
+  if (flags.positional().empty()) return ssc::InvalidArgument("no checkpoint given");
+  SSC_ASSIGN_OR_RETURN(auto probe, ssc::env::MakeEnv(cfg.Str("env.name"), cfg.Map("env.params")));
+  const int K = static_cast<int>(std::min<int64_t>(cfg.Int("actor.num_envs"), episodes));
+  SSC_ASSIGN_OR_RETURN(auto policy, ssc::actor::SolverPolicy::Create(cfg, probe->spec(), K, 0));
+  for (const std::string& path : flags.positional()) {
+    SSC_ASSIGN_OR_RETURN(ssc::nn::Checkpoint ckpt, ssc::nn::ReadCheckpoint(path));
+    SSC_RETURN_IF_ERROR(policy->Load(ckpt.params, ckpt.layout_hash).WithContext(path));
+    SSC_ASSIGN_OR_RETURN(ssc::actor::EvalResult r,
+                         ssc::actor::EvaluateSolver(cfg, *policy, episodes, static_cast<uint64_t>(seed)));
+    ssc::JsonObject o;
+    o.Add("checkpoint", path)
+        .Add("updates", ckpt.counters.count("updates") ? ckpt.counters.at("updates") : int64_t{-1})
+        .Add("frames", ckpt.counters.count("frames") ? ckpt.counters.at("frames") : int64_t{-1})
+        .Add("episodes", r.episodes)
+        .Add("success", r.success_rate());
+    std::printf("%s\n", o.Str().c_str());
+    std::fflush(stdout);
+  }
+  return ssc::Status::Ok();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return ssc::ExitWithError("solver_eval", Run(argc, argv)); }

@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""System benchmark, one run on localhost, one thread per process (the same thread budget):
+  1. learner alone: solver_learner fed synthetic trajectories (dds_probe pub, as fast as the
+     learner takes them) -> learner frames/s;
+  2. actors alone: actors with their own fixed parameters and no learner -> env frames/s;
+  3. full system: solver_learner + 1, 2, 4, 8 actors -> learner frames/s and policy lag.
+Prints one JSON line with every figure and ratio = best full system / min(learner alone,
+actors alone) (target >= 0.9).
+
+  tests/bench/system/run_system_bench.py [--bin build/release/bin] [--config deploy/experiments/location_oracle.yaml]
+      [--updates 300] [--actor-frames 400000] [--counts 1,2,4,8]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
+ap.add_argument("--config", default="deploy/experiments/location_oracle.yaml")
+ap.add_argument("--updates", type=int, default=300, help="learner updates per measured phase")
+ap.add_argument("--actor-frames", type=int, default=400000, help="frames per actor in the actors-alone phase")
+ap.add_argument("--counts", default="1,2,4,8")
+ap.add_argument("--obs", type=int, default=16, help="observation side of the config's location2d (size * cell_px)")
+args = ap.parse_args()
+os.chdir(os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
+root = tempfile.mkdtemp(prefix="ssc_system_bench_")
+procs = []
+
+
+def sets(name, domain, extra=()):
+    out = []
+    for kv in [f"experiment.name={name}", f"experiment.run_root={root}", f"transport.domain_id={domain}",
+               "learner.threads=1", "actor.threads=1", "metrics.report_interval_s=2",
+               "learner.checkpoint_interval_s=100000"] + list(extra):
+        out += ["--set", kv]
+    return out
+
+
+def spawn(cmd, log):
+    p = subprocess.Popen(cmd, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+    procs.append(p)
+    return p
+
+
+def stop(ps):
+    for p in ps:
+        if p.poll() is None:
+            p.terminate()
+    for p in ps:
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+def records(name, process):
+    path = os.path.join(root, name, f"{process}.metrics.jsonl")
+    out = []
+    for line in open(path):
+        try:
+            out.append(json.loads(line))
+        except json.JSONDecodeError:
+            pass
+    return out
+
+
+def learner_figures(name):
+    """Steady-state learner frames/s (between the first and the final record) and lag."""
+    rs = [r for r in records(name, "solver_learner") if "frames" in r]
+    first, last = rs[0], rs[-1]
+    dt = last["t"] - first["t"]
+    fps = (last["frames"] - first["frames"]) / dt if dt > 0 else 0.0
+    lags = [r["policy_lag"] for r in rs[1:] if r["policy_lag"]["max"] > 0 or r["policy_lag"]["mean"] > 0]
+    lag = {"mean": sum(l["mean"] for l in lags) / len(lags) if lags else 0.0,
+           "max": max((l["max"] for l in lags), default=0.0)}
+    return fps, lag
+
+
+# --- 1. learner alone on synthetic trajectories ------------------------------------------------
+def cfg_value(key, default=None):
+    section, k = key.split(".")
+    insec = False
+    for line in open(args.config):
+        if line and not line[0].isspace() and ":" in line:
+            insec = line.startswith(section + ":")
+        elif insec and line.strip().startswith(k + ":"):
+            return line.split(":", 1)[1].split("#")[0].strip()
+    return default
+
+
+T = int(cfg_value("actor.unroll_length", 20))
+B = int(cfg_value("learner.batch_size", 16))
+results = {"bench": "system", "config": args.config, "unroll_length": T, "batch_size": B, "threads_per_process": 1}
+
+name = "learner_alone"
+learner = spawn([os.path.join(args.bin, "solver_learner"), "--config", args.config] +
+                sets(name, 91, [f"learner.max_updates={args.updates}"]), os.path.join(root, "learner_alone.log"))
+time.sleep(1.0)
+# Synthetic trajectories of the config's shapes (location2d: 4 actions, 2-D goals).
+height = width = args.obs
+lstm = int(cfg_value("solver.lstm", 256))
+feeders = []
+for i in range(2):
+    feeders.append(spawn([os.path.join(args.bin, "dds_probe"), "pub", "--config", args.config] + sets(name, 91) +
+                         ["--size-steps", str(T), "--height", str(height), "--width", str(width), "--channels", "3",
+                          "--actions", "4", "--goal-dim", "2", "--state-size", str(2 * lstm), "--seconds", "100000",
+                          "--actor-id", str(100 + i)], os.path.join(root, f"probe_{i}.log")))
+learner.wait(timeout=3600)
+stop(feeders)
+results["learner_alone_fps"], _ = learner_figures(name)
+
+# --- 2. actors alone with a fixed parameter set ------------------------------------------------
+best_actor_fps, actors_alone = 0.0, {}
+for n in (1, 2):
+    name = f"actors_alone_{n}"
+    ps = [spawn([os.path.join(args.bin, "actor"), "--config", args.config] +
+                sets(name, 92 + n, ["actor.wait_for_params=false", f"actor.max_frames={args.actor_frames}"]) +
+                ["--id", str(i)], os.path.join(root, f"{name}_{i}.log")) for i in range(n)]
+    for p in ps:
+        p.wait(timeout=3600)
+    total = 0.0
+    for i in range(n):
+        rs = [r for r in records(name, f"actor_{i}") if "frames" in r]
+        first, last = rs[0], rs[-1]
+        total += (last["frames"] - first["frames"]) / max(1e-9, last["t"] - first["t"])
+    actors_alone[str(n)] = round(total, 1)
+    best_actor_fps = max(best_actor_fps, total)
+results["actors_alone_fps"] = actors_alone
+
+# --- 3. the full system --------------------------------------------------------------------------
+full = {}
+for n in [int(c) for c in args.counts.split(",")]:
+    name = f"full_{n}"
+    learner = spawn([os.path.join(args.bin, "solver_learner"), "--config", args.config] +
+                    sets(name, 100 + n, [f"learner.max_updates={args.updates}"]), os.path.join(root, f"{name}.log"))
+    ps = [spawn([os.path.join(args.bin, "actor"), "--config", args.config] + sets(name, 100 + n) + ["--id", str(i)],
+                os.path.join(root, f"{name}_actor_{i}.log")) for i in range(n)]
+    learner.wait(timeout=3600)
+    stop(ps)
+    fps, lag = learner_figures(name)
+    full[str(n)] = {"fps": round(fps, 1), "policy_lag_mean": round(lag["mean"], 2), "policy_lag_max": lag["max"]}
+results["full_system"] = full
+best_n = max(full, key=lambda k: full[k]["fps"])
+bound = min(results["learner_alone_fps"], best_actor_fps)
+results["best_actor_count"] = int(best_n)
+results["ratio"] = round(full[best_n]["fps"] / bound, 3) if bound > 0 else None
+results["learner_alone_fps"] = round(results["learner_alone_fps"], 1)
+results["target"] = "ratio >= 0.9 at the best actor count"
+print(json.dumps(results))

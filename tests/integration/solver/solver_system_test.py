@@ -1,0 +1,197 @@
+#!/usr/bin/env python3
+"""Integration tests of the solver system: a real solver_learner and real actors over DDS on
+localhost, each test in its own experiment (partition), domain and run root.
+
+  solver_system_test.py BIN_DIR CONFIG CASE      CASE: learn | restart | resume
+"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+BIN, CONFIG, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
+DOMAIN = {"learn": 61, "restart": 62, "resume": 63}[CASE]
+ROOT = tempfile.mkdtemp(prefix=f"ssc_solver_{CASE}_")
+NAME = f"solver_it_{CASE}_{os.getpid()}"
+RUN = os.path.join(ROOT, NAME)
+procs = []
+
+
+def fail(msg):
+    print(f"FAIL [{CASE}]: {msg}", file=sys.stderr)
+    for p in procs:
+        if p.poll() is None:
+            p.kill()
+    for f in sorted(os.listdir(RUN)) if os.path.isdir(RUN) else []:
+        if f.endswith(".log"):
+            print(f"--- {f} (tail)", file=sys.stderr)
+            with open(os.path.join(RUN, f)) as fh:
+                print("".join(fh.readlines()[-15:]), file=sys.stderr)
+    sys.exit(1)
+
+
+def common_sets(extra=()):
+    s = [f"experiment.name={NAME}", f"experiment.run_root={ROOT}", f"transport.domain_id={DOMAIN}",
+         "metrics.report_interval_s=1", "transport.lease_s=2"] + list(extra)
+    out = []
+    for kv in s:
+        out += ["--set", kv]
+    return out
+
+
+def start(exe, args, extra=()):
+    log = open(os.path.join(ROOT, f"{exe}_{len(procs)}.stderr"), "w")
+    p = subprocess.Popen([os.path.join(BIN, exe), "--config", CONFIG] + common_sets(extra) + args,
+                         stdout=log, stderr=subprocess.STDOUT)
+    procs.append(p)
+    return p
+
+
+def records(process="solver_learner"):
+    path = os.path.join(RUN, f"{process}.metrics.jsonl")
+    out = []
+    if os.path.exists(path):
+        with open(path) as fh:
+            for line in fh:
+                try:
+                    out.append(json.loads(line))
+                except json.JSONDecodeError:
+                    pass  # a line being written
+    return out
+
+
+def latest_updates():
+    r = records()
+    return max((x.get("updates", 0) for x in r), default=0)
+
+
+def wait_until(pred, timeout, what):
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if pred():
+            return
+        for p in procs:
+            if p.poll() not in (None, 0):
+                fail(f"{p.args[0]} exited with {p.returncode} while waiting for {what}")
+        time.sleep(0.5)
+    fail(f"timed out after {timeout} s waiting for {what}")
+
+
+def read_log(process):
+    path = os.path.join(RUN, f"{process}.log")
+    return open(path).read() if os.path.exists(path) else ""
+
+
+def stop_all_and_time(sig=signal.SIGTERM, limit=5.0):
+    live = [p for p in procs if p.poll() is None]
+    for p in live:
+        p.send_signal(sig)
+    t0 = time.time()
+    for p in live:
+        try:
+            p.wait(timeout=max(0.1, limit - (time.time() - t0)))
+        except subprocess.TimeoutExpired:
+            fail(f"{p.args[0]} still running {limit} s after SIGTERM")
+    return time.time() - t0
+
+
+def case_learn():
+    # Eval success >= 0.9 within a fixed number of learner updates (a count, not a time).
+    updates = 400
+    start("solver_learner", [], [f"learner.max_updates={updates}"])
+    start("actor", ["--id", "0"])
+    start("actor", ["--id", "1"])
+    wait_until(lambda: procs[0].poll() is not None, 240, f"{updates} learner updates")
+    if procs[0].returncode != 0:
+        fail(f"solver_learner exited with {procs[0].returncode}")
+    stop_all_and_time()
+    best = None
+    for r in records():
+        ev = r.get("episode", {}).get("eval", {})
+        if r.get("updates", 0) <= updates and ev.get("episodes", 0) >= 50:
+            best = max(best or 0.0, ev["success"])
+    if best is None:
+        fail("no metrics record with >= 50 eval episodes")
+    print(f"best eval success within {updates} updates: {best:.3f}")
+    if best < 0.9:
+        fail(f"eval success {best:.3f} < 0.9 within {updates} updates")
+
+
+def case_restart():
+    # SIGKILL one actor mid-run, start it again: training continues and the new actor (a new
+    # run id) receives the current parameters.
+    start("solver_learner", [], ["learner.max_updates=0"])
+    start("actor", ["--id", "0"])
+    victim = start("actor", ["--id", "1"])
+    wait_until(lambda: latest_updates() >= 60, 120, "60 updates")
+    victim.send_signal(signal.SIGKILL)
+    victim.wait()
+    procs.remove(victim)
+    at_kill = latest_updates()
+    wait_until(lambda: latest_updates() >= at_kill + 20, 60, "updates to continue with one actor")
+    old_log = read_log("actor_1")
+    start("actor", ["--id", "1"])
+    at_restart = latest_updates()
+
+    def new_actor_got_params():
+        new = read_log("actor_1")[len(old_log):]
+        for line in new.splitlines():
+            if "received solver parameters version" in line:
+                return int(line.split("version")[1].split()[0]) > 0
+        return False
+
+    wait_until(new_actor_got_params, 60, "the restarted actor to receive parameters")
+    new = read_log("actor_1")[len(old_log):]
+    line = [l for l in new.splitlines() if "received solver parameters version" in l][0]
+    version = int(line.split("version")[1].split()[0])
+    if version < at_kill:
+        fail(f"restarted actor got version {version}, older than the version at the kill ({at_kill})")
+    wait_until(lambda: latest_updates() >= at_restart + 40, 60, "training to continue after the restart")
+    print(f"killed at update {at_kill}; restarted actor received version {version}; "
+          f"now at update {latest_updates()}")
+    stop_all_and_time()
+
+
+def case_resume():
+    # SIGTERM stops every process within 5 s; the learner leaves a checkpoint that --resume
+    # loads with the version continuing.
+    start("solver_learner", [], ["learner.max_updates=0", "learner.checkpoint_interval_s=1000"])
+    start("actor", ["--id", "0"])
+    start("actor", ["--id", "1"])
+    wait_until(lambda: latest_updates() >= 40, 120, "40 updates")
+    took = stop_all_and_time(signal.SIGTERM, 5.0)
+    for p in procs:
+        if p.returncode != 0:
+            fail(f"{p.args[0]} exited with {p.returncode} after SIGTERM")
+    log = read_log("solver_learner")
+    stops = [l for l in log.splitlines() if "checkpoint at update" in l and "(shutdown" in l]
+    if not stops:
+        fail("no shutdown checkpoint in the learner log")
+    saved = int(stops[-1].split("checkpoint at update")[1].split()[0])
+    procs.clear()
+    target = saved + 20
+    start("solver_learner", ["--resume"], [f"learner.max_updates={target}"])
+    start("actor", ["--id", "0"])
+    wait_until(lambda: procs[0].poll() is not None, 120, f"the resumed learner to reach update {target}")
+    if procs[0].returncode != 0:
+        fail(f"resumed solver_learner exited with {procs[0].returncode}")
+    log = read_log("solver_learner")
+    if f"resumed from checkpoint: update {saved}," not in log:
+        fail(f"resumed learner did not load update {saved}")
+    actor_log = read_log("actor_0").split("acting with")[0]
+    got = [int(l.split("version")[1].split()[0]) for l in read_log("actor_0").splitlines()
+           if "received solver parameters version" in l]
+    if not got or got[-1] < saved:
+        fail(f"actor after resume received versions {got}, expected >= {saved}")
+    final = [r for r in records() if r.get("final")]
+    if not final or final[-1]["updates"] != target or final[-1]["version"] != target:
+        fail(f"final record {final[-1] if final else None}, expected updates = version = {target}")
+    stop_all_and_time()
+    print(f"SIGTERM stop took {took:.2f} s; checkpoint at {saved}; resumed to {target}")
+
+
+{"learn": case_learn, "restart": case_restart, "resume": case_resume}[CASE]()
+print(f"PASS [{CASE}]")
