@@ -1,5 +1,7 @@
 #include "common/models/solver_net.h"
 
+#include "common/models/extra_ops.h"
+
 #include <algorithm>
 #include <cstring>
 
@@ -86,47 +88,17 @@ Tensor SolverNet::Features(Graph& g, Tensor image, Tensor goals) const {
 SolverNet::UnrollOutputs SolverNet::Core(Graph& g, int t1, int batch, Tensor features,
                                          std::span<const uint8_t> episode_start, Tensor h, Tensor c) const {
   // The LSTM weight is [x rows; h rows] x 4H (gates i, f, g, o), as nn::LstmCell's. The
-  // input projection of all T1*B rows is one large GEMM up front; each step then only adds
-  // h W_h (the recurrence), which keeps the per-step GEMMs small.
+  // input projection of all T1*B rows is one large GEMM up front; the recurrence runs as one
+  // fused op (extra_ops.h) whose backward also batches the recurrent weight gradient.
   const int in = feature_size(), hidden = config_.lstm;
   const Tensor w = g.Param(*store_, lstm_w_);
-  const Tensor w_x = nn::Slice(w, 0, 0, in);
-  const Tensor w_h = nn::Slice(w, 0, in, hidden);
-  const Tensor gates_x = nn::Linear(features, w_x, g.Param(*store_, lstm_b_));  // [T1*B, 4H]
-  // Step() calls this with t1 == 1 and no flags: that path must not allocate (vectors stay
-  // empty; graph memory comes from the reused arena).
-  std::vector<Tensor> outputs;
-  std::vector<float> keep;
-  if (t1 > 1) outputs.reserve(static_cast<size_t>(t1));
-  if (!episode_start.empty()) keep.resize(static_cast<size_t>(batch));
-  for (int t = 0; t < t1; ++t) {
-    if (!episode_start.empty()) {
-      bool any = false;
-      for (int i = 0; i < batch; ++i) {
-        const bool start = episode_start[static_cast<size_t>(t * batch + i)] != 0;
-        keep[static_cast<size_t>(i)] = start ? 0.f : 1.f;
-        any = any || start;
-      }
-      if (any) {
-        const Tensor mask = g.Constant({batch, 1}, keep);
-        h = h * mask;
-        c = c * mask;
-      }
-    }
-    const Tensor gates = nn::Slice(gates_x, 0, int64_t{t} * batch, batch) + nn::MatMul(h, w_h);
-    const Tensor in_gate = nn::Sigmoid(nn::Slice(gates, -1, 0, hidden));
-    const Tensor forget = nn::Sigmoid(nn::Slice(gates, -1, hidden, hidden));
-    const Tensor cell = nn::Tanh(nn::Slice(gates, -1, 2 * hidden, hidden));
-    const Tensor out_gate = nn::Sigmoid(nn::Slice(gates, -1, 3 * hidden, hidden));
-    c = forget * c + in_gate * cell;
-    h = out_gate * nn::Tanh(c);
-    if (t1 > 1) outputs.push_back(h);
-  }
-  const Tensor core = t1 == 1 ? h : nn::Concat(outputs, 0);  // [T1*B, lstm]
+  const Tensor gates_x = nn::Linear(features, nn::Slice(w, 0, 0, in), g.Param(*store_, lstm_b_));  // [T1*B, 4H]
+  const LstmSequenceOutputs seq = LstmSequence(gates_x, nn::Slice(w, 0, in, hidden), h, c, t1, episode_start);
+  const Tensor core = seq.h;  // [T1*B, lstm]
   UnrollOutputs out;
   out.logits = nn::Reshape(policy_.Forward(g, core), {t1, batch, config_.num_actions});
   out.values = nn::Reshape(value_.Forward(g, core), {t1, batch});
-  out.final_state = nn::Concat({h, c}, -1);
+  out.final_state = nn::Concat({seq.h_last, seq.c_last}, -1);
   return out;
 }
 

@@ -1,5 +1,5 @@
 ssc_unit_test(models_test
-  SOURCES real_nvp_test.cc setter_models_test.cc
+  SOURCES extra_ops_test.cc real_nvp_test.cc setter_models_test.cc
   LIBS ssc::models)
 # Its own binary: it interposes malloc to count allocations.
 ssc_unit_test(models_solver_test
