@@ -218,6 +218,15 @@ int Main(int argc, char** argv) {
       const double infer_sec = BestSeconds([&] { net.Step(B, iobs, igoal, istate, istart, logits, value, istate); },
                                            20, args.min_seconds / 2);
       out.Add("infer_" + key + "_fps", B / infer_sec);
+      nn::Graph ig;
+      const double infer_cnn_sec = BestSeconds(
+          [&] {
+            ig.Reset();
+            nn::NoGradGuard no_grad(ig);
+            net.torso().Forward(ig, ImageInput(ig, iobs, B, sp.h, sp.w, sp.c));
+          },
+          20, args.min_seconds / 4);
+      out.Add("infer_" + key + "_ms", JsonObject().Add("step", 1e3 * infer_sec).Add("cnn_forward", 1e3 * infer_cnn_sec));
       out.Add("infer_" + key + "_gflops", net.ForwardFlopsPerFrame() * B / infer_sec / 1e9);
     }
   }
