@@ -83,6 +83,12 @@ class Reader {
   size_t pos_ = 0;
 };
 
+std::string Hex(uint64_t v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "0x%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
 Status Errno(const std::string& what, const std::filesystem::path& p) {
   return Unavailable(what + " " + p.string() + ": " + std::strerror(errno));
 }
@@ -105,8 +111,8 @@ Checkpoint MakeCheckpoint(const ParamStore& store, const Optimizer* optimizer) {
 Status RestoreCheckpoint(const Checkpoint& ckpt, ParamStore& store, Optimizer* optimizer) {
   if (ckpt.layout_hash != store.layout_hash()) {
     Status detail = store.CheckLayout(ckpt.layout);
-    return InvalidArgument("checkpoint layout hash " + std::to_string(ckpt.layout_hash) + " != model's " +
-                           std::to_string(store.layout_hash()) +
+    return InvalidArgument("checkpoint parameter layout mismatch: expected hash " + Hex(store.layout_hash()) +
+                           ", got " + Hex(ckpt.layout_hash) +
                            (detail.ok() ? std::string() : " (" + detail.message() + ")"));
   }
   if (optimizer) {

@@ -58,6 +58,20 @@ void* Arena::Alloc(int64_t bytes) {
   return slots_.back().ptr.get();
 }
 
+float* Arena::Scratch(int slot, int64_t floats) {
+  SSC_CHECK(slot >= 0 && slot < kScratchSlots);
+  Slot& s = scratch_[slot];
+  const int64_t need = std::max<int64_t>(64, (floats * 4 + 63) / 64 * 64);
+  if (s.capacity < need) {
+    allocated_bytes_ -= s.capacity;
+    s.ptr.reset(std::aligned_alloc(64, static_cast<size_t>(need)));
+    SSC_CHECK_MSG(s.ptr != nullptr, "out of memory");
+    s.capacity = need;
+    allocated_bytes_ += need;
+  }
+  return static_cast<float*>(s.ptr.get());
+}
+
 void Graph::Reset() {
   nodes_.clear();
   arena_.Reset();

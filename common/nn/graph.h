@@ -31,6 +31,11 @@ class Arena {
   void* Alloc(int64_t bytes);
   // Rewinds: the next requests reuse the buffers of this round in order.
   void Reset() { cursor_ = 0; }
+  // Short-lived scratch shared by all ops: buffer `slot` (0..kScratchSlots-1), at least
+  // `floats` long, valid until the next Scratch call with the same slot. Grows to the largest
+  // request and stays (so it is stable after the first step too).
+  static constexpr int kScratchSlots = 4;
+  float* Scratch(int slot, int64_t floats);
   // Total bytes currently held (the figure that must stop growing).
   int64_t allocated_bytes() const { return allocated_bytes_; }
   int64_t num_buffers() const { return static_cast<int64_t>(slots_.size()); }
@@ -44,6 +49,7 @@ class Arena {
     int64_t capacity = 0;
   };
   std::vector<Slot> slots_;
+  Slot scratch_[kScratchSlots];
   size_t cursor_ = 0;
   int64_t allocated_bytes_ = 0;
 };

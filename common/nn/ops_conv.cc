@@ -284,7 +284,7 @@ void WGrad(Graph& g, const ConvGeom& gm, const float* pad, const float* dy, floa
   const int64_t size = gm.k() * gm.cout;
   const bool split = static_cast<double>(gm.pixels()) * static_cast<double>(size) >= kMinParallelMacs;
   const int parts = internal::Parts(gm.n, split);
-  float* scratch = parts > 1 ? g.arena().AllocFloats((parts - 1) * size) : nullptr;
+  float* scratch = parts > 1 ? g.arena().Scratch(3, (parts - 1) * size) : nullptr;
   if (scratch) std::memset(scratch, 0, static_cast<size_t>((parts - 1) * size) * sizeof(float));
   internal::ParallelFor(gm.n, split, [&](int part, int64_t n0, int64_t n1) {
     WGradRange(gm, n0, n1, pad, dy, part == 0 ? dw : scratch + (part - 1) * size);
@@ -293,16 +293,20 @@ void WGrad(Graph& g, const ConvGeom& gm, const float* pad, const float* dy, floa
     for (int64_t i = 0; i < size; ++i) dw[i] += scratch[(p - 1) * size + i];
 }
 
-// Backward of the direct path. aux: the padded input.
+// Backward of the direct path.
 void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
   const int64_t wp = gm.w + 2, hp = gm.h + 2, co = gm.cout, c = gm.c;
-  if (w.requires_grad) WGrad(g, gm, n.aux, n.grad, w.grad);
+  if (w.requires_grad) {
+    float* pad = g.arena().Scratch(0, gm.n * hp * wp * c);
+    PadInput(gm, x.value, pad);
+    WGrad(g, gm, pad, n.grad, w.grad);
+  }
   if (!x.requires_grad) return;
-  float* gpad = g.arena().AllocFloats(gm.n * hp * wp * co);  // dY with a zero border
+  float* gpad = g.arena().Scratch(1, gm.n * hp * wp * co);  // dY with a zero border
   PadInput({gm.n, gm.h, gm.w, co, 0}, n.grad, gpad);
   if (UseDirect(c)) {
     // dX = conv of the padded dY with wf[(ky,kx), o, c] = w[(2-ky, 2-kx), c, o].
-    float* wf = g.arena().AllocFloats(9 * co * c);
+    float* wf = g.arena().Scratch(2, 9 * co * c);
     for (int tap = 0; tap < 9; ++tap)
       for (int64_t o = 0; o < co; ++o)
         for (int64_t ci = 0; ci < c; ++ci) wf[(tap * co + o) * c + ci] = w.value[((8 - tap) * c + ci) * co + o];
@@ -323,7 +327,7 @@ void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
 bool UseDirect(int64_t) { return false; }
 #endif
 
-// inputs: x, w, b. iparam[0]: 1 for the direct path (aux: padded input), else im2col
+// inputs: x, w, b. iparam[0]: 1 for the direct path, else im2col
 // (aux: column scratch [kChunkPixels, 9C]).
 void Conv2dBw(Graph& g, Node& n) {
   Node& x = g.node(n.inputs[0]);
@@ -393,10 +397,9 @@ Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b) {
   const int64_t k = gm.k(), pixels = gm.pixels();
 #if SSC_NN_DIRECT_CONV
   if (UseDirect(gm.cout)) {
-    float* pad = g.arena().AllocFloats(gm.n * (gm.h + 2) * (gm.w + 2) * gm.c);
-    Node& node = g.node(y);
-    node.aux = pad;
-    node.iparam[0] = 1;
+    // The padded input is scratch: the backward pads again rather than keep a copy per conv.
+    float* pad = g.arena().Scratch(0, gm.n * (gm.h + 2) * (gm.w + 2) * gm.c);
+    g.node(y).iparam[0] = 1;
     PadInput(gm, x.data(), pad);
     DirectConv(gm, pad, w.data(), b.data(), y.data());
     return y;

@@ -123,7 +123,7 @@ std::string ConvLayer(const char* name, int64_t n, int64_t h, int64_t w, int64_t
   return buf;
 }
 
-std::string TorsoFigures(const char* name, int64_t h, int64_t w) {
+std::string TorsoFigures(const std::string& name, int64_t h, int64_t w) {
   ParamStore s;
   Torso torso(s, 3);
   s.Initialize(3);
@@ -152,9 +152,9 @@ std::string TorsoFigures(const char* name, int64_t h, int64_t w) {
   char buf[320];
   std::snprintf(buf, sizeof(buf),
                 "\"torso_%s\":{\"infer_b16_fps\":%.0f,\"infer_gflops\":%.1f,\"train_t20b16_fps\":%.0f,"
-                "\"train_gflops\":%.1f,\"train_step_page_faults\":%ld}",
-                name, infer_batch / infer, infer_batch * flops / infer * 1e-9, train_batch / train,
-                3 * train_batch * flops / train * 1e-9, faults);
+                "\"train_gflops\":%.1f,\"train_step_page_faults\":%ld,\"train_arena_mb\":%.0f}",
+                name.c_str(), infer_batch / infer, infer_batch * flops / infer * 1e-9, train_batch / train,
+                3 * train_batch * flops / train * 1e-9, faults, static_cast<double>(g.arena().allocated_bytes()) / (1 << 20));
   return buf;
 }
 
@@ -166,7 +166,8 @@ int main(int argc, char** argv) {
   using namespace ssc::nn;
   SetNumThreads(1);
   const std::string only = argc > 1 ? argv[1] : "";
-  std::string out = "{\"bench\":\"nn_conv\",\"threads\":1";
+  // Layers run on one thread; the torso on one and on two.
+  std::string out = "{\"bench\":\"nn_conv\",\"layer_threads\":1";
   if (only != "torso") {
   out += "," + ConvLayer("conv_72x96_3to16_b16", 16, 72, 96, 3, 16);
   out += "," + ConvLayer("conv_36x48_16to16_b16", 16, 36, 48, 16, 16);
@@ -175,8 +176,13 @@ int main(int argc, char** argv) {
   out += "," + ConvLayer("conv_9x12_32to32_b16", 16, 9, 12, 32, 32);
   }
   if (only != "layers") {
-  out += "," + TorsoFigures("72x96", 72, 96);
-  out += "," + TorsoFigures("22x22", 22, 22);
+  for (int threads : {1, 2}) {
+    SetNumThreads(threads);
+    const std::string suffix = threads == 1 ? "" : "_2threads";
+    out += "," + TorsoFigures("72x96" + suffix, 72, 96);
+    out += "," + TorsoFigures("22x22" + suffix, 22, 22);
+  }
+  SetNumThreads(1);
   }
   out += "}";
   std::puts(out.c_str());
