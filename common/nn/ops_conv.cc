@@ -170,16 +170,23 @@ void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const 
   constexpr int64_t kCo = 16 * V;
   const int64_t wp = gm.w + 2, row_stride = wp * gm.c;
   const bool split = static_cast<double>(gm.pixels()) * static_cast<double>(gm.k() * kCo) >= kMinParallelMacs;
+  // Tiles of equal width where one divides the row (48 = 4 x 12 beats 3 x 14 + 6).
+  int64_t tile = kP;
+  for (int64_t p = kP; p >= (kP * 2) / 3; --p)
+    if (gm.w % p == 0) {
+      tile = p;
+      break;
+    }
   internal::ParallelFor(gm.n, split, [&](int, int64_t n0, int64_t n1) {
     for (int64_t n = n0; n < n1; ++n)
       for (int64_t y = 0; y < gm.h; ++y) {
         const float* in_row = pad + (n * (gm.h + 2) + y) * row_stride;
         float* out_row = out + (n * gm.h + y) * gm.w * kCo;
-        int64_t x = 0;
-        for (; x + kP <= gm.w; x += kP) Tile<V, kP>(in_row + x * gm.c, row_stride, gm.c, w, bias, accumulate, out_row + x * kCo);
-        if (x < gm.w)
-          TileRemainder<V>(static_cast<int>(gm.w - x), std::make_index_sequence<kP - 1>{}, in_row + x * gm.c,
-                           row_stride, gm.c, w, bias, accumulate, out_row + x * kCo);
+        for (int64_t x = 0; x < gm.w; x += tile) {
+          const int p = static_cast<int>(std::min<int64_t>(tile, gm.w - x));
+          TileRemainder<V>(p, std::make_index_sequence<kP>{}, in_row + x * gm.c, row_stride, gm.c, w, bias,
+                           accumulate, out_row + x * kCo);
+        }
       }
   });
 }
