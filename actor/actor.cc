@@ -302,7 +302,9 @@ void Actor::Report(bool final) {
   const double now = MonotonicSeconds();
   const double fps = fps_meter_.Take(frames_, now);
   JsonObject m;
-  m.Add("frames", frames_)
+  // Seconds since start at full precision ("t", unix seconds, is printed with 6 digits).
+  m.Add("elapsed_s", now - start_s_)
+      .Add("frames", frames_)
       .Add("fps", fps)
       .Add("episodes", episodes_)
       .Add("policy_version", policy_version_)

@@ -204,7 +204,9 @@ void Learner::Report(bool final) {
   const rl::EpisodeTally tally = episodes_->TakeTally();
   const double elapsed = std::max(1e-9, now - start_s_);
   JsonObject m;
-  m.Add("updates", trainer_->updates())
+  // Seconds since start at full precision ("t", unix seconds, is printed with 6 digits).
+  m.Add("elapsed_s", now - start_s_)
+      .Add("updates", trainer_->updates())
       .Add("version", published_version_)
       .Add("frames", trainer_->frames())
       .Add("updates_per_s", ups)

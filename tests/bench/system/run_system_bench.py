@@ -73,7 +73,7 @@ def learner_figures(name):
     """Steady-state learner frames/s (between the first and the final record) and lag."""
     rs = [r for r in records(name, "solver_learner") if "frames" in r]
     first, last = rs[0], rs[-1]
-    dt = last["t"] - first["t"]
+    dt = last["elapsed_s"] - first["elapsed_s"]
     fps = (last["frames"] - first["frames"]) / dt if dt > 0 else 0.0
     lags = [r["policy_lag"] for r in rs[1:] if r["policy_lag"]["max"] > 0 or r["policy_lag"]["mean"] > 0]
     lag = {"mean": sum(l["mean"] for l in lags) / len(lags) if lags else 0.0,
@@ -127,7 +127,7 @@ for n in (1, 2):
     for i in range(n):
         rs = [r for r in records(name, f"actor_{i}") if "frames" in r]
         first, last = rs[0], rs[-1]
-        total += (last["frames"] - first["frames"]) / max(1e-9, last["t"] - first["t"])
+        total += (last["frames"] - first["frames"]) / max(1e-9, last["elapsed_s"] - first["elapsed_s"])
     actors_alone[str(n)] = round(total, 1)
     best_actor_fps = max(best_actor_fps, total)
 results["actors_alone_fps"] = actors_alone

@@ -1,0 +1,75 @@
+// Actor building blocks: the unroll buffer's carry-over between unrolls and the goal sources.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "actor/goal_source.h"
+#include "actor/unroll.h"
+#include "env/env.h"
+
+namespace ssc::actor {
+namespace {
+
+TEST(UnrollBufferTest, LastObservationStartsTheNextUnroll) {
+  UnrollBuffer u({/*unroll_length=*/2, /*obs_size=*/3, /*num_actions=*/2, /*goal_dim=*/1, /*state_size=*/2});
+  const float logits[2] = {0.1f, 0.2f};
+  for (int t = 0; t <= 2; ++t) {
+    for (auto& b : u.ObsSlot(t)) b = static_cast<uint8_t>(10 * t);
+    u.GoalSlot(t)[0] = static_cast<float>(t);
+    u.SetEpisodeStart(t, t == 2);
+    if (t < 2) u.RecordStep(t, t == 1 ? 1.f : 0.f, t == 1 ? 0.f : 1.f, logits);
+  }
+  ASSERT_TRUE(u.full());
+  EXPECT_EQ(u.discounts()[1], 0.f);
+  EXPECT_EQ(u.rewards()[1], 1.f);
+  const float state[2] = {0.5f, -0.5f};
+  u.StartNext(state);
+  EXPECT_EQ(u.steps(), 0);
+  EXPECT_EQ(u.observations()[0], 20);  // observation T is observation 0 of the next unroll
+  EXPECT_EQ(u.goals()[0], 2.f);
+  EXPECT_EQ(u.episode_start()[0], 1);
+  EXPECT_EQ(u.initial_state_view()[1], -0.5f);
+}
+
+TEST(GoalSourceTest, RandomStaysInBoundsAndOracleIsValid) {
+  auto env = env::MakeEnv("location2d", {});
+  ASSERT_TRUE(env.ok()) << env.status().message();
+  env::Env& e = **env;
+  e.Reset(3);
+  std::vector<uint8_t> first(static_cast<size_t>(e.spec().obs_size()));
+  std::vector<float> cond(env::kConditioningSize), goal(2);
+  e.FirstObservation(first);
+  e.ConditioningObservation(cond);
+  const EpisodeContext ctx{e, 0.5f, first, cond};
+  Rng rng(1);
+  auto random = MakeGoalSource("random", e);
+  ASSERT_TRUE(random.ok());
+  auto oracle = MakeGoalSource("oracle", e);
+  ASSERT_TRUE(oracle.ok());
+  EXPECT_EQ((*oracle)->kind(), GoalSourceKind::kOracle);
+  int outside_room = 0;
+  for (int i = 0; i < 500; ++i) {
+    (*random)->Sample(ctx, rng, goal);
+    for (int d = 0; d < 2; ++d) {
+      EXPECT_GE(goal[d], e.spec().goal.low[d]);
+      EXPECT_LE(goal[d], e.spec().goal.high[d]);
+    }
+    (*oracle)->Sample(ctx, rng, goal);
+    // Oracle goals are cells of the L-shaped room (10x10 minus its upper-right quadrant).
+    const int x = static_cast<int>(goal[0]), y = static_cast<int>(goal[1]);
+    if (!(x < 10 && y < 10 && !(x >= 5 && y >= 5))) ++outside_room;
+  }
+  EXPECT_EQ(outside_room, 0);
+}
+
+TEST(GoalSourceTest, UnknownNameIsAnErrorListingKnownOnes) {
+  auto env = env::MakeEnv("trivial", {});
+  ASSERT_TRUE(env.ok());
+  (*env)->Reset(1);
+  auto s = MakeGoalSource("setterx", **env);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.status().message().find("random, oracle"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ssc::actor
