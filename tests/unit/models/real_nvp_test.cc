@@ -251,3 +251,53 @@ TEST(ExtraOpsTest, TanGradient) {
 
 }  // namespace
 }  // namespace ssc::models
+
+namespace ssc::models {
+namespace {
+
+// Maximum likelihood through Invert (the validity loss) moves the flow onto the data: the
+// negative log-likelihood falls and goals generated at a fixed f land near the data.
+TEST(RealNvpTest, FitsAGoalClusterByMaximumLikelihood) {
+  RealNvpConfig c;
+  c.goal_dim = 2;
+  c.low = {0.f, 0.f};
+  c.high = {1.f, 1.f};
+  c.hidden = 16;
+  nn::ParamStore store;
+  RealNvp flow(c, store);
+  store.Initialize(3);
+  nn::Adam adam(store, {/*learning_rate=*/3e-3f});
+  Rng rng(4);
+  const int n = 128;
+  std::vector<float> data(2 * n), f(n);
+  for (int i = 0; i < n; ++i) {
+    data[static_cast<size_t>(2 * i)] = static_cast<float>(0.75 + 0.04 * rng.Normal());
+    data[static_cast<size_t>(2 * i + 1)] = static_cast<float>(0.25 + 0.04 * rng.Normal());
+    f[static_cast<size_t>(i)] = static_cast<float>(rng.Uniform(0.05, 0.95));
+  }
+  nn::Graph g;
+  double first = 0, last = 0;
+  for (int step = 0; step < 300; ++step) {
+    g.Reset();
+    const auto inv = flow.Invert(g, g.Constant({n, 2}, data), g.Constant({n, 1}, f));
+    const nn::Tensor nll = -nn::Mean(inv.log_prob);
+    (step == 0 ? first : last) = nll.item();
+    store.ZeroGrad();
+    g.Backward(nll);
+    adam.Step(store);
+  }
+  EXPECT_LT(last, first - 2.0) << "NLL " << first << " -> " << last;
+  g.Reset();
+  nn::NoGradGuard no_grad(g);
+  const auto gen = flow.Generate(g, g.Constant({n, 2}, Normals(2 * n, rng)), g.Full({n, 1}, 0.5f));
+  double mx = 0, my = 0;
+  for (int i = 0; i < n; ++i) {
+    mx += gen.value.data()[2 * i] / n;
+    my += gen.value.data()[2 * i + 1] / n;
+  }
+  EXPECT_NEAR(mx, 0.75, 0.05);
+  EXPECT_NEAR(my, 0.25, 0.05);
+}
+
+}  // namespace
+}  // namespace ssc::models
