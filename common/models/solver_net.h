@@ -63,7 +63,10 @@ class SolverNet {
   //    value       [B]
   //    state_out   [B, 2*lstm]  may be the same buffer as state_in (updated in place)
   // Writes only into the caller's buffers. Uses the net's own graph, whose memory is reused:
-  // after the first call with a given B nothing is allocated. Not thread-safe (one SolverNet
+  // after the first call with a given B this code allocates nothing. Known exception: Eigen's
+  // GEMM allocates its packing buffers on the heap when they exceed its stack limit (128 KB):
+  // at paper sizes 3 small mallocs per call (torso linear, LSTM input and recurrent
+  // products), and nn's 2-thread conv split creates threads per call. Not thread-safe (one SolverNet
   // per thread); the parameters are read from the store at each call, so a newly loaded
   // snapshot takes effect at the next step.
   void Step(int batch, std::span<const uint8_t> obs, std::span<const float> goal, std::span<const float> state_in,

@@ -174,6 +174,9 @@ TEST(SolverNetTest, EpisodeStartZeroesTheState) {
   for (size_t i = 0; i < a; ++i) EXPECT_NEAR(u.logits.data()[i], from_zero[i], 1e-6);
 }
 
+// The tiny net keeps every Eigen product under Eigen's stack-allocation limit, so this checks
+// the models' own path (graph, arena, state copies); at paper sizes Eigen's GEMM packing
+// buffers still come from the heap (see SolverNet::Step).
 TEST(SolverNetTest, StepDoesNotAllocateAfterWarmUp) {
   const SolverNetConfig c = TinyConfig();
   nn::ParamStore store;
