@@ -23,7 +23,7 @@ ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
 ap.add_argument("--config", default="deploy/experiments/location_oracle.yaml")
 ap.add_argument("--seeds", default="1,2")
 ap.add_argument("--frames", type=int, default=1_000_000)
-ap.add_argument("--every", type=int, default=250)
+ap.add_argument("--every", type=int, default=400)
 ap.add_argument("--episodes", type=int, default=500)
 ap.add_argument("--actors", type=int, default=2)
 ap.add_argument("--set", action="append", default=[], help="extra config override key=value")
@@ -72,7 +72,7 @@ for seed in [int(s) for s in args.seeds.split(",")]:
     if not ckpts:
         sys.exit(f"run_learning_bench: seed {seed} left no checkpoints in {root}/{name}")
     ev = subprocess.run([os.path.join(args.bin, "solver_eval"), "--config", args.config, "--episodes",
-                         str(args.episodes)] + sum([["--set", kv] for kv in sets], []) + ckpts,
+                         str(args.episodes)] + sum([["--set", kv] for kv in sets + ["actor.num_envs=100"]], []) + ckpts,
                         check=True, capture_output=True, text=True)
     curve = [json.loads(l) for l in ev.stdout.splitlines() if l.startswith("{")]
     curve.sort(key=lambda r: r["frames"])

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -136,7 +137,12 @@ std::string TorsoFigures(const std::string& name, int64_t h, int64_t w) {
     g.Reset();
     NoGradGuard ng(g);
     torso.Forward(g, s, g.Constant({infer_batch, h, w, 3}, std::span<const float>(x).first(infer_batch * h * w * 3)));
-  });
+  }, std::getenv("SSC_BENCH_INFER_ONLY") != nullptr ? 5.0 : 1.0);
+  if (std::getenv("SSC_BENCH_INFER_ONLY") != nullptr) {  // profiling aid
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "\"torso_%s\":{\"infer_b16_fps\":%.0f}", name.c_str(), infer_batch / infer);
+    return buf;
+  }
   auto train_step = [&] {
     g.Reset();
     s.ZeroGrad();

@@ -105,7 +105,7 @@ time.sleep(1.0)
 height = width = args.obs
 lstm = int(cfg_value("solver.lstm", 256))
 feeders = []
-for i in range(2):
+for i in range(1):  # one feeder: more would take CPU from the learner they measure
     feeders.append(spawn([os.path.join(args.bin, "dds_probe"), "pub", "--config", args.config] + sets(name, 91) +
                          ["--size-steps", str(T), "--height", str(height), "--width", str(width), "--channels", "3",
                           "--actions", "4", "--goal-dim", "2", "--state-size", str(2 * lstm), "--seconds", "100000",
