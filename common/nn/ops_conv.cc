@@ -106,10 +106,13 @@ void PadInput(const ConvGeom& gm, const float* x, float* pad) {
 // A register tile: P output pixels x 16V channels. `in` is the tile's top-left input pixel
 // in the padded image, `row_stride` the padded row length in floats. The tile starts from the
 // bias if there is one, else from `out` (accumulate) or from zero.
-template <int V, int P>
-inline void Tile(const float* in, int64_t row_stride, int64_t c, const float* w, const float* bias, bool accumulate,
-                 float* out) {
+// kC > 0 fixes the input channel count at compile time, so that every pixel's input is a
+// constant offset from one pointer (otherwise P pointers compete for the registers).
+template <int V, int P, int kC>
+inline void Tile(const float* in, int64_t row_stride, int64_t c_runtime, const float* w, const float* bias,
+                 bool accumulate, float* out) {
   constexpr int kCo = 16 * V;
+  const int64_t c = kC > 0 ? kC : c_runtime;
   __m512 acc[P][V];
   if (bias != nullptr) {
 #pragma GCC unroll 4
@@ -155,15 +158,15 @@ inline void Tile(const float* in, int64_t row_stride, int64_t c, const float* w,
 template <int V>
 constexpr int kTilePixels = V == 1 ? 14 : (V == 2 ? 12 : (V == 3 ? 8 : 6));
 
-template <int V, size_t... Ps>
+template <int V, int kC, size_t... Ps>
 void TileRemainder(int p, std::index_sequence<Ps...>, const float* in, int64_t row_stride, int64_t c,
                    const float* w, const float* bias, bool accumulate, float* out) {
   (void)((p == static_cast<int>(Ps) + 1 &&
-          (Tile<V, static_cast<int>(Ps) + 1>(in, row_stride, c, w, bias, accumulate, out), true)) ||
+          (Tile<V, static_cast<int>(Ps) + 1, kC>(in, row_stride, c, w, bias, accumulate, out), true)) ||
          ...);
 }
 
-template <int V>
+template <int V, int kC>
 void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const float* bias, bool accumulate,
                     float* out) {
   constexpr int kP = kTilePixels<V>;
@@ -184,7 +187,7 @@ void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const 
         float* out_row = out + (n * gm.h + y) * gm.w * kCo;
         for (int64_t x = 0; x < gm.w; x += tile) {
           const int p = static_cast<int>(std::min<int64_t>(tile, gm.w - x));
-          TileRemainder<V>(p, std::make_index_sequence<kP>{}, in_row + x * gm.c, row_stride, gm.c, w, bias,
+          TileRemainder<V, kC>(p, std::make_index_sequence<kP>{}, in_row + x * gm.c, row_stride, gm.c, w, bias,
                            accumulate, out_row + x * kCo);
         }
       }
@@ -195,11 +198,19 @@ void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const 
 // out = conv, or out += conv when accumulating.
 void DirectConv(const ConvGeom& gm, const float* pad, const float* w, const float* bias, float* out,
                 bool accumulate = false) {
-  switch (gm.cout / 16) {
-    case 1: DirectConvImpl<1>(gm, pad, w, bias, accumulate, out); break;
-    case 2: DirectConvImpl<2>(gm, pad, w, bias, accumulate, out); break;
-    case 3: DirectConvImpl<3>(gm, pad, w, bias, accumulate, out); break;
-    case 4: DirectConvImpl<4>(gm, pad, w, bias, accumulate, out); break;
+  // The solver's channel counts (RGB, 16, 32) get compile-time kernels.
+  const int kc = gm.c == 3 || gm.c == 16 || gm.c == 32 ? static_cast<int>(gm.c) : 0;
+  switch (gm.cout / 16 * 100 + kc) {
+    case 103: DirectConvImpl<1, 3>(gm, pad, w, bias, accumulate, out); break;
+    case 116: DirectConvImpl<1, 16>(gm, pad, w, bias, accumulate, out); break;
+    case 132: DirectConvImpl<1, 32>(gm, pad, w, bias, accumulate, out); break;
+    case 203: DirectConvImpl<2, 3>(gm, pad, w, bias, accumulate, out); break;
+    case 216: DirectConvImpl<2, 16>(gm, pad, w, bias, accumulate, out); break;
+    case 232: DirectConvImpl<2, 32>(gm, pad, w, bias, accumulate, out); break;
+    case 100: DirectConvImpl<1, 0>(gm, pad, w, bias, accumulate, out); break;
+    case 200: DirectConvImpl<2, 0>(gm, pad, w, bias, accumulate, out); break;
+    case 300: case 303: case 316: case 332: DirectConvImpl<3, 0>(gm, pad, w, bias, accumulate, out); break;
+    case 400: case 403: case 416: case 432: DirectConvImpl<4, 0>(gm, pad, w, bias, accumulate, out); break;
     default: SSC_CHECK_MSG(false, "direct conv needs Cout in {16,32,48,64}");
   }
 }

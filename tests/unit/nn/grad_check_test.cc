@@ -193,6 +193,8 @@ std::vector<GradCase> Cases() {
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
   cs.push_back({"conv2d_direct_32", {S({2, 2, 15, 16}), S({144, 32}), S({32})}, {},
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  cs.push_back({"conv2d_direct_runtime_c", {S({1, 3, 5, 8}), S({72, 16}), S({16})}, {},
+                [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
   cs.push_back({"conv2d_direct_32to16", {S({1, 3, 2, 32}), S({288, 16}), S({16})}, {},
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
   // Distinct values 0.05 apart, step 1e-3: the arg-max never changes.
