@@ -34,7 +34,7 @@ class Arena {
   // Short-lived scratch shared by all ops: buffer `slot` (0..kScratchSlots-1), at least
   // `floats` long, valid until the next Scratch call with the same slot. Grows to the largest
   // request and stays (so it is stable after the first step too).
-  static constexpr int kScratchSlots = 4;
+  static constexpr int kScratchSlots = 5;
   float* Scratch(int slot, int64_t floats);
   // Total bytes currently held (the figure that must stop growing).
   int64_t allocated_bytes() const { return allocated_bytes_; }

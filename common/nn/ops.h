@@ -80,6 +80,9 @@ Tensor SigmoidCrossEntropyWithLogits(Tensor logits, Tensor labels);
 // 3x3, stride 1, zero padding 1, NHWC. x [N,H,W,C], w [9*C, Cout] with rows ordered
 // (ky, kx, c) (i.e. w viewed as [3,3,C,Cout]), b [Cout] -> [N,H,W,Cout].
 Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b);
+// Conv2d3x3(Relu(x), w, b) in one op: the ReLU is applied while the input is padded, so no
+// ReLU output or its gradient is stored (the residual blocks' [relu, conv] pairs).
+Tensor ReluConv2d3x3(Tensor x, Tensor w, Tensor b);
 // Max over 3x3 windows, stride 2, padding 1 (padding never wins), NHWC:
 // [N,H,W,C] -> [N,(H-1)/2+1,(W-1)/2+1,C]. Ties: the first element in (ky,kx) order wins.
 Tensor MaxPool3x3s2(Tensor x);

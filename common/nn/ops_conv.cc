@@ -86,8 +86,8 @@ void Col2ImAdd(const ConvGeom& gm, const float* dcols, int64_t p0, int64_t p1, f
 #if SSC_NN_DIRECT_CONV
 bool UseDirect(int64_t cout) { return cout % 16 == 0 && cout >= 16 && cout <= 64; }
 
-// x [N,H,W,C] -> pad [N,H+2,W+2,C] with a zero border.
-void PadInput(const ConvGeom& gm, const float* x, float* pad) {
+// x [N,H,W,C] -> pad [N,H+2,W+2,C] with a zero border (and max(x, 0) inside with relu).
+void PadInput(const ConvGeom& gm, const float* x, float* pad, bool relu = false) {
   const int64_t wp = gm.w + 2, c = gm.c;
   const size_t pixel = static_cast<size_t>(c) * sizeof(float);
   for (int64_t n = 0; n < gm.n; ++n)
@@ -98,7 +98,12 @@ void PadInput(const ConvGeom& gm, const float* x, float* pad) {
         continue;
       }
       std::memset(row, 0, pixel);
-      std::memcpy(row + c, x + (n * gm.h + yp - 1) * gm.w * c, gm.w * pixel);
+      const float* src = x + (n * gm.h + yp - 1) * gm.w * c;
+      if (relu) {
+        for (int64_t i = 0; i < gm.w * c; ++i) row[c + i] = std::max(src[i], 0.f);
+      } else {
+        std::memcpy(row + c, src, gm.w * pixel);
+      }
       std::memset(row + (gm.w + 1) * c, 0, pixel);
     }
 }
@@ -314,9 +319,10 @@ void WGrad(Graph& g, const ConvGeom& gm, const float* pad, const float* dy, floa
 // Backward of the direct path.
 void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
   const int64_t wp = gm.w + 2, hp = gm.h + 2, co = gm.cout, c = gm.c;
+  const bool relu = n.iparam[1] != 0;
   if (w.requires_grad) {
     float* pad = g.arena().Scratch(0, gm.n * hp * wp * c);
-    PadInput(gm, x.value, pad);
+    PadInput(gm, x.value, pad, relu);
     WGrad(g, gm, pad, n.grad, w.grad);
   }
   if (!x.requires_grad) return;
@@ -328,7 +334,21 @@ void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
     for (int tap = 0; tap < 9; ++tap)
       for (int64_t o = 0; o < co; ++o)
         for (int64_t ci = 0; ci < c; ++ci) wf[(tap * co + o) * c + ci] = w.value[((8 - tap) * c + ci) * co + o];
-    DirectConv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, x.grad, /*accumulate=*/!g.GradForAssign(x));
+    if (!relu) {
+      DirectConv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, x.grad, /*accumulate=*/!g.GradForAssign(x));
+      return;
+    }
+    // Through the fused ReLU: dX = [x > 0] * conv(dY).
+    const int64_t size = x.shape.size();
+    float* tmp = g.arena().Scratch(4, size);
+    DirectConv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, tmp, /*accumulate=*/false);
+    const float* xv = x.value;
+    float* dx = x.grad;
+    if (g.GradForAssign(x)) {
+      for (int64_t i = 0; i < size; ++i) dx[i] = xv[i] > 0.f ? tmp[i] : 0.f;
+    } else {
+      for (int64_t i = 0; i < size; ++i) dx[i] += xv[i] > 0.f ? tmp[i] : 0.f;
+    }
     return;
   }
   // Few input channels (e.g. RGB): dcols = dY w^T, scattered back.
@@ -399,7 +419,9 @@ void MaxPoolBw(Graph& g, Node& n) {
 
 }  // namespace
 
-Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b) {
+namespace {
+
+Tensor ConvImpl(Tensor x, Tensor w, Tensor b, bool relu_input) {
   SSC_CHECK_MSG(x.valid() && w.valid() && b.valid(), "conv2d input is an empty Tensor");
   Graph& g = *x.graph();
   SSC_CHECK_MSG(w.graph() == &g && b.graph() == &g, "conv2d inputs belong to different graphs");
@@ -410,6 +432,8 @@ Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b) {
   SSC_CHECK_MSG(b.size() == w.dim(1), "conv2d bias " + b.shape().ToString() + " for " + std::to_string(w.dim(1)) +
                                           " output channels");
   const ConvGeom gm = GeomOf(x.shape(), w.shape());
+  // The fused ReLU needs the direct kernels for the output and the input gradient.
+  if (relu_input && !(UseDirect(gm.cout) && UseDirect(gm.c))) return ConvImpl(Relu(x), w, b, false);
   Tensor y = g.NewNode(x.shape().WithDim(3, gm.cout), {x, w, b}, &Conv2dBw);
   g.node(y).assigns_grads = true;
   const int64_t k = gm.k(), pixels = gm.pixels();
@@ -418,7 +442,8 @@ Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b) {
     // The padded input is scratch: the backward pads again rather than keep a copy per conv.
     float* pad = g.arena().Scratch(0, gm.n * (gm.h + 2) * (gm.w + 2) * gm.c);
     g.node(y).iparam[0] = 1;
-    PadInput(gm, x.data(), pad);
+    g.node(y).iparam[1] = relu_input ? 1 : 0;
+    PadInput(gm, x.data(), pad, relu_input);
     DirectConv(gm, pad, w.data(), b.data(), y.data());
     return y;
   }
@@ -436,6 +461,11 @@ Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b) {
   }
   return y;
 }
+
+}  // namespace
+
+Tensor Conv2d3x3(Tensor x, Tensor w, Tensor b) { return ConvImpl(x, w, b, false); }
+Tensor ReluConv2d3x3(Tensor x, Tensor w, Tensor b) { return ConvImpl(x, w, b, true); }
 
 Tensor MaxPool3x3s2(Tensor x) {
   SSC_CHECK_MSG(x.valid(), "max-pool input is an empty Tensor");

@@ -68,8 +68,8 @@ struct Torso {
     for (const Section& sec : sections) {
       x = MaxPool3x3s2(Conv2d3x3(x, g.Param(s, sec.conv_w), g.Param(s, sec.conv_b)));
       for (int blk = 0; blk < 2; ++blk) {
-        Tensor h = Conv2d3x3(Relu(x), g.Param(s, sec.res_w[2 * blk]), g.Param(s, sec.res_b[2 * blk]));
-        h = Conv2d3x3(Relu(h), g.Param(s, sec.res_w[2 * blk + 1]), g.Param(s, sec.res_b[2 * blk + 1]));
+        Tensor h = ReluConv2d3x3(x, g.Param(s, sec.res_w[2 * blk]), g.Param(s, sec.res_b[2 * blk]));
+        h = ReluConv2d3x3(h, g.Param(s, sec.res_w[2 * blk + 1]), g.Param(s, sec.res_b[2 * blk + 1]));
         x = x + h;
       }
     }

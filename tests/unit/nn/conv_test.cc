@@ -97,6 +97,18 @@ TEST(MaxPool, TieGradientGoesToOneElement) {
 namespace ssc::nn {
 namespace {
 
+TEST(Conv, FusedReluMatchesComposite) {
+  Rng rng(12);
+  const auto x = Random(2 * 7 * 9 * 16, rng), w = Random(144 * 16, rng), b = Random(16, rng);
+  Graph g;
+  Tensor xa = g.Variable({2, 7, 9, 16}, x), xb = g.Variable({2, 7, 9, 16}, x);
+  Tensor wt = g.Constant({144, 16}, w), bt = g.Constant({16}, b);
+  Tensor fused = ReluConv2d3x3(xa, wt, bt), composite = Conv2d3x3(Relu(xb), wt, bt);
+  g.Backward(Sum(Square(fused)) + Sum(Square(composite)));
+  for (int64_t i = 0; i < fused.size(); ++i) ASSERT_FLOAT_EQ(fused.data()[i], composite.data()[i]);
+  for (int64_t i = 0; i < xa.size(); ++i) ASSERT_NEAR(xa.grad()[i], xb.grad()[i], 1e-5f) << i;
+}
+
 // Two threads split the batch: forward and input gradient are identical, the weight
 // gradient differs only by summation order.
 TEST(Conv, TwoThreadsMatchOne) {

@@ -197,6 +197,12 @@ std::vector<GradCase> Cases() {
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
   cs.push_back({"conv2d_direct_32to16", {S({1, 3, 2, 32}), S({288, 16}), S({16})}, {},
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  // Fused ReLU input: direct (16 channels) and the composite fallback (3 channels); inputs
+  // away from the kink.
+  cs.push_back({"relu_conv2d", {S({1, 3, 13, 16}), S({144, 32}), S({32})}, {Z},
+                [](T t) { return ReluConv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  cs.push_back({"relu_conv2d_fallback", {S({1, 3, 4, 3}), S({27, 4}), S({4})}, {Z},
+                [](T t) { return ReluConv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
   // Distinct values 0.05 apart, step 1e-3: the arg-max never changes.
   cs.push_back({"maxpool", {S({2, 5, 6, 3})}, {D}, [](T t) { return MaxPool3x3s2(t[0]); }, 1e-3f});
   cs.push_back({"maxpool_even", {S({1, 4, 4, 2})}, {D}, [](T t) { return MaxPool3x3s2(t[0]); }, 1e-3f});
