@@ -35,7 +35,17 @@
 //   ssc::nn::CheckpointDir dir("runs/x/ckpt");
 //   s = dir.Save(/*step=*/100, MakeCheckpoint(store, &opt));
 //
-// Threads: SetNumThreads(n) (default 1 per process).
+// Conventions and facts:
+// - Use ReluConv2d3x3(x, w, b) for Conv2d3x3(Relu(x), w, b): same result, faster, and the
+//   ReLU output and its gradient are never stored.
+// - Threads: SetNumThreads(n) (default 1 per process) splits large convs over the batch.
+// - Memory: a Graph's arena holds every value, gradient and saved intermediate of one step;
+//   with fixed shapes it stops growing after the first step (arena().allocated_bytes()).
+// - Writing an op outside the library: NewNode(shape, {inputs}, &Backward) and a backward
+//   that adds (+=) into input.grad (see Node in graph.h; the graph zeroes those buffers).
+// - Errors: shape mismatches are programmer errors (SSC_CHECK, with the shapes printed);
+//   snapshots and checkpoints return Status (InvalidArgument for a layout mismatch naming
+//   both hashes and the first differing entry, DataLoss for a corrupt or truncated file).
 #pragma once
 
 #include "common/nn/checkpoint.h"
