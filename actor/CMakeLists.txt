@@ -1,9 +1,4 @@
 # actor: the solver-actor process (a library with the loop, a thin main).
-if(NOT TARGET ssc::models OR NOT TARGET ssc::dds)
-  # Until common/models lands (built in parallel), the actor cannot be built.
-  message(STATUS "actor: ssc::models or ssc::dds missing, not built")
-  return()
-endif()
 add_library(ssc_actor
   actor.cc
   evaluate.cc

@@ -1,9 +1,4 @@
 # solver_learner: IMPALA / V-trace learner of the solver (a library with the loop, a thin main).
-if(NOT TARGET ssc::models OR NOT TARGET ssc::dds)
-  # Until common/models lands (built in parallel), the solver_learner cannot be built.
-  message(STATUS "solver_learner: ssc::models or ssc::dds missing, not built")
-  return()
-endif()
 add_library(ssc_solver_learner
   batch.cc
   impala_loss.cc

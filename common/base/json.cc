@@ -29,7 +29,8 @@ std::string JsonEscape(std::string_view s) {
 std::string JsonNumber(double v) {
   if (!std::isfinite(v)) return "null";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
+  // 10 significant digits: unix times keep sub-second resolution, losses stay readable.
+  std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
 }
 

@@ -38,9 +38,9 @@ Result<MetricsWriter> MetricsWriter::Open(const std::string& path) {
 
 void MetricsWriter::Write(const JsonObject& fields) {
   if (!file_) return;
-  JsonObject line;
-  line.Add("t", WallSeconds());
-  std::string s = line.Str();
+  char stamp[48];
+  std::snprintf(stamp, sizeof stamp, "{\"t\":%.3f}", WallSeconds());  // millisecond resolution
+  std::string s = stamp;
   if (!fields.empty()) {
     s.pop_back();
     s += "," + fields.Str().substr(1);
