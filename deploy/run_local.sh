@@ -6,7 +6,8 @@
 #
 #   deploy/run_local.sh CONFIG [--actors N] [--resume] [--set key=value ...]
 #
-# Binaries: $SSC_BIN (default: build/release/bin, else build/ci/bin).
+# Binaries: $SSC_BIN (default: build/release/bin, else build/ci/bin; with neither, it builds
+# the release preset first).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,6 +33,14 @@ done
 bin=${SSC_BIN:-}
 if [[ -z "$bin" ]]; then
   for d in build/release/bin build/ci/bin; do [[ -x "$d/solver_learner" ]] && { bin=$d; break; }; done
+fi
+if [[ -z "$bin" ]]; then
+  # A fresh clone: install what is missing and build the release preset once.
+  echo "run_local: no build found, installing dependencies and building the release preset"
+  deploy/install_deps.sh
+  cmake --preset release >/dev/null
+  cmake --build --preset release --target solver_learner actor plot_metrics
+  bin=build/release/bin
 fi
 for exe in solver_learner actor plot_metrics; do
   [[ -x "$bin/$exe" ]] || { echo "run_local: '$bin/$exe' missing: build first (cmake --preset release && cmake --build --preset release) or set SSC_BIN" >&2; exit 2; }
