@@ -9,8 +9,8 @@ transport:
 env:
   name: trivial
   params:
-    size: 5
-    max_steps: 10
+    size: 7        # random play succeeds ~52% of the time, a trained solver ~100%
+    max_steps: 8
 solver:
   channels: [4]
   blocks: 0
