@@ -37,7 +37,8 @@ Result<std::unique_ptr<SolverPolicy>> SolverPolicy::Create(const Config& cfg, co
                                                            uint64_t seed) {
   SSC_ASSIGN_OR_RETURN(models::SolverNetConfig c,
                        models::SolverNetConfig::FromConfig(cfg, spec.height, spec.width, spec.channels,
-                                                           spec.num_actions, spec.goal.dim));
+                                                           spec.num_actions, spec.goal.dim, spec.goal.low,
+                                                           spec.goal.high));
   return std::unique_ptr<SolverPolicy>(new ModelPolicy(c, batch, seed));
 }
 

@@ -139,7 +139,8 @@ Status Learner::Init() {
   const env::EnvSpec spec = probe->spec();
   SSC_ASSIGN_OR_RETURN(models::SolverNetConfig net_config,
                        models::SolverNetConfig::FromConfig(cfg_, spec.height, spec.width, spec.channels,
-                                                           spec.num_actions, spec.goal.dim));
+                                                           spec.num_actions, spec.goal.dim, spec.goal.low,
+                                                           spec.goal.high));
   SSC_ASSIGN_OR_RETURN(TrainerOptions options, TrainerOptions::FromConfig(cfg_));
   trainer_ = std::make_unique<SolverTrainer>(net_config, options,
                                              DeriveSeed(static_cast<uint64_t>(cfg_.Int("experiment.seed")), 0x50171E4));

@@ -117,8 +117,9 @@ Tensor ResNetTorso::Forward(Graph& g, Tensor x) const {
   for (const Section& sec : sections_) {
     x = nn::MaxPool3x3s2(nn::Conv2d3x3(x, g.Param(st, sec.conv_w), g.Param(st, sec.conv_b)));
     for (size_t r = 0; r < sec.res.size(); r += 4) {
-      Tensor y = nn::Conv2d3x3(nn::Relu(x), g.Param(st, sec.res[r]), g.Param(st, sec.res[r + 1]));
-      y = nn::Conv2d3x3(nn::Relu(y), g.Param(st, sec.res[r + 2]), g.Param(st, sec.res[r + 3]));
+      // relu -> conv fused (nn::ReluConv2d3x3): no relu output or its gradient is stored.
+      Tensor y = nn::ReluConv2d3x3(x, g.Param(st, sec.res[r]), g.Param(st, sec.res[r + 1]));
+      y = nn::ReluConv2d3x3(y, g.Param(st, sec.res[r + 2]), g.Param(st, sec.res[r + 3]));
       x = x + y;
     }
   }

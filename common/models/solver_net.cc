@@ -3,6 +3,7 @@
 #include "common/models/extra_ops.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace ssc::models {
@@ -17,12 +18,17 @@ SolverNetConfig SolverNetConfig::Paper(int height, int width, int channels_in, i
   c.channels_in = channels_in;
   c.num_actions = num_actions;
   c.goal_dim = goal_dim;
+  c.goal_low.assign(static_cast<size_t>(std::max(goal_dim, 0)), -1.f);
+  c.goal_high.assign(static_cast<size_t>(std::max(goal_dim, 0)), 1.f);
   return c;
 }
 
 Result<SolverNetConfig> SolverNetConfig::FromConfig(const Config& config, int height, int width, int channels_in,
-                                                    int num_actions, int goal_dim) {
+                                                    int num_actions, int goal_dim, std::span<const float> goal_low,
+                                                    std::span<const float> goal_high) {
   SolverNetConfig c = Paper(height, width, channels_in, num_actions, goal_dim);
+  c.goal_low.assign(goal_low.begin(), goal_low.end());
+  c.goal_high.assign(goal_high.begin(), goal_high.end());
   c.channels.clear();
   for (int64_t v : config.IntList("solver.channels")) c.channels.push_back(static_cast<int>(v));
   c.blocks = static_cast<int>(config.Int("solver.blocks"));
@@ -45,6 +51,17 @@ Status SolverNetConfig::Validate() const {
   SSC_RETURN_IF_ERROR(positive("observation channels", channels_in));
   SSC_RETURN_IF_ERROR(positive("number of actions", num_actions));
   SSC_RETURN_IF_ERROR(positive("goal dimension", goal_dim));
+  if (static_cast<int64_t>(goal_low.size()) != goal_dim || static_cast<int64_t>(goal_high.size()) != goal_dim) {
+    return InvalidArgument("goal bounds have " + std::to_string(goal_low.size()) + " low and " +
+                           std::to_string(goal_high.size()) + " high values for goal dimension " +
+                           std::to_string(goal_dim));
+  }
+  for (size_t i = 0; i < goal_low.size(); ++i) {
+    if (!(std::isfinite(goal_low[i]) && std::isfinite(goal_high[i]) && goal_low[i] < goal_high[i])) {
+      return InvalidArgument("goal bounds of dimension " + std::to_string(i) + " must be finite with low < high, got [" +
+                             std::to_string(goal_low[i]) + ", " + std::to_string(goal_high[i]) + "]");
+    }
+  }
   if (channels.empty()) return InvalidArgument("solver.channels must list at least one section");
   for (int ch : channels) SSC_RETURN_IF_ERROR(positive("solver.channels entry", ch));
   if (blocks < 0) return InvalidArgument("solver.blocks must be >= 0, got " + std::to_string(blocks));
@@ -77,11 +94,24 @@ SolverNet::SolverNet(const SolverNetConfig& config, nn::ParamStore& store, const
   lstm_b_ = store.Add(prefix + "/lstm/b", {4 * config.lstm}, nn::Init::LstmBias());
   policy_ = Mlp(store, prefix + "/policy", {config.lstm, {config.policy_hidden}, config.num_actions, Activation::kRelu});
   value_ = Mlp(store, prefix + "/value", {config.lstm, {config.value_hidden}, 1, Activation::kRelu});
+  // (g - low) * 2 / (high - low) - 1 = g * scale + offset.
+  for (int i = 0; i < config.goal_dim; ++i) {
+    const float low = config.goal_low[static_cast<size_t>(i)], high = config.goal_high[static_cast<size_t>(i)];
+    const float scale = 2.f / (high - low);
+    goal_scale_.push_back(scale);
+    goal_offset_.push_back(-1.f - low * scale);
+  }
+}
+
+Tensor SolverNet::NormalizeGoals(Graph& g, Tensor goals) const {
+  const Tensor scale = g.Constant({config_.goal_dim}, goal_scale_);
+  const Tensor offset = g.Constant({config_.goal_dim}, goal_offset_);
+  return goals * scale + offset;
 }
 
 Tensor SolverNet::Features(Graph& g, Tensor image, Tensor goals) const {
   const Tensor vision = torso_.Forward(g, image);
-  const Tensor goal = nn::Relu(goal_embed_.Forward(g, goals));
+  const Tensor goal = nn::Relu(goal_embed_.Forward(g, NormalizeGoals(g, goals)));
   return nn::Concat({vision, goal}, -1);
 }
 

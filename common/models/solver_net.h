@@ -2,10 +2,13 @@
 // a linear goal embedding, an LSTM core whose state is zeroed at episode starts, and policy
 // and value MLP heads.
 //
-//   obs uint8 HWC / 255 -> ResNetTorso -> [torso] ----+
-//                                                     concat -> LSTM(lstm) -> policy MLP -> A logits
-//   goal [G] -> linear(goal_embed) -> relu -----------+                     +-> value MLP -> 1
+//   obs uint8 HWC / 255 -> ResNetTorso -> [torso] ---------------------+
+//                                                                      concat -> LSTM(lstm) -> policy MLP -> A logits
+//   goal [G] -> affine [low, high] -> [-1, 1] -> linear(goal_embed) -> relu +                     +-> value MLP -> 1
 //
+// The goal normalisation is a fixed transform from the env's goal bounds (not a parameter,
+// so the layout hash does not depend on the bounds): raw goals (location2d: [0, 16]) would
+// otherwise feed the embedding inputs ~10x larger than the image features'.
 // The recurrent state travels as one float vector per environment: [h (lstm), c (lstm)].
 #pragma once
 
@@ -25,6 +28,9 @@ struct SolverNetConfig {
   int height = 72, width = 96, channels_in = 3;
   int num_actions = 1;
   int goal_dim = 1;
+  // Goal bounds per dimension (env::EnvSpec::goal): goals are mapped affinely from
+  // [goal_low, goal_high] to [-1, 1] before the embedding. Paper() sets [-1, 1] (identity).
+  std::vector<float> goal_low = {-1.f}, goal_high = {1.f};
   // Network sizes (config keys solver.*; the paper's values are the defaults).
   std::vector<int> channels = {16, 32, 32};
   int blocks = 2;
@@ -34,12 +40,15 @@ struct SolverNetConfig {
   int policy_hidden = 64;
   int value_hidden = 128;
 
-  // Paper sizes for the given observation/task shape.
+  // Paper sizes for the given observation/task shape; goal bounds [-1, 1] per dimension.
   static SolverNetConfig Paper(int height, int width, int channels_in, int num_actions, int goal_dim);
-  // Sizes from the config's solver.* keys; shapes from the env. Errors name the bad key.
+  // Sizes from the config's solver.* keys; shapes and goal bounds (goal_low/goal_high, one
+  // per goal dimension) from the env. Errors name the bad key.
   static Result<SolverNetConfig> FromConfig(const Config& config, int height, int width, int channels_in,
-                                            int num_actions, int goal_dim);
-  // Every size positive; the error names the first bad field.
+                                            int num_actions, int goal_dim, std::span<const float> goal_low,
+                                            std::span<const float> goal_high);
+  // Every size positive, goal bounds finite with low < high; the error names the first bad
+  // field.
   Status Validate() const;
   int state_size() const { return 2 * lstm; }
 };
@@ -109,11 +118,14 @@ class SolverNet {
   UnrollOutputs Core(nn::Graph& g, int t1, int batch, nn::Tensor features, std::span<const uint8_t> episode_start,
                      nn::Tensor h, nn::Tensor c) const;
   nn::Tensor Features(nn::Graph& g, nn::Tensor image, nn::Tensor goals) const;
+  // goals [N, G] in [goal_low, goal_high] -> goals * goal_scale_ + goal_offset_ in [-1, 1].
+  nn::Tensor NormalizeGoals(nn::Graph& g, nn::Tensor goals) const;
 
   SolverNetConfig config_;
   nn::ParamStore* store_;
   ResNetTorso torso_;
   Dense goal_embed_;
+  std::vector<float> goal_scale_, goal_offset_;  // the fixed goal normalisation, [G] each
   int lstm_w_ = -1, lstm_b_ = -1;
   Mlp policy_, value_;
   nn::Graph step_graph_;  // Step()'s reusable graph

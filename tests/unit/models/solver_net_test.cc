@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 
@@ -50,11 +52,14 @@ UnrollData MakeData(const SolverNetConfig& c, int t1, int batch, uint64_t seed) 
   return d;
 }
 
+constexpr float kLow4[] = {0.f, 0.f, 0.f, 0.f};
+constexpr float kHigh4[] = {1.f, 1.f, 1.f, 1.f};
+
 TEST(SolverNetConfigTest, FromConfigReadsSolverKeys) {
   Config config;
   ASSERT_TRUE(config.Set("solver.channels", "4,8").ok());
   ASSERT_TRUE(config.Set("solver.lstm", "32").ok());
-  auto c = SolverNetConfig::FromConfig(config, 22, 22, 3, 4, 4);
+  auto c = SolverNetConfig::FromConfig(config, 22, 22, 3, 4, 4, kLow4, kHigh4);
   ASSERT_TRUE(c.ok()) << c.status().message();
   EXPECT_EQ(c->channels, (std::vector<int>{4, 8}));
   EXPECT_EQ(c->lstm, 32);
@@ -65,7 +70,7 @@ TEST(SolverNetConfigTest, FromConfigReadsSolverKeys) {
 TEST(SolverNetConfigTest, BadSizeIsAnErrorNamingTheKey) {
   Config config;
   ASSERT_TRUE(config.Set("solver.torso", "0").ok());
-  auto c = SolverNetConfig::FromConfig(config, 22, 22, 3, 4, 4);
+  auto c = SolverNetConfig::FromConfig(config, 22, 22, 3, 4, 4, kLow4, kHigh4);
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.status().message().find("solver.torso"), std::string::npos) << c.status().message();
 }
@@ -172,6 +177,70 @@ TEST(SolverNetTest, EpisodeStartZeroesTheState) {
   nn::NoGradGuard no_grad(g);
   const auto u = net.Unroll(g, 1, batch, d.obs, d.goals, std::vector<uint8_t>{1, 0}, d.state);
   for (size_t i = 0; i < a; ++i) EXPECT_NEAR(u.logits.data()[i], from_zero[i], 1e-6);
+}
+
+// Goals are mapped from [goal_low, goal_high] to [-1, 1] before the embedding: a net whose
+// bounds are shifted and scaled, fed goals shifted and scaled alike, computes the same outputs
+// (Step and Unroll) as the net with bounds [-1, 1]; the same parameters (the layout does not
+// depend on the bounds) fed the raw goals compute different ones.
+TEST(SolverNetTest, GoalsAreNormalisedToTheirBounds) {
+  const SolverNetConfig unit = TinyConfig();  // bounds [-1, 1]: the identity
+  SolverNetConfig shifted = unit;
+  shifted.goal_low = {0.f, 10.f, -4.f};
+  shifted.goal_high = {16.f, 12.f, 4.f};
+  nn::ParamStore store_unit, store_shifted;
+  SolverNet net_unit(unit, store_unit);
+  SolverNet net_shifted(shifted, store_shifted);
+  ASSERT_EQ(store_unit.layout_hash(), store_shifted.layout_hash());
+  store_unit.Initialize(6);
+  store_shifted.Initialize(6);
+  ASSERT_TRUE(std::equal(store_unit.values().begin(), store_unit.values().end(), store_shifted.values().begin()));
+
+  const int t1 = 3, batch = 2;
+  UnrollData d = MakeData(unit, t1, batch, 17);  // goals in [-1, 1]
+  d.goals[0] = -1.f;                             // a goal at low and one at high
+  d.goals[1] = 1.f;
+  std::vector<float> raw = d.goals;  // the same goals in the shifted bounds
+  for (size_t i = 0; i < raw.size(); ++i) {
+    const size_t k = i % 3;
+    raw[i] = shifted.goal_low[k] + (d.goals[i] + 1.f) * 0.5f * (shifted.goal_high[k] - shifted.goal_low[k]);
+  }
+  nn::Graph g1, g2, g3;
+  nn::NoGradGuard n1(g1), n2(g2), n3(g3);
+  const auto a = net_unit.Unroll(g1, t1, batch, d.obs, d.goals, d.starts, d.state);
+  const auto b = net_shifted.Unroll(g2, t1, batch, d.obs, raw, d.starts, d.state);
+  const auto unnormalised = net_unit.Unroll(g3, t1, batch, d.obs, raw, d.starts, d.state);
+  const int64_t n = a.logits.size();
+  double max_diff = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(a.logits.data()[i], b.logits.data()[i], 1e-5) << i;
+    max_diff = std::max(max_diff, double{std::abs(a.logits.data()[i] - unnormalised.logits.data()[i])});
+  }
+  for (int64_t i = 0; i < a.values.size(); ++i) EXPECT_NEAR(a.values.data()[i], b.values.data()[i], 1e-5);
+  EXPECT_GT(max_diff, 1e-4) << "raw goals outside [-1, 1] gave the same logits: the goal does not matter";
+
+  // Step: the first time step of both nets.
+  std::vector<float> s1(d.state.begin(), d.state.end()), s2 = s1;
+  std::vector<float> l1(static_cast<size_t>(batch * unit.num_actions)), l2 = l1, v1(batch), v2(batch);
+  const size_t frame = static_cast<size_t>(net_unit.frame_size());
+  const auto obs = std::span(d.obs).first(batch * frame);
+  const auto starts = std::span(d.starts).first(batch);
+  net_unit.Step(batch, obs, std::span(d.goals).first(batch * 3), s1, starts, l1, v1, s1);
+  net_shifted.Step(batch, obs, std::span(raw).first(batch * 3), s2, starts, l2, v2, s2);
+  for (size_t i = 0; i < l1.size(); ++i) EXPECT_NEAR(l1[i], l2[i], 1e-5) << i;
+  for (size_t i = 0; i < v1.size(); ++i) EXPECT_NEAR(v1[i], v2[i], 1e-5) << i;
+  for (size_t i = 0; i < l1.size(); ++i) EXPECT_NEAR(l1[i], a.logits.data()[i], 1e-5) << i;
+}
+
+TEST(SolverNetConfigTest, BadGoalBoundsAreAnError) {
+  Config config;
+  const float low[] = {0.f, 5.f}, high[] = {16.f, 5.f};
+  auto c = SolverNetConfig::FromConfig(config, 22, 22, 3, 4, 2, low, high);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("dimension 1"), std::string::npos) << c.status().message();
+  auto wrong_size = SolverNetConfig::FromConfig(config, 22, 22, 3, 4, 3, low, high);
+  ASSERT_FALSE(wrong_size.ok());
+  EXPECT_NE(wrong_size.status().message().find("goal dimension 3"), std::string::npos) << wrong_size.status().message();
 }
 
 // The tiny net keeps every Eigen product under Eigen's stack-allocation limit, so this checks
