@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
 """System benchmark, one run on localhost, one thread per process (the same thread budget):
-  1. learner alone: solver_learner fed synthetic trajectories (dds_probe pub, as fast as the
-     learner takes them) -> learner frames/s;
+  1. learner alone: bench_learner_alone, SolverTrainer updates in-process on batches of the real
+     shape (no DDS, nothing else running) -> learner frames/s;
   2. actors alone: actors with their own fixed parameters and no learner -> env frames/s;
   3. full system: solver_learner + 1, 2, 4, 8 actors -> learner frames/s and policy lag.
 Prints one JSON line with every figure and ratio = best full system / min(learner alone,
-actors alone) (target >= 0.9).
+actors alone) (target >= 0.9). The learner and the actors share the machine's cores in the full
+system but had them to themselves when measured alone, so the JSON also gives shared_core_bound:
+the throughput if the learner's and one actor's per-frame CPU costs (measured alone, one thread
+each) were split perfectly over the cores, capped by the single-threaded learner,
+min(L, A_max, cores / (1/L + 1/A_1)), and ratio_vs_shared_core_bound.
 
   tests/bench/system/run_system_bench.py [--bin build/release/bin] [--config deploy/experiments/location_oracle.yaml]
       [--updates 300] [--actor-frames 400000] [--counts 1,2,4,8]
@@ -24,7 +28,6 @@ ap.add_argument("--config", default="deploy/experiments/location_oracle.yaml")
 ap.add_argument("--updates", type=int, default=300, help="learner updates per measured phase")
 ap.add_argument("--actor-frames", type=int, default=400000, help="frames per actor in the actors-alone phase")
 ap.add_argument("--counts", default="1,2,4,8")
-ap.add_argument("--obs", type=int, default=16, help="observation side of the config's location2d (size * cell_px)")
 args = ap.parse_args()
 os.chdir(os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
 root = tempfile.mkdtemp(prefix="ssc_system_bench_")
@@ -97,22 +100,14 @@ T = int(cfg_value("actor.unroll_length", 20))
 B = int(cfg_value("learner.batch_size", 16))
 results = {"bench": "system", "config": args.config, "unroll_length": T, "batch_size": B, "threads_per_process": 1}
 
-name = "learner_alone"
-learner = spawn([os.path.join(args.bin, "solver_learner"), "--config", args.config] +
-                sets(name, 91, [f"learner.max_updates={args.updates}"]), os.path.join(root, "learner_alone.log"))
-time.sleep(1.0)
-# Synthetic trajectories of the config's shapes (location2d: 4 actions, 2-D goals).
-height = width = args.obs
-lstm = int(cfg_value("solver.lstm", 256))
-feeders = []
-for i in range(1):  # one feeder: more would take CPU from the learner they measure
-    feeders.append(spawn([os.path.join(args.bin, "dds_probe"), "pub", "--config", args.config] + sets(name, 91) +
-                         ["--size-steps", str(T), "--height", str(height), "--width", str(width), "--channels", "3",
-                          "--actions", "4", "--goal-dim", "2", "--state-size", str(2 * lstm), "--seconds", "100000",
-                          "--actor-id", str(100 + i)], os.path.join(root, f"probe_{i}.log")))
-learner.wait(timeout=3600)
-stop(feeders)
-results["learner_alone_fps"], _ = learner_figures(name)
+# In-process (bench_learner_alone): SolverTrainer updates on batches of the config's shape made
+# from real env frames, no DDS, no feeder process competing for the cores (a dds_probe feeder
+# took CPU from the learner it measured: the baseline came out below the full system).
+la = subprocess.run([os.path.join(args.bin, "bench_learner_alone"), "--config", args.config,
+                     "--updates", str(args.updates), "--set", "learner.threads=1"],
+                    check=True, capture_output=True, text=True)
+la_json = json.loads(next(l for l in la.stdout.splitlines() if l.startswith("{")))
+results["learner_alone_fps"] = la_json["frames_per_s"]
 
 # --- 2. actors alone with a fixed parameter set ------------------------------------------------
 best_actor_fps, actors_alone = 0.0, {}
@@ -147,6 +142,12 @@ for n in [int(c) for c in args.counts.split(",")]:
 results["full_system"] = full
 best_n = max(full, key=lambda k: full[k]["fps"])
 bound = min(results["learner_alone_fps"], best_actor_fps)
+cores = os.cpu_count() or 1
+shared = min(results["learner_alone_fps"], best_actor_fps,
+             cores / (1.0 / results["learner_alone_fps"] + 1.0 / actors_alone["1"]))
+results["cores"] = cores
+results["shared_core_bound_fps"] = round(shared, 1)
+results["ratio_vs_shared_core_bound"] = round(full[best_n]["fps"] / shared, 3)
 results["best_actor_count"] = int(best_n)
 results["ratio"] = round(full[best_n]["fps"] / bound, 3) if bound > 0 else None
 results["learner_alone_fps"] = round(results["learner_alone_fps"], 1)
