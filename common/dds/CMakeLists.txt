@@ -2,6 +2,7 @@
 add_library(ssc_dds
   node.cc
   qos_profiles.cc
+  reader_set.cc
   transport_config.cc
   validate.cc
 )

@@ -55,6 +55,7 @@ Result<std::unique_ptr<Node>> Node::Create(const Config& cfg, std::string role, 
   gethostname(host, sizeof host - 1);
   n->host_ = host;
   n->rejects_ = std::make_shared<RejectCounters>();
+  n->readers_ = std::make_shared<ReaderSet>();
   SSC_ASSIGN_OR_RETURN(n->transport_, TransportFromConfig(cfg));
   n->limits_.trajectory_queue = static_cast<int>(cfg.Int("transport.trajectory_queue"));
   n->limits_.episode_queue = static_cast<int>(cfg.Int("transport.episode_queue"));
@@ -77,7 +78,18 @@ Result<std::unique_ptr<Node>> Node::Create(const Config& cfg, std::string role, 
   return n;
 }
 
-Node::~Node() = default;
+Node::~Node() {
+  // Readers still alive here (their owners outlive the Node, against the rule in dds.h) are
+  // deleted with the participant: drain them first for the same reason as in reader_set.h.
+  if (readers_ && readers_->size() > 0) {
+    log::Warn("DDS node deleted before {} of its readers", readers_->size());
+    readers_->DrainAll();
+  }
+  topics_.clear();
+  subscriber_.Reset();
+  publisher_.Reset();
+  participant_.Reset();
+}
 
 Result<dds_entity_t> Node::Topic(const dds_topic_descriptor_t* desc, const std::string& name, Profile profile) {
   auto it = topics_.find(name);
@@ -106,7 +118,7 @@ Result<TopicReader<Msg>> Node::MakeReader(const std::string& topic, Profile prof
   Qos q = ReaderQos(profile, limits_);
   SSC_ASSIGN_OR_RETURN(Entity r, Entity::Adopt(dds_create_reader(subscriber_.get(), t, q.get(), nullptr),
                                                "creating reader on '" + topic + "'"));
-  return TopicReader<Msg>::Create(std::move(r), topic, std::move(validator));
+  return TopicReader<Msg>::Create(std::move(r), topic, std::move(validator), readers_);
 }
 
 Result<TopicWriter<Trajectory>> Node::TrajectoryWriter() {

@@ -11,6 +11,7 @@
 #include "common/base/config.h"
 #include "common/dds/entity.h"
 #include "common/dds/qos_profiles.h"
+#include "common/dds/reader_set.h"
 #include "common/dds/topic.h"
 #include "common/dds/transport_config.h"
 #include "common/dds/validate.h"
@@ -79,6 +80,7 @@ class Node {
   TransportSettings transport_;
   QosLimits limits_;
   std::shared_ptr<RejectCounters> rejects_;
+  std::shared_ptr<ReaderSet> readers_;  // live readers, drained before any reader is deleted
   // Creation order: participant, publisher, subscriber, topics (destroyed in reverse).
   Entity participant_;
   Entity publisher_;

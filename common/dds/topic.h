@@ -29,6 +29,7 @@
 #include "common/base/shutdown.h"
 #include "common/dds/entity.h"
 #include "common/dds/messages.h"
+#include "common/dds/reader_set.h"
 
 namespace ssc::dds {
 
@@ -124,9 +125,13 @@ class TopicReader {
 
   TopicReader() = default;
   // Creates the read condition, the shutdown guard condition and the waitset for `reader`.
-  static Result<TopicReader> Create(Entity reader, std::string topic, Validator validator) {
+  // `siblings` (may be null): the Node's live readers, drained before this one is deleted.
+  static Result<TopicReader> Create(Entity reader, std::string topic, Validator validator,
+                                    std::shared_ptr<ReaderSet> siblings = nullptr) {
     TopicReader r;
     r.topic_ = std::move(topic);
+    r.siblings_ = std::move(siblings);
+    if (r.siblings_) r.siblings_->Add(reader.get());
     r.validator_ = std::move(validator);
     const dds_entity_t participant = dds_get_participant(reader.get());
     r.reader_ = std::move(reader);
@@ -147,7 +152,8 @@ class TopicReader {
   TopicReader(TopicReader&&) noexcept = default;
   TopicReader& operator=(TopicReader&& o) noexcept {
     if (this != &o) {
-      Unregister();
+      Close();
+      siblings_ = std::move(o.siblings_);
       waitset_ = std::move(o.waitset_);
       guard_ = std::move(o.guard_);
       readcond_ = std::move(o.readcond_);
@@ -159,7 +165,23 @@ class TopicReader {
     }
     return *this;
   }
-  ~TopicReader() { Unregister(); }
+  ~TopicReader() { Close(); }
+
+  // Deletes the waitset, guard, read condition and then the reader itself, draining every
+  // live reader of the Node first (see ReaderSet). Idempotent; the destructor calls it.
+  void Close() {
+    Unregister();
+    waitset_.Reset();
+    guard_.Reset();
+    readcond_.Reset();
+    if (reader_) {
+      const dds_entity_t h = reader_.get();
+      if (siblings_) siblings_->Remove(h);
+      DrainReader(h);
+      if (siblings_) siblings_->DrainAll();
+      reader_.Reset();
+    }
+  }
 
   // Appends up to `max` valid samples to `out`; waits up to `timeout_s` (0: poll) for the
   // first. Returns how many were appended (0: timeout), or kCancelled on shutdown.
@@ -231,7 +253,8 @@ class TopicReader {
     shutdown_cb_.reset();
   }
 
-  // Creation order: reader, read condition, guard, waitset (destroyed in reverse).
+  std::shared_ptr<ReaderSet> siblings_;  // null when moved from
+  // Creation order: reader, read condition, guard, waitset (Close deletes them in reverse).
   Entity reader_;
   Entity readcond_;
   Entity guard_;

@@ -133,6 +133,10 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
   SSC_ASSIGN_OR_RETURN(double seconds, a.Float("seconds"));
   SSC_ASSIGN_OR_RETURN(int64_t expect, a.Int("expect"));
   SSC_ASSIGN_OR_RETURN(double idle_s, a.Float("idle-s"));
+  SSC_ASSIGN_OR_RETURN(int64_t take_max, a.Int("take-max"));
+  SSC_ASSIGN_OR_RETURN(double take_delay_ms, a.Float("take-delay-ms"));
+  if (take_max < 1 || take_max > 4096) return InvalidArgument("--take-max must be in 1..4096");
+  if (take_delay_ms < 0) return InvalidArgument("--take-delay-ms must be >= 0");
   const bool verify = a.f.Has("verify");
   const double start = MonotonicSeconds();
   double first = 0, last = 0;
@@ -147,7 +151,7 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
     if (idle_s > 0 && received > 0) left = std::min(left, last + idle_s - now);
     if (left <= 0) break;
     batch.clear();
-    auto n = reader.Take(batch, 64, std::min(left, 1.0));
+    auto n = reader.Take(batch, int(take_max), std::min(left, 1.0));
     if (!n.ok()) {
       if (n.status().code() == StatusCode::kCancelled) {
         cancelled = true;
@@ -169,6 +173,13 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
           if (mismatches++ == 0) first_mismatch = diff;
         }
       }
+    }
+    batch.clear();  // the loans go back before the (simulated) slow consumer's work
+    // A slow consumer (a learner training on its batch): the reader's queue fills up and the
+    // writers block in dds_write (backpressure).
+    if (take_delay_ms > 0 && Shutdown::SleepFor(take_delay_ms / 1000.0)) {
+      cancelled = true;
+      break;
     }
   }
   batch.clear();
@@ -375,6 +386,8 @@ Status Run(int argc, char** argv) {
       .Value("actor-id", "0", "actor id (key) of this publisher / status id")
       .Value("expect", "0", "subscriber: stop after this many samples; fewer is an error")
       .Value("idle-s", "0", "subscriber: stop this long after the last sample (0: off)")
+      .Value("take-max", "64", "subscriber: at most this many samples per take")
+      .Value("take-delay-ms", "0", "subscriber: sleep this long after each take (a slow consumer)")
       .Switch("verify", "subscriber: regenerate each sample and compare byte for byte")
       .Value("params", "solver", "parameters topic: solver | setter")
       .Value("versions", "5", "params-pub: versions to publish (1..K)")
