@@ -15,7 +15,7 @@ fail() { echo "FAIL [$case_name]: $*" >&2; for f in "$tmp"/*; do [ -f "$f" ] && 
 json_field() { python3 -c 'import json,sys; print(json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])[sys.argv[2]])' "$1" "$2"; }
 
 # Private domain per case (101..) and private partition per invocation.
-declare -A domain=([trajectory]=101 [episode]=102 [params_late_joiner]=103 [discovery12]=104 [partition]=105 [sigterm]=106 [bad_input]=107)
+declare -A domain=([trajectory]=101 [episode]=102 [params_late_joiner]=103 [discovery12]=104 [partition]=105 [sigterm]=106 [bad_input]=107 [delete_while_blocked]=108 [orphaned_writer]=109 [backpressure]=110)
 common=(--set "experiment.name=it_${case_name}_$$" --set "transport.domain_id=${domain[$case_name]}" --set "experiment.run_root=$tmp/runs")
 
 case "$case_name" in
@@ -107,6 +107,62 @@ bad_input)
   check_bad "/nonexistent/hosts" "${common[@]}" --set transport.hosts_file=/nonexistent/hosts
   check_bad "transport.domain_id" --set experiment.name=x --set transport.domain_id=300
   check_bad "--no-such-flag" "${common[@]}" --no-such-flag 1
+  ;;
+delete_while_blocked)
+  # The reader's queue is full (a slow consumer) and two writers stay blocked in dds_write when
+  # the reader process ends (after --seconds, and once more by SIGTERM): it must delete its
+  # readers and exit 0 within a few seconds (Cyclone 0.10 used to hang in dds_delete here).
+  small=(--size-steps 10 --height 22 --width 22)
+  for a in 1 2; do
+    timeout 90 "$probe" pub "${common[@]}" "${small[@]}" --seconds 60 --actor-id $a >"$tmp/pub$a.out" 2>"$tmp/pub$a.err" &
+    pids+=($!)
+  done
+  timeout 10 "$probe" sub "${common[@]}" "${small[@]}" --seconds 3 --take-max 1 --take-delay-ms 200 >"$tmp/sub.out" 2>"$tmp/sub.err"
+  rc=$?
+  [ $rc = 124 ] && fail "reader still running 7 s after its end (dds_delete hang)"
+  [ $rc = 0 ] || fail "reader exit code $rc"
+  [ "$(json_field "$tmp/sub.out" received)" -gt 0 ] || fail "reader received nothing (nothing was blocked)"
+  # Same by SIGTERM mid-run.
+  "$probe" sub "${common[@]}" "${small[@]}" --seconds 60 --take-max 1 --take-delay-ms 200 >"$tmp/sub2.out" 2>"$tmp/sub2.err" &
+  sub=$!; pids+=($sub)
+  sleep 3
+  kill -0 $sub 2>/dev/null || fail "second reader exited early"
+  kill -TERM $sub
+  for _ in $(seq 1 250); do kill -0 $sub 2>/dev/null || break; sleep 0.02; done
+  kill -0 $sub 2>/dev/null && { kill -KILL $sub; fail "reader still running 5 s after SIGTERM (dds_delete hang)"; }
+  wait $sub; rc=$?
+  [ $rc = 0 ] || fail "reader exit code $rc after SIGTERM"
+  [ "$(json_field "$tmp/sub2.out" cancelled)" = True ] || fail "reader did not report cancellation"
+  for p in "${pids[@]:0:2}"; do kill -0 "$p" 2>/dev/null || fail "a writer died while its reader went away"; done
+  ;;
+orphaned_writer)
+  # A writer whose reader vanished (an actor whose learner stopped) keeps running, and exits 0
+  # promptly on SIGTERM even though it was blocked on backpressure when the reader left.
+  small=(--size-steps 10 --height 22 --width 22)
+  "$probe" pub "${common[@]}" "${small[@]}" --seconds 60 --actor-id 4 >"$tmp/pub.out" 2>"$tmp/pub.err" &
+  pub=$!; pids+=($pub)
+  timeout 10 "$probe" sub "${common[@]}" "${small[@]}" --seconds 3 --take-max 1 --take-delay-ms 200 >"$tmp/sub.out" 2>"$tmp/sub.err" || fail "reader did not exit cleanly"
+  sleep 2
+  kill -0 $pub 2>/dev/null || fail "writer exited after its reader went away"
+  kill -TERM $pub
+  for _ in $(seq 1 400); do kill -0 $pub 2>/dev/null || break; sleep 0.02; done
+  kill -0 $pub 2>/dev/null && { kill -KILL $pub; fail "writer still running 8 s after SIGTERM"; }
+  wait $pub; rc=$?
+  [ $rc = 0 ] || fail "writer exit code $rc after SIGTERM"
+  [ "$(json_field "$tmp/pub.out" sent)" -gt 0 ] || fail "writer sent nothing"
+  ;;
+backpressure)
+  # A slow reader (20 ms per sample) makes the writer wait instead of losing samples: with a
+  # write timeout far above the reader's pace every sample arrives and none is dropped.
+  small=(--size-steps 10 --height 22 --width 22 --set transport.trajectory_queue=4 --set transport.write_timeout_s=30)
+  timeout 60 "$probe" sub "${common[@]}" "${small[@]}" --expect 150 --seconds 50 --verify --take-max 1 --take-delay-ms 20 >"$tmp/sub.out" 2>"$tmp/sub.err" &
+  sub=$!; pids+=($sub)
+  timeout 60 "$probe" pub "${common[@]}" "${small[@]}" --count 150 --actor-id 6 >"$tmp/pub.out" 2>"$tmp/pub.err" || fail "pub exited non-zero"
+  wait $sub || fail "sub exited non-zero"
+  [ "$(json_field "$tmp/sub.out" received)" = 150 ] || fail "reader did not receive all 150"
+  [ "$(json_field "$tmp/sub.out" mismatches)" = 0 ] || fail "content mismatch"
+  [ "$(json_field "$tmp/pub.out" sent)" = 150 ] || fail "writer did not send 150"
+  [ "$(json_field "$tmp/pub.out" drops)" = 0 ] || fail "writer dropped samples"
   ;;
 *)
   fail "unknown case"
