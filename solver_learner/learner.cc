@@ -329,11 +329,9 @@ Status Learner::Run() {
 }  // namespace
 
 Status RunSolverLearner(const Config& cfg, const LearnerFlags& flags) {
-  // Deliberately never destroyed: deleting the reliable keep-all trajectory / episode readers
-  // while actors keep writing blocks forever inside dds_delete (Cyclone DDS 0.10, seen on every
-  // stop with live actors). The checkpoint, metrics and logs are complete when Run returns;
-  // main() then leaves with _Exit and peers see the learner go after the lease.
-  auto* learner = new Learner(cfg, flags);
+  // Destroyed on return: the episode and trajectory readers are drained and deleted before
+  // the node (common/dds/reader_set.h explains why that no longer blocks with live actors).
+  auto learner = std::make_unique<Learner>(cfg, flags);
   SSC_RETURN_IF_ERROR(learner->Init());
   return learner->Run();
 }

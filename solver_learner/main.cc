@@ -1,7 +1,4 @@
 // solver_learner: IMPALA / V-trace learner of the solver (see solver_learner/learner.h).
-#include <cstdio>
-#include <cstdlib>
-
 #include "common/base/flags.h"
 #include "common/base/log.h"
 #include "solver_learner/learner.h"
@@ -12,9 +9,5 @@ int main(int argc, char** argv) {
   if (ssc::Status s = flags.Parse(argc, argv); !s.ok()) return ssc::ExitWithError("solver_learner", s);
   ssc::Result<ssc::Config> cfg = flags.LoadConfig();
   if (!cfg.ok()) return ssc::ExitWithError("solver_learner", cfg.status());
-  const int code = ssc::ExitWithError("solver_learner", ssc::solver::RunSolverLearner(*cfg, {/*resume=*/flags.Has("resume")}));
-  // No DDS teardown (see RunSolverLearner): flush and leave.
-  ssc::log::Flush();
-  std::fflush(nullptr);
-  std::_Exit(code);
+  return ssc::ExitWithError("solver_learner", ssc::solver::RunSolverLearner(*cfg, {/*resume=*/flags.Has("resume")}));
 }
