@@ -1,5 +1,12 @@
 # The solver alone on 2D location finding (L-shaped room) with oracle goals: a small net that
-# learns visibly within a few minutes on 2 cores.
+# learns visibly within a few minutes on 2 cores (1M env steps, ~2 min with 2 actors).
+# Tuned with tests/bench/learning/run_learning_bench.py (seed 1, eval success on 500 episodes):
+#   batch 16, lr 1e-3, RMSProp eps 1e-2:  first >= 0.95 at 768k steps (0.83 at 1M)
+#   batch 8 (2x the updates per env step): 704k
+#   batch 8, unroll 10:                    704k, slower in wall time, collapsed to 0.08 at 960k
+#   batch 8, lr 6e-4, eps 1e-5:            384k  <- this file
+# eps = 1e-2 sits inside the square root (TF convention) and dominated the RMS of these small
+# nets' gradients (~0.04), making RMSProp plain SGD; 1e-5 restores per-parameter step sizes.
 #   deploy/run_local.sh deploy/experiments/location_oracle.yaml --actors 2
 experiment:
   name: location_oracle
@@ -28,10 +35,11 @@ actor:
   goal_source: oracle
   eval_fraction: 0.1
 learner:
-  batch_size: 16
-  learning_rate: 0.001
+  batch_size: 8
+  learning_rate: 0.0006
+  rmsprop_epsilon: 0.00001
   entropy_cost: 0.005
-  max_updates: 4000
+  max_updates: 6250  # 1M env steps (unroll 20 x batch 8 per update)
   checkpoint_interval_s: 60
 metrics:
   report_interval_s: 5

@@ -1,5 +1,6 @@
 if(TARGET ssc::solver_learner)
   ssc_unit_test(solver_loss_test SOURCES impala_loss_test.cc LIBS ssc::solver_learner)
+  ssc_unit_test(solver_trainer_test SOURCES trainer_test.cc LIBS ssc::solver_learner ssc::models)
 endif()
 if(TARGET ssc::actor)
   ssc_unit_test(solver_actor_test SOURCES actor_parts_test.cc LIBS ssc::actor ssc::env)

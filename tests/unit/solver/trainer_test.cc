@@ -1,0 +1,84 @@
+// SolverTrainer without transport: a checkpoint restores parameters, optimizer state and
+// counters exactly (the next update of a restored trainer equals the original's), and
+// repeated updates on one batch fit its value targets.
+#include "solver_learner/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "common/base/rng.h"
+#include "solver_learner/batch.h"
+
+namespace ssc::solver {
+namespace {
+
+models::SolverNetConfig TinyNet() {
+  models::SolverNetConfig c = models::SolverNetConfig::Paper(/*height=*/6, /*width=*/6, /*channels_in=*/3,
+                                                             /*num_actions=*/4, /*goal_dim=*/2);
+  c.goal_low = {0.f, 0.f};
+  c.goal_high = {16.f, 16.f};
+  c.channels = {2, 2};
+  c.blocks = 1;
+  c.torso = 8;
+  c.goal_embed = 4;
+  c.lstm = 8;
+  c.policy_hidden = 6;
+  c.value_hidden = 6;
+  return c;
+}
+
+TrainerOptions Options() {
+  TrainerOptions o;
+  o.rmsprop.learning_rate = 1e-3f;
+  o.rmsprop.epsilon = 1e-5f;
+  return o;
+}
+
+// Random frames and goals in [0, 16], an episode end with reward 1 in column 0.
+TrajectoryBatch RandomBatch(const models::SolverNetConfig& c, int t, int b, uint64_t seed) {
+  Rng rng(seed);
+  TrajectoryBatch batch(BatchShape{t, b, c.height, c.width, c.channels_in, c.num_actions, c.goal_dim, 2 * c.lstm});
+  for (uint8_t& p : batch.observations) p = static_cast<uint8_t>(rng.UniformInt(256));
+  for (float& g : batch.goals) g = static_cast<float>(rng.Uniform(0.0, 16.0));
+  for (int j = 0; j < b; ++j) batch.episode_start[static_cast<size_t>(j)] = 1;
+  for (size_t i = 0; i < batch.actions.size(); ++i) {
+    batch.actions[i] = static_cast<int32_t>(rng.UniformInt(static_cast<uint64_t>(c.num_actions)));
+    batch.discounts[i] = 1.f;
+  }
+  batch.rewards[static_cast<size_t>(t / 2) * b] = 1.f;
+  batch.discounts[static_cast<size_t>(t / 2) * b] = 0.f;
+  batch.episode_start[static_cast<size_t>(t / 2 + 1) * b] = 1;
+  return batch;
+}
+
+TEST(SolverTrainerTest, RestoredTrainerContinuesIdentically) {
+  const models::SolverNetConfig c = TinyNet();
+  SolverTrainer a(c, Options(), /*seed=*/1);
+  const TrajectoryBatch batch = RandomBatch(c, 5, 3, 7);
+  for (int i = 0; i < 3; ++i) a.Update(batch);
+  const nn::Checkpoint ckpt = a.MakeCheckpoint();
+  SolverTrainer b(c, Options(), /*seed=*/2);  // other initial parameters, overwritten by Restore
+  ASSERT_TRUE(b.Restore(ckpt).ok());
+  EXPECT_EQ(b.updates(), 3);
+  EXPECT_EQ(b.frames(), 3 * 5 * 3);
+  const TrajectoryBatch next = RandomBatch(c, 5, 3, 8);
+  a.Update(next);
+  b.Update(next);
+  const auto va = a.store().values(), vb = b.store().values();
+  ASSERT_EQ(va.size(), vb.size());
+  for (size_t i = 0; i < va.size(); ++i) ASSERT_EQ(va[i], vb[i]) << "parameter " << i;
+}
+
+TEST(SolverTrainerTest, UpdatesFitTheValuesOfAFixedBatch) {
+  const models::SolverNetConfig c = TinyNet();
+  SolverTrainer trainer(c, Options(), /*seed=*/3);
+  const TrajectoryBatch batch = RandomBatch(c, 6, 4, 11);
+  const float first = trainer.Update(batch).loss.baseline_loss;
+  float last = first;
+  for (int i = 0; i < 100; ++i) last = trainer.Update(batch).loss.baseline_loss;
+  EXPECT_LT(last, 0.5f * first);
+}
+
+}  // namespace
+}  // namespace ssc::solver
