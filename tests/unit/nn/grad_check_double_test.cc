@@ -398,7 +398,7 @@ void AddScalarAndShape(std::vector<Case>& cs) {
   const double s = static_cast<double>(-2.5f), add = static_cast<double>(0.7f);
   const double lo = static_cast<double>(-0.33f), hi = static_cast<double>(0.27f);
   cs.push_back(Unary("scale", S({3, 4}), A, [](T t) { return Scale(t[0], -2.5f); }, [s](double v) { return s * v; }));
-  cs.push_back(Unary("add_scalar", S({3, 4}), A, [](T t) { return AddScalar(t[0], 0.7f); },
+  cs.push_back(Unary("add_scalar_op", S({3, 4}), A, [](T t) { return AddScalar(t[0], 0.7f); },
                      [add](double v) { return v + add; }));
   cs.push_back(Unary("neg", S({3, 4}), A, [](T t) { return Neg(t[0]); }, [](double v) { return -v; }));
   cs.push_back(Unary("reciprocal", S({3, 4}), Z, [](T t) { return Reciprocal(t[0]); },
@@ -631,6 +631,10 @@ std::vector<Case> Cases() {
 
 TEST(GradCheckDouble, EveryOp) {
   const std::vector<Case> cs = Cases();
+  std::vector<std::string> names;
+  for (const Case& c : cs) names.push_back(c.name);
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(std::adjacent_find(names.begin(), names.end()), names.end()) << "two cases share a name";
   for (size_t i = 0; i < cs.size(); ++i) RunCase(cs[i], DeriveSeed(kSeed, i));
 }
 
