@@ -53,6 +53,7 @@ constexpr ConfigKey kSchema[] = {
     // --- solver learner (IMPALA, V-trace; REFERENCE.md defaults).
     {"learner.batch_size", T::kInt, "16", "trajectories per update (B)"},
     {"learner.learning_rate", T::kFloat, "0.0002", "RMSProp learning rate"},
+    {"learner.lr_anneal_updates", T::kInt, "0", "anneal the learning rate linearly to 0 over this many updates, then hold 0 (IMPALA's schedule; 0: constant)"},
     {"learner.rmsprop_decay", T::kFloat, "0.99", "RMSProp decay"},
     {"learner.rmsprop_epsilon", T::kFloat, "0.01", "RMSProp epsilon"},
     {"learner.grad_clip", T::kFloat, "40", "global gradient-norm clip (0: off)"},
