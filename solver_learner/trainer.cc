@@ -1,5 +1,7 @@
 #include "solver_learner/trainer.h"
 
+#include <algorithm>
+
 #include "common/base/check.h"
 
 namespace ssc::solver {
@@ -20,6 +22,8 @@ Result<TrainerOptions> TrainerOptions::FromConfig(const Config& cfg) {
   SSC_ASSIGN_OR_RETURN(o.rmsprop.epsilon, positive("learner.rmsprop_epsilon"));
   o.rmsprop.decay = static_cast<float>(cfg.Float("learner.rmsprop_decay"));
   if (!(o.rmsprop.decay >= 0.f && o.rmsprop.decay < 1.f)) return InvalidArgument("learner.rmsprop_decay must be in [0, 1)");
+  o.lr_anneal_updates = cfg.Int("learner.lr_anneal_updates");
+  if (o.lr_anneal_updates < 0) return InvalidArgument("learner.lr_anneal_updates must be >= 0");
   o.grad_clip = static_cast<float>(cfg.Float("learner.grad_clip"));
   o.loss.discount = static_cast<float>(cfg.Float("learner.discount"));
   if (!(o.loss.discount >= 0.f && o.loss.discount <= 1.f)) return InvalidArgument("learner.discount must be in [0, 1]");
@@ -62,10 +66,18 @@ UpdateStats SolverTrainer::Update(const TrajectoryBatch& batch) {
   store_.ZeroGrad();
   graph_.Backward(st.loss.total);
   st.grad_norm = nn::ClipGradNorm(store_.grads(), options_.grad_clip);
+  optimizer_.SetLearningRate(learning_rate());
   optimizer_.Step(store_);
   ++updates_;
   frames_ += static_cast<int64_t>(s.unroll_length) * s.batch_size;
   return st;
+}
+
+float SolverTrainer::learning_rate() const {
+  const float lr = options_.rmsprop.learning_rate;
+  if (options_.lr_anneal_updates <= 0) return lr;
+  const double left = 1.0 - static_cast<double>(updates_) / static_cast<double>(options_.lr_anneal_updates);
+  return lr * static_cast<float>(std::max(0.0, left));
 }
 
 nn::Checkpoint SolverTrainer::MakeCheckpoint() const {

@@ -21,7 +21,10 @@ struct TrainerOptions {
   ImpalaLossOptions loss;
   nn::RmsPropOptions rmsprop;
   float grad_clip = 40.0f;  // global norm; <= 0: off
-  // learner.* keys (learning rate, RMSProp, clip, discount, costs, V-trace clips).
+  // Learning rate rmsprop.learning_rate * max(0, 1 - updates / lr_anneal_updates) (IMPALA's
+  // linear schedule); 0: constant.
+  int64_t lr_anneal_updates = 0;
+  // learner.* keys (learning rate and its schedule, RMSProp, clip, discount, costs, V-trace clips).
   static Result<TrainerOptions> FromConfig(const Config& cfg);
 };
 
@@ -41,6 +44,8 @@ class SolverTrainer {
   // Counters continue across checkpoints.
   int64_t updates() const { return updates_; }
   int64_t frames() const { return frames_; }
+  // The learning rate of the next update (the schedule at updates()).
+  float learning_rate() const;
   nn::ParamStore& store() { return store_; }
   const models::SolverNet& net() const { return net_; }
   const models::SolverNetConfig& net_config() const { return net_.config(); }

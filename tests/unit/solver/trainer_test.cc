@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "common/base/rng.h"
@@ -78,6 +79,37 @@ TEST(SolverTrainerTest, UpdatesFitTheValuesOfAFixedBatch) {
   float last = first;
   for (int i = 0; i < 100; ++i) last = trainer.Update(batch).loss.baseline_loss;
   EXPECT_LT(last, 0.5f * first);
+}
+
+// The linear schedule: the full rate at update 0, half at the midpoint, 0 from the end on
+// (and the parameters stop changing); it continues from a restored checkpoint's counter.
+TEST(SolverTrainerTest, LearningRateAnnealsLinearlyToZero) {
+  const models::SolverNetConfig c = TinyNet();
+  TrainerOptions o = Options();
+  o.lr_anneal_updates = 4;
+  SolverTrainer trainer(c, o, 1);
+  const TrajectoryBatch batch = RandomBatch(c, 4, 2, 5);
+  EXPECT_FLOAT_EQ(trainer.learning_rate(), 1e-3f);
+  trainer.Update(batch);
+  trainer.Update(batch);
+  EXPECT_FLOAT_EQ(trainer.learning_rate(), 0.5e-3f);
+  SolverTrainer restored(c, o, 2);
+  ASSERT_TRUE(restored.Restore(trainer.MakeCheckpoint()).ok());
+  EXPECT_FLOAT_EQ(restored.learning_rate(), 0.5e-3f);
+  trainer.Update(batch);
+  trainer.Update(batch);
+  EXPECT_EQ(trainer.learning_rate(), 0.f);
+  const std::vector<float> before(trainer.store().values().begin(), trainer.store().values().end());
+  trainer.Update(batch);
+  EXPECT_TRUE(std::equal(before.begin(), before.end(), trainer.store().values().begin()));
+}
+
+TEST(SolverTrainerTest, NegativeAnnealIsAnError) {
+  Config cfg;
+  ASSERT_TRUE(cfg.Set("learner.lr_anneal_updates", "-1").ok());
+  const auto o = TrainerOptions::FromConfig(cfg);
+  ASSERT_FALSE(o.ok());
+  EXPECT_NE(o.status().message().find("learner.lr_anneal_updates"), std::string::npos) << o.status().message();
 }
 
 }  // namespace
