@@ -61,6 +61,24 @@ def stop(ps):
             p.wait()
 
 
+exit_hangs = []
+
+
+def wait_learner(p, log, name):
+    """Waits for the learner to exit; if it has logged its stop but still hangs 15 s later (a
+    known DDS teardown hang), stops it and records the phase in exit_hangs: its metrics file is
+    complete by then, so the figures stand."""
+    stopped_at = None
+    while p.poll() is None:
+        time.sleep(0.5)
+        if stopped_at is None and "stopping at update" in open(log).read():
+            stopped_at = time.time()
+        if stopped_at is not None and time.time() - stopped_at > 15:
+            exit_hangs.append(name)
+            stop([p])
+            return
+
+
 def records(name, process):
     path = os.path.join(root, name, f"{process}.metrics.jsonl")
     out = []
@@ -131,11 +149,12 @@ results["actors_alone_fps"] = actors_alone
 full = {}
 for n in [int(c) for c in args.counts.split(",")]:
     name = f"full_{n}"
+    learner_log = os.path.join(root, f"{name}.log")
     learner = spawn([os.path.join(args.bin, "solver_learner"), "--config", args.config] +
-                    sets(name, 100 + n, [f"learner.max_updates={args.updates}"]), os.path.join(root, f"{name}.log"))
+                    sets(name, 100 + n, [f"learner.max_updates={args.updates}"]), learner_log)
     ps = [spawn([os.path.join(args.bin, "actor"), "--config", args.config] + sets(name, 100 + n) + ["--id", str(i)],
                 os.path.join(root, f"{name}_actor_{i}.log")) for i in range(n)]
-    learner.wait(timeout=3600)
+    wait_learner(learner, learner_log, name)
     stop(ps)
     fps, lag = learner_figures(name)
     full[str(n)] = {"fps": round(fps, 1), "policy_lag_mean": round(lag["mean"], 2), "policy_lag_max": lag["max"]}
@@ -151,5 +170,6 @@ results["ratio_vs_shared_core_bound"] = round(full[best_n]["fps"] / shared, 3)
 results["best_actor_count"] = int(best_n)
 results["ratio"] = round(full[best_n]["fps"] / bound, 3) if bound > 0 else None
 results["learner_alone_fps"] = round(results["learner_alone_fps"], 1)
+results["learner_exit_hangs"] = exit_hangs
 results["target"] = "ratio >= 0.9 at the best actor count"
 print(json.dumps(results))
