@@ -333,7 +333,13 @@ Status RunSolverLearner(const Config& cfg, const LearnerFlags& flags) {
   // the node (common/dds/reader_set.h explains why that no longer blocks with live actors).
   auto learner = std::make_unique<Learner>(cfg, flags);
   SSC_RETURN_IF_ERROR(learner->Init());
-  return learner->Run();
+  Status result = learner->Run();
+  // The final checkpoint and metrics are written. Deleting the readers can still block in
+  // Cyclone when many actors refill them during the drain (a race the drain narrows but cannot
+  // close), so the teardown gets a bounded time.
+  TeardownWatchdog watchdog(/*seconds=*/5.0, /*exit_code=*/result.ok() ? 0 : 2, "solver_learner DDS teardown");
+  learner.reset();
+  return result;
 }
 
 }  // namespace ssc::solver

@@ -11,6 +11,8 @@
 #include <mutex>
 #include <thread>
 
+#include "common/base/log.h"
+
 namespace ssc {
 namespace {
 
@@ -112,6 +114,35 @@ bool Shutdown::SleepFor(double seconds) {
   Callbacks& c = Cbs();
   std::unique_lock<std::mutex> lock(c.mu);
   return c.cv.wait_for(lock, std::chrono::duration<double>(seconds), [] { return g_requested.load(); });
+}
+
+struct TeardownWatchdog::State {
+  std::mutex mu;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread thread;
+};
+
+TeardownWatchdog::TeardownWatchdog(double seconds, int exit_code, const char* what) : state_(new State) {
+  State* st = state_;
+  st->thread = std::thread([st, seconds, exit_code, what] {
+    std::unique_lock<std::mutex> lock(st->mu);
+    if (st->cv.wait_for(lock, std::chrono::duration<double>(seconds), [st] { return st->done; })) return;
+    log::Error("{} still running after {:.0f} s; exiting (state was saved before it started)", what, seconds);
+    log::Flush();
+    std::fflush(nullptr);
+    std::_Exit(exit_code);
+  });
+}
+
+TeardownWatchdog::~TeardownWatchdog() {
+  {
+    std::lock_guard<std::mutex> lock(state_->mu);
+    state_->done = true;
+  }
+  state_->cv.notify_all();
+  state_->thread.join();
+  delete state_;
 }
 
 }  // namespace ssc

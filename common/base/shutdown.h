@@ -21,4 +21,20 @@ class Shutdown {
   static bool SleepFor(double seconds);
 };
 
+// Bounds the time a process spends tearing down after its work is saved: if the guarded scope
+// (e.g. deleting DDS entities, which Cyclone 0.10 can block on while peers keep writing) has
+// not ended within `seconds`, logs that, flushes and leaves with `exit_code`. Checkpoints and
+// metrics must be complete before the watchdog is armed.
+class TeardownWatchdog {
+ public:
+  TeardownWatchdog(double seconds, int exit_code, const char* what);
+  ~TeardownWatchdog();
+  TeardownWatchdog(const TeardownWatchdog&) = delete;
+  TeardownWatchdog& operator=(const TeardownWatchdog&) = delete;
+
+ private:
+  struct State;
+  State* state_;
+};
+
 }  // namespace ssc
