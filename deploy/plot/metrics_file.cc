@@ -131,4 +131,18 @@ Result<std::vector<Record>> ReadMetricsFile(const std::string& path) {
   return records;
 }
 
+void KeepNewestRun(std::vector<Record>& records, const std::string& xkey) {
+  size_t start = 0;
+  double prev = 0.0;
+  bool have_prev = false;
+  for (size_t i = 0; i < records.size(); ++i) {
+    auto it = records[i].find(xkey);
+    if (it == records[i].end()) continue;
+    if (have_prev && it->second < prev) start = i;
+    prev = it->second;
+    have_prev = true;
+  }
+  records.erase(records.begin(), records.begin() + static_cast<std::ptrdiff_t>(start));
+}
+
 }  // namespace ssc::plot

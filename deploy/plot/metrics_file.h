@@ -20,4 +20,8 @@ Result<Record> ParseMetricsLine(std::string_view line);
 // truncated last line (a process killed mid-write), which is skipped.
 Result<std::vector<Record>> ReadMetricsFile(const std::string& path);
 
+// A metrics file gathers every start of a process (a fresh run restarts its counters; a
+// --resume continues them). Keeps the records from the last point where `xkey` went back.
+void KeepNewestRun(std::vector<Record>& records, const std::string& xkey);
+
 }  // namespace ssc::plot

@@ -166,6 +166,7 @@ Status Run(int argc, char** argv) {
       .Value("title", "", "title prefix")
       .Value("smooth", "1", "moving-average window in points")
       .Value("width", "900", "image width in pixels")
+      .Switch("all-runs", "plot every run appended to a metrics file, not only the newest")
       .AllowPositional();
   SSC_RETURN_IF_ERROR(flags.Parse(argc, argv));
   const std::string out = flags.Get("out");
@@ -188,6 +189,7 @@ Status Run(int argc, char** argv) {
   if (smooth < 1) return InvalidArgument("--smooth must be >= 1");
   if (width < 300 || width > 4000) return InvalidArgument("--width must be in [300, 4000]");
 
+  const bool all_runs = flags.Has("all-runs");
   std::vector<Source> sources;
   for (const std::string& arg : flags.positional()) {
     Source src;
@@ -195,6 +197,7 @@ Status Run(int argc, char** argv) {
     const std::string path = eq == std::string::npos ? arg : arg.substr(0, eq);
     src.label = eq == std::string::npos ? "" : arg.substr(eq + 1);
     SSC_ASSIGN_OR_RETURN(src.records, ReadMetricsFile(path));
+    if (!all_runs) KeepNewestRun(src.records, flags.Get("x"));
     sources.push_back(std::move(src));
   }
   const std::string& xkey = flags.Get("x");
