@@ -50,6 +50,8 @@ class Entity {
     if (handle_ > 0) (void)dds_delete(handle_);
     handle_ = 0;
   }
+  // Forgets the handle without deleting it (it was deleted with its parent).
+  void Release() { handle_ = 0; }
 
  private:
   dds_entity_t handle_ = 0;

@@ -81,10 +81,8 @@ Result<std::unique_ptr<Node>> Node::Create(const Config& cfg, std::string role, 
 Node::~Node() {
   // Readers still alive here (their owners outlive the Node, against the rule in dds.h) are
   // deleted with the participant: drain them first for the same reason as in reader_set.h.
-  if (readers_ && readers_->size() > 0) {
-    log::Warn("DDS node deleted before {} of its readers", readers_->size());
-    readers_->DrainAll();
-  }
+  if (readers_ && readers_->size() > 0) log::Warn("DDS node deleted before {} of its readers", readers_->size());
+  ScopedDrainer drainer(readers_);
   topics_.clear();
   subscriber_.Reset();
   publisher_.Reset();

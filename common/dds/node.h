@@ -80,7 +80,7 @@ class Node {
   TransportSettings transport_;
   QosLimits limits_;
   std::shared_ptr<RejectCounters> rejects_;
-  std::shared_ptr<ReaderSet> readers_;  // live readers, drained before any reader is deleted
+  std::shared_ptr<ReaderSet> readers_;  // live readers, kept drained while any reader is deleted
   // Creation order: participant, publisher, subscriber, topics (destroyed in reverse).
   Entity participant_;
   Entity publisher_;

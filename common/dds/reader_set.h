@@ -1,44 +1,76 @@
-// Why readers are drained before they are deleted (Cyclone DDS 0.10.2, reliable KEEP_ALL).
+// Why readers are drained while they are deleted (Cyclone DDS 0.10.2, reliable KEEP_ALL).
 //
 // A reliable KEEP_ALL reader whose history is full (max_samples_per_instance reached: the
-// backpressure of qos_profiles.h) makes the receive thread that delivers a sample to it retry
+// backpressure of qos_profiles.h) makes the delivery thread that stores a sample in it retry
 // the store every 10 ms, inside one "awake" period, until there is room. dds_delete(reader)
-// removes the reader from the entity index and then waits for the garbage collector, which
-// waits for every thread that was awake when the delete started to move on. The receive
-// thread never does (nobody takes from a reader that is being deleted, and the retry loop
-// does not look at the entity index), so dds_delete blocks until the remote writer goes away.
-// The receive threads are shared by all readers of the domain, so one full reader blocks the
-// deletion of any other reader, too.
+// closes the reader's handle (nothing can take from the reader itself any more) and then
+// waits for the garbage collector, which waits for every thread that was awake when the
+// delete started to move on. The delivery thread never does: nobody takes from a reader being
+// deleted, and the retry loop does not look at whether its reader is going away. So
+// dds_delete blocks until the remote writer goes away. The delivery threads are shared by all
+// readers of the domain, so one full reader blocks the deletion of any other reader, too.
 //
-// The way out: immediately before a reader is deleted, take everything from every live
-// reader of the participant. The blocked delivery then succeeds on its next retry, the
-// receive thread leaves its awake period and the garbage collector can unmatch the reader;
-// the writers need an acknowledgement round trip to refill the queues, which is far longer
-// than the delete takes. tests/integration/dds (case delete_while_blocked) checks it.
+// A single drain just before the delete is not enough: the writers' unacknowledged samples
+// already in the socket buffers refill the history before the collector runs (tests showed
+// about 1 hang in 6 on a loaded 2-core machine). The way out that holds: every reader gets a
+// read condition (DDS_ANY_STATE) that is registered here. The condition is a child of the
+// reader and Cyclone deletes children only after the reader's close has finished waiting for
+// the collector, so taking through the condition still works while the reader's own handle is
+// closed. A ScopedDrainer keeps taking from every registered condition, every millisecond,
+// for as long as a reader (or the participant) is being deleted; the blocked store succeeds on
+// its next retry, the delivery thread moves on and the delete completes.
+// tests/integration/dds (case delete_while_blocked) checks it.
 #pragma once
 
 #include <dds/dds.h>
 
+#include <atomic>
+#include <memory>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 namespace ssc::dds {
 
-// Takes and discards every sample a reader holds. Returns how many were discarded.
-int DrainReader(dds_entity_t reader);
+// Takes and discards every sample `reader_or_condition` holds. Returns how many were discarded
+// (0 when empty or when the handle is already gone).
+int DrainReader(dds_entity_t reader_or_condition);
 
-// The live readers of one Node (participant), for DrainAll before any reader is deleted.
+// The live readers of one Node (participant), each with the read condition to drain it by.
 class ReaderSet {
  public:
-  void Add(dds_entity_t reader);
+  void Add(dds_entity_t reader, dds_entity_t drain_condition);
   void Remove(dds_entity_t reader);
-  // Drains every registered reader (discarding what they hold). Returns the samples discarded.
+  // Drains every registered reader through its condition (discarding what they hold).
+  // Returns the samples discarded.
   int DrainAll();
   size_t size() const;
 
  private:
+  struct Entry {
+    dds_entity_t reader;
+    dds_entity_t condition;
+  };
   mutable std::mutex mu_;
-  std::vector<dds_entity_t> readers_;
+  std::vector<Entry> readers_;
+};
+
+// While alive, a thread drains every reader of `set` once per millisecond. Wrap every
+// dds_delete that deletes a reader (directly, or through its participant) in one.
+class ScopedDrainer {
+ public:
+  explicit ScopedDrainer(std::shared_ptr<ReaderSet> set);
+  ~ScopedDrainer();
+  ScopedDrainer(const ScopedDrainer&) = delete;
+  ScopedDrainer& operator=(const ScopedDrainer&) = delete;
+  // Samples discarded so far.
+  int discarded() const { return discarded_.load(); }
+
+ private:
+  std::shared_ptr<ReaderSet> set_;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> discarded_{0};
+  std::thread thread_;
 };
 
 }  // namespace ssc::dds

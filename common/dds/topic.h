@@ -130,13 +130,13 @@ class TopicReader {
                                     std::shared_ptr<ReaderSet> siblings = nullptr) {
     TopicReader r;
     r.topic_ = std::move(topic);
-    r.siblings_ = std::move(siblings);
-    if (r.siblings_) r.siblings_->Add(reader.get());
+    r.siblings_ = siblings ? std::move(siblings) : std::make_shared<ReaderSet>();
     r.validator_ = std::move(validator);
     const dds_entity_t participant = dds_get_participant(reader.get());
     r.reader_ = std::move(reader);
     SSC_ASSIGN_OR_RETURN(r.readcond_, Entity::Adopt(dds_create_readcondition(r.reader_.get(), DDS_ANY_STATE),
                                                     "creating read condition on '" + r.topic_ + "'"));
+    r.siblings_->Add(r.reader_.get(), r.readcond_.get());
     SSC_ASSIGN_OR_RETURN(r.guard_, Entity::Adopt(dds_create_guardcondition(participant),
                                                  "creating guard condition for '" + r.topic_ + "'"));
     SSC_ASSIGN_OR_RETURN(r.waitset_, Entity::Adopt(dds_create_waitset(participant),
@@ -167,20 +167,23 @@ class TopicReader {
   }
   ~TopicReader() { Close(); }
 
-  // Deletes the waitset, guard, read condition and then the reader itself, draining every
-  // live reader of the Node first (see ReaderSet). Idempotent; the destructor calls it.
+  // Deletes the waitset, the guard and then the reader itself (with its read condition) while
+  // a ScopedDrainer keeps every live reader of the Node empty (see reader_set.h). Idempotent;
+  // the destructor calls it.
   void Close() {
     Unregister();
     waitset_.Reset();
     guard_.Reset();
-    readcond_.Reset();
     if (reader_) {
       const dds_entity_t h = reader_.get();
+      {
+        ScopedDrainer drainer(siblings_);
+        reader_.Reset();  // deletes readcond_ too, after the reader's close
+      }
+      readcond_.Release();
       if (siblings_) siblings_->Remove(h);
-      DrainReader(h);
-      if (siblings_) siblings_->DrainAll();
-      reader_.Reset();
     }
+    readcond_.Reset();
   }
 
   // Appends up to `max` valid samples to `out`; waits up to `timeout_s` (0: poll) for the
