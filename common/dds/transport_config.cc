@@ -108,6 +108,11 @@ Result<TransportSettings> TransportFromConfig(const Config& cfg) {
     return InvalidArgument(fmt::format("transport.max_participants {} is outside 1..{}", maxp, kMaxParticipantIndex));
   }
   t.max_participants = static_cast<int>(maxp);
+  t.heartbeat_interval_s = cfg.Float("transport.heartbeat_interval_s");
+  if (!(t.heartbeat_interval_s >= 0.002 && t.heartbeat_interval_s <= 10)) {
+    return InvalidArgument(
+        fmt::format("transport.heartbeat_interval_s {} is outside 0.002..10 seconds", t.heartbeat_interval_s));
+  }
   t.lease_s = cfg.Float("transport.lease_s");
   if (!(t.lease_s >= 0.2 && t.lease_s <= 3600)) {
     return InvalidArgument(fmt::format("transport.lease_s {} is outside 0.2..3600 seconds", t.lease_s));
@@ -153,6 +158,8 @@ std::string CycloneXml(const TransportSettings& t) {
     << "</Discovery>"
     << "<Internal>"
     << "<Watermarks><WhcHigh>8MB</WhcHigh></Watermarks>"
+    << "<HeartbeatInterval min=\"1ms\" minsched=\"2ms\">" << fmt::format("{:.0f}", t.heartbeat_interval_s * 1e6)
+    << "us</HeartbeatInterval>"
     << "<SocketReceiveBufferSize min=\"default\" max=\"8MiB\"/>"
     << "</Internal>"
     << "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>"

@@ -14,6 +14,11 @@
 //   min=default max=8MiB          large samples (2 MB trajectories) at loopback speed; a min
 //                                 above net.core.rmem_max would fail participant creation.
 //   Discovery/LeaseDuration       transport.lease_s: how soon peers notice a killed process.
+//   Internal/HeartbeatInterval    transport.heartbeat_interval_s (10 ms; Cyclone's default is
+//                                 100 ms): a writer learns that its samples arrived only from the
+//                                 reader's answer to a heartbeat, and an actor that waits for
+//                                 acknowledgements (actor.max_unacked_unrolls) idled ~80% of
+//                                 the time at 100 ms (1 actor + learner: 5.2k vs 12.4k frames/s).
 //   Domain id                     transport.domain_id (0..232).
 #pragma once
 
@@ -32,6 +37,7 @@ struct TransportSettings {
   std::vector<std::string> peers;  // unicast discovery peers
   int max_participants = 100;
   double lease_s = 10;
+  double heartbeat_interval_s = 0.01;
   std::string partition;  // "ssc." + experiment.name
 };
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """System benchmark, one run on localhost, one thread per process (the same thread budget):
-  1. learner alone: bench_learner_alone, SolverTrainer updates in-process on batches of the real
+  1. learner alone (first and again last; the better run is the baseline): bench_learner_alone, SolverTrainer updates in-process on batches of the real
      shape (no DDS, nothing else running) -> learner frames/s;
   2. actors alone: actors with their own fixed parameters and no learner -> env frames/s;
   3. full system: solver_learner + 1, 2, 4, 8 actors -> learner frames/s and policy lag.
@@ -121,11 +121,15 @@ results = {"bench": "system", "config": args.config, "unroll_length": T, "batch_
 # In-process (bench_learner_alone): SolverTrainer updates on batches of the config's shape made
 # from real env frames, no DDS, no feeder process competing for the cores (a dds_probe feeder
 # took CPU from the learner it measured: the baseline came out below the full system).
-la = subprocess.run([os.path.join(args.bin, "bench_learner_alone"), "--config", args.config,
-                     "--updates", str(args.updates), "--set", "learner.threads=1"],
-                    check=True, capture_output=True, text=True)
-la_json = json.loads(next(l for l in la.stdout.splitlines() if l.startswith("{")))
-results["learner_alone_fps"] = la_json["frames_per_s"]
+# Measured first and again last (these machines are noisy): the baseline is the better of the two.
+def learner_alone():
+    la = subprocess.run([os.path.join(args.bin, "bench_learner_alone"), "--config", args.config,
+                         "--updates", str(args.updates), "--set", "learner.threads=1"],
+                        check=True, capture_output=True, text=True)
+    return json.loads(next(l for l in la.stdout.splitlines() if l.startswith("{")))["frames_per_s"]
+
+
+learner_alone_runs = [learner_alone()]
 
 # --- 2. actors alone with a fixed parameter set ------------------------------------------------
 best_actor_fps, actors_alone = 0.0, {}
@@ -159,6 +163,9 @@ for n in [int(c) for c in args.counts.split(",")]:
     fps, lag = learner_figures(name)
     full[str(n)] = {"fps": round(fps, 1), "policy_lag_mean": round(lag["mean"], 2), "policy_lag_max": lag["max"]}
 results["full_system"] = full
+learner_alone_runs.append(learner_alone())
+results["learner_alone_runs_fps"] = [round(x, 1) for x in learner_alone_runs]
+results["learner_alone_fps"] = max(learner_alone_runs)
 best_n = max(full, key=lambda k: full[k]["fps"])
 bound = min(results["learner_alone_fps"], best_actor_fps)
 cores = os.cpu_count() or 1
