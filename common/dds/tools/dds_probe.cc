@@ -1,7 +1,7 @@
 // dds_probe: checks a network (or a machine) for the DDS layer before a run, and drives the
 // integration tests and the transport benchmark. Every mode prints one JSON line on stdout.
 //
-//   dds_probe pub --config X [--size-steps 100 --height 72 --width 96 --rate 0 --seconds 10 --actor-id N]
+//   dds_probe pub --config X [--size-steps 100 --height 72 --width 96 --rate 0 --seconds 10 --actor-id N --hold-s 0]
 //   dds_probe sub --config X [--seconds 10 --expect N --verify]
 //   dds_probe episode-pub / episode-sub     the same for EpisodeResult
 //   dds_probe params-pub [--versions K --blob-size N --layout-hash H --linger-s S]
@@ -117,6 +117,11 @@ Status PublishLoop(const Args& a, TopicWriter<Msg>& writer, Make make, size_t pa
   }
   const double elapsed = std::max(1e-9, MonotonicSeconds() - start);
   Status acks = writer.WaitForAcks(10);
+  // An acknowledgement means the reader's participant received the sample, not that it is in
+  // the reader's queue: a sample still waiting for room in a full reader is dropped when its
+  // writer is deleted. --hold-s keeps the writer until a slow reader has taken it in.
+  SSC_ASSIGN_OR_RETURN(double hold_s, a.Float("hold-s"));
+  if (hold_s > 0) Shutdown::SleepFor(hold_s);
   JsonObject o;
   o.Add("mode", mode).Add("actor_id", int64_t(actor_id)).Add("sent", sent).Add("drops", writer.drops());
   o.Add("payload_bytes", uint64_t(payload_bytes)).Add("seconds", elapsed);
@@ -143,6 +148,8 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
   uint64_t received = 0, bytes = 0, mismatches = 0;
   std::string first_mismatch;
   std::set<std::pair<uint32_t, uint64_t>> writers;
+  // Per writer (actor, run): the sequence numbers seen, to name what went missing.
+  std::map<std::pair<uint32_t, uint64_t>, std::set<uint64_t>> seen;
   std::vector<Loaned<Msg>> batch;
   bool cancelled = false;
   while (expect == 0 || int64_t(received) < expect) {
@@ -167,6 +174,7 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
       ++received;
       bytes += bytes_of(*m);
       writers.insert({m->actor_id, m->run_id});
+      seen[{m->actor_id, m->run_id}].insert(m->sequence);
       if (verify) {
         std::string diff = check(*m);
         if (!diff.empty()) {
@@ -189,6 +197,19 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
   o.Add("rejects", node.rejects().ToJson()).Add("writers", int64_t(writers.size()));
   o.Add("verified", verify).Add("mismatches", mismatches).Add("seconds", MonotonicSeconds() - start);
   o.Add("cancelled", cancelled);
+  // Sequences are 0, 1, 2, ... per writer: report the holes below each writer's newest.
+  std::vector<std::string> missing;
+  uint64_t missing_total = 0;
+  for (const auto& [w, seqs] : seen) {
+    for (uint64_t q = 0, k = 0; q <= *seqs.rbegin(); ++q) {
+      if (seqs.count(q)) continue;
+      ++missing_total;
+      if (k++ < 5) missing.push_back(std::to_string(w.first) + ":" + std::to_string(q));
+    }
+  }
+  std::string first_missing;
+  for (const std::string& m : missing) first_missing += (first_missing.empty() ? "" : ",") + m;
+  o.Add("missing_sequences", missing_total).Add("first_missing", first_missing);
   o.Add("payload_bytes", received ? double(bytes) / double(received) : 0.0);
   o.Add("samples_per_s", received > 1 && span > 0 ? double(received - 1) / span : 0.0);
   o.Add("bytes_per_s", received > 1 && span > 0 ? double(bytes) * double(received - 1) / double(received) / span : 0.0);
@@ -395,6 +416,7 @@ Status Run(int argc, char** argv) {
       .Value("layout-hash", "12345", "parameter layout hash (reader expects the same)")
       .Value("interval-s", "0.05", "params-pub: seconds between versions")
       .Value("linger-s", "5", "params-pub / status: keep serving this long")
+      .Value("hold-s", "0", "pub / episode-pub: keep the writer this long after the last acknowledgement")
       .Value("settle-s", "1", "params-sub: keep listening this long after the first snapshot")
       .Value("expect-version", "-1", "params-sub: exactly this one version must arrive")
       .Value("peers", "1", "status: processes (this one included) that must be seen");

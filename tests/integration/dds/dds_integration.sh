@@ -157,10 +157,13 @@ backpressure)
   small=(--size-steps 10 --height 22 --width 22 --set transport.trajectory_queue=4 --set transport.write_timeout_s=30)
   timeout 60 "$probe" sub "${common[@]}" "${small[@]}" --expect 150 --seconds 50 --verify --take-max 1 --take-delay-ms 20 >"$tmp/sub.out" 2>"$tmp/sub.err" &
   sub=$!; pids+=($sub)
-  timeout 60 "$probe" pub "${common[@]}" "${small[@]}" --count 150 --actor-id 6 >"$tmp/pub.out" 2>"$tmp/pub.err" || fail "pub exited non-zero"
+  # --hold-s: the last samples are acknowledged on receipt but still wait for room in the full
+  # reader; deleting their writer at once would drop them (Cyclone semantics, common/dds/README.md).
+  timeout 60 "$probe" pub "${common[@]}" "${small[@]}" --count 150 --actor-id 6 --hold-s 5 >"$tmp/pub.out" 2>"$tmp/pub.err" || fail "pub exited non-zero"
   wait $sub || fail "sub exited non-zero"
   [ "$(json_field "$tmp/sub.out" received)" = 150 ] || fail "reader did not receive all 150"
   [ "$(json_field "$tmp/sub.out" mismatches)" = 0 ] || fail "content mismatch"
+  [ "$(json_field "$tmp/sub.out" missing_sequences)" = 0 ] || fail "sequence holes: $(json_field "$tmp/sub.out" first_missing)"
   [ "$(json_field "$tmp/pub.out" sent)" = 150 ] || fail "writer did not send 150"
   [ "$(json_field "$tmp/pub.out" drops)" = 0 ] || fail "writer dropped samples"
   ;;
