@@ -24,6 +24,7 @@ constexpr ConfigKey kSchema[] = {
     {"transport.trajectory_queue", T::kInt, "32", "trajectory samples a reader buffers per writer before backpressure (8 makes small samples round-trip bound: 1.8k/s vs 6.4k/s at 150 kB)"},
     {"transport.episode_queue", T::kInt, "256", "episode-result samples buffered per writer before backpressure"},
     {"transport.heartbeat_interval_s", T::kFloat, "0.01", "reliable writers' heartbeat interval (Cyclone default 0.1): acknowledgements answer heartbeats, so this bounds how long an actor waits for them"},
+    {"transport.take_coalesce_us", T::kInt, "200", "trajectory / episode readers: after waking for a sample, wait this long so one take gets the samples right behind it (0: take at once)"},
     {"transport.lease_s", T::kFloat, "10", "liveliness lease: how soon peers notice a killed process"},
     {"transport.write_timeout_s", T::kFloat, "5", "max_blocking_time: how long a reliable write waits for reader capacity before it counts a drop"},
 

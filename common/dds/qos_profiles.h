@@ -24,6 +24,7 @@ struct QosLimits {
   int trajectory_queue = 32;  // transport.trajectory_queue
   int episode_queue = 256;    // transport.episode_queue
   double write_timeout_s = 5; // transport.write_timeout_s: max_blocking_time of reliable writers
+  double take_coalesce_s = 2e-4;  // transport.take_coalesce_us: TopicReader::Take, see there
 };
 
 Qos WriterQos(Profile profile, const QosLimits& limits);

@@ -151,6 +151,9 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
   // Per writer (actor, run): the sequence numbers seen, to name what went missing.
   std::map<std::pair<uint32_t, uint64_t>, std::set<uint64_t>> seen;
   std::vector<Loaned<Msg>> batch;
+  // Bytes received in each whole second after the first sample: the steady rate is the median
+  // of the full seconds between the first and the last (ddsperf's per-second method).
+  std::vector<double> second_bytes;
   bool cancelled = false;
   while (expect == 0 || int64_t(received) < expect) {
     const double now = MonotonicSeconds();
@@ -173,6 +176,9 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
     for (const auto& m : batch) {
       ++received;
       bytes += bytes_of(*m);
+      const size_t sec = size_t(t - first);
+      if (second_bytes.size() <= sec) second_bytes.resize(sec + 1, 0.0);
+      second_bytes[sec] += double(bytes_of(*m));
       writers.insert({m->actor_id, m->run_id});
       seen[{m->actor_id, m->run_id}].insert(m->sequence);
       if (verify) {
@@ -213,6 +219,12 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
   o.Add("payload_bytes", received ? double(bytes) / double(received) : 0.0);
   o.Add("samples_per_s", received > 1 && span > 0 ? double(received - 1) / span : 0.0);
   o.Add("bytes_per_s", received > 1 && span > 0 ? double(bytes) * double(received - 1) / double(received) / span : 0.0);
+  // Full seconds only: drop the first (ramp-up) and the last (partial).
+  std::vector<double> steady;
+  if (second_bytes.size() >= 3) steady.assign(second_bytes.begin() + 1, second_bytes.end() - 1);
+  std::sort(steady.begin(), steady.end());
+  o.Add("steady_seconds", int64_t(steady.size()));
+  o.Add("steady_bytes_per_s", steady.empty() ? 0.0 : steady[steady.size() / 2]);
   PrintJson(o);
   if (mismatches > 0) return DataLoss(std::to_string(mismatches) + " samples differ from what was sent (first: " + first_mismatch + ")");
   if (!cancelled && expect > 0 && int64_t(received) < expect) {

@@ -33,6 +33,11 @@ run_case() {
   wait $sub || { echo "run_transport_bench: case $name failed: $(cat "$tmp/$name.sub.err")" >&2; exit 1; }
 }
 
+# ddsperf at its best: with the malloc tuning our processes apply (common/dds/node.cc), as
+# glibc tunables. Without it each 2 MB buffer is a fresh mmap, and here ddsperf then drops into
+# slow stretches (0.4-3.7 GB/s instead of ~4.5 GB/s at 2 MB).
+export GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456
+
 # ddsperf_case NAME BYTES WRITERS SECONDS -> $tmp/NAME.ddsperf (subscriber output)
 ddsperf_case() {
   local name=$1 bytes=$2 writers=$3 secs=$4
@@ -51,13 +56,15 @@ ddsperf_case() {
 
 payload() { python3 -c 'import json,sys; print(int(json.loads(open(sys.argv[1]).read())["payload_bytes"]))' "$1"; }
 
-run_case big1 72 96 1 1500
+# Counts sized for runs of about 6 s like the ddsperf ones; both sides are then rated the same
+# way, by the median of their full seconds (the sub's steady_bytes_per_s).
+run_case big1 72 96 1 10000
 ddsperf_case big1 "$(payload "$tmp/big1.sub.json")" 1 6
-run_case big4 72 96 4 400
+run_case big4 72 96 4 2500
 ddsperf_case big4 "$(payload "$tmp/big4.sub.json")" 4 6
-run_case small1 22 22 1 10000
+run_case small1 22 22 1 60000
 ddsperf_case small1 "$(payload "$tmp/small1.sub.json")" 1 6
-run_case small4 22 22 4 3000
+run_case small4 22 22 4 18000
 ddsperf_case small4 "$(payload "$tmp/small4.sub.json")" 4 6
 
 python3 - "$tmp" <<'PY'
@@ -80,8 +87,12 @@ for name, label in [("big1", "2MB_1writer"), ("big4", "2MB_4writers"), ("small1"
         "samples": sub["received"],
         "samples_per_s": round(sub["samples_per_s"], 1),
         "bytes_per_s": round(sub["bytes_per_s"]),
+        "steady_bytes_per_s": round(sub["steady_bytes_per_s"]),
+        "steady_seconds": sub["steady_seconds"],
         "ddsperf_bytes_per_s": round(ddsperf),
-        "ratio": round(sub["bytes_per_s"] / ddsperf, 3) if ddsperf else None,
+        "ddsperf_steady_seconds": len(steady),
+        "ddsperf_seconds_gbytes_per_s": [round(r / 1e9, 2) for r in rates],
+        "ratio": round(sub["steady_bytes_per_s"] / ddsperf, 3) if ddsperf else None,
         "rejected": sub["rejected"],
     }
 print(json.dumps(out))
