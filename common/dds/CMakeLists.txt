@@ -1,5 +1,6 @@
 # The DDS layer: RAII owners, QoS profiles, transport XML, validation, typed topics, Node.
 add_library(ssc_dds
+  cdr_view.cc
   node.cc
   qos_profiles.cc
   reader_set.cc

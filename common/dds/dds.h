@@ -20,7 +20,8 @@
 //   SSC_ASSIGN_OR_RETURN(auto traj_r, node->TrajectoryReader({H, W, C, T, A, G, S}));
 //   std::vector<ssc::dds::Loaned<ssc::dds::Trajectory>> batch;
 //   auto n = traj_r.Take(batch, B - batch.size(), /*timeout_s=*/1.0);  // kCancelled on SIGTERM
-//   std::span<const uint8_t> obs = ssc::dds::AsSpan(batch[0]->observations);  // in place
+//   std::span<const uint8_t> obs = ssc::dds::AsSpan(batch[0]->observations);  // in the received
+//                                                                 // bytes: no copy (cdr_view.h)
 //   node->rejects().ToJson();                                     // dropped samples by reason
 //
 // Topics, QoS and validation: messages.h, qos_profiles.h, validate.h. Transport XML:

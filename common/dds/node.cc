@@ -122,7 +122,7 @@ Result<TopicReader<Msg>> Node::MakeReader(const std::string& topic, Profile prof
   SSC_ASSIGN_OR_RETURN(Entity r, Entity::Adopt(dds_create_reader(subscriber_.get(), t, q.get(), nullptr),
                                                "creating reader on '" + topic + "'"));
   const double coalesce_s = (profile == Profile::kTrajectory || profile == Profile::kEpisodeResult) ? limits_.take_coalesce_s : 0.0;
-  return TopicReader<Msg>::Create(std::move(r), topic, std::move(validator), readers_, coalesce_s);
+  return TopicReader<Msg>::Create(std::move(r), topic, std::move(validator), readers_, coalesce_s, rejects_);
 }
 
 Result<TopicWriter<Trajectory>> Node::TrajectoryWriter() {

@@ -28,9 +28,13 @@
 #include <vector>
 
 #include "common/base/shutdown.h"
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include "common/dds/cdr_view.h"
 #include "common/dds/entity.h"
 #include "common/dds/messages.h"
 #include "common/dds/reader_set.h"
+#include "common/dds/validate.h"
 
 namespace ssc::dds {
 
@@ -55,19 +59,70 @@ class LoanBatch {
   int count_ = 0;
 };
 
+// Types read in place from their serialized form (cdr_view.h) instead of being deserialized.
+template <class Msg>
+struct CdrView {
+  static constexpr bool kEnabled = false;
+};
+template <>
+struct CdrView<Trajectory> {
+  static constexpr bool kEnabled = true;
+  static Status Parse(const uint8_t* p, size_t n, Trajectory* t) { return ParseTrajectoryCdr(p, n, t); }
+};
+
+// Serialized samples taken with dds_takecdr, each with its in-place view; releases the
+// references when the last Loaned of the batch goes.
+template <class Msg>
+class CdrBatch {
+ public:
+  explicit CdrBatch(int max)
+      : sds_(static_cast<size_t>(max), nullptr), refs_(static_cast<size_t>(max), nullptr),
+        iovs_(static_cast<size_t>(max)), infos_(static_cast<size_t>(max)), msgs_(static_cast<size_t>(max)) {}
+  CdrBatch(const CdrBatch&) = delete;
+  CdrBatch& operator=(const CdrBatch&) = delete;
+  ~CdrBatch() {
+    for (int i = 0; i < count_; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      if (refs_[k]) ddsi_serdata_to_ser_unref(refs_[k], &iovs_[k]);
+      if (sds_[k]) ddsi_serdata_unref(sds_[k]);
+    }
+  }
+  ddsi_serdata** serdata() { return sds_.data(); }
+  dds_sample_info_t* infos() { return infos_.data(); }
+  void SetCount(int n) { count_ = n; }
+  // Maps sample i's bytes and parses the view into msg(i).
+  Status Parse(int i) {
+    const size_t k = static_cast<size_t>(i);
+    const uint32_t size = ddsi_serdata_size(sds_[k]);
+    refs_[k] = ddsi_serdata_to_ser_ref(sds_[k], 0, size, &iovs_[k]);
+    if (refs_[k] == nullptr || iovs_[k].iov_len < size) return InvalidArgument("serialized sample is not contiguous");
+    return CdrView<Msg>::Parse(static_cast<const uint8_t*>(iovs_[k].iov_base), iovs_[k].iov_len, &msgs_[k]);
+  }
+  const Msg* msg(int i) const { return &msgs_[static_cast<size_t>(i)]; }
+
+ private:
+  std::vector<ddsi_serdata*> sds_;
+  std::vector<ddsi_serdata*> refs_;
+  std::vector<ddsrt_iovec_t> iovs_;
+  std::vector<dds_sample_info_t> infos_;
+  std::vector<Msg> msgs_;
+  int count_ = 0;
+};
+
 // One received sample, read in place. Move-only in spirit; copies share the loan.
 template <class Msg>
 class Loaned {
  public:
-  Loaned(std::shared_ptr<LoanBatch> batch, const Msg* msg, const dds_sample_info_t& info)
-      : batch_(std::move(batch)), msg_(msg), info_(info) {}
+  // `owner` keeps the memory `msg` lives in (a LoanBatch or a CdrBatch).
+  Loaned(std::shared_ptr<const void> owner, const Msg* msg, const dds_sample_info_t& info)
+      : batch_(std::move(owner)), msg_(msg), info_(info) {}
   const Msg& operator*() const { return *msg_; }
   const Msg* operator->() const { return msg_; }
   const Msg& get() const { return *msg_; }
   const dds_sample_info_t& info() const { return info_; }
 
  private:
-  std::shared_ptr<LoanBatch> batch_;
+  std::shared_ptr<const void> batch_;
   const Msg* msg_;
   dds_sample_info_t info_;
 };
@@ -128,8 +183,10 @@ class TopicReader {
   // Creates the read condition, the shutdown guard condition and the waitset for `reader`.
   // `siblings` (may be null): the Node's live readers, drained before this one is deleted.
   static Result<TopicReader> Create(Entity reader, std::string topic, Validator validator,
-                                    std::shared_ptr<ReaderSet> siblings = nullptr, double coalesce_s = 0.0) {
+                                    std::shared_ptr<ReaderSet> siblings = nullptr, double coalesce_s = 0.0,
+                                    std::shared_ptr<RejectCounters> rejects = nullptr) {
     TopicReader r;
+    r.rejects_ = std::move(rejects);
     r.topic_ = std::move(topic);
     r.coalesce_s_ = coalesce_s;
     r.siblings_ = siblings ? std::move(siblings) : std::make_shared<ReaderSet>();
@@ -165,6 +222,8 @@ class TopicReader {
       shutdown_cb_ = std::move(o.shutdown_cb_);
       taken_ = o.taken_;
       coalesce_s_ = o.coalesce_s_;
+      rejects_ = std::move(o.rejects_);
+      malformed_ = o.malformed_;
     }
     return *this;
   }
@@ -225,6 +284,8 @@ class TopicReader {
   // Wakes a blocked Take from another thread (it then re-checks and times out or returns).
   void Wake() { (void)dds_set_guardcondition(guard_.get(), true); }
   uint64_t taken() const { return taken_; }
+  // Serialized samples that did not parse (CdrView types), dropped.
+  uint64_t malformed() const { return malformed_; }
   // Seconds Take sleeps after a wake-up before taking (transport.take_coalesce_us).
   double coalesce_s() const { return coalesce_s_; }
   dds_entity_t handle() const { return reader_.get(); }
@@ -241,6 +302,7 @@ class TopicReader {
   Result<int> TakeNow(std::vector<Loaned<Msg>>& out, int max) {
     more_ = false;
     if (max <= 0) return 0;
+    if constexpr (CdrView<Msg>::kEnabled) return TakeSerialized(out, max);
     auto batch = std::make_shared<LoanBatch>(reader_.get(), max);
     batch->ReserveInfos();
     const dds_return_t n = dds_take(reader_.get(), batch->ptrs(), batch->infos(), static_cast<size_t>(max),
@@ -252,6 +314,34 @@ class TopicReader {
     for (int i = 0; i < n; ++i) {
       if (!batch->infos()[i].valid_data) continue;  // dispose / unregister notifications
       const Msg* m = static_cast<const Msg*>(batch->ptrs()[i]);
+      if (validator_ && !validator_(*m)) continue;
+      out.emplace_back(batch, m, batch->infos()[i]);
+      ++kept;
+    }
+    taken_ += static_cast<uint64_t>(kept);
+    (void)dds_set_guardcondition(guard_.get(), false);
+    if (Shutdown::Requested()) (void)dds_set_guardcondition(guard_.get(), true);
+    return kept;
+  }
+
+  // TakeNow for CdrView types: dds_takecdr and views into the serialized bytes (no copy).
+  Result<int> TakeSerialized(std::vector<Loaned<Msg>>& out, int max) {
+    auto batch = std::make_shared<CdrBatch<Msg>>(max);
+    const dds_return_t n = dds_takecdr(reader_.get(), batch->serdata(), static_cast<uint32_t>(max), batch->infos(),
+                                       DDS_ANY_STATE);
+    if (n < 0) return DdsError(n, "taking from '" + topic_ + "'");
+    batch->SetCount(n);
+    more_ = (n == max);
+    int kept = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!batch->infos()[i].valid_data) continue;  // dispose / unregister notifications
+      const Status parsed = batch->Parse(i);
+      if (!parsed.ok()) {
+        ++malformed_;
+        if (rejects_) rejects_->Count(topic_, "malformed_cdr", parsed.message());
+        continue;
+      }
+      const Msg* m = batch->msg(i);
       if (validator_ && !validator_(*m)) continue;
       out.emplace_back(batch, m, batch->infos()[i]);
       ++kept;
@@ -278,6 +368,8 @@ class TopicReader {
   std::unique_ptr<int> shutdown_cb_;  // id of the Shutdown callback (null when moved from)
   uint64_t taken_ = 0;
   double coalesce_s_ = 0.0;
+  std::shared_ptr<RejectCounters> rejects_;  // may be null
+  uint64_t malformed_ = 0;
   bool more_ = false;
 };
 

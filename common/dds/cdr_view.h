@@ -1,0 +1,24 @@
+// Zero-copy views of received trajectories: the reader takes the serialized sample
+// (dds_takecdr) and fills the generated C struct with pointers into the CDR bytes instead of
+// letting Cyclone deserialize it, which copies every bulk sequence once more. At 2 MB a sample
+// that copy is ~1/4 of the receiving process's CPU per sample (tests/bench/transport).
+//
+// Supported encodings: little-endian plain CDR (XCDR1, what Cyclone 0.10 writes for @final
+// types) and little-endian plain CDR2 (XCDR2, max alignment 4). Anything else, a truncated
+// buffer, a length that overruns it, a misaligned sequence or a boolean that is not 0/1 is an
+// error naming the field: the reader counts it as "malformed_cdr" and drops the sample.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "common/base/status.h"
+#include "common/dds/messages.h"
+
+namespace ssc::dds {
+
+// `data` points at the 4-byte encapsulation header. On success every sequence of `out` points
+// into `data` (`_release` false): `out` is valid while `data` is.
+Status ParseTrajectoryCdr(const uint8_t* data, size_t size, Trajectory* out);
+
+}  // namespace ssc::dds
