@@ -3,6 +3,7 @@
 add_library(ssc_nn
   checkpoint.cc
   graph.cc
+  parallel.cc
   ops.cc
   ops_conv.cc
   optim.cc
@@ -14,6 +15,6 @@ target_link_libraries(ssc_nn
   PUBLIC ssc::base Eigen3::Eigen
   PRIVATE ssc_warnings ssc_arch)
 # The kernels are the hot path of every learner and actor: always optimise them fully.
-set_source_files_properties(ops.cc ops_conv.cc optim.cc PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(ops.cc ops_conv.cc optim.cc parallel.cc PROPERTIES COMPILE_OPTIONS "-O3")
 # g++ 12 reports false positives inside Eigen's AVX-512 intrinsics wrappers.
 target_compile_options(ssc_nn PRIVATE -Wno-maybe-uninitialized)

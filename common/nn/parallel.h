@@ -1,11 +1,14 @@
 // Splits [0, n) over NumThreads() threads (the caller runs the first part). Internal to the
 // conv kernels: only worth it for large work items, so callers pass whether to split.
+//
+// The other parts run on a persistent pool (parallel.cc): starting a std::thread per part on
+// every conv call cost ~0.1 ms per call and made 2-thread inference at 72x96 scale 1.14x
+// instead of ~1.8x (tests/bench/nn).
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
-#include <thread>
-#include <vector>
+#include <functional>
 
 #include "common/nn/graph.h"
 
@@ -16,6 +19,10 @@ inline int Parts(int64_t n, bool split) {
   return split ? static_cast<int>(std::min<int64_t>(NumThreads(), n)) : 1;
 }
 
+// Runs task(p) for every p in [0, parts): p = 0 on the calling thread, the rest on the pool.
+// Returns when all are done. Calls from several threads are serialized.
+void RunParts(int parts, const std::function<void(int)>& task);
+
 template <typename F>
 void ParallelFor(int64_t n, bool split, F&& fn) {
   const int parts = Parts(n, split);
@@ -23,16 +30,7 @@ void ParallelFor(int64_t n, bool split, F&& fn) {
     fn(0, int64_t{0}, n);
     return;
   }
-  std::vector<std::thread> threads;
-  threads.reserve(static_cast<size_t>(parts - 1));
-  auto range = [&](int p) { return std::make_pair(n * p / parts, n * (p + 1) / parts); };
-  for (int p = 1; p < parts; ++p) {
-    const auto [b, e] = range(p);
-    threads.emplace_back([&fn, p, b = b, e = e] { fn(p, b, e); });
-  }
-  const auto [b0, e0] = range(0);
-  fn(0, b0, e0);
-  for (std::thread& t : threads) t.join();
+  RunParts(parts, [&](int p) { fn(p, n * p / parts, n * (p + 1) / parts); });
 }
 
 }  // namespace ssc::nn::internal

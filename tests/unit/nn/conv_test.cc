@@ -1,11 +1,15 @@
 // Conv and max-pool forward against direct loops (the gradient check covers backward).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <atomic>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "common/base/rng.h"
 #include "common/nn/nn.h"
+#include "common/nn/parallel.h"
 
 namespace ssc::nn {
 namespace {
@@ -131,6 +135,29 @@ TEST(Conv, TwoThreadsMatchOne) {
   EXPECT_EQ(y1, y2);
   EXPECT_EQ(dx1, dx2);
   for (size_t i = 0; i < dw1.size(); ++i) ASSERT_NEAR(dw1[i], dw2[i], 1e-3f * (1.f + std::abs(dw1[i]))) << i;
+}
+
+// The persistent pool behind ParallelFor: every part of every call runs exactly once, also
+// with calls coming from two threads at once and late-waking workers.
+TEST(Parallel, EveryPartRunsOnceAcrossManyCalls) {
+  SetNumThreads(4);
+  auto hammer = [](int calls, int64_t* total) {
+    for (int c = 0; c < calls; ++c) {
+      std::array<std::atomic<int>, 4> hits{};
+      internal::ParallelFor(4, /*split=*/true, [&](int part, int64_t b, int64_t e) {
+        ASSERT_EQ(e - b, 1);
+        hits[static_cast<size_t>(part)].fetch_add(1);
+      });
+      for (const auto& h : hits) ASSERT_EQ(h.load(), 1);
+      *total += 4;
+    }
+  };
+  int64_t a = 0, b = 0;
+  std::thread other(hammer, 2000, &b);
+  hammer(2000, &a);
+  other.join();
+  SetNumThreads(1);
+  EXPECT_EQ(a + b, 16000);
 }
 
 }  // namespace
