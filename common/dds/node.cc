@@ -60,11 +60,7 @@ Result<std::unique_ptr<Node>> Node::Create(const Config& cfg, std::string role, 
   n->limits_.trajectory_queue = static_cast<int>(cfg.Int("transport.trajectory_queue"));
   n->limits_.episode_queue = static_cast<int>(cfg.Int("transport.episode_queue"));
   n->limits_.write_timeout_s = cfg.Float("transport.write_timeout_s");
-  const int64_t coalesce_us = cfg.Int("transport.take_coalesce_us");
-  if (coalesce_us < 0 || coalesce_us > 100000) {
-    return InvalidArgument(fmt::format("transport.take_coalesce_us {} is outside 0..100000", coalesce_us));
-  }
-  n->limits_.take_coalesce_s = double(coalesce_us) * 1e-6;
+  n->limits_.take_coalesce_s = double(cfg.Int("transport.take_coalesce_us")) * 1e-6;  // checked with transport.*
   SSC_RETURN_IF_ERROR(ApplyTransport(n->transport_, options.xml_copy_path));
   TuneMallocForLargeSamples();
 

@@ -47,10 +47,9 @@ size_t ReaderSet::size() const {
 
 ScopedDrainer::ScopedDrainer(std::shared_ptr<ReaderSet> set) : set_(std::move(set)) {
   if (!set_) return;
-  discarded_ += set_->DrainAll();
   thread_ = std::thread([this] {
     while (!stop_.load()) {
-      discarded_ += set_->DrainAll();
+      set_->DrainAll();
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   });

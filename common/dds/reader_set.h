@@ -63,13 +63,10 @@ class ScopedDrainer {
   ~ScopedDrainer();
   ScopedDrainer(const ScopedDrainer&) = delete;
   ScopedDrainer& operator=(const ScopedDrainer&) = delete;
-  // Samples discarded so far.
-  int discarded() const { return discarded_.load(); }
 
  private:
   std::shared_ptr<ReaderSet> set_;
   std::atomic<bool> stop_{false};
-  std::atomic<int> discarded_{0};
   std::thread thread_;
 };
 

@@ -27,9 +27,9 @@
 #include <utility>
 #include <vector>
 
-#include "common/base/shutdown.h"
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include "common/base/shutdown.h"
 #include "common/dds/cdr_view.h"
 #include "common/dds/entity.h"
 #include "common/dds/messages.h"
@@ -181,12 +181,14 @@ class TopicReader {
 
   TopicReader() = default;
   // Creates the read condition, the shutdown guard condition and the waitset for `reader`.
-  // `siblings` (may be null): the Node's live readers, drained before this one is deleted.
+  // `siblings` (may be null): the Node's live readers, kept drained while this one is deleted.
+  // `coalesce_s`: see Take. `rejects` (may be null: the reader keeps its own): where samples
+  // whose serialized form does not parse are counted ("malformed_cdr").
   static Result<TopicReader> Create(Entity reader, std::string topic, Validator validator,
                                     std::shared_ptr<ReaderSet> siblings = nullptr, double coalesce_s = 0.0,
                                     std::shared_ptr<RejectCounters> rejects = nullptr) {
     TopicReader r;
-    r.rejects_ = std::move(rejects);
+    r.rejects_ = rejects ? std::move(rejects) : std::make_shared<RejectCounters>();
     r.topic_ = std::move(topic);
     r.coalesce_s_ = coalesce_s;
     r.siblings_ = siblings ? std::move(siblings) : std::make_shared<ReaderSet>();
@@ -223,7 +225,6 @@ class TopicReader {
       taken_ = o.taken_;
       coalesce_s_ = o.coalesce_s_;
       rejects_ = std::move(o.rejects_);
-      malformed_ = o.malformed_;
     }
     return *this;
   }
@@ -284,10 +285,6 @@ class TopicReader {
   // Wakes a blocked Take from another thread (it then re-checks and times out or returns).
   void Wake() { (void)dds_set_guardcondition(guard_.get(), true); }
   uint64_t taken() const { return taken_; }
-  // Serialized samples that did not parse (CdrView types), dropped.
-  uint64_t malformed() const { return malformed_; }
-  // Seconds Take sleeps after a wake-up before taking (transport.take_coalesce_us).
-  double coalesce_s() const { return coalesce_s_; }
   dds_entity_t handle() const { return reader_.get(); }
   const std::string& topic() const { return topic_; }
   // Number of matched writers (subscription_matched status).
@@ -313,15 +310,9 @@ class TopicReader {
     int kept = 0;
     for (int i = 0; i < n; ++i) {
       if (!batch->infos()[i].valid_data) continue;  // dispose / unregister notifications
-      const Msg* m = static_cast<const Msg*>(batch->ptrs()[i]);
-      if (validator_ && !validator_(*m)) continue;
-      out.emplace_back(batch, m, batch->infos()[i]);
-      ++kept;
+      kept += Keep(out, batch, static_cast<const Msg*>(batch->ptrs()[i]), batch->infos()[i]);
     }
-    taken_ += static_cast<uint64_t>(kept);
-    (void)dds_set_guardcondition(guard_.get(), false);
-    if (Shutdown::Requested()) (void)dds_set_guardcondition(guard_.get(), true);
-    return kept;
+    return Finish(kept);
   }
 
   // TakeNow for CdrView types: dds_takecdr and views into the serialized bytes (no copy).
@@ -337,15 +328,24 @@ class TopicReader {
       if (!batch->infos()[i].valid_data) continue;  // dispose / unregister notifications
       const Status parsed = batch->Parse(i);
       if (!parsed.ok()) {
-        ++malformed_;
-        if (rejects_) rejects_->Count(topic_, "malformed_cdr", parsed.message());
+        rejects_->Count(topic_, "malformed_cdr", parsed.message());
         continue;
       }
-      const Msg* m = batch->msg(i);
-      if (validator_ && !validator_(*m)) continue;
-      out.emplace_back(batch, m, batch->infos()[i]);
-      ++kept;
+      kept += Keep(out, batch, batch->msg(i), batch->infos()[i]);
     }
+    return Finish(kept);
+  }
+
+  // Appends `m` (owned by `owner`) to `out` if the validator accepts it; returns 1 if kept.
+  int Keep(std::vector<Loaned<Msg>>& out, std::shared_ptr<const void> owner, const Msg* m,
+           const dds_sample_info_t& info) {
+    if (validator_ && !validator_(*m)) return 0;
+    out.emplace_back(std::move(owner), m, info);
+    return 1;
+  }
+
+  // Counts what a take kept and re-arms the guard (still set if a shutdown is pending).
+  int Finish(int kept) {
     taken_ += static_cast<uint64_t>(kept);
     (void)dds_set_guardcondition(guard_.get(), false);
     if (Shutdown::Requested()) (void)dds_set_guardcondition(guard_.get(), true);
@@ -368,8 +368,7 @@ class TopicReader {
   std::unique_ptr<int> shutdown_cb_;  // id of the Shutdown callback (null when moved from)
   uint64_t taken_ = 0;
   double coalesce_s_ = 0.0;
-  std::shared_ptr<RejectCounters> rejects_;  // may be null
-  uint64_t malformed_ = 0;
+  std::shared_ptr<RejectCounters> rejects_;  // the Node's, or this reader's own
   bool more_ = false;
 };
 

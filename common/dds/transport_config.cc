@@ -131,6 +131,10 @@ Result<TransportSettings> TransportFromConfig(const Config& cfg) {
   for (const char* key : {"transport.trajectory_queue", "transport.episode_queue"}) {
     if (cfg.Int(key) < 1) return InvalidArgument(fmt::format("{} {} must be at least 1", key, cfg.Int(key)));
   }
+  const int64_t coalesce_us = cfg.Int("transport.take_coalesce_us");
+  if (coalesce_us < 0 || coalesce_us > 100000) {
+    return InvalidArgument(fmt::format("transport.take_coalesce_us {} is outside 0..100000", coalesce_us));
+  }
   if (!(cfg.Float("transport.write_timeout_s") > 0)) {
     return InvalidArgument(fmt::format("transport.write_timeout_s {} must be positive", cfg.Float("transport.write_timeout_s")));
   }
