@@ -419,6 +419,9 @@ void GatherBw(Graph& g, Node& n) {
   for (int64_t r = 0; r < rows; ++r) x.grad[r * cols + n.iaux[r]] += n.grad[r];
 }
 
+// The shape of a per-row reduction over the last axis: [..., 1], or [1] for a vector.
+Shape RowReduced(const Shape& s) { return s.rank() <= 1 ? Shape{1} : s.WithDim(-1, 1); }
+
 int32_t* CopyIndices(Graph& g, std::span<const int32_t> index, int64_t rows, int64_t cols, const char* what) {
   SSC_CHECK_MSG(static_cast<int64_t>(index.size()) == rows,
                 std::string(what) + ": " + std::to_string(index.size()) + " indices for " + std::to_string(rows) +
@@ -603,7 +606,7 @@ Tensor CategoricalEntropy(Tensor logits) {
   Graph& g = G(logits);
   const Shape s = logits.shape();
   const int64_t rows = s.rows(), cols = s.last();
-  Tensor y = g.NewNode(s.rank() <= 1 ? Shape{1} : s.WithDim(-1, 1), {logits}, &EntropyBw);
+  Tensor y = g.NewNode(RowReduced(s), {logits}, &EntropyBw);
   float* lp = g.arena().AllocFloats(rows * cols);
   g.node(y).aux = lp;
   float* o = y.data();
@@ -621,7 +624,7 @@ Tensor LogProbOf(Tensor logits, std::span<const int32_t> actions) {
   const Shape s = logits.shape();
   const int64_t rows = s.rows(), cols = s.last();
   int32_t* idx = CopyIndices(g, actions, rows, cols, "LogProbOf");
-  Tensor y = g.NewNode(s.rank() <= 1 ? Shape{1} : s.WithDim(-1, 1), {logits}, &LogProbOfBw);
+  Tensor y = g.NewNode(RowReduced(s), {logits}, &LogProbOfBw);
   float* lp = g.arena().AllocFloats(rows * cols);
   Node& n = g.node(y);
   n.aux = lp;
@@ -638,7 +641,7 @@ Tensor Gather(Tensor x, std::span<const int32_t> index) {
   const Shape s = x.shape();
   const int64_t rows = s.rows(), cols = s.last();
   int32_t* idx = CopyIndices(g, index, rows, cols, "Gather");
-  Tensor y = g.NewNode(s.rank() <= 1 ? Shape{1} : s.WithDim(-1, 1), {x}, &GatherBw);
+  Tensor y = g.NewNode(RowReduced(s), {x}, &GatherBw);
   g.node(y).iaux = idx;
   for (int64_t r = 0; r < rows; ++r) y.data()[r] = x.data()[r * cols + idx[r]];
   return y;
