@@ -1,6 +1,7 @@
 # The DDS layer: RAII owners, QoS profiles, transport XML, validation, typed topics, Node.
 add_library(ssc_dds
   cdr_view.cc
+  trajectory_sertype.cc
   node.cc
   qos_profiles.cc
   reader_set.cc

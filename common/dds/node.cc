@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <type_traits>
 #include <random>
 
 #include <fmt/format.h>
@@ -90,12 +91,24 @@ Node::~Node() {
   participant_.Reset();
 }
 
-Result<dds_entity_t> Node::Topic(const dds_topic_descriptor_t* desc, const std::string& name, Profile profile) {
+template <class Msg>
+Result<dds_entity_t> Node::Topic(const std::string& name, Profile profile) {
   auto it = topics_.find(name);
   if (it != topics_.end()) return it->second.get();
   Qos q = TopicQos(profile, limits_);
-  SSC_ASSIGN_OR_RETURN(Entity topic, Entity::Adopt(dds_create_topic(participant_.get(), desc, name.c_str(), q.get(), nullptr),
-                                                   "creating topic '" + name + "'"));
+  dds_entity_t t = 0;
+  if constexpr (std::is_same_v<Msg, Trajectory>) {
+    ddsi_sertype* st = NewTrajectorySertype();
+    t = dds_create_topic_sertype(participant_.get(), name.c_str(), &st, q.get(), nullptr, nullptr);
+    if (t < 0) {
+      st->ops->free(st);  // not taken over on failure
+    } else {
+      sertypes_[name] = st;  // the sertype Cyclone uses (ours, or an equal one it already had)
+    }
+  } else {
+    t = dds_create_topic(participant_.get(), TopicTraits<Msg>::Descriptor(), name.c_str(), q.get(), nullptr);
+  }
+  SSC_ASSIGN_OR_RETURN(Entity topic, Entity::Adopt(t, "creating topic '" + name + "'"));
   const dds_entity_t h = topic.get();
   topics_.emplace(name, std::move(topic));
   return h;
@@ -103,17 +116,18 @@ Result<dds_entity_t> Node::Topic(const dds_topic_descriptor_t* desc, const std::
 
 template <class Msg>
 Result<TopicWriter<Msg>> Node::MakeWriter(const std::string& topic, Profile profile) {
-  SSC_ASSIGN_OR_RETURN(dds_entity_t t, Topic(TopicTraits<Msg>::Descriptor(), topic, profile));
+  SSC_ASSIGN_OR_RETURN(dds_entity_t t, Topic<Msg>(topic, profile));
   Qos q = WriterQos(profile, limits_);
   SSC_ASSIGN_OR_RETURN(Entity w, Entity::Adopt(dds_create_writer(publisher_.get(), t, q.get(), nullptr),
                                                "creating writer on '" + topic + "'"));
-  return TopicWriter<Msg>(std::move(w), topic);
+  auto st = sertypes_.find(topic);
+  return TopicWriter<Msg>(std::move(w), topic, st == sertypes_.end() ? nullptr : st->second);
 }
 
 template <class Msg>
 Result<TopicReader<Msg>> Node::MakeReader(const std::string& topic, Profile profile,
                                           typename TopicReader<Msg>::Validator validator) {
-  SSC_ASSIGN_OR_RETURN(dds_entity_t t, Topic(TopicTraits<Msg>::Descriptor(), topic, profile));
+  SSC_ASSIGN_OR_RETURN(dds_entity_t t, Topic<Msg>(topic, profile));
   Qos q = ReaderQos(profile, limits_);
   SSC_ASSIGN_OR_RETURN(Entity r, Entity::Adopt(dds_create_reader(subscriber_.get(), t, q.get(), nullptr),
                                                "creating reader on '" + topic + "'"));

@@ -65,7 +65,9 @@ class Node {
 
  private:
   Node() = default;
-  Result<dds_entity_t> Topic(const dds_topic_descriptor_t* desc, const std::string& name, Profile profile);
+  // The topic `name` of type Msg, created on first use (with the type's own sertype if it has one).
+  template <class Msg>
+  Result<dds_entity_t> Topic(const std::string& name, Profile profile);
   template <class Msg>
   Result<TopicWriter<Msg>> MakeWriter(const std::string& topic, Profile profile);
   template <class Msg>
@@ -86,6 +88,7 @@ class Node {
   Entity publisher_;
   Entity subscriber_;
   std::map<std::string, Entity> topics_;
+  std::map<std::string, const ddsi_sertype*> sertypes_;  // topics with their own sertype (owned by Cyclone)
 };
 
 }  // namespace ssc::dds

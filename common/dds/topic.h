@@ -24,6 +24,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -34,6 +35,7 @@
 #include "common/dds/entity.h"
 #include "common/dds/messages.h"
 #include "common/dds/reader_set.h"
+#include "common/dds/trajectory_sertype.h"
 #include "common/dds/validate.h"
 
 namespace ssc::dds {
@@ -131,7 +133,9 @@ template <class Msg>
 class TopicWriter {
  public:
   TopicWriter() = default;
-  TopicWriter(Entity writer, std::string topic) : writer_(std::move(writer)), topic_(std::move(topic)) {}
+  // `sertype`: the topic's own sertype when it has one (trajectory_sertype.h), for WriteShared.
+  TopicWriter(Entity writer, std::string topic, const ddsi_sertype* sertype = nullptr)
+      : writer_(std::move(writer)), topic_(std::move(topic)), sertype_(sertype) {}
   TopicWriter(TopicWriter&&) noexcept = default;
   TopicWriter& operator=(TopicWriter&&) noexcept = default;
   ~TopicWriter() {
@@ -139,17 +143,15 @@ class TopicWriter {
     if (writer_) (void)dds_wait_for_acks(writer_.get(), DDS_SECS(1));
   }
 
-  Status Write(const Msg& msg) {
-    dds_return_t rc = dds_write(writer_.get(), &msg);
-    if (rc == DDS_RETCODE_OK) {
-      ++written_;
-      return Status::Ok();
-    }
-    if (rc == DDS_RETCODE_TIMEOUT) {
-      ++drops_;
-      return Unavailable("writing '" + topic_ + "': no reader capacity within max_blocking_time (dropped)");
-    }
-    return DdsError(rc, "writing '" + topic_ + "'");
+  Status Write(const Msg& msg) { return Finish(dds_write(writer_.get(), &msg)); }
+  // Trajectories: writes without copying msg.observations, whose buffer `owner` keeps alive;
+  // Cyclone holds `owner` until every reader has acknowledged the sample, so the caller must
+  // not change that buffer while owner.use_count() > 1 (a BufferPool hands out free ones).
+  Status WriteShared(const Msg& msg, std::shared_ptr<const void> owner)
+    requires std::is_same_v<Msg, Trajectory>
+  {
+    if (sertype_ == nullptr) return Internal("writer on '" + topic_ + "' has no trajectory sertype");
+    return Finish(dds_writecdr(writer_.get(), NewGatheredTrajectory(sertype_, msg, std::move(owner))));
   }
   // Waits until every reliable reader has acknowledged everything written so far.
   Status WaitForAcks(double timeout_s) {
@@ -168,8 +170,21 @@ class TopicWriter {
   const std::string& topic() const { return topic_; }
 
  private:
+  Status Finish(dds_return_t rc) {
+    if (rc == DDS_RETCODE_OK) {
+      ++written_;
+      return Status::Ok();
+    }
+    if (rc == DDS_RETCODE_TIMEOUT) {
+      ++drops_;
+      return Unavailable("writing '" + topic_ + "': no reader capacity within max_blocking_time (dropped)");
+    }
+    return DdsError(rc, "writing '" + topic_ + "'");
+  }
+
   Entity writer_;
   std::string topic_;
+  const ddsi_sertype* sertype_ = nullptr;
   uint64_t written_ = 0;
   uint64_t drops_ = 0;
 };

@@ -89,9 +89,9 @@ Status WaitForReaders(W& writer, int want, double wait_s) {
   return Status::Ok();
 }
 
-// Shared publish loop: `make(seq)` returns the message for sequence number seq.
-template <class Msg, class Make>
-Status PublishLoop(const Args& a, TopicWriter<Msg>& writer, Make make, size_t payload_bytes, const char* mode,
+// Shared publish loop: `send(seq)` writes the message for sequence number seq.
+template <class Msg, class Send>
+Status PublishLoop(const Args& a, TopicWriter<Msg>& writer, Send send, size_t payload_bytes, const char* mode,
                    uint32_t actor_id) {
   SSC_ASSIGN_OR_RETURN(double rate, a.Float("rate"));
   SSC_ASSIGN_OR_RETURN(double seconds, a.Float("seconds"));
@@ -108,7 +108,7 @@ Status PublishLoop(const Args& a, TopicWriter<Msg>& writer, Make make, size_t pa
       const double due = start + double(seq) / rate;
       if (due > now && Shutdown::SleepFor(due - now)) break;
     }
-    Status s = writer.Write(make(seq));
+    Status s = send(seq);
     if (s.ok()) {
       ++sent;
     } else if (s.code() != StatusCode::kUnavailable || writer.drops() == 0) {
@@ -245,8 +245,9 @@ Status Pub(const Args& a, Node& node, uint32_t actor_id) {
   SSC_ASSIGN_OR_RETURN(auto writer, node.TrajectoryWriter());
   SyntheticTrajectory synth(shape, actor_id);
   const uint64_t run = node.run_id();
-  return PublishLoop(a, writer, [&](uint64_t seq) -> const Trajectory& { return synth.Make(run, seq); },
-                     synth.PayloadBytes(), "pub", actor_id);
+  // As an actor does: the observations are sent from the pool buffer, not copied first.
+  auto send = [&](uint64_t seq) { return writer.WriteShared(synth.Make(run, seq), synth.observations); };
+  return PublishLoop(a, writer, send, synth.PayloadBytes(), "pub", actor_id);
 }
 
 Status Sub(const Args& a, Node& node) {
@@ -267,7 +268,7 @@ Status EpisodePub(const Args& a, Node& node, uint32_t actor_id) {
   SyntheticEpisode synth(shape, actor_id);
   const uint64_t run = node.run_id();
   const size_t bytes = synth.first_observation.size() + 4 * (synth.conditioning.size() + 2 * synth.goal.size());
-  return PublishLoop(a, writer, [&](uint64_t seq) -> const EpisodeResult& { return synth.Make(run, seq); }, bytes,
+  return PublishLoop(a, writer, [&](uint64_t seq) { return writer.Write(synth.Make(run, seq)); }, bytes,
                      "episode-pub", actor_id);
 }
 

@@ -32,17 +32,18 @@ uint64_t Fnv1a(const void* data, size_t n, uint64_t h) {
   return h;
 }
 
+static size_t FrameBytes(const TrajectoryShape& s) { return size_t(s.unroll_length + 1) * s.height * s.width * s.channels; }
+
 SyntheticTrajectory::SyntheticTrajectory(const TrajectoryShape& s, uint32_t actor_id)
-    : shape(s), actor_id_(actor_id) {
+    : shape(s), pool(FrameBytes(s)), actor_id_(actor_id) {
   const size_t T = size_t(s.unroll_length);
-  const size_t n = (T + 1) * size_t(s.height) * s.width * s.channels;
+  const size_t n = FrameBytes(s);
   frame_pattern.resize(n);
   uint64_t state = Mix(actor_id + 17);
   for (size_t i = 0; i < n; i += 8) {
     state = Mix(state);
     std::memcpy(frame_pattern.data() + i, &state, std::min<size_t>(8, n - i));
   }
-  observations = frame_pattern;  // Make() only re-stamps the first bytes
   actions.resize(T);
   rewards.resize(T);
   discounts.resize(T);
@@ -55,9 +56,12 @@ SyntheticTrajectory::SyntheticTrajectory(const TrajectoryShape& s, uint32_t acto
 const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint16_t env_index) {
   const TrajectoryShape& s = shape;
   const int T = s.unroll_length;
-  // The bulk stays the actor's pattern (set once); stamping the sequence into the first
-  // bytes makes every sample differ without a 2 MB copy per sample.
-  std::memcpy(observations.data(), &seq, std::min<size_t>(sizeof seq, observations.size()));
+  // The bulk stays the actor's pattern (copied once per pool buffer); stamping the sequence
+  // into the first bytes makes every sample differ without a 2 MB copy per sample.
+  bool fresh = false;
+  observations = pool.Acquire(&fresh);
+  if (fresh) *observations = frame_pattern;
+  std::memcpy(observations->data(), &seq, std::min<size_t>(sizeof seq, observations->size()));
   for (int t = 0; t < T; ++t) {
     actions[t] = s.num_actions > 0 ? int32_t((seq + t) % uint64_t(s.num_actions)) : 0;
     rewards[t] = float((seq + t) % 7 == 0);
@@ -81,7 +85,7 @@ const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint1
   msg.num_actions = uint16_t(s.num_actions);
   msg.goal_dim = uint16_t(s.goal_dim);
   msg.state_size = uint16_t(s.state_size);
-  Borrow(msg.observations, observations);
+  Borrow(msg.observations, *observations);
   Borrow(msg.actions, actions);
   Borrow(msg.rewards, rewards);
   Borrow(msg.discounts, discounts);
@@ -94,7 +98,7 @@ const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint1
 }
 
 size_t SyntheticTrajectory::PayloadBytes() const {
-  return observations.size() + 4 * (actions.size() + rewards.size() + discounts.size() + behaviour_logits.size() +
+  return frame_pattern.size() + 4 * (actions.size() + rewards.size() + discounts.size() + behaviour_logits.size() +
                                     goals.size() + initial_state.size()) +
          episode_start.size();
 }
@@ -103,7 +107,7 @@ std::string CompareSynthetic(const Trajectory& got, SyntheticTrajectory& want) {
   const Trajectory& w = want.Make(got.run_id, got.sequence, got.env_index);
   if (got.actor_id != w.actor_id) return "actor_id";
   if (got.policy_version != w.policy_version) return "policy_version";
-  if (!SameSeq(got.observations, want.observations)) return "observations";
+  if (!SameSeq(got.observations, *want.observations)) return "observations";
   if (!SameSeq(got.actions, want.actions)) return "actions";
   if (!SameSeq(got.rewards, want.rewards)) return "rewards";
   if (!SameSeq(got.discounts, want.discounts)) return "discounts";

@@ -7,16 +7,21 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "common/dds/buffer_pool.h"
 #include "common/dds/messages.h"
 #include "common/dds/validate.h"
 
 namespace ssc::dds {
 
-// Owns the buffers a Trajectory message borrows.
+// Owns the buffers a Trajectory message borrows. The observations come from a pool, so a
+// sample written with WriteShared(msg, observations) keeps its bytes while in flight.
 struct SyntheticTrajectory {
   TrajectoryShape shape;
   std::vector<uint8_t> frame_pattern;  // (T+1)*H*W*C bytes of one actor, computed once
-  std::vector<uint8_t> observations;
+  BufferPool pool;
+  std::shared_ptr<std::vector<uint8_t>> observations;  // of the last Make
   std::vector<int32_t> actions;
   std::vector<float> rewards, discounts, behaviour_logits, goals, initial_state;
   std::vector<uint8_t> episode_start;
