@@ -1,0 +1,254 @@
+// The trajectory sertype (trajectory_sertype.h): a gathered sample (observations referenced,
+// not copied) serializes to exactly the bytes Cyclone's generated type writes, every fragment
+// range Cyclone can ask for comes back right (in place inside a piece, copied across pieces),
+// the observation buffer's owner is held exactly as long as the sample, deserialization and
+// keys behave as the generated type's, and a malformed received sample is refused, not read.
+#include <gtest/gtest.h>
+
+#include <dds/dds.h>
+#include <dds/ddsi/ddsi_keyhash.h>
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "common/dds/tools/synthetic.h"
+#include "common/dds/trajectory_sertype.h"
+
+namespace ssc::dds {
+namespace {
+
+// A private domain on loopback, so nothing else on the machine sees these participants.
+constexpr dds_domainid_t kDomain = 204;
+constexpr const char* kLoopback =
+    "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast></General>";
+
+std::vector<uint8_t> Bytes(const ddsi_serdata* sd) {
+  std::vector<uint8_t> b(ddsi_serdata_size(sd));
+  ddsi_serdata_to_ser(sd, 0, b.size(), b.data());
+  return b;
+}
+
+dds_qos_t* ReliableKeepAll() {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  return q;
+}
+
+// What Cyclone's generated type writes for `msg` (local delivery hands the writer's serdata
+// to the reader).
+std::vector<uint8_t> GeneratedTypeBytes(const Trajectory& msg) {
+  const dds_entity_t domain = dds_create_domain(kDomain, kLoopback);
+  EXPECT_GT(domain, 0);
+  const dds_entity_t p = dds_create_participant(kDomain, nullptr, nullptr);
+  dds_qos_t* q = ReliableKeepAll();
+  const dds_entity_t t = dds_create_topic(p, TopicTraits<Trajectory>::Descriptor(), "sertype_test_default", q, nullptr);
+  const dds_entity_t rd = dds_create_reader(p, t, q, nullptr);
+  const dds_entity_t wr = dds_create_writer(p, t, q, nullptr);
+  dds_delete_qos(q);
+  EXPECT_EQ(dds_write(wr, &msg), DDS_RETCODE_OK);
+  ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  std::vector<uint8_t> bytes;
+  if (dds_takecdr(rd, &sd, 1, &info, DDS_ANY_STATE) == 1) {
+    bytes = Bytes(sd);
+    ddsi_serdata_unref(sd);
+  }
+  dds_delete(domain);
+  return bytes;
+}
+
+struct SertypeDeleter {
+  void operator()(ddsi_sertype* t) const { t->ops->free(t); }
+};
+using SertypePtr = std::unique_ptr<ddsi_sertype, SertypeDeleter>;
+
+struct SerdataDeleter {
+  void operator()(ddsi_serdata* d) const { ddsi_serdata_unref(d); }
+};
+using SerdataPtr = std::unique_ptr<ddsi_serdata, SerdataDeleter>;
+
+// Shapes chosen so the fields after the observations start at every alignment (observation
+// byte counts 0, 1, 2, 3 mod 8) and one is as large as a real 72x96 unroll.
+class GatheredTest : public ::testing::TestWithParam<TrajectoryShape> {
+ protected:
+  SertypePtr type_{NewTrajectorySertype()};
+};
+
+TEST_P(GatheredTest, SerializesToTheGeneratedTypesBytes) {
+  SyntheticTrajectory synth(GetParam(), /*actor_id=*/7);
+  const Trajectory& msg = synth.Make(/*run_id=*/99, /*sequence=*/5, /*env_index=*/3);
+  const std::vector<uint8_t> want = GeneratedTypeBytes(msg);
+  ASSERT_GT(want.size(), 4u);
+
+  SerdataPtr gathered(NewGatheredTrajectory(type_.get(), msg, synth.observations));
+  ASSERT_TRUE(IsGatheredTrajectory(gathered.get()));
+  EXPECT_EQ(Bytes(gathered.get()), want);
+
+  // dds_write's path (the sertype's from_sample) writes the same bytes, contiguously.
+  SerdataPtr copied(ddsi_serdata_from_sample(type_.get(), SDK_DATA, &msg));
+  EXPECT_FALSE(IsGatheredTrajectory(copied.get()));
+  EXPECT_EQ(Bytes(copied.get()), want);
+}
+
+TEST_P(GatheredTest, EveryFragmentRangeReadsRightAndInteriorOnesInPlace) {
+  SyntheticTrajectory synth(GetParam(), /*actor_id=*/7);
+  const Trajectory& msg = synth.Make(99, 5);
+  SerdataPtr d(NewGatheredTrajectory(type_.get(), msg, synth.observations));
+  const std::vector<uint8_t> all = Bytes(d.get());
+  const uint8_t* obs = synth.observations->data();
+  const size_t obs_n = synth.observations->size();
+  // Cyclone asks for [off, off + len rounded up to 4): the last range may pass the end by up
+  // to 3 bytes, which read as zero.
+  for (size_t frag : {size_t(4), size_t(12), size_t(60), size_t(1000), size_t(62000)}) {
+    for (size_t off = 0; off < all.size(); off += frag) {
+      const size_t len = std::min(frag, all.size() - off);
+      const size_t len4 = (len + 3) / 4 * 4;
+      ddsrt_iovec_t iov;
+      ddsi_serdata* ref = ddsi_serdata_to_ser_ref(d.get(), off, len4, &iov);
+      ASSERT_EQ(ref, d.get());
+      ASSERT_EQ(iov.iov_len, len4);
+      const auto* got = static_cast<const uint8_t*>(iov.iov_base);
+      ASSERT_EQ(std::memcmp(got, all.data() + off, len), 0) << "frag " << frag << " off " << off;
+      for (size_t i = len; i < len4; ++i) ASSERT_EQ(got[i], 0) << "padding at " << off + i;
+      if (obs_n > 0 && got >= obs && got < obs + obs_n) {
+        EXPECT_LE(got + len4, obs + obs_n);
+      }
+      ddsi_serdata_to_ser_unref(ref, &iov);
+    }
+  }
+  // A range strictly inside the observations is the caller's buffer itself, not a copy.
+  if (obs_n >= 16) {
+    const auto it = std::search(all.begin(), all.end(), obs, obs + 16);
+    ASSERT_NE(it, all.end());
+    const size_t off = static_cast<size_t>(it - all.begin()) + 4;
+    ddsrt_iovec_t iov;
+    ddsi_serdata* ref = ddsi_serdata_to_ser_ref(d.get(), off, 8, &iov);
+    EXPECT_EQ(iov.iov_base, obs + 4);
+    ddsi_serdata_to_ser_unref(ref, &iov);
+  }
+}
+
+TEST_P(GatheredTest, DeserializesLikeTheGeneratedType) {
+  SyntheticTrajectory synth(GetParam(), /*actor_id=*/7);
+  const Trajectory& msg = synth.Make(99, 5, 3);
+  SerdataPtr d(NewGatheredTrajectory(type_.get(), msg, synth.observations));
+  Trajectory out{};
+  ASSERT_TRUE(ddsi_serdata_to_sample(d.get(), &out, nullptr, nullptr));
+  SyntheticTrajectory expected(GetParam(), 7);
+  EXPECT_EQ(CompareSynthetic(out, expected), "");
+  EXPECT_EQ(out.run_id, 99u);
+  EXPECT_EQ(out.env_index, 3);
+  dds_sample_free(&out, TopicTraits<Trajectory>::Descriptor(), DDS_FREE_CONTENTS);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, GatheredTest,
+                         ::testing::Values(TrajectoryShape{6, 5, 3, 4, 3, 2, 8},      // 450 obs bytes
+                                           TrajectoryShape{1, 1, 1, 0, 3, 2, 8},      // 1 byte, no steps
+                                           TrajectoryShape{5, 5, 1, 4, 3, 2, 8},      // 125
+                                           TrajectoryShape{3, 3, 3, 2, 5, 3, 0},      // 81, no state
+                                           TrajectoryShape{72, 96, 3, 100, 9, 3, 512}  // ~2 MB
+                                           ));
+
+TEST(TrajectorySertype, HoldsTheObservationOwnerExactlyAsLongAsTheSample) {
+  SertypePtr type(NewTrajectorySertype());
+  SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
+  const Trajectory& msg = synth.Make(1, 0);
+  const long before = synth.observations.use_count();  // the pool's and synth's
+  ddsi_serdata* d = NewGatheredTrajectory(type.get(), msg, synth.observations);
+  EXPECT_EQ(synth.observations.use_count(), before + 1);
+  ddsi_serdata* extra = ddsi_serdata_ref(d);  // e.g. the writer history and one fragment
+  ddsi_serdata_unref(d);
+  EXPECT_EQ(synth.observations.use_count(), before + 1);
+  const std::vector<uint8_t>* held = synth.observations.get();
+  synth.observations.reset();
+  // While a sample holds the buffer, the pool hands out another one.
+  bool fresh = false;
+  auto other = synth.pool.Acquire(&fresh);
+  EXPECT_TRUE(fresh);
+  EXPECT_NE(other.get(), held);
+  other.reset();
+  ddsi_serdata_unref(extra);
+  // Once no sample holds it, it is reused.
+  auto again = synth.pool.Acquire(&fresh);
+  EXPECT_FALSE(fresh);
+  EXPECT_EQ(again.get(), held);
+}
+
+TEST(TrajectorySertype, KeysAreTheActorId) {
+  SertypePtr type(NewTrajectorySertype());
+  SyntheticTrajectory a({6, 5, 3, 4, 3, 2, 8}, 7), b({6, 5, 3, 4, 3, 2, 8}, 8);
+  SerdataPtr da(NewGatheredTrajectory(type.get(), a.Make(1, 0), a.observations));
+  SerdataPtr da2(ddsi_serdata_from_sample(type.get(), SDK_DATA, &a.Make(1, 1)));
+  SerdataPtr db(NewGatheredTrajectory(type.get(), b.Make(1, 0), b.observations));
+  EXPECT_TRUE(da->ops->eqkey(da.get(), da2.get()));
+  EXPECT_FALSE(da->ops->eqkey(da.get(), db.get()));
+  EXPECT_EQ(da->hash, da2->hash);
+
+  ddsi_keyhash_t kh;
+  ddsi_serdata_get_keyhash(da.get(), &kh, false);
+  const uint8_t want[16] = {0, 0, 0, 7};  // the key in big-endian order, zero-padded
+  EXPECT_EQ(std::memcmp(kh.value, want, 16), 0);
+  SerdataPtr from_kh(ddsi_serdata_from_keyhash(type.get(), &kh));
+  EXPECT_TRUE(da->ops->eqkey(da.get(), from_kh.get()));
+
+  SerdataPtr untyped(ddsi_serdata_to_untyped(da.get()));
+  EXPECT_TRUE(da->ops->eqkey(da.get(), untyped.get()));
+  Trajectory key_only{};
+  ASSERT_TRUE(ddsi_serdata_untyped_to_sample(type.get(), untyped.get(), &key_only, nullptr, nullptr));
+  EXPECT_EQ(key_only.actor_id, 7u);
+}
+
+TEST(TrajectorySertype, AMalformedReceivedSampleIsRefusedNotRead) {
+  SertypePtr type(NewTrajectorySertype());
+  SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
+  std::vector<uint8_t> bytes = Bytes(SerdataPtr(ddsi_serdata_from_sample(type.get(), SDK_DATA, &synth.Make(1, 0))).get());
+  // The observations' length word (after the header and 48 bytes of fixed fields) overruns.
+  const uint32_t huge = 0x7fffffff;
+  std::memcpy(bytes.data() + 4 + 48, &huge, 4);
+  ddsrt_iovec_t iov{bytes.data(), static_cast<ddsrt_iov_len_t>(bytes.size())};
+  SerdataPtr d(ddsi_serdata_from_ser_iov(type.get(), SDK_DATA, 1, &iov, bytes.size()));
+  Trajectory out{};
+  EXPECT_FALSE(ddsi_serdata_to_sample(d.get(), &out, nullptr, nullptr));
+  dds_sample_free(&out, TopicTraits<Trajectory>::Descriptor(), DDS_FREE_CONTENTS);
+}
+
+// Through Cyclone: a topic on the sertype, a gathered write (dds_writecdr), and a reader
+// that takes it both serialized (what the learner does) and deserialized.
+TEST(TrajectorySertype, AGatheredWriteReachesReadersIntact) {
+  SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
+  const std::vector<uint8_t> want = GeneratedTypeBytes(synth.Make(99, 0));  // before our domain exists
+  const dds_entity_t domain = dds_create_domain(kDomain, kLoopback);
+  ASSERT_GT(domain, 0);
+  const dds_entity_t p = dds_create_participant(kDomain, nullptr, nullptr);
+  dds_qos_t* q = ReliableKeepAll();
+  ddsi_sertype* st = NewTrajectorySertype();
+  const dds_entity_t t = dds_create_topic_sertype(p, "sertype_test_own", &st, q, nullptr, nullptr);
+  ASSERT_GT(t, 0);
+  const dds_entity_t rd = dds_create_reader(p, t, q, nullptr);
+  const dds_entity_t wr = dds_create_writer(p, t, q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_EQ(dds_writecdr(wr, NewGatheredTrajectory(st, synth.Make(99, 0), synth.observations)), DDS_RETCODE_OK);
+  ASSERT_EQ(dds_writecdr(wr, NewGatheredTrajectory(st, synth.Make(99, 1), synth.observations)), DDS_RETCODE_OK);
+
+  ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  ASSERT_EQ(dds_takecdr(rd, &sd, 1, &info, DDS_ANY_STATE), 1);
+  EXPECT_EQ(Bytes(sd), want);
+  ddsi_serdata_unref(sd);
+
+  void* sample = nullptr;
+  ASSERT_EQ(dds_take(rd, &sample, &info, 1, 1), 1);
+  ASSERT_TRUE(info.valid_data);
+  SyntheticTrajectory expected({6, 5, 3, 4, 3, 2, 8}, 7);
+  EXPECT_EQ(CompareSynthetic(*static_cast<Trajectory*>(sample), expected), "");
+  EXPECT_EQ(static_cast<Trajectory*>(sample)->sequence, 1u);
+  dds_return_loan(rd, &sample, 1);
+  dds_delete(domain);
+}
+
+}  // namespace
+}  // namespace ssc::dds
