@@ -248,7 +248,8 @@ Status Actor::PublishUnroll(Slot& s, int k) {
   dds::BorrowBools(m.episode_start, u.episode_start());
   dds::Borrow(m.initial_state, u.initial_state_view());
   m.schema = dds::kSchemaVersion;
-  const Status st = traj_writer_->Write(m);
+  // The observations go out from the unroll's own buffer, not a serialized copy.
+  const Status st = traj_writer_->WriteShared(m, u.observations_owner());
   if (!st.ok()) {
     ++traj_drops_;  // backpressure timeout: counted, the actor keeps going
     if (st.code() != StatusCode::kUnavailable) return st;

@@ -6,9 +6,11 @@
 
 namespace ssc::actor {
 
+using dds::BufferPool;
+
 UnrollBuffer::UnrollBuffer(const UnrollShape& s)
     : shape_(s),
-      observations_(static_cast<size_t>(s.unroll_length + 1) * s.obs_size),
+      obs_pool_(static_cast<size_t>(s.unroll_length + 1) * s.obs_size),
       goals_(static_cast<size_t>(s.unroll_length + 1) * s.goal_dim),
       actions_(static_cast<size_t>(s.unroll_length)),
       rewards_(static_cast<size_t>(s.unroll_length)),
@@ -19,11 +21,12 @@ UnrollBuffer::UnrollBuffer(const UnrollShape& s)
   SSC_CHECK_GT(s.unroll_length, 0);
   SSC_CHECK_GT(s.obs_size, 0);
   SSC_CHECK_GT(s.num_actions, 0);
+  obs_pool_.Unshare(observations_);
 }
 
 std::span<uint8_t> UnrollBuffer::ObsSlot(int t) {
   SSC_CHECK(t >= 0 && t <= shape_.unroll_length);
-  return std::span<uint8_t>(observations_).subspan(static_cast<size_t>(t) * shape_.obs_size, shape_.obs_size);
+  return std::span<uint8_t>(*observations_).subspan(static_cast<size_t>(t) * shape_.obs_size, shape_.obs_size);
 }
 
 std::span<float> UnrollBuffer::GoalSlot(int t) {
@@ -50,8 +53,13 @@ void UnrollBuffer::StartNext(std::span<const float> state) {
   SSC_CHECK(full());
   SSC_CHECK_EQ(static_cast<int>(state.size()), shape_.state_size);
   const int T = shape_.unroll_length;
-  std::copy_n(observations_.begin() + static_cast<std::ptrdiff_t>(T) * shape_.obs_size, shape_.obs_size,
-              observations_.begin());
+  // The published sample may still be reading `last`: the next unroll records into another
+  // buffer, and `last` goes back to the pool until every reader has acknowledged it.
+  BufferPool::Buffer last = std::move(observations_);
+  obs_pool_.Unshare(observations_);
+  std::copy_n(last->begin() + static_cast<std::ptrdiff_t>(T) * shape_.obs_size, shape_.obs_size,
+              observations_->begin());
+  obs_pool_.Return(std::move(last));
   std::copy_n(goals_.begin() + static_cast<std::ptrdiff_t>(T) * shape_.goal_dim, shape_.goal_dim, goals_.begin());
   episode_start_[0] = episode_start_[static_cast<size_t>(T)];
   std::copy(state.begin(), state.end(), initial_state_.begin());

@@ -5,8 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
+
+#include "common/dds/buffer_pool.h"
 
 namespace ssc::actor {
 
@@ -38,10 +41,13 @@ class UnrollBuffer {
   void RecordStep(int action, float reward, float discount, std::span<const float> logits);
 
   // After publishing a full unroll: time T becomes time 0 of the next one, and
-  // `state` (the LSTM state before observation T) its initial state.
+  // `state` (the LSTM state before observation T) its initial state. If the published sample
+  // still holds the observation buffer, the next unroll records into another one.
   void StartNext(std::span<const float> state);
 
-  std::span<const uint8_t> observations() const { return observations_; }
+  std::span<const uint8_t> observations() const { return *observations_; }
+  // The observation buffer's owner, for TopicWriter::WriteShared.
+  std::shared_ptr<const void> observations_owner() const { return observations_; }
   std::span<const float> goals() const { return goals_; }
   std::span<const int32_t> actions() const { return actions_; }
   std::span<const float> rewards() const { return rewards_; }
@@ -55,7 +61,8 @@ class UnrollBuffer {
  private:
   UnrollShape shape_;
   int t_ = 0;
-  std::vector<uint8_t> observations_;  // (T+1) * obs_size
+  dds::BufferPool obs_pool_;
+  dds::BufferPool::Buffer observations_;  // (T+1) * obs_size
   std::vector<float> goals_;           // (T+1) * G
   std::vector<int32_t> actions_;       // T
   std::vector<float> rewards_;         // T

@@ -58,9 +58,7 @@ const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint1
   const int T = s.unroll_length;
   // The bulk stays the actor's pattern (copied once per pool buffer); stamping the sequence
   // into the first bytes makes every sample differ without a 2 MB copy per sample.
-  bool fresh = false;
-  observations = pool.Acquire(&fresh);
-  if (fresh) *observations = frame_pattern;
+  if (pool.Unshare(observations)) *observations = frame_pattern;
   std::memcpy(observations->data(), &seq, std::min<size_t>(sizeof seq, observations->size()));
   for (int t = 0; t < T; ++t) {
     actions[t] = s.num_actions > 0 ? int32_t((seq + t) % uint64_t(s.num_actions)) : 0;

@@ -15,8 +15,8 @@
 
 namespace ssc::dds {
 
-// Owns the buffers a Trajectory message borrows. The observations come from a pool, so a
-// sample written with WriteShared(msg, observations) keeps its bytes while in flight.
+// Owns the buffers a Trajectory message borrows. Make takes a fresh observation buffer from the
+// pool while a sample written with WriteShared(msg, observations) still holds the last one.
 struct SyntheticTrajectory {
   TrajectoryShape shape;
   std::vector<uint8_t> frame_pattern;  // (T+1)*H*W*C bytes of one actor, computed once

@@ -157,25 +157,27 @@ TEST(TrajectorySertype, HoldsTheObservationOwnerExactlyAsLongAsTheSample) {
   SertypePtr type(NewTrajectorySertype());
   SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
   const Trajectory& msg = synth.Make(1, 0);
-  const long before = synth.observations.use_count();  // the pool's and synth's
+  const long before = synth.observations.use_count();  // synth's only
   ddsi_serdata* d = NewGatheredTrajectory(type.get(), msg, synth.observations);
   EXPECT_EQ(synth.observations.use_count(), before + 1);
   ddsi_serdata* extra = ddsi_serdata_ref(d);  // e.g. the writer history and one fragment
   ddsi_serdata_unref(d);
   EXPECT_EQ(synth.observations.use_count(), before + 1);
   const std::vector<uint8_t>* held = synth.observations.get();
+  // While a sample holds the buffer, the pool swaps in another one...
+  BufferPool::Buffer b = synth.observations;
   synth.observations.reset();
-  // While a sample holds the buffer, the pool hands out another one.
-  bool fresh = false;
-  auto other = synth.pool.Acquire(&fresh);
-  EXPECT_TRUE(fresh);
-  EXPECT_NE(other.get(), held);
-  other.reset();
+  EXPECT_TRUE(synth.pool.Unshare(b));
+  EXPECT_NE(b.get(), held);
+  EXPECT_EQ(synth.pool.allocated(), 2u);
   ddsi_serdata_unref(extra);
-  // Once no sample holds it, it is reused.
-  auto again = synth.pool.Acquire(&fresh);
-  EXPECT_FALSE(fresh);
-  EXPECT_EQ(again.get(), held);
+  // ...and once none does, that one comes back instead of a new allocation.
+  BufferPool::Buffer c;
+  EXPECT_TRUE(synth.pool.Unshare(c));
+  EXPECT_EQ(c.get(), held);
+  EXPECT_EQ(synth.pool.allocated(), 2u);
+  EXPECT_FALSE(synth.pool.Unshare(c));  // not shared: kept
+  EXPECT_EQ(c.get(), held);
 }
 
 TEST(TrajectorySertype, KeysAreTheActorId) {

@@ -1,6 +1,7 @@
 // Actor building blocks: the unroll buffer's carry-over between unrolls and the goal sources.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <vector>
 
 #include "actor/goal_source.h"
@@ -29,6 +30,33 @@ TEST(UnrollBufferTest, LastObservationStartsTheNextUnroll) {
   EXPECT_EQ(u.goals()[0], 2.f);
   EXPECT_EQ(u.episode_start()[0], 1);
   EXPECT_EQ(u.initial_state_view()[1], -0.5f);
+}
+
+// A published unroll's observations go out from the buffer itself (WriteShared): while the
+// sample holds it, the next unroll must record elsewhere and leave those bytes alone.
+TEST(UnrollBufferTest, NextUnrollNeverWritesTheBufferAPublishedSampleHolds) {
+  UnrollBuffer u({/*unroll_length=*/2, /*obs_size=*/3, /*num_actions=*/2, /*goal_dim=*/1, /*state_size=*/2});
+  const float logits[2] = {0.f, 0.f};
+  const float state[2] = {0.f, 0.f};
+  auto fill = [&](uint8_t base) {
+    for (int t = 0; t <= 2; ++t) {
+      for (auto& b : u.ObsSlot(t)) b = static_cast<uint8_t>(base + t);
+      if (t < 2) u.RecordStep(0, 0.f, 1.f, logits);
+    }
+  };
+  fill(10);
+  std::shared_ptr<const void> in_flight = u.observations_owner();  // what Cyclone would hold
+  const auto* held = static_cast<const std::vector<uint8_t>*>(in_flight.get());
+  const std::vector<uint8_t> sent = *held;
+  u.StartNext(state);
+  fill(50);
+  EXPECT_EQ(*held, sent);                       // untouched while in flight
+  EXPECT_NE(u.observations().data(), held->data());
+  EXPECT_EQ(u.observations()[0], 50);
+  in_flight.reset();  // acknowledged: the buffer is free again
+  u.StartNext(state);
+  EXPECT_EQ(u.observations().data(), held->data());  // reused, not a third allocation
+  EXPECT_EQ(u.observations()[0], 52);                // observation T of the last unroll
 }
 
 TEST(GoalSourceTest, RandomStaysInBoundsAndOracleIsValid) {
