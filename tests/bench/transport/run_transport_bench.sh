@@ -3,7 +3,7 @@
 # 100 x 22x22x3 ~150 kB) from 1 and from 4 writer processes into one reader process over
 # loopback, and in the same run ddsperf (the Cyclone DDS ceiling) with the same payload size,
 # the same generated XML and the same process layout. Prints one JSON line.
-#   usage: run_transport_bench.sh [BUILD_DIR]   (default build/release)
+#   usage: [ROUNDS=3] run_transport_bench.sh [BUILD_DIR]   (default build/release)
 set -u
 build="${1:-build/release}"
 probe="$build/bin/dds_probe"
@@ -57,43 +57,54 @@ ddsperf_case() {
 payload() { python3 -c 'import json,sys; print(int(json.loads(open(sys.argv[1]).read())["payload_bytes"]))' "$1"; }
 
 # Counts sized for runs of about 6 s like the ddsperf ones; both sides are then rated the same
-# way, by the median of their full seconds (the sub's steady_bytes_per_s).
-run_case big1 72 96 1 10000
-ddsperf_case big1 "$(payload "$tmp/big1.sub.json")" 1 6
-run_case big4 72 96 4 2500
-ddsperf_case big4 "$(payload "$tmp/big4.sub.json")" 4 6
-run_case small1 22 22 1 60000
-ddsperf_case small1 "$(payload "$tmp/small1.sub.json")" 1 6
-run_case small4 22 22 4 18000
-ddsperf_case small4 "$(payload "$tmp/small4.sub.json")" 4 6
+# way, by the median of their full seconds (the sub's steady_bytes_per_s). The machine's speed
+# drifts by 20-30% over minutes, so each case alternates ours and ddsperf ROUNDS times and
+# compares the medians over rounds.
+rounds="${ROUNDS:-3}"
+for r in $(seq 1 "$rounds"); do
+  run_case "big1.$r" 72 96 1 10000
+  ddsperf_case "big1.$r" "$(payload "$tmp/big1.$r.sub.json")" 1 6
+  run_case "big4.$r" 72 96 4 2500
+  ddsperf_case "big4.$r" "$(payload "$tmp/big4.$r.sub.json")" 4 6
+  run_case "small1.$r" 22 22 1 60000
+  ddsperf_case "small1.$r" "$(payload "$tmp/small1.$r.sub.json")" 1 6
+  run_case "small4.$r" 22 22 4 18000
+  ddsperf_case "small4.$r" "$(payload "$tmp/small4.$r.sub.json")" 4 6
+done
 
-python3 - "$tmp" <<'PY'
+python3 - "$tmp" "$rounds" <<'PY'
 import json, re, statistics, sys
-tmp = sys.argv[1]
-out = {"bench": "transport", "unit_bytes_per_s": "payload bytes per second received by one reader process"}
-for name, label in [("big1", "2MB_1writer"), ("big4", "2MB_4writers"), ("small1", "150kB_1writer"), ("small4", "150kB_4writers")]:
-    sub = json.load(open(f"{tmp}/{name}.sub.json"))
+tmp, rounds = sys.argv[1], int(sys.argv[2])
+out = {"bench": "transport", "unit_bytes_per_s": "payload bytes per second received by one reader process",
+       "rounds": rounds, "method": "per round: median of full seconds; per case: median over alternating rounds"}
+def ddsperf_steady(path):
     # ddsperf sub prints one line per second: "... delta N lost L rate R kS/s M Mb/s (...)".
     rates = []
-    for line in open(f"{tmp}/{name}.ddsperf"):
+    for line in open(path):
         m = re.search(r"delta (\d+) lost \d+ rate ([\d.]+) kS/s ([\d.]+) Mb/s", line)
         if m and int(m.group(1)) > 0:
             rates.append(float(m.group(3)) * 1e6 / 8)
     # Drop the ramp-up and the tail second; the median of the steady seconds is the ceiling.
     steady = rates[1:-1] if len(rates) > 3 else rates
-    ddsperf = statistics.median(steady) if steady else 0.0
+    return (statistics.median(steady) if steady else 0.0), rates
+for name, label in [("big1", "2MB_1writer"), ("big4", "2MB_4writers"), ("small1", "150kB_1writer"), ("small4", "150kB_4writers")]:
+    subs = [json.load(open(f"{tmp}/{name}.{r}.sub.json")) for r in range(1, rounds + 1)]
+    dps = [ddsperf_steady(f"{tmp}/{name}.{r}.ddsperf") for r in range(1, rounds + 1)]
+    ours = statistics.median(s["steady_bytes_per_s"] for s in subs)
+    base = statistics.median(d[0] for d in dps)
     out[label] = {
-        "payload_bytes": int(sub["payload_bytes"]),
-        "samples": sub["received"],
-        "samples_per_s": round(sub["samples_per_s"], 1),
-        "bytes_per_s": round(sub["bytes_per_s"]),
-        "steady_bytes_per_s": round(sub["steady_bytes_per_s"]),
-        "steady_seconds": sub["steady_seconds"],
-        "ddsperf_bytes_per_s": round(ddsperf),
-        "ddsperf_steady_seconds": len(steady),
-        "ddsperf_seconds_gbytes_per_s": [round(r / 1e9, 2) for r in rates],
-        "ratio": round(sub["steady_bytes_per_s"] / ddsperf, 3) if ddsperf else None,
-        "rejected": sub["rejected"],
+        "payload_bytes": int(subs[0]["payload_bytes"]),
+        "samples_per_round": subs[0]["received"],
+        "samples_per_s": round(statistics.median(s["samples_per_s"] for s in subs), 1),
+        "bytes_per_s": round(statistics.median(s["bytes_per_s"] for s in subs)),
+        "steady_bytes_per_s": round(ours),
+        "ddsperf_bytes_per_s": round(base),
+        "ratio": round(ours / base, 3) if base else None,
+        "rounds_gbytes_per_s": [round(s["steady_bytes_per_s"] / 1e9, 2) for s in subs],
+        "ddsperf_rounds_gbytes_per_s": [round(d[0] / 1e9, 2) for d in dps],
+        "ddsperf_seconds_gbytes_per_s": [[round(x / 1e9, 2) for x in d[1]] for d in dps],
+        "rejected": sum(s["rejected"] for s in subs),
+        "missing_sequences": sum(s["missing_sequences"] for s in subs),
     }
 print(json.dumps(out))
 PY
