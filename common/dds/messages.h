@@ -4,7 +4,8 @@
 // Reading: `std::span<const uint8_t> obs = AsSpan(traj.observations);` views the received
 // bytes in place. Writing: `Borrow(msg.observations, my_vector)` points the sequence at the
 // caller's buffer (nothing is copied until dds_write serialises it; the buffer must outlive
-// the Write call). `Borrow(msg.model, my_string)` does the same for a string field.
+// the Write call; trajectories can skip that copy with WriteShared, see topic.h).
+// `Borrow(msg.model, my_string)` does the same for a string field.
 #pragma once
 
 #include <cstdint>

@@ -3,6 +3,10 @@
 //   TopicWriter<Msg>::Write(msg)   reliable topics block up to max_blocking_time when the
 //                                  reader is behind (backpressure); a timeout comes back as
 //                                  kUnavailable and is counted in drops().
+//   TopicWriter<Trajectory>::WriteShared(msg, owner)
+//                                  the same without serializing the observations: Cyclone
+//                                  sends them from owner's buffer and holds owner until
+//                                  every reader has acknowledged (trajectory_sertype.h).
 //   TopicReader<Msg>::Take(out, max, timeout_s)
 //                                  waits (waitset on a read condition) until samples arrive,
 //                                  the timeout passes, or shutdown is requested (a guard
