@@ -249,7 +249,7 @@ Status Actor::PublishUnroll(Slot& s, int k) {
   dds::Borrow(m.initial_state, u.initial_state_view());
   m.schema = dds::kSchemaVersion;
   // The observations go out from the unroll's own buffer, not a serialized copy.
-  const Status st = traj_writer_->WriteShared(m, u.observations_owner());
+  const Status st = traj_writer_->WriteShared(m, u.observations_owner(), u.room_before(), u.room_after());
   if (!st.ok()) {
     ++traj_drops_;  // backpressure timeout: counted, the actor keeps going
     if (st.code() != StatusCode::kUnavailable) return st;

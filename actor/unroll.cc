@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/base/check.h"
+#include "common/dds/trajectory_sertype.h"
 
 namespace ssc::actor {
 
@@ -10,7 +11,8 @@ using dds::BufferPool;
 
 UnrollBuffer::UnrollBuffer(const UnrollShape& s)
     : shape_(s),
-      obs_pool_(static_cast<size_t>(s.unroll_length + 1) * s.obs_size),
+      obs_pool_(static_cast<size_t>(s.unroll_length + 1) * s.obs_size, dds::kTrajectoryHeadroom,
+                dds::TrajectoryTailroom(s.unroll_length, s.num_actions, s.goal_dim, s.state_size)),
       goals_(static_cast<size_t>(s.unroll_length + 1) * s.goal_dim),
       actions_(static_cast<size_t>(s.unroll_length)),
       rewards_(static_cast<size_t>(s.unroll_length)),
@@ -26,7 +28,7 @@ UnrollBuffer::UnrollBuffer(const UnrollShape& s)
 
 std::span<uint8_t> UnrollBuffer::ObsSlot(int t) {
   SSC_CHECK(t >= 0 && t <= shape_.unroll_length);
-  return std::span<uint8_t>(*observations_).subspan(static_cast<size_t>(t) * shape_.obs_size, shape_.obs_size);
+  return std::span<uint8_t>(obs_pool_.Payload(observations_), obs_pool_.bytes()).subspan(static_cast<size_t>(t) * shape_.obs_size, shape_.obs_size);
 }
 
 std::span<float> UnrollBuffer::GoalSlot(int t) {
@@ -57,8 +59,8 @@ void UnrollBuffer::StartNext(std::span<const float> state) {
   // buffer, and `last` goes back to the pool until every reader has acknowledged it.
   BufferPool::Buffer last = std::move(observations_);
   obs_pool_.Unshare(observations_);
-  std::copy_n(last->begin() + static_cast<std::ptrdiff_t>(T) * shape_.obs_size, shape_.obs_size,
-              observations_->begin());
+  std::copy_n(obs_pool_.Payload(last) + static_cast<std::ptrdiff_t>(T) * shape_.obs_size, shape_.obs_size,
+              obs_pool_.Payload(observations_));
   obs_pool_.Return(std::move(last));
   std::copy_n(goals_.begin() + static_cast<std::ptrdiff_t>(T) * shape_.goal_dim, shape_.goal_dim, goals_.begin());
   episode_start_[0] = episode_start_[static_cast<size_t>(T)];

@@ -45,9 +45,14 @@ class UnrollBuffer {
   // still holds the observation buffer, the next unroll records into another one.
   void StartNext(std::span<const float> state);
 
-  std::span<const uint8_t> observations() const { return *observations_; }
-  // The observation buffer's owner, for TopicWriter::WriteShared.
+  std::span<const uint8_t> observations() const {
+    return {obs_pool_.Payload(observations_), obs_pool_.bytes()};
+  }
+  // The observation buffer's owner and the room around the observations in it, for
+  // TopicWriter::WriteShared (enough for a copy-free sample).
   std::shared_ptr<const void> observations_owner() const { return observations_; }
+  size_t room_before() const { return obs_pool_.headroom(); }
+  size_t room_after() const { return obs_pool_.tailroom(); }
   std::span<const float> goals() const { return goals_; }
   std::span<const int32_t> actions() const { return actions_; }
   std::span<const float> rewards() const { return rewards_; }

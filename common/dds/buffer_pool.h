@@ -4,8 +4,8 @@
 //
 //   BufferPool pool(n);
 //   std::shared_ptr<std::vector<uint8_t>> buf;
-//   pool.Unshare(buf);                 // a buffer of n bytes only we hold
-//   ... fill *buf, point msg.observations at it ...
+//   pool.Unshare(buf);                 // a buffer only we hold, n bytes at pool.Payload(buf)
+//   ... fill them, point msg.observations at them ...
 //   writer.WriteShared(msg, buf);      // Cyclone holds buf while the sample is in flight
 //   pool.Unshare(buf);                 // buf again, or a free one if it is still in flight
 //
@@ -25,7 +25,11 @@ namespace ssc::dds {
 class BufferPool {
  public:
   using Buffer = std::shared_ptr<std::vector<uint8_t>>;
-  explicit BufferPool(size_t bytes) : bytes_(bytes) {}
+  // Each buffer holds `headroom` + `bytes` + `tailroom` bytes; the payload starts at
+  // Payload(b). WriteShared can serialize a sample's other fields into the room around it.
+  explicit BufferPool(size_t bytes, size_t headroom = 0, size_t tailroom = 0)
+      : bytes_(bytes), headroom_(headroom), tailroom_(tailroom) {}
+  uint8_t* Payload(const Buffer& b) const { return b->data() + headroom_; }
 
   // Leaves `b` as a buffer only the caller holds: `b` itself if it is not shared, else one the
   // pool has back from an acknowledged sample, else a new one. Returns true if `b` changed (its
@@ -46,6 +50,8 @@ class BufferPool {
   // Buffers allocated so far (in use, in flight or back in the pool).
   size_t allocated() const { return allocated_; }
   size_t bytes() const { return bytes_; }
+  size_t headroom() const { return headroom_; }
+  size_t tailroom() const { return tailroom_; }
 
  private:
   Buffer Take() {
@@ -61,10 +67,10 @@ class BufferPool {
       }
     }
     ++allocated_;
-    return std::make_shared<std::vector<uint8_t>>(bytes_);
+    return std::make_shared<std::vector<uint8_t>>(headroom_ + bytes_ + tailroom_);
   }
 
-  size_t bytes_;
+  size_t bytes_, headroom_, tailroom_;
   size_t allocated_ = 0;
   std::vector<Buffer> held_;  // taken back; in flight until their use count drops to 1
 };

@@ -151,11 +151,14 @@ class TopicWriter {
   // Trajectories: writes without copying msg.observations, whose buffer `owner` keeps alive;
   // Cyclone holds `owner` until every reader has acknowledged the sample, so the caller must
   // not change that buffer while owner.use_count() > 1 (a BufferPool hands out free ones).
-  Status WriteShared(const Msg& msg, std::shared_ptr<const void> owner)
+  // `room_before` / `room_after`: writable bytes around the observations in that buffer; with
+  // kTrajectoryHeadroom / TrajectoryTailroom(...) the sample is sent without any copy.
+  Status WriteShared(const Msg& msg, std::shared_ptr<const void> owner, size_t room_before = 0, size_t room_after = 0)
     requires std::is_same_v<Msg, Trajectory>
   {
     if (sertype_ == nullptr) return Internal("writer on '" + topic_ + "' has no trajectory sertype");
-    return Finish(dds_writecdr(writer_.get(), NewGatheredTrajectory(sertype_, msg, std::move(owner))));
+    return Finish(dds_writecdr(writer_.get(),
+                               NewGatheredTrajectory(sertype_, msg, std::move(owner), room_before, room_after)));
   }
   // Waits until every reliable reader has acknowledged everything written so far.
   Status WaitForAcks(double timeout_s) {

@@ -36,6 +36,7 @@ struct TrajectorySerdata : ddsi_serdata {
   uint32_t head_len = 0, tail_len = 0;
   const uint8_t* mid = nullptr;
   uint32_t mid_len = 0;
+  bool mid_padded = false;  // mid is the whole sample, followed by kPad zero bytes
   std::shared_ptr<const void> keep;  // owns mid
 };
 
@@ -225,7 +226,7 @@ ddsi_serdata* ToSerRef(const ddsi_serdata* dcmn, size_t off, size_t sz, ddsrt_io
   const bool head_last = d.mid_len == 0 && d.tail_len == 0;
   if (off + sz <= d.head_len + (head_last ? kPad : 0)) {
     at = d.head.get() + off;
-  } else if (off >= mid_start && off + sz <= tail_start && d.mid_len > 0) {
+  } else if (off >= mid_start && off + sz <= tail_start + (d.mid_padded ? kPad : 0) && d.mid_len > 0) {
     at = d.mid + (off - mid_start);
   } else if (off >= tail_start && d.tail_len > 0 && off + sz <= tail_start + d.tail_len + kPad) {
     at = d.tail.get() + (off - tail_start);
@@ -248,7 +249,7 @@ bool Within(const void* p, const uint8_t* base, size_t n) {
 void ToSerUnref(ddsi_serdata* dcmn, const ddsrt_iovec_t* ref) {
   const TrajectorySerdata& d = *Cast(dcmn);
   const bool in_place = Within(ref->iov_base, d.head.get(), size_t(d.head_len) + kPad) ||
-                        Within(ref->iov_base, d.mid, d.mid_len) ||
+                        Within(ref->iov_base, d.mid, size_t(d.mid_len) + (d.mid_padded ? kPad : 0)) ||
                         Within(ref->iov_base, d.tail.get(), size_t(d.tail_len) + kPad);
   if (!in_place) ddsrt_free(ref->iov_base);
   ddsi_serdata_unref(dcmn);
@@ -393,10 +394,13 @@ ddsi_sertype* NewTrajectorySertype() {
   return tp;
 }
 
-ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& msg, std::shared_ptr<const void> keep) {
+ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& msg, std::shared_ptr<const void> keep,
+                                    size_t room_before, size_t room_after) {
   auto* d = NewSerdata(type, SDK_DATA, msg.actor_id);
   d->gathered = true;
-  // Head: header, the fixed fields, the observations' length.
+  d->keep = std::move(keep);
+  // Head: the fixed fields and the observations' length; tail: everything after the
+  // observations, aligned as its stream position requires.
   CdrOut head(0);
   head.Put(msg.actor_id);
   head.Put(msg.env_index);
@@ -411,17 +415,9 @@ ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& 
   head.Put(msg.goal_dim);
   head.Put(msg.state_size);
   head.PutLength(msg.observations);
-  d->head_len = kHeader + static_cast<uint32_t>(head.bytes().size());
-  d->head = Owned(d->head_len);
-  const uint8_t hdr[kHeader] = {0x00, 0x01, 0x00, 0x00};
-  std::memcpy(d->head.get(), hdr, kHeader);
-  std::memcpy(d->head.get() + kHeader, head.bytes().data(), head.bytes().size());
-  // Mid: the caller's observation bytes.
-  d->mid = msg.observations._length > 0 ? msg.observations._buffer : nullptr;
-  d->mid_len = msg.observations._length;
-  d->keep = std::move(keep);
-  // Tail: everything after, aligned as its stream position requires.
-  CdrOut tail(size_t(d->head_len - kHeader) + d->mid_len);
+  const uint32_t head_len = kHeader + static_cast<uint32_t>(head.bytes().size());
+  const uint32_t obs_len = msg.observations._length;
+  CdrOut tail(size_t(head_len - kHeader) + obs_len);
   tail.PutSeq(msg.actions);
   tail.PutSeq(msg.rewards);
   tail.PutSeq(msg.discounts);
@@ -430,11 +426,41 @@ ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& 
   tail.PutSeq(msg.episode_start);
   tail.PutSeq(msg.initial_state);
   tail.Put(msg.schema);
-  d->tail_len = static_cast<uint32_t>(tail.bytes().size());
-  d->tail = Owned(d->tail_len);
-  std::memcpy(d->tail.get(), tail.bytes().data(), d->tail_len);
-  d->size = d->head_len + d->mid_len + d->tail_len;
+  const uint32_t tail_len = static_cast<uint32_t>(tail.bytes().size());
+  const uint8_t hdr[kHeader] = {0x00, 0x01, 0x00, 0x00};
+  d->size = head_len + obs_len + tail_len;
+
+  uint8_t* obs = msg.observations._buffer;
+  if (obs != nullptr && obs_len > 0 && room_before >= head_len && room_after >= size_t(tail_len) + kPad) {
+    // One piece: head and tail written into the room around the caller's observations.
+    uint8_t* start = obs - head_len;
+    std::memcpy(start, hdr, kHeader);
+    std::memcpy(start + kHeader, head.bytes().data(), head.bytes().size());
+    std::memcpy(obs + obs_len, tail.bytes().data(), tail_len);
+    std::memset(obs + obs_len + tail_len, 0, kPad);
+    d->mid = start;
+    d->mid_len = d->size;
+    d->mid_padded = true;
+    return d;
+  }
+  d->head_len = head_len;
+  d->head = Owned(head_len);
+  std::memcpy(d->head.get(), hdr, kHeader);
+  std::memcpy(d->head.get() + kHeader, head.bytes().data(), head.bytes().size());
+  d->mid = obs_len > 0 ? obs : nullptr;
+  d->mid_len = obs_len;
+  d->tail_len = tail_len;
+  d->tail = Owned(tail_len);
+  std::memcpy(d->tail.get(), tail.bytes().data(), tail_len);
   return d;
+}
+
+size_t TrajectoryTailroom(int unroll_length, int num_actions, int goal_dim, int state_size) {
+  const size_t T = size_t(std::max(unroll_length, 0)), A = size_t(std::max(num_actions, 0));
+  const size_t G = size_t(std::max(goal_dim, 0)), S = size_t(std::max(state_size, 0));
+  // 7 sequences (length word + elements, each up to 7 bytes of alignment) and the schema word.
+  const size_t elements = 4 * (3 * T + T * A + (T + 1) * G + S) + (T + 1);
+  return elements + 7 * (4 + 7) + 4 + 7 + kPad;
 }
 
 bool IsGatheredTrajectory(const ddsi_serdata* d) {

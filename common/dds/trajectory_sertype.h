@@ -33,7 +33,17 @@ ddsi_sertype* NewTrajectorySertype();
 // msg.observations' buffer, not a copy. `keep` must own that buffer; the serdata holds it
 // until Cyclone frees the sample. The other fields are copied. Pass the result to
 // dds_writecdr, which takes the reference.
-ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& msg, std::shared_ptr<const void> keep);
+//
+// If the buffer has at least kTrajectoryHeadroom writable bytes before the observations and
+// TrajectoryTailroom(...) after them (`room_before`, `room_after`), the other fields are
+// serialized into that room and the whole sample is one piece of the caller's buffer: no
+// fragment is copied at all. Otherwise they are separate pieces.
+ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& msg, std::shared_ptr<const void> keep,
+                                    size_t room_before = 0, size_t room_after = 0);
+
+// Room an observation buffer needs around it for a one-piece sample (see above).
+inline constexpr size_t kTrajectoryHeadroom = 64;
+size_t TrajectoryTailroom(int unroll_length, int num_actions, int goal_dim, int state_size);
 
 // True when `d` is a gathered trajectory serdata (for tests: the write took the zero-copy path).
 bool IsGatheredTrajectory(const ddsi_serdata* d);

@@ -246,7 +246,10 @@ Status Pub(const Args& a, Node& node, uint32_t actor_id) {
   SyntheticTrajectory synth(shape, actor_id);
   const uint64_t run = node.run_id();
   // As an actor does: the observations are sent from the pool buffer, not copied first.
-  auto send = [&](uint64_t seq) { return writer.WriteShared(synth.Make(run, seq), synth.observations); };
+  auto send = [&](uint64_t seq) {
+    const Trajectory& m = synth.Make(run, seq);
+    return writer.WriteShared(m, synth.observations, synth.room_before(), synth.room_after());
+  };
   return PublishLoop(a, writer, send, synth.PayloadBytes(), "pub", actor_id);
 }
 

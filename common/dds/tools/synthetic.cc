@@ -1,5 +1,7 @@
 #include "common/dds/tools/synthetic.h"
 
+#include "common/dds/trajectory_sertype.h"
+
 #include <cstring>
 
 #include <fmt/format.h>
@@ -35,7 +37,10 @@ uint64_t Fnv1a(const void* data, size_t n, uint64_t h) {
 static size_t FrameBytes(const TrajectoryShape& s) { return size_t(s.unroll_length + 1) * s.height * s.width * s.channels; }
 
 SyntheticTrajectory::SyntheticTrajectory(const TrajectoryShape& s, uint32_t actor_id)
-    : shape(s), pool(FrameBytes(s)), actor_id_(actor_id) {
+    : shape(s),
+      pool(FrameBytes(s), kTrajectoryHeadroom,
+           TrajectoryTailroom(s.unroll_length, s.num_actions, s.goal_dim, s.state_size)),
+      actor_id_(actor_id) {
   const size_t T = size_t(s.unroll_length);
   const size_t n = FrameBytes(s);
   frame_pattern.resize(n);
@@ -58,8 +63,12 @@ const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint1
   const int T = s.unroll_length;
   // The bulk stays the actor's pattern (copied once per pool buffer); stamping the sequence
   // into the first bytes makes every sample differ without a 2 MB copy per sample.
-  if (pool.Unshare(observations)) *observations = frame_pattern;
-  std::memcpy(observations->data(), &seq, std::min<size_t>(sizeof seq, observations->size()));
+  const size_t allocated = pool.allocated();
+  pool.Unshare(observations);  // the last sample may still be in flight
+  uint8_t* obs = pool.Payload(observations);
+  // A reused buffer already holds the pattern (only its first bytes ever change).
+  if (pool.allocated() != allocated) std::memcpy(obs, frame_pattern.data(), frame_pattern.size());
+  std::memcpy(obs, &seq, std::min<size_t>(sizeof seq, frame_pattern.size()));
   for (int t = 0; t < T; ++t) {
     actions[t] = s.num_actions > 0 ? int32_t((seq + t) % uint64_t(s.num_actions)) : 0;
     rewards[t] = float((seq + t) % 7 == 0);
@@ -83,7 +92,9 @@ const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint1
   msg.num_actions = uint16_t(s.num_actions);
   msg.goal_dim = uint16_t(s.goal_dim);
   msg.state_size = uint16_t(s.state_size);
-  Borrow(msg.observations, *observations);
+  msg.observations._buffer = obs;
+  msg.observations._length = msg.observations._maximum = static_cast<uint32_t>(frame_pattern.size());
+  msg.observations._release = false;
   Borrow(msg.actions, actions);
   Borrow(msg.rewards, rewards);
   Borrow(msg.discounts, discounts);
@@ -105,7 +116,7 @@ std::string CompareSynthetic(const Trajectory& got, SyntheticTrajectory& want) {
   const Trajectory& w = want.Make(got.run_id, got.sequence, got.env_index);
   if (got.actor_id != w.actor_id) return "actor_id";
   if (got.policy_version != w.policy_version) return "policy_version";
-  if (!SameSeq(got.observations, *want.observations)) return "observations";
+  if (!SameSeq(got.observations, want.frame_observations())) return "observations";
   if (!SameSeq(got.actions, want.actions)) return "actions";
   if (!SameSeq(got.rewards, want.rewards)) return "rewards";
   if (!SameSeq(got.discounts, want.discounts)) return "discounts";

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <memory>
+#include <span>
 
 #include "common/dds/buffer_pool.h"
 #include "common/dds/messages.h"
@@ -20,8 +21,8 @@ namespace ssc::dds {
 struct SyntheticTrajectory {
   TrajectoryShape shape;
   std::vector<uint8_t> frame_pattern;  // (T+1)*H*W*C bytes of one actor, computed once
-  BufferPool pool;
-  std::shared_ptr<std::vector<uint8_t>> observations;  // of the last Make
+  BufferPool pool;  // with the room WriteShared needs for a copy-free sample
+  BufferPool::Buffer observations;  // of the last Make; the bytes are at pool.Payload(observations)
   std::vector<int32_t> actions;
   std::vector<float> rewards, discounts, behaviour_logits, goals, initial_state;
   std::vector<uint8_t> episode_start;
@@ -31,6 +32,13 @@ struct SyntheticTrajectory {
   // Refills every field for `sequence` (cheap: the bulk is a copy of the actor's pattern).
   const Trajectory& Make(uint64_t run_id, uint64_t sequence, uint16_t env_index = 0);
   size_t PayloadBytes() const;
+  // The last Make's observation bytes.
+  std::span<const uint8_t> frame_observations() const {
+    return {pool.Payload(observations), frame_pattern.size()};
+  }
+  // WriteShared's room around them.
+  size_t room_before() const { return pool.headroom(); }
+  size_t room_after() const { return pool.tailroom(); }
 
  private:
   uint32_t actor_id_;

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "common/dds/tools/synthetic.h"
@@ -87,6 +88,10 @@ TEST_P(GatheredTest, SerializesToTheGeneratedTypesBytes) {
   SerdataPtr gathered(NewGatheredTrajectory(type_.get(), msg, synth.observations));
   ASSERT_TRUE(IsGatheredTrajectory(gathered.get()));
   EXPECT_EQ(Bytes(gathered.get()), want);
+  // With room around the observations: one piece of the caller's buffer, the same bytes.
+  SerdataPtr one_piece(
+      NewGatheredTrajectory(type_.get(), msg, synth.observations, synth.room_before(), synth.room_after()));
+  EXPECT_EQ(Bytes(one_piece.get()), want);
 
   // dds_write's path (the sertype's from_sample) writes the same bytes, contiguously.
   SerdataPtr copied(ddsi_serdata_from_sample(type_.get(), SDK_DATA, &msg));
@@ -94,13 +99,29 @@ TEST_P(GatheredTest, SerializesToTheGeneratedTypesBytes) {
   EXPECT_EQ(Bytes(copied.get()), want);
 }
 
-TEST_P(GatheredTest, EveryFragmentRangeReadsRightAndInteriorOnesInPlace) {
-  SyntheticTrajectory synth(GetParam(), /*actor_id=*/7);
+class FragmentTest : public ::testing::TestWithParam<std::tuple<TrajectoryShape, bool>> {
+ protected:
+  SertypePtr type_{NewTrajectorySertype()};
+};
+
+TEST_P(FragmentTest, EveryFragmentRangeReadsRightAndInteriorOnesInPlace) {
+  const auto [shape, with_room] = GetParam();
+  SyntheticTrajectory synth(shape, /*actor_id=*/7);
   const Trajectory& msg = synth.Make(99, 5);
-  SerdataPtr d(NewGatheredTrajectory(type_.get(), msg, synth.observations));
+  SerdataPtr d(with_room ? NewGatheredTrajectory(type_.get(), msg, synth.observations, synth.room_before(),
+                                                 synth.room_after())
+                         : NewGatheredTrajectory(type_.get(), msg, synth.observations));
   const std::vector<uint8_t> all = Bytes(d.get());
-  const uint8_t* obs = synth.observations->data();
-  const size_t obs_n = synth.observations->size();
+  const uint8_t* obs = synth.frame_observations().data();
+  const size_t obs_n = synth.frame_observations().size();
+  if (with_room && obs_n > 0) {
+    // One piece: the whole sample, header included, is read in place, right before obs.
+    ddsrt_iovec_t iov;
+    ddsi_serdata* ref = ddsi_serdata_to_ser_ref(d.get(), 0, (all.size() + 3) / 4 * 4, &iov);
+    EXPECT_LT(iov.iov_base, static_cast<const void*>(obs));
+    EXPECT_GE(static_cast<const uint8_t*>(iov.iov_base) + synth.room_before(), obs);
+    ddsi_serdata_to_ser_unref(ref, &iov);
+  }
   // Cyclone asks for [off, off + len rounded up to 4): the last range may pass the end by up
   // to 3 bytes, which read as zero.
   for (size_t frag : {size_t(4), size_t(12), size_t(60), size_t(1000), size_t(62000)}) {
@@ -114,7 +135,7 @@ TEST_P(GatheredTest, EveryFragmentRangeReadsRightAndInteriorOnesInPlace) {
       const auto* got = static_cast<const uint8_t*>(iov.iov_base);
       ASSERT_EQ(std::memcmp(got, all.data() + off, len), 0) << "frag " << frag << " off " << off;
       for (size_t i = len; i < len4; ++i) ASSERT_EQ(got[i], 0) << "padding at " << off + i;
-      if (obs_n > 0 && got >= obs && got < obs + obs_n) {
+      if (!with_room && obs_n > 0 && got >= obs && got < obs + obs_n) {
         EXPECT_LE(got + len4, obs + obs_n);
       }
       ddsi_serdata_to_ser_unref(ref, &iov);
@@ -145,13 +166,29 @@ TEST_P(GatheredTest, DeserializesLikeTheGeneratedType) {
   dds_sample_free(&out, TopicTraits<Trajectory>::Descriptor(), DDS_FREE_CONTENTS);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, GatheredTest,
-                         ::testing::Values(TrajectoryShape{6, 5, 3, 4, 3, 2, 8},      // 450 obs bytes
-                                           TrajectoryShape{1, 1, 1, 0, 3, 2, 8},      // 1 byte, no steps
-                                           TrajectoryShape{5, 5, 1, 4, 3, 2, 8},      // 125
-                                           TrajectoryShape{3, 3, 3, 2, 5, 3, 0},      // 81, no state
-                                           TrajectoryShape{72, 96, 3, 100, 9, 3, 512}  // ~2 MB
-                                           ));
+const auto kShapes = ::testing::Values(TrajectoryShape{6, 5, 3, 4, 3, 2, 8},      // 450 obs bytes
+                                       TrajectoryShape{1, 1, 1, 0, 3, 2, 8},      // 1 byte, no steps
+                                       TrajectoryShape{5, 5, 1, 4, 3, 2, 8},      // 125
+                                       TrajectoryShape{3, 3, 3, 2, 5, 3, 0},      // 81, no state
+                                       TrajectoryShape{72, 96, 3, 100, 9, 3, 512}  // ~2 MB
+);
+INSTANTIATE_TEST_SUITE_P(Shapes, GatheredTest, kShapes);
+INSTANTIATE_TEST_SUITE_P(Shapes, FragmentTest, ::testing::Combine(kShapes, ::testing::Bool()));
+
+TEST(TrajectorySertype, TooLittleRoomFallsBackToPieces) {
+  SertypePtr type(NewTrajectorySertype());
+  SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
+  const Trajectory& msg = synth.Make(1, 0);
+  SerdataPtr pieces(NewGatheredTrajectory(type.get(), msg, synth.observations));
+  const std::vector<uint8_t> want = Bytes(pieces.get());
+  SerdataPtr short_after(NewGatheredTrajectory(type.get(), msg, synth.observations, synth.room_before(), 16));
+  SerdataPtr short_before(NewGatheredTrajectory(type.get(), msg, synth.observations, 8, synth.room_after()));
+  EXPECT_EQ(Bytes(short_after.get()), want);
+  EXPECT_EQ(Bytes(short_before.get()), want);
+  // The room was not written: the bytes before and after the observations are untouched.
+  const uint8_t* obs = synth.frame_observations().data();
+  for (size_t i = 1; i <= synth.room_before(); ++i) EXPECT_EQ(obs[-static_cast<std::ptrdiff_t>(i)], 0) << i;
+}
 
 TEST(TrajectorySertype, HoldsTheObservationOwnerExactlyAsLongAsTheSample) {
   SertypePtr type(NewTrajectorySertype());

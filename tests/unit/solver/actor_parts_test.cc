@@ -1,6 +1,7 @@
 // Actor building blocks: the unroll buffer's carry-over between unrolls and the goal sources.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -46,17 +47,17 @@ TEST(UnrollBufferTest, NextUnrollNeverWritesTheBufferAPublishedSampleHolds) {
   };
   fill(10);
   std::shared_ptr<const void> in_flight = u.observations_owner();  // what Cyclone would hold
-  const auto* held = static_cast<const std::vector<uint8_t>*>(in_flight.get());
-  const std::vector<uint8_t> sent = *held;
+  const uint8_t* held = u.observations().data();
+  const std::vector<uint8_t> sent(held, held + u.observations().size());
   u.StartNext(state);
   fill(50);
-  EXPECT_EQ(*held, sent);                       // untouched while in flight
-  EXPECT_NE(u.observations().data(), held->data());
+  EXPECT_TRUE(std::equal(sent.begin(), sent.end(), held));  // untouched while in flight
+  EXPECT_NE(u.observations().data(), held);
   EXPECT_EQ(u.observations()[0], 50);
   in_flight.reset();  // acknowledged: the buffer is free again
   u.StartNext(state);
-  EXPECT_EQ(u.observations().data(), held->data());  // reused, not a third allocation
-  EXPECT_EQ(u.observations()[0], 52);                // observation T of the last unroll
+  EXPECT_EQ(u.observations().data(), held);  // reused, not a third allocation
+  EXPECT_EQ(u.observations()[0], 52);        // observation T of the last unroll
 }
 
 TEST(GoalSourceTest, RandomStaysInBoundsAndOracleIsValid) {
