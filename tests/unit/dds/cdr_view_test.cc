@@ -11,6 +11,7 @@
 
 #include "common/dds/cdr_view.h"
 #include "common/dds/tools/synthetic.h"
+#include "tests/unit/dds/generated_bytes.h"
 
 namespace ssc::dds {
 namespace {
@@ -18,45 +19,10 @@ namespace {
 const TrajectoryShape kShape{/*height=*/6, /*width=*/5, /*channels=*/3, /*unroll_length=*/4,
                              /*num_actions=*/3, /*goal_dim=*/2, /*state_size=*/8};
 
-// Writes `msg` to a reader of the same participant and returns the serialized bytes as
-// Cyclone produced them (local delivery hands the writer's serdata to the reader).
-std::vector<uint8_t> Serialize(const Trajectory& msg) {
-  // A private domain on loopback, so nothing else on the machine sees this participant.
-  constexpr dds_domainid_t kDomain = 203;
-  const dds_entity_t domain = dds_create_domain(
-      kDomain, "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
-               "<AllowMulticast>false</AllowMulticast></General>");
-  EXPECT_GT(domain, 0);
-  const dds_entity_t p = dds_create_participant(kDomain, nullptr, nullptr);
-  EXPECT_GT(p, 0);
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-  const dds_entity_t t = dds_create_topic(p, TopicTraits<Trajectory>::Descriptor(), "cdr_view_test", q, nullptr);
-  const dds_entity_t rd = dds_create_reader(p, t, q, nullptr);
-  const dds_entity_t wr = dds_create_writer(p, t, q, nullptr);
-  dds_delete_qos(q);
-  EXPECT_EQ(dds_write(wr, &msg), DDS_RETCODE_OK);
-  ddsi_serdata* sd = nullptr;
-  dds_sample_info_t info;
-  std::vector<uint8_t> bytes;
-  if (dds_takecdr(rd, &sd, 1, &info, DDS_ANY_STATE) == 1) {
-    const uint32_t size = ddsi_serdata_size(sd);
-    ddsrt_iovec_t iov;
-    ddsi_serdata* ref = ddsi_serdata_to_ser_ref(sd, 0, size, &iov);
-    const uint8_t* b = static_cast<const uint8_t*>(iov.iov_base);
-    bytes.assign(b, b + iov.iov_len);
-    ddsi_serdata_to_ser_unref(ref, &iov);
-    ddsi_serdata_unref(sd);
-  }
-  dds_delete(domain);
-  return bytes;
-}
-
 class CdrViewTest : public ::testing::Test {
  protected:
   SyntheticTrajectory synth_{kShape, /*actor_id=*/7};
-  std::vector<uint8_t> bytes_ = Serialize(synth_.Make(/*run_id=*/99, /*sequence=*/5, /*env_index=*/3));
+  std::vector<uint8_t> bytes_ = GeneratedTypeBytes(synth_.Make(/*run_id=*/99, /*sequence=*/5, /*env_index=*/3), /*domain_id=*/203);
 };
 
 TEST_F(CdrViewTest, ViewEqualsTheWrittenSampleAndPointsIntoTheBuffer) {

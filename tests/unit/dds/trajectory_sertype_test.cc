@@ -17,6 +17,7 @@
 
 #include "common/dds/tools/synthetic.h"
 #include "common/dds/trajectory_sertype.h"
+#include "tests/unit/dds/generated_bytes.h"
 
 namespace ssc::dds {
 namespace {
@@ -39,29 +40,6 @@ dds_qos_t* ReliableKeepAll() {
   return q;
 }
 
-// What Cyclone's generated type writes for `msg` (local delivery hands the writer's serdata
-// to the reader).
-std::vector<uint8_t> GeneratedTypeBytes(const Trajectory& msg) {
-  const dds_entity_t domain = dds_create_domain(kDomain, kLoopback);
-  EXPECT_GT(domain, 0);
-  const dds_entity_t p = dds_create_participant(kDomain, nullptr, nullptr);
-  dds_qos_t* q = ReliableKeepAll();
-  const dds_entity_t t = dds_create_topic(p, TopicTraits<Trajectory>::Descriptor(), "sertype_test_default", q, nullptr);
-  const dds_entity_t rd = dds_create_reader(p, t, q, nullptr);
-  const dds_entity_t wr = dds_create_writer(p, t, q, nullptr);
-  dds_delete_qos(q);
-  EXPECT_EQ(dds_write(wr, &msg), DDS_RETCODE_OK);
-  ddsi_serdata* sd = nullptr;
-  dds_sample_info_t info;
-  std::vector<uint8_t> bytes;
-  if (dds_takecdr(rd, &sd, 1, &info, DDS_ANY_STATE) == 1) {
-    bytes = Bytes(sd);
-    ddsi_serdata_unref(sd);
-  }
-  dds_delete(domain);
-  return bytes;
-}
-
 struct SertypeDeleter {
   void operator()(ddsi_sertype* t) const { t->ops->free(t); }
 };
@@ -82,7 +60,7 @@ class GatheredTest : public ::testing::TestWithParam<TrajectoryShape> {
 TEST_P(GatheredTest, SerializesToTheGeneratedTypesBytes) {
   SyntheticTrajectory synth(GetParam(), /*actor_id=*/7);
   const Trajectory& msg = synth.Make(/*run_id=*/99, /*sequence=*/5, /*env_index=*/3);
-  const std::vector<uint8_t> want = GeneratedTypeBytes(msg);
+  const std::vector<uint8_t> want = GeneratedTypeBytes(msg, kDomain);
   ASSERT_GT(want.size(), 4u);
 
   SerdataPtr gathered(NewGatheredTrajectory(type_.get(), msg, synth.observations));
@@ -259,7 +237,7 @@ TEST(TrajectorySertype, AMalformedReceivedSampleIsRefusedNotRead) {
 // that takes it both serialized (what the learner does) and deserialized.
 TEST(TrajectorySertype, AGatheredWriteReachesReadersIntact) {
   SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
-  const std::vector<uint8_t> want = GeneratedTypeBytes(synth.Make(99, 0));  // before our domain exists
+  const std::vector<uint8_t> want = GeneratedTypeBytes(synth.Make(99, 0), kDomain);  // before our domain exists
   const dds_entity_t domain = dds_create_domain(kDomain, kLoopback);
   ASSERT_GT(domain, 0);
   const dds_entity_t p = dds_create_participant(kDomain, nullptr, nullptr);
