@@ -3,7 +3,7 @@
 # 100 x 22x22x3 ~150 kB) from 1 and from 4 writer processes into one reader process over
 # loopback, and in the same run ddsperf (the Cyclone DDS ceiling) with the same payload size,
 # the same generated XML and the same process layout. Prints one JSON line.
-#   usage: [ROUNDS=3] run_transport_bench.sh [BUILD_DIR]   (default build/release)
+#   usage: [ROUNDS=5] run_transport_bench.sh [BUILD_DIR]   (default build/release)
 set -u
 build="${1:-build/release}"
 probe="$build/bin/dds_probe"
@@ -58,9 +58,10 @@ payload() { python3 -c 'import json,sys; print(int(json.loads(open(sys.argv[1]).
 
 # Counts sized for runs of about 6 s like the ddsperf ones; both sides are then rated the same
 # way, by the median of their full seconds (the sub's steady_bytes_per_s). The machine's speed
-# drifts by 20-30% over minutes, so each case alternates ours and ddsperf ROUNDS times and
-# compares the medians over rounds.
-rounds="${ROUNDS:-3}"
+# drifts by 20-30% over minutes, so each case alternates ours and ddsperf ROUNDS times; a
+# round's ratio compares two runs seconds apart, and the case's ratio is the median of those
+# (paired) ratios. The ratio of the two medians over rounds is printed too.
+rounds="${ROUNDS:-5}"
 for r in $(seq 1 "$rounds"); do
   run_case "big1.$r" 72 96 1 10000
   ddsperf_case "big1.$r" "$(payload "$tmp/big1.$r.sub.json")" 1 6
@@ -76,7 +77,8 @@ python3 - "$tmp" "$rounds" <<'PY'
 import json, re, statistics, sys
 tmp, rounds = sys.argv[1], int(sys.argv[2])
 out = {"bench": "transport", "unit_bytes_per_s": "payload bytes per second received by one reader process",
-       "rounds": rounds, "method": "per round: median of full seconds; per case: median over alternating rounds"}
+       "rounds": rounds,
+       "method": "a run is rated by its median full second; ours and ddsperf alternate; ratio = median over rounds of (ours / ddsperf of the same round)"}
 def ddsperf_steady(path):
     # ddsperf sub prints one line per second: "... delta N lost L rate R kS/s M Mb/s (...)".
     rates = []
@@ -99,7 +101,9 @@ for name, label in [("big1", "2MB_1writer"), ("big4", "2MB_4writers"), ("small1"
         "bytes_per_s": round(statistics.median(s["bytes_per_s"] for s in subs)),
         "steady_bytes_per_s": round(ours),
         "ddsperf_bytes_per_s": round(base),
-        "ratio": round(ours / base, 3) if base else None,
+        "ratio": round(statistics.median(s["steady_bytes_per_s"] / d[0] for s, d in zip(subs, dps) if d[0] > 0), 3),
+        "round_ratios": [round(s["steady_bytes_per_s"] / d[0], 3) if d[0] else None for s, d in zip(subs, dps)],
+        "ratio_of_medians": round(ours / base, 3) if base else None,
         "rounds_gbytes_per_s": [round(s["steady_bytes_per_s"] / 1e9, 2) for s in subs],
         "ddsperf_rounds_gbytes_per_s": [round(d[0] / 1e9, 2) for d in dps],
         "ddsperf_seconds_gbytes_per_s": [[round(x / 1e9, 2) for x in d[1]] for d in dps],
