@@ -86,28 +86,13 @@ Status ParseTrajectoryCdr(const uint8_t* data, size_t size, Trajectory* out) {
   CdrCursor c(data + 4, size - 4, max_align);
   Trajectory& t = *out;
   t = Trajectory{};
-  SSC_RETURN_IF_ERROR(c.Read(&t.actor_id, "actor_id"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.env_index, "env_index"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.run_id, "run_id"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.sequence, "sequence"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.policy_version, "policy_version"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.obs_height, "obs_height"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.obs_width, "obs_width"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.obs_channels, "obs_channels"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.unroll_length, "unroll_length"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.num_actions, "num_actions"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.goal_dim, "goal_dim"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.state_size, "state_size"));
-  SSC_RETURN_IF_ERROR(c.View(&t.observations, "observations"));
-  SSC_RETURN_IF_ERROR(c.View(&t.actions, "actions"));
-  SSC_RETURN_IF_ERROR(c.View(&t.rewards, "rewards"));
-  SSC_RETURN_IF_ERROR(c.View(&t.discounts, "discounts"));
-  SSC_RETURN_IF_ERROR(c.View(&t.behaviour_logits, "behaviour_logits"));
-  SSC_RETURN_IF_ERROR(c.View(&t.goals, "goals"));
-  SSC_RETURN_IF_ERROR(c.View(&t.episode_start, "episode_start"));
-  SSC_RETURN_IF_ERROR(c.View(&t.initial_state, "initial_state"));
-  SSC_RETURN_IF_ERROR(c.Read(&t.schema, "schema"));
-  return Status::Ok();
+  return VisitTrajectoryFields(t, [&c](auto& field, const char* name) {
+    if constexpr (kIsSequence<std::remove_reference_t<decltype(field)>>) {
+      return c.View(&field, name);
+    } else {
+      return c.Read(&field, name);
+    }
+  });
 }
 
 }  // namespace ssc::dds

@@ -8,9 +8,13 @@
 //   SSC_ASSIGN_OR_RETURN(auto traj_w, node->TrajectoryWriter());
 //   ssc::dds::Trajectory t{};                                     // generated C struct
 //   t.actor_id = actor_id; t.run_id = node->run_id(); t.sequence = seq++; ...
-//   ssc::dds::Borrow(t.observations, obs_bytes);                  // no copy: points at obs_bytes
+//   ssc::dds::BufferPool pool(n, ssc::dds::kTrajectoryHeadroom, ssc::dds::TrajectoryTailroom(T, A, G, S));
+//   pool.Unshare(buf);                   // a buffer no in-flight sample holds; fill n bytes at
+//   t.observations._buffer = pool.Payload(buf); ...            // pool.Payload(buf) (buffer_pool.h)
 //   t.schema = ssc::dds::kSchemaVersion;
-//   ssc::Status s = traj_w.Write(t);     // blocks when the learner is behind (backpressure);
+//   ssc::Status s = traj_w.WriteShared(t, buf, pool.headroom(), pool.tailroom());  // sent from buf,
+//                                        // no copy; or traj_w.Write(t), which serializes a copy.
+//                                        // Both block when the learner is behind (backpressure);
 //                                        // kUnavailable after transport.write_timeout_s (a drop)
 //   SSC_ASSIGN_OR_RETURN(auto params_r, node->ParametersReader(ssc::dds::ParamsTopic::kSolver, hash));
 //   SSC_ASSIGN_OR_RETURN(auto newest, params_r.TakeNewest());     // non-blocking, newest only
@@ -24,11 +28,13 @@
 //                                                                 // bytes: no copy (cdr_view.h)
 //   node->rejects().ToJson();                                     // dropped samples by reason
 //
-// Topics, QoS and validation: messages.h, qos_profiles.h, validate.h. Transport XML:
+// Topics, QoS and validation: messages.h, qos_profiles.h, validate.h. The trajectory wire
+// format and its zero-copy send: trajectory_sertype.h. Transport XML:
 // transport_config.h. RAII owners and error translation: entity.h. Lifetimes: Loaned samples
 // before their reader, readers and writers before their Node.
 #pragma once
 
+#include "common/dds/buffer_pool.h"
 #include "common/dds/entity.h"
 #include "common/dds/messages.h"
 #include "common/dds/node.h"

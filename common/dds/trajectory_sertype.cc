@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -399,34 +400,27 @@ ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& 
   auto* d = NewSerdata(type, SDK_DATA, msg.actor_id);
   d->gathered = true;
   d->keep = std::move(keep);
-  // Head: the fixed fields and the observations' length; tail: everything after the
-  // observations, aligned as its stream position requires.
+  // Head: the fields up to the observations' length; tail: the fields after the observations,
+  // aligned as their stream position requires.
   CdrOut head(0);
-  head.Put(msg.actor_id);
-  head.Put(msg.env_index);
-  head.Put(msg.run_id);
-  head.Put(msg.sequence);
-  head.Put(msg.policy_version);
-  head.Put(msg.obs_height);
-  head.Put(msg.obs_width);
-  head.Put(msg.obs_channels);
-  head.Put(msg.unroll_length);
-  head.Put(msg.num_actions);
-  head.Put(msg.goal_dim);
-  head.Put(msg.state_size);
-  head.PutLength(msg.observations);
-  const uint32_t head_len = kHeader + static_cast<uint32_t>(head.bytes().size());
+  std::optional<CdrOut> tail;
   const uint32_t obs_len = msg.observations._length;
-  CdrOut tail(size_t(head_len - kHeader) + obs_len);
-  tail.PutSeq(msg.actions);
-  tail.PutSeq(msg.rewards);
-  tail.PutSeq(msg.discounts);
-  tail.PutSeq(msg.behaviour_logits);
-  tail.PutSeq(msg.goals);
-  tail.PutSeq(msg.episode_start);
-  tail.PutSeq(msg.initial_state);
-  tail.Put(msg.schema);
-  const uint32_t tail_len = static_cast<uint32_t>(tail.bytes().size());
+  (void)VisitTrajectoryFields(msg, [&](const auto& field, const char*) {
+    using Field = std::remove_cvref_t<decltype(field)>;
+    if constexpr (kIsSequence<Field>) {
+      if (static_cast<const void*>(&field) == &msg.observations) {
+        head.PutLength(field);
+        tail.emplace(head.bytes().size() + obs_len);
+      } else {
+        tail->PutSeq(field);
+      }
+    } else {
+      (tail ? *tail : head).Put(field);
+    }
+    return Status::Ok();
+  });
+  const uint32_t head_len = kHeader + static_cast<uint32_t>(head.bytes().size());
+  const uint32_t tail_len = static_cast<uint32_t>(tail->bytes().size());
   const uint8_t hdr[kHeader] = {0x00, 0x01, 0x00, 0x00};
   d->size = head_len + obs_len + tail_len;
 
@@ -436,7 +430,7 @@ ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& 
     uint8_t* start = obs - head_len;
     std::memcpy(start, hdr, kHeader);
     std::memcpy(start + kHeader, head.bytes().data(), head.bytes().size());
-    std::memcpy(obs + obs_len, tail.bytes().data(), tail_len);
+    std::memcpy(obs + obs_len, tail->bytes().data(), tail_len);
     std::memset(obs + obs_len + tail_len, 0, kPad);
     d->mid = start;
     d->mid_len = d->size;
@@ -451,7 +445,7 @@ ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& 
   d->mid_len = obs_len;
   d->tail_len = tail_len;
   d->tail = Owned(tail_len);
-  std::memcpy(d->tail.get(), tail.bytes().data(), tail_len);
+  std::memcpy(d->tail.get(), tail->bytes().data(), tail_len);
   return d;
 }
 
