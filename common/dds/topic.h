@@ -326,15 +326,9 @@ class TopicReader {
     batch->ReserveInfos();
     const dds_return_t n = dds_take(reader_.get(), batch->ptrs(), batch->infos(), static_cast<size_t>(max),
                                     static_cast<uint32_t>(max));
-    if (n < 0) return DdsError(n, "taking from '" + topic_ + "'");
-    batch->SetCount(n);
-    more_ = (n == max);
-    int kept = 0;
-    for (int i = 0; i < n; ++i) {
-      if (!batch->infos()[i].valid_data) continue;  // dispose / unregister notifications
-      kept += Keep(out, batch, static_cast<const Msg*>(batch->ptrs()[i]), batch->infos()[i]);
-    }
-    return Finish(kept);
+    return Accept(batch, n, max, [&](int i) {
+      return Keep(out, batch, static_cast<const Msg*>(batch->ptrs()[i]), batch->infos()[i]);
+    });
   }
 
   // TakeNow for CdrView types: dds_takecdr and views into the serialized bytes (no copy).
@@ -342,18 +336,26 @@ class TopicReader {
     auto batch = std::make_shared<CdrBatch<Msg>>(max);
     const dds_return_t n = dds_takecdr(reader_.get(), batch->serdata(), static_cast<uint32_t>(max), batch->infos(),
                                        DDS_ANY_STATE);
+    return Accept(batch, n, max, [&](int i) {
+      const Status parsed = batch->Parse(i);
+      if (!parsed.ok()) {
+        rejects_->Count(topic_, "malformed_cdr", parsed.message());
+        return 0;
+      }
+      return Keep(out, batch, batch->msg(i), batch->infos()[i]);
+    });
+  }
+
+  // The rest of one take of `n` samples into `batch`: records the count, skips dispose /
+  // unregister notifications and passes each data sample's index to `keep_one` (returns 0/1).
+  template <class Batch, class KeepOne>
+  Result<int> Accept(const std::shared_ptr<Batch>& batch, dds_return_t n, int max, KeepOne keep_one) {
     if (n < 0) return DdsError(n, "taking from '" + topic_ + "'");
     batch->SetCount(n);
     more_ = (n == max);
     int kept = 0;
     for (int i = 0; i < n; ++i) {
-      if (!batch->infos()[i].valid_data) continue;  // dispose / unregister notifications
-      const Status parsed = batch->Parse(i);
-      if (!parsed.ok()) {
-        rejects_->Count(topic_, "malformed_cdr", parsed.message());
-        continue;
-      }
-      kept += Keep(out, batch, batch->msg(i), batch->infos()[i]);
+      if (batch->infos()[i].valid_data) kept += keep_one(i);
     }
     return Finish(kept);
   }
