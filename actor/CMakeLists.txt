@@ -9,11 +9,11 @@ add_library(ssc_actor
 add_library(ssc::actor ALIAS ssc_actor)
 target_include_directories(ssc_actor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_actor
-  PUBLIC ssc::base ssc::env
-  PRIVATE ssc::models ssc::nn ssc::dds ssc::rl ssc_warnings ssc_arch)
+  PUBLIC ssc::base ssc::env ssc::dds
+  PRIVATE ssc::models ssc::nn ssc::rl ssc::process ssc_warnings ssc_arch)
 
 add_executable(actor main.cc)
-target_link_libraries(actor PRIVATE ssc::actor ssc::base ssc_warnings ssc_arch)
+target_link_libraries(actor PRIVATE ssc::actor ssc::process ssc_warnings ssc_arch)
 
 add_executable(solver_eval solver_eval_main.cc)
 target_link_libraries(solver_eval PRIVATE ssc::actor ssc::base ssc::env ssc::nn ssc_warnings ssc_arch)

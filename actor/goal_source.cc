@@ -1,21 +1,12 @@
 #include "actor/goal_source.h"
 
+#include <vector>
+
 #include "common/base/check.h"
 
 namespace ssc::actor {
 
-const char* GoalSourceName(GoalSourceKind kind) {
-  switch (kind) {
-    case GoalSourceKind::kRandom: return "random";
-    case GoalSourceKind::kOracle: return "oracle";
-    case GoalSourceKind::kSetter: return "setter";
-    case GoalSourceKind::kDesired: return "desired";
-    case GoalSourceKind::kGoalGan: return "goal_gan";
-  }
-  return "unknown";
-}
-
-void RandomGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
+void UniformGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
   const env::GoalSpace& space = ctx.env.spec().goal;
   SSC_CHECK_EQ(static_cast<int>(goal.size()), space.dim);
   for (int i = 0; i < space.dim; ++i) goal[i] = static_cast<float>(rng.Uniform(space.low[i], space.high[i]));
@@ -27,7 +18,7 @@ Status OracleGoalSource::CheckSupported(const env::Env& env) {
   std::vector<float> goal(static_cast<size_t>(env.spec().goal.dim));
   if (!env.SampleValidGoal(probe, goal)) {
     return FailedPrecondition("env '" + env.spec().name +
-                              "' has no oracle goals (SampleValidGoal is unsupported); use actor.goal_source=random");
+                              "' has no oracle goals (SampleValidGoal is unsupported); use actor.goal_source=uniform");
   }
   return Status::Ok();
 }
@@ -37,13 +28,19 @@ void OracleGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<flo
   SSC_CHECK_MSG(ok, "env '" + ctx.env.spec().name + "' stopped providing oracle goals");
 }
 
+void DesiredGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
+  ctx.env.SampleDesiredGoal(rng, goal);
+}
+
 Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env::Env& probe) {
-  if (name == "random") return std::unique_ptr<GoalSource>(new RandomGoalSource());
-  if (name == "oracle") {
+  if (name == dds::GoalSourceName(dds::kGoalUniform)) return std::unique_ptr<GoalSource>(new UniformGoalSource());
+  if (name == dds::GoalSourceName(dds::kGoalOracle)) {
     SSC_RETURN_IF_ERROR(OracleGoalSource::CheckSupported(probe));
     return std::unique_ptr<GoalSource>(new OracleGoalSource());
   }
-  return InvalidArgument("actor.goal_source '" + name + "' is unknown; known: random, oracle");
+  if (name == dds::GoalSourceName(dds::kGoalDesired)) return std::unique_ptr<GoalSource>(new DesiredGoalSource());
+  // The schema's constraint on actor.goal_source lists the sources that exist.
+  return InvalidArgument("actor.goal_source '" + name + "' has no implementation in this actor");
 }
 
 }  // namespace ssc::actor

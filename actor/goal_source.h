@@ -1,8 +1,12 @@
-// Where an actor's training goals come from (DESIGN.md "What the user runs"): for each new
-// episode the actor draws f ~ U(0,1), takes the first observation and asks its GoalSource for a
-// goal. This issue provides "random" (uniform over the goal bounds) and "oracle" (the env's
-// valid goals); the setter issue adds setter / desired / goal_gan behind the same interface and
-// uses the OnUnrollBoundary hook to apply newer setter parameters between unrolls.
+// Where an actor's training goals come from (paper appendix A.2, "Solver-Actor loop"): for each
+// new episode the actor draws f ~ U(0,1), takes the first observation and asks its GoalSource
+// for a goal. One config key (actor.goal_source) picks the source; its name is the goal source's
+// name in the IDL enum (dds::GoalSourceName), which is also the metrics category.
+//
+// The interface carries what every planned source needs: the episode's env, f and first
+// observation (a conditioned setter), a hook between unrolls (applying newer setter or
+// generator parameters without blocking), and the outcome of every episode it proposed (a Goal
+// GAN's goal memory and its repeated attempts per goal, paper appendix D).
 #pragma once
 
 #include <cstdint>
@@ -13,6 +17,7 @@
 #include "common/base/config.h"
 #include "common/base/rng.h"
 #include "common/base/status.h"
+#include "common/dds/messages.h"
 #include "env/env.h"
 
 namespace ssc::actor {
@@ -25,28 +30,35 @@ struct EpisodeContext {
   std::span<const float> conditioning;         // env::kConditioningSize floats in [0,1]
 };
 
-// Values match EpisodeResult.goal_source on the wire (common/dds/messages.h GoalSource).
-enum class GoalSourceKind : uint8_t { kRandom = 0, kOracle = 1, kSetter = 2, kDesired = 3, kGoalGan = 4 };
-const char* GoalSourceName(GoalSourceKind kind);
+// How an episode with a goal from this source ended.
+struct EpisodeOutcome {
+  std::span<const float> goal;
+  float feasibility = 0.f;
+  bool success = false;
+  bool has_achieved = false;
+  std::span<const float> achieved;  // valid when has_achieved
+};
 
 class GoalSource {
  public:
   virtual ~GoalSource() = default;
   // Writes a goal of dimension env.spec().goal.dim into `goal`.
   virtual void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) = 0;
-  virtual GoalSourceKind kind() const = 0;
+  virtual dds::GoalSource kind() const = 0;
   // Version of the model behind the goals (setter parameters); -1 for fixed distributions.
   virtual int64_t version() const { return -1; }
   // Called by the actor between unrolls, never inside one: a learned source applies newer
   // parameters here (non-blocking). Fixed distributions have nothing to do.
-  virtual void OnUnrollBoundary() {}
+  virtual Status OnUnrollBoundary() { return Status::Ok(); }
+  // Called when an episode whose goal this source proposed ends.
+  virtual void OnEpisodeEnd(const EpisodeOutcome& outcome) {}
 };
 
 // Uniform over [low, high] of every goal dimension.
-class RandomGoalSource final : public GoalSource {
+class UniformGoalSource final : public GoalSource {
  public:
   void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
-  GoalSourceKind kind() const override { return GoalSourceKind::kRandom; }
+  dds::GoalSource kind() const override { return dds::kGoalUniform; }
 };
 
 // The env's oracle (SampleValidGoal). An env that cannot know its valid goals is rejected at
@@ -56,11 +68,18 @@ class OracleGoalSource final : public GoalSource {
   // FailedPrecondition if `env` has no oracle.
   static Status CheckSupported(const env::Env& env);
   void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
-  GoalSourceKind kind() const override { return GoalSourceKind::kOracle; }
+  dds::GoalSource kind() const override { return dds::kGoalOracle; }
 };
 
-// "random" | "oracle" (actor.goal_source). `probe` is an env of the run, used to check the
-// source works with it. Unknown names are an error listing the known ones.
+// The env's desired distribution of this episode (paper section 4.3 "desired only" baseline).
+class DesiredGoalSource final : public GoalSource {
+ public:
+  void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
+  dds::GoalSource kind() const override { return dds::kGoalDesired; }
+};
+
+// The source named by actor.goal_source. `probe` is an env of the run (reset), used to check
+// the source works with it.
 Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env::Env& probe);
 
 }  // namespace ssc::actor

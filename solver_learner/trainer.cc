@@ -7,32 +7,18 @@
 namespace ssc::solver {
 
 Result<TrainerOptions> TrainerOptions::FromConfig(const Config& cfg) {
+  // Ranges of every learner.* key are checked by the config schema.
   TrainerOptions o;
-  auto positive = [&](const char* key) -> Result<float> {
-    const double v = cfg.Float(key);
-    if (!(v > 0.0)) return InvalidArgument(std::string(key) + " must be > 0, got " + std::to_string(v));
-    return static_cast<float>(v);
-  };
-  auto non_negative = [&](const char* key) -> Result<float> {
-    const double v = cfg.Float(key);
-    if (!(v >= 0.0)) return InvalidArgument(std::string(key) + " must be >= 0, got " + std::to_string(v));
-    return static_cast<float>(v);
-  };
-  SSC_ASSIGN_OR_RETURN(o.rmsprop.learning_rate, positive("learner.learning_rate"));
-  SSC_ASSIGN_OR_RETURN(o.rmsprop.epsilon, positive("learner.rmsprop_epsilon"));
-  o.rmsprop.decay = static_cast<float>(cfg.Float("learner.rmsprop_decay"));
-  if (!(o.rmsprop.decay >= 0.f && o.rmsprop.decay < 1.f)) return InvalidArgument("learner.rmsprop_decay must be in [0, 1)");
+  auto f = [&](const char* key) { return static_cast<float>(cfg.Float(key)); };
+  o.rmsprop.learning_rate = f("learner.learning_rate");
+  o.rmsprop.epsilon = f("learner.rmsprop_epsilon");
+  o.rmsprop.decay = f("learner.rmsprop_decay");
   o.lr_anneal_updates = cfg.Int("learner.lr_anneal_updates");
-  if (o.lr_anneal_updates < 0) return InvalidArgument("learner.lr_anneal_updates must be >= 0");
-  o.grad_clip = static_cast<float>(cfg.Float("learner.grad_clip"));
-  o.loss.discount = static_cast<float>(cfg.Float("learner.discount"));
-  if (!(o.loss.discount >= 0.f && o.loss.discount <= 1.f)) return InvalidArgument("learner.discount must be in [0, 1]");
-  SSC_ASSIGN_OR_RETURN(o.loss.baseline_cost, non_negative("learner.baseline_cost"));
-  SSC_ASSIGN_OR_RETURN(o.loss.entropy_cost, non_negative("learner.entropy_cost"));
-  SSC_ASSIGN_OR_RETURN(float rho_bar, positive("learner.rho_bar"));
-  SSC_ASSIGN_OR_RETURN(float c_bar, positive("learner.c_bar"));
-  SSC_ASSIGN_OR_RETURN(float pg_rho_bar, positive("learner.pg_rho_bar"));
-  o.loss.clip = rl::VTraceClip{rho_bar, c_bar, pg_rho_bar};
+  o.grad_clip = f("learner.grad_clip");
+  o.loss.discount = f("learner.discount");
+  o.loss.baseline_cost = f("learner.baseline_cost");
+  o.loss.entropy_cost = f("learner.entropy_cost");
+  o.loss.clip = rl::VTraceClip{f("learner.rho_bar"), f("learner.c_bar"), f("learner.pg_rho_bar")};
   return o;
 }
 

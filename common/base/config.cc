@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "common/base/check.h"
@@ -64,6 +65,28 @@ Status CheckType(const ConfigKey& spec, const std::string& key, const std::strin
   return Status::Ok();
 }
 
+// "[lo,hi]" with '(' / ')' for open ends; false if `c` is not a range.
+struct Range {
+  double lo = 0, hi = 0;
+  bool lo_open = false, hi_open = false;
+};
+bool ParseRange(std::string_view c, Range& r) {
+  if (c.size() < 5 || (c.front() != '[' && c.front() != '(') || (c.back() != ']' && c.back() != ')')) return false;
+  const auto comma = c.find(',');
+  if (comma == std::string_view::npos) return false;
+  auto bound = [](std::string_view t, double& out) {
+    if (t == "inf") { out = std::numeric_limits<double>::infinity(); return true; }
+    if (t == "-inf") { out = -std::numeric_limits<double>::infinity(); return true; }
+    Result<double> v = ParseFloat(t);
+    if (!v.ok()) return false;
+    out = *v;
+    return true;
+  };
+  r.lo_open = c.front() == '(';
+  r.hi_open = c.back() == ')';
+  return bound(c.substr(1, comma - 1), r.lo) && bound(c.substr(comma + 1, c.size() - comma - 2), r.hi);
+}
+
 Status Flatten(const YAML::Node& node, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
   if (node.IsMap()) {
     for (const auto& kv : node) {
@@ -116,6 +139,45 @@ Result<bool> ParseBool(std::string_view s) {
   return InvalidArgument("not a boolean: '" + std::string(s) + "'");
 }
 
+Status CheckConstraint(const ConfigKey& spec, std::string_view value) {
+  const std::string_view c = spec.constraint;
+  if (c.empty()) return Status::Ok();
+  auto fail = [&](std::string_view what) {
+    return InvalidArgument("config key '" + std::string(spec.key) + "': '" + std::string(value) + "' " +
+                           std::string(what) + " " + std::string(c));
+  };
+  switch (spec.type) {
+    case ConfigType::kInt:
+    case ConfigType::kFloat:
+    case ConfigType::kIntList:
+    case ConfigType::kFloatList: {
+      Range r;
+      SSC_CHECK_MSG(ParseRange(c, r), "bad range constraint for " + std::string(spec.key) + ": " + std::string(c));
+      for (auto part : SplitList(value)) {
+        const double v = *ParseFloat(part);
+        const bool ok = (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < r.hi : v <= r.hi);
+        if (!ok) return fail("is outside");
+      }
+      return Status::Ok();
+    }
+    case ConfigType::kString: {
+      size_t start = 0;
+      while (true) {
+        const size_t bar = c.find('|', start);
+        if (c.substr(start, bar == std::string_view::npos ? c.npos : bar - start) == value) return Status::Ok();
+        if (bar == std::string_view::npos) break;
+        start = bar + 1;
+      }
+      return fail("is not one of");
+    }
+    case ConfigType::kBool:
+    case ConfigType::kOpenMap:
+      break;
+  }
+  SSC_CHECK_MSG(false, "constraint on a key of a type that takes none: " + std::string(spec.key));
+  return Status::Ok();
+}
+
 Config::Config() {
   for (const auto& k : ConfigSchema()) {
     if (k.type != ConfigType::kOpenMap) values_.emplace(std::string(k.key), std::string(k.default_value));
@@ -144,6 +206,7 @@ Status Config::Set(const std::string& key, const std::string& value) {
       return Status::Ok();
     }
     SSC_RETURN_IF_ERROR(CheckType(*spec, key, value));
+    SSC_RETURN_IF_ERROR(CheckConstraint(*spec, value));
     values_[key] = value;
     return Status::Ok();
   }

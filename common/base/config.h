@@ -25,12 +25,21 @@ enum class ConfigType {
   kOpenMap,    // any sub-key accepted ("env.params.size"); its owner validates them
 };
 
+// `constraint` (checked once, when a value is set, with the key named in the error):
+//   ""             anything of the type;
+//   "[lo,hi]"      a number range; '(' / ')' exclude the bound, "inf" / "-inf" leave it open
+//                  (for lists: every element);
+//   "a|b|c"        a string that is one of the listed values.
 struct ConfigKey {
   std::string_view key;
   ConfigType type;
   std::string_view default_value;
   std::string_view doc;
+  std::string_view constraint = {};
 };
+
+// Checks `value` (already of the key's type) against spec.constraint; the error names the key.
+Status CheckConstraint(const ConfigKey& spec, std::string_view value);
 
 // Every key any process understands (defined in config_schema.cc).
 std::span<const ConfigKey> ConfigSchema();

@@ -31,8 +31,31 @@ inline constexpr const char* kSolverParamsTopic = "ssc_solver_params";
 inline constexpr const char* kSetterParamsTopic = "ssc_setter_params";
 inline constexpr const char* kStatusTopic = "ssc_status";
 
-// goal_source values of EpisodeResult.
-enum class GoalSource : uint8_t { kRandom = 0, kOracle = 1, kSetter = 2, kDesired = 3, kGoalGan = 4 };
+// Where an episode's goal came from (the IDL enum, carried in EpisodeResult.goal_source). Its
+// name is the metrics category ("success_oracle", the progress line's "oracle=0.83") and the
+// value of actor.goal_source; kEval names the fixed eval distribution, which trains nothing.
+using GoalSource = ssc_idl_GoalSource;
+inline constexpr GoalSource kGoalUniform = ssc_idl_GOAL_SOURCE_UNIFORM;
+inline constexpr GoalSource kGoalOracle = ssc_idl_GOAL_SOURCE_ORACLE;
+inline constexpr GoalSource kGoalSetter = ssc_idl_GOAL_SOURCE_SETTER;
+inline constexpr GoalSource kGoalDesired = ssc_idl_GOAL_SOURCE_DESIRED;
+inline constexpr GoalSource kGoalGan = ssc_idl_GOAL_SOURCE_GOAL_GAN;
+inline constexpr GoalSource kGoalEval = ssc_idl_GOAL_SOURCE_EVAL;
+// Every source, in enum order: the categories metrics report.
+inline constexpr GoalSource kGoalSources[] = {kGoalUniform, kGoalOracle, kGoalSetter, kGoalDesired, kGoalGan, kGoalEval};
+
+constexpr const char* GoalSourceName(GoalSource s) {
+  switch (s) {
+    case ssc_idl_GOAL_SOURCE_UNIFORM: return "uniform";
+    case ssc_idl_GOAL_SOURCE_ORACLE: return "oracle";
+    case ssc_idl_GOAL_SOURCE_SETTER: return "setter";
+    case ssc_idl_GOAL_SOURCE_DESIRED: return "desired";
+    case ssc_idl_GOAL_SOURCE_GOAL_GAN: return "goal_gan";
+    case ssc_idl_GOAL_SOURCE_EVAL: return "eval";
+  }
+  return "unknown";
+}
+constexpr bool IsKnownGoalSource(int v) { return v >= kGoalUniform && v <= kGoalEval; }
 
 template <class Msg>
 struct TopicTraits;

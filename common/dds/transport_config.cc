@@ -15,8 +15,6 @@
 namespace ssc::dds {
 namespace {
 
-constexpr int kMaxDomainId = 232;      // RTPS port mapping limit with the default port gains
-constexpr int kMaxParticipantIndex = 119;  // 250 ports per domain / 2 per participant, minus the fixed ones
 
 std::string XmlEscape(const std::string& s) {
   std::string out;
@@ -97,26 +95,12 @@ Result<std::vector<std::string>> ReadHostsFile(const std::string& path) {
 }
 
 Result<TransportSettings> TransportFromConfig(const Config& cfg) {
+  // Ranges of every transport.* key are checked by the config schema.
   TransportSettings t;
-  const int64_t domain = cfg.Int("transport.domain_id");
-  if (domain < 0 || domain > kMaxDomainId) {
-    return InvalidArgument(fmt::format("transport.domain_id {} is outside 0..{}", domain, kMaxDomainId));
-  }
-  t.domain_id = static_cast<int>(domain);
-  const int64_t maxp = cfg.Int("transport.max_participants");
-  if (maxp < 1 || maxp > kMaxParticipantIndex) {
-    return InvalidArgument(fmt::format("transport.max_participants {} is outside 1..{}", maxp, kMaxParticipantIndex));
-  }
-  t.max_participants = static_cast<int>(maxp);
+  t.domain_id = static_cast<int>(cfg.Int("transport.domain_id"));
+  t.max_participants = static_cast<int>(cfg.Int("transport.max_participants"));
   t.heartbeat_interval_s = cfg.Float("transport.heartbeat_interval_s");
-  if (!(t.heartbeat_interval_s >= 0.002 && t.heartbeat_interval_s <= 10)) {
-    return InvalidArgument(
-        fmt::format("transport.heartbeat_interval_s {} is outside 0.002..10 seconds", t.heartbeat_interval_s));
-  }
   t.lease_s = cfg.Float("transport.lease_s");
-  if (!(t.lease_s >= 0.2 && t.lease_s <= 3600)) {
-    return InvalidArgument(fmt::format("transport.lease_s {} is outside 0.2..3600 seconds", t.lease_s));
-  }
   t.interface = cfg.Str("transport.interface");
   SSC_RETURN_IF_ERROR(CheckInterface(t.interface, &t.interface_is_address));
   const std::string& hosts = cfg.Str("transport.hosts_file");
@@ -128,16 +112,6 @@ Result<TransportSettings> TransportFromConfig(const Config& cfg) {
   const std::string& name = cfg.Str("experiment.name");
   if (name.empty()) return InvalidArgument("experiment.name is empty (it names the DDS partition)");
   t.partition = "ssc." + name;
-  for (const char* key : {"transport.trajectory_queue", "transport.episode_queue"}) {
-    if (cfg.Int(key) < 1) return InvalidArgument(fmt::format("{} {} must be at least 1", key, cfg.Int(key)));
-  }
-  const int64_t coalesce_us = cfg.Int("transport.take_coalesce_us");
-  if (coalesce_us < 0 || coalesce_us > 100000) {
-    return InvalidArgument(fmt::format("transport.take_coalesce_us {} is outside 0..100000", coalesce_us));
-  }
-  if (!(cfg.Float("transport.write_timeout_s") > 0)) {
-    return InvalidArgument(fmt::format("transport.write_timeout_s {} must be positive", cfg.Float("transport.write_timeout_s")));
-  }
   return t;
 }
 

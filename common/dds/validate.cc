@@ -183,9 +183,13 @@ std::string_view EpisodeValidator::Check(const EpisodeResult& e, std::string* de
   if (e.has_achieved_goal || e.achieved_goal._length != 0) {
     SSC_REJECT_IF(LengthReason(e.achieved_goal._length, uint64_t(s.goal_dim), "achieved_goal", detail));
   }
+  if (e.desired_goal._length != 0) {
+    SSC_REJECT_IF(LengthReason(e.desired_goal._length, uint64_t(s.goal_dim), "desired_goal", detail));
+  }
   SSC_REJECT_IF(Finite(e.conditioning, "conditioning", detail));
   SSC_REJECT_IF(Finite(e.goal, "goal", detail));
   SSC_REJECT_IF(Finite(e.achieved_goal, "achieved_goal", detail));
+  SSC_REJECT_IF(Finite(e.desired_goal, "desired_goal", detail));
   if (!std::isfinite(e.feasibility) || !std::isfinite(e.reward)) {
     SetDetail(detail, "feasibility or reward is not finite");
     return "non_finite";
@@ -194,7 +198,7 @@ std::string_view EpisodeValidator::Check(const EpisodeResult& e, std::string* de
     SetDetail(detail, fmt::format("feasibility {} outside [0, 1]", e.feasibility));
     return "bad_value";
   }
-  if (e.goal_source > uint8_t(GoalSource::kGoalGan)) {
+  if (!IsKnownGoalSource(static_cast<int>(e.goal_source))) {
     SetDetail(detail, fmt::format("goal_source {} unknown", int(e.goal_source)));
     return "bad_value";
   }

@@ -36,7 +36,7 @@ actor:
   num_envs: 16
   unroll_length: 20
   goal_source: oracle
-  eval_fraction: 0.1
+  eval_envs: 2  # + 2 envs on the eval distribution, never trained on
 learner:
   batch_size: 8
   learning_rate: 0.0006

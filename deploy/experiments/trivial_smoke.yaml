@@ -23,7 +23,7 @@ actor:
   num_envs: 8
   unroll_length: 10
   goal_source: oracle
-  eval_fraction: 0.2
+  eval_envs: 2
 learner:
   batch_size: 8
   learning_rate: 0.002

@@ -135,6 +135,7 @@ SyntheticEpisode::SyntheticEpisode(const EpisodeShape& s, uint32_t actor_id) : s
   conditioning.resize(s.cond_size);
   goal.resize(s.goal_dim);
   achieved_goal.resize(s.goal_dim);
+  desired_goal.resize(s.goal_dim);
 }
 
 const EpisodeResult& SyntheticEpisode::Make(uint64_t run_id, uint64_t seq) {
@@ -143,6 +144,7 @@ const EpisodeResult& SyntheticEpisode::Make(uint64_t run_id, uint64_t seq) {
   for (size_t i = 0; i < goal.size(); ++i) goal[i] = Unit(seq + 4, i) * 2 - 1;
   const bool achieved = seq % 3 != 0;
   for (size_t i = 0; i < achieved_goal.size(); ++i) achieved_goal[i] = Unit(seq + 5, i);
+  for (size_t i = 0; i < desired_goal.size(); ++i) desired_goal[i] = Unit(seq + 7, i);
   msg = EpisodeResult{};
   msg.actor_id = actor_id_;
   msg.run_id = run_id;
@@ -161,8 +163,8 @@ const EpisodeResult& SyntheticEpisode::Make(uint64_t run_id, uint64_t seq) {
   msg.setter_version = int64_t(seq / 3);
   msg.solver_version = int64_t(seq / 2);
   msg.episode_length = uint32_t(10 + seq % 50);
-  msg.goal_source = uint8_t(seq % 5);
-  msg.eval = seq % 4 == 0;
+  msg.goal_source = kGoalSources[seq % std::size(kGoalSources)];
+  if (seq % 2 == 0) Borrow(msg.desired_goal, desired_goal);
   return msg;
 }
 
@@ -177,7 +179,11 @@ std::string CompareSynthetic(const EpisodeResult& got, SyntheticEpisode& want) {
   if (w.has_achieved_goal && !SameSeq(got.achieved_goal, want.achieved_goal)) return "achieved_goal";
   if (got.feasibility != w.feasibility || got.reward != w.reward) return "feasibility/reward";
   if (got.setter_version != w.setter_version || got.solver_version != w.solver_version) return "versions";
-  if (got.episode_length != w.episode_length || got.goal_source != w.goal_source || got.eval != w.eval) return "scalars";
+  if (got.episode_length != w.episode_length || got.goal_source != w.goal_source) return "scalars";
+  if (got.desired_goal._length != w.desired_goal._length ||
+      (w.desired_goal._length != 0 && !SameSeq(got.desired_goal, want.desired_goal))) {
+    return "desired_goal";
+  }
   return "";
 }
 

@@ -51,7 +51,7 @@ std::string CompareSynthetic(const Trajectory& got, SyntheticTrajectory& expecte
 struct SyntheticEpisode {
   EpisodeShape shape;
   std::vector<uint8_t> first_observation;
-  std::vector<float> conditioning, goal, achieved_goal;
+  std::vector<float> conditioning, goal, achieved_goal, desired_goal;
   EpisodeResult msg{};
   SyntheticEpisode(const EpisodeShape& s, uint32_t actor_id);
   const EpisodeResult& Make(uint64_t run_id, uint64_t sequence);

@@ -59,7 +59,7 @@ for seed in [int(s) for s in args.seeds.split(",")]:
     name = f"learning_bench_seed{seed}"
     sets = [f"experiment.name={name}", f"experiment.run_root={root}", f"experiment.seed={seed}",
             f"learner.max_updates={updates}", f"learner.checkpoint_every_updates={args.every}",
-            "learner.keep_checkpoints=100000", "actor.eval_fraction=0", f"transport.domain_id={70 + seed % 100}"]
+            "learner.keep_checkpoints=100000", "actor.eval_envs=0", f"transport.domain_id={70 + seed % 100}"]
     sets += args.set
     cmd = ["deploy/run_local.sh", args.config, "--actors", str(args.actors)]
     for kv in sets:

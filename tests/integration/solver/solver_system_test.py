@@ -2,7 +2,7 @@
 """Integration tests of the solver system: a real solver_learner and real actors over DDS on
 localhost, each test in its own experiment (partition), domain and run root.
 
-  solver_system_test.py BIN_DIR CONFIG CASE      CASE: learn | restart | resume
+  solver_system_test.py BIN_DIR CONFIG CASE      CASE: learn | restart | resume | eval_never_trains
 """
 import json
 import os
@@ -13,7 +13,7 @@ import tempfile
 import time
 
 BIN, CONFIG, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
-DOMAIN = {"learn": 61, "restart": 62, "resume": 63}[CASE]
+DOMAIN = {"learn": 61, "restart": 62, "resume": 63, "eval_never_trains": 64}[CASE]
 ROOT = tempfile.mkdtemp(prefix=f"ssc_solver_{CASE}_")
 NAME = f"solver_it_{CASE}_{os.getpid()}"
 RUN = os.path.join(ROOT, NAME)
@@ -193,5 +193,35 @@ def case_resume():
     print(f"SIGTERM stop took {took:.2f} s; checkpoint at {saved}; resumed to {target}")
 
 
-{"learn": case_learn, "restart": case_restart, "resume": case_resume}[CASE]()
+def case_eval_never_trains():
+    # Training goals all of one kind (the trivial corridor's desired goal: its far end, the top
+    # bin of the goal box), eval goals uniform over the corridor on dedicated eval envs: every
+    # trained step's goal lies in the top bin, and eval success is still reported.
+    updates = 60
+    extra = [f"learner.max_updates={updates}", "actor.goal_source=desired", "actor.eval_envs=4"]
+    start("solver_learner", [], extra)
+    start("actor", ["--id", "0"], extra)
+    wait_until(lambda: procs[0].poll() is not None, 240, f"{updates} learner updates")
+    if procs[0].returncode != 0:
+        fail(f"solver_learner exited with {procs[0].returncode}")
+    stop_all_and_time()
+    trained = [r["trained_goals"]["0"] for r in records() if sum(r.get("trained_goals", {}).get("0", [0])) > 0]
+    if not trained:
+        fail("no learner record with trained goals")
+    off_target = max(sum(h[:-1]) for h in trained)
+    if off_target > 0:
+        fail(f"a learner record trained {off_target:.3f} of its steps on goals outside the desired goal's bin")
+    evals = sum(r.get("episode", {}).get("eval", {}).get("episodes", 0) for r in records())
+    desired = sum(r.get("episode", {}).get("desired", {}).get("episodes", 0) for r in records())
+    if evals == 0 or not any("success_eval" in r for r in records()):
+        fail("the learner reported no eval episodes")
+    actor_evals = sum(r.get("episode", {}).get("eval", {}).get("episodes", 0) for r in records("actor_0"))
+    if actor_evals == 0:
+        fail("the actor reported no eval episodes")
+    print(f"{len(trained)} learner records, all trained steps on the desired goal; "
+          f"{evals} eval and {desired} desired episodes reported")
+
+
+{"learn": case_learn, "restart": case_restart, "resume": case_resume,
+ "eval_never_trains": case_eval_never_trains}[CASE]()
 print(f"PASS [{CASE}]")

@@ -46,6 +46,34 @@ TEST(Config, OpenMapAcceptsSubKeys) {
   EXPECT_EQ(m["objects"], "4");
 }
 
+TEST(Config, RangesAndAllowedValuesAreCheckedWithTheKeyNamed) {
+  auto bad = Config::FromYaml("", {"learner.batch_size=0"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("learner.batch_size"), std::string::npos);
+  EXPECT_NE(bad.status().message().find("[1,4096]"), std::string::npos);
+  EXPECT_TRUE(Config::FromYaml("", {"learner.batch_size=4096"}).ok());
+  EXPECT_FALSE(Config::FromYaml("", {"learner.batch_size=4097"}).ok());
+  // Open bounds exclude the value itself.
+  EXPECT_FALSE(Config::FromYaml("", {"learner.rmsprop_decay=1"}).ok());
+  EXPECT_TRUE(Config::FromYaml("", {"learner.rmsprop_decay=0.999"}).ok());
+  EXPECT_FALSE(Config::FromYaml("", {"metrics.report_interval_s=0"}).ok());
+  // Lists: every element.
+  EXPECT_FALSE(Config::FromYaml("solver:\n  channels: [8, 0]\n").ok());
+  // Strings: one of the listed values, the list shown.
+  auto src = Config::FromYaml("", {"actor.goal_source=setterx"});
+  ASSERT_FALSE(src.ok());
+  EXPECT_NE(src.status().message().find("actor.goal_source"), std::string::npos);
+  EXPECT_NE(src.status().message().find("uniform|oracle"), std::string::npos);
+  EXPECT_TRUE(Config::FromYaml("", {"actor.goal_source=uniform"}).ok());
+}
+
+TEST(Config, EveryDefaultSatisfiesItsConstraint) {
+  for (const ConfigKey& k : ConfigSchema()) {
+    if (k.type == ConfigType::kOpenMap) continue;
+    EXPECT_TRUE(CheckConstraint(k, k.default_value).ok()) << k.key << " default " << k.default_value;
+  }
+}
+
 TEST(Config, InvalidYamlIsAnError) {
   EXPECT_FALSE(Config::FromYaml("a: [1, 2\n").ok());
   EXPECT_FALSE(Config::LoadFile("/nonexistent/file.yaml").ok());

@@ -90,9 +90,10 @@ TEST(TransportConfigTest, RangeErrorsNameTheKey) {
            {"transport.lease_s=0", "transport.lease_s"},
            {"transport.trajectory_queue=0", "transport.trajectory_queue"},
            {"transport.write_timeout_s=0", "transport.write_timeout_s"}}) {
-    auto t = TransportFromConfig(Cfg({kv}));
-    ASSERT_FALSE(t.ok()) << kv;
-    EXPECT_TRUE(Contains(t.status().message(), key)) << t.status().message();
+    // The schema refuses the value when it is set, naming the key.
+    auto c = Config::FromYaml("", {kv});
+    ASSERT_FALSE(c.ok()) << kv;
+    EXPECT_TRUE(Contains(c.status().message(), key)) << c.status().message();
   }
   EXPECT_TRUE(TransportFromConfig(Cfg({"transport.domain_id=232"})).ok());
 }

@@ -135,7 +135,7 @@ TEST(EpisodeValidatorTest, AcceptsGoodAndRejectsBad) {
   e.feasibility = 1.5f;
   EXPECT_FALSE(v.Accept(e));
   e = synth.Make(1, 14);
-  e.goal_source = 9;
+  e.goal_source = static_cast<GoalSource>(9);
   EXPECT_FALSE(v.Accept(e));
   EXPECT_EQ(counters->Get("bad_value"), 2u);
 

@@ -69,10 +69,14 @@ TEST(SolverNetConfigTest, FromConfigReadsSolverKeys) {
 
 TEST(SolverNetConfigTest, BadSizeIsAnErrorNamingTheKey) {
   Config config;
-  ASSERT_TRUE(config.Set("solver.torso", "0").ok());
-  auto c = SolverNetConfig::FromConfig(config, 22, 22, 3, 4, 4, kLow4, kHigh4);
-  ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.status().message().find("solver.torso"), std::string::npos) << c.status().message();
+  const Status set = config.Set("solver.torso", "0");  // refused by the schema's range
+  ASSERT_FALSE(set.ok());
+  EXPECT_NE(set.message().find("solver.torso"), std::string::npos) << set.message();
+  SolverNetConfig c = SolverNetConfig::Paper(22, 22, 3, 4, 4);
+  c.torso = 0;  // a struct built in code is validated too
+  const Status v = c.Validate();
+  ASSERT_FALSE(v.ok());
+  EXPECT_NE(v.message().find("solver.torso"), std::string::npos) << v.message();
 }
 
 TEST(SolverNetTest, PaperSizesParameterCount) {

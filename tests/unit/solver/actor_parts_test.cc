@@ -60,7 +60,7 @@ TEST(UnrollBufferTest, NextUnrollNeverWritesTheBufferAPublishedSampleHolds) {
   EXPECT_EQ(u.observations()[0], 52);        // observation T of the last unroll
 }
 
-TEST(GoalSourceTest, RandomStaysInBoundsAndOracleIsValid) {
+TEST(GoalSourceTest, UniformStaysInBoundsAndOracleIsValid) {
   auto env = env::MakeEnv("location2d", {});
   ASSERT_TRUE(env.ok()) << env.status().message();
   env::Env& e = **env;
@@ -71,11 +71,12 @@ TEST(GoalSourceTest, RandomStaysInBoundsAndOracleIsValid) {
   e.ConditioningObservation(cond);
   const EpisodeContext ctx{e, 0.5f, first, cond};
   Rng rng(1);
-  auto random = MakeGoalSource("random", e);
+  auto random = MakeGoalSource("uniform", e);
   ASSERT_TRUE(random.ok());
   auto oracle = MakeGoalSource("oracle", e);
   ASSERT_TRUE(oracle.ok());
-  EXPECT_EQ((*oracle)->kind(), GoalSourceKind::kOracle);
+  EXPECT_EQ((*oracle)->kind(), dds::kGoalOracle);
+  EXPECT_EQ((*random)->kind(), dds::kGoalUniform);
   int outside_room = 0;
   for (int i = 0; i < 500; ++i) {
     (*random)->Sample(ctx, rng, goal);
@@ -91,13 +92,43 @@ TEST(GoalSourceTest, RandomStaysInBoundsAndOracleIsValid) {
   EXPECT_EQ(outside_room, 0);
 }
 
-TEST(GoalSourceTest, UnknownNameIsAnErrorListingKnownOnes) {
+TEST(GoalSourceTest, DesiredFollowsTheEnvsDesiredDistribution) {
   auto env = env::MakeEnv("trivial", {});
   ASSERT_TRUE(env.ok());
   (*env)->Reset(1);
-  auto s = MakeGoalSource("setterx", **env);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.status().message().find("random, oracle"), std::string::npos);
+  auto s = MakeGoalSource("desired", **env);
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ((*s)->kind(), dds::kGoalDesired);
+  std::vector<uint8_t> first(static_cast<size_t>((*env)->spec().obs_size()));
+  std::vector<float> cond(env::kConditioningSize), goal(1);
+  const EpisodeContext ctx{**env, 0.5f, first, cond};
+  Rng rng(2);
+  (*s)->Sample(ctx, rng, goal);
+  EXPECT_EQ(goal[0], (*env)->spec().goal.high[0]);  // the corridor's far end
+}
+
+TEST(GoalSourceTest, EveryConfigurableSourceIsImplemented) {
+  // The schema's allowed values of actor.goal_source are exactly the sources MakeGoalSource builds.
+  auto env = env::MakeEnv("location2d", {});
+  ASSERT_TRUE(env.ok());
+  (*env)->Reset(1);
+  std::string_view allowed;
+  for (const ConfigKey& k : ConfigSchema()) {
+    if (k.key == "actor.goal_source") allowed = k.constraint;
+  }
+  ASSERT_FALSE(allowed.empty());
+  size_t start = 0;
+  int n = 0;
+  while (start <= allowed.size()) {
+    const size_t bar = std::min(allowed.find('|', start), allowed.size());
+    const std::string name(allowed.substr(start, bar - start));
+    auto s = MakeGoalSource(name, **env);
+    ASSERT_TRUE(s.ok()) << name << ": " << s.status().message();
+    EXPECT_EQ(dds::GoalSourceName((*s)->kind()), name);
+    ++n;
+    start = bar + 1;
+  }
+  EXPECT_GE(n, 3);
 }
 
 }  // namespace

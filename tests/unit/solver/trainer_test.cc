@@ -106,10 +106,9 @@ TEST(SolverTrainerTest, LearningRateAnnealsLinearlyToZero) {
 
 TEST(SolverTrainerTest, NegativeAnnealIsAnError) {
   Config cfg;
-  ASSERT_TRUE(cfg.Set("learner.lr_anneal_updates", "-1").ok());
-  const auto o = TrainerOptions::FromConfig(cfg);
-  ASSERT_FALSE(o.ok());
-  EXPECT_NE(o.status().message().find("learner.lr_anneal_updates"), std::string::npos) << o.status().message();
+  const Status s = cfg.Set("learner.lr_anneal_updates", "-1");  // refused by the schema's range
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("learner.lr_anneal_updates"), std::string::npos) << s.message();
 }
 
 }  // namespace

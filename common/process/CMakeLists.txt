@@ -1,0 +1,7 @@
+# The process runtime every role is built on: start-up, DDS node + status, cadences,
+# checkpoints, parameter publish/subscribe, the episode-result stream, teardown.
+add_library(ssc_process process.cc)
+add_library(ssc::process ALIAS ssc_process)
+target_link_libraries(ssc_process
+  PUBLIC ssc::base ssc::dds ssc::nn ssc::rl
+  PRIVATE ssc_warnings ssc_arch)
