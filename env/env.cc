@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
-#include <sstream>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "common/base/check.h"
-#include "common/base/config.h"
 
 namespace ssc::env {
 
@@ -137,46 +135,8 @@ void Env::SampleEvalGoal(Rng& rng, std::span<float> out) const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Params.
-
-namespace {
-std::string Range(double lo, double hi) {
-  std::ostringstream os;
-  os << "[" << lo << ", " << hi << "]";
-  return os.str();
-}
-}  // namespace
-
-Result<int64_t> EnvParams::Int(const std::string& name, int64_t lo, int64_t hi) const {
-  auto it = values_.find(name);
-  SSC_CHECK_MSG(it != values_.end(), "env '" + env_name_ + "' reads undeclared param '" + name + "'");
-  auto v = ParseInt(it->second);
-  if (!v.ok() || *v < lo || *v > hi) {
-    return InvalidArgument("env '" + env_name_ + "' param '" + name + "': '" + it->second +
-                           "' is not an integer in " + Range(static_cast<double>(lo), static_cast<double>(hi)));
-  }
-  return *v;
-}
-
-Result<double> EnvParams::Float(const std::string& name, double lo, double hi) const {
-  auto it = values_.find(name);
-  SSC_CHECK_MSG(it != values_.end(), "env '" + env_name_ + "' reads undeclared param '" + name + "'");
-  auto v = ParseFloat(it->second);
-  if (!v.ok() || !std::isfinite(*v) || *v < lo || *v > hi) {
-    return InvalidArgument("env '" + env_name_ + "' param '" + name + "': '" + it->second +
-                           "' is not a number in " + Range(lo, hi));
-  }
-  return *v;
-}
-
-Result<std::string> EnvParams::Str(const std::string& name) const {
-  auto it = values_.find(name);
-  SSC_CHECK_MSG(it != values_.end(), "env '" + env_name_ + "' reads undeclared param '" + name + "'");
-  return it->second;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Registry: a function-local static, filled with the builtin envs on first use.
+// Registry: a function-local static, so registrars in other translation units may run in any
+// order during static initialisation.
 
 namespace {
 
@@ -185,30 +145,9 @@ struct Registry {
   std::map<std::string, EnvRegistration> envs;
 };
 
-Registry& RawRegistry() {
+Registry& GetRegistry() {
   static Registry r;
   return r;
-}
-
-void AddLocked(Registry& r, EnvRegistration reg) {
-  SSC_CHECK_MSG(!reg.name.empty(), "env registration without a name");
-  SSC_CHECK_MSG(static_cast<bool>(reg.factory), "env '" + reg.name + "' registered without a factory");
-  SSC_CHECK_MSG(r.envs.count(reg.name) == 0, "env '" + reg.name + "' registered twice");
-  std::string name = reg.name;
-  r.envs.emplace(std::move(name), std::move(reg));
-}
-
-// Set while RegisterBuiltinEnvs runs so RegisterEnv does not re-lock.
-thread_local bool tls_in_builtin = false;
-
-Registry& GetRegistry() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    tls_in_builtin = true;
-    RegisterBuiltinEnvs();
-    tls_in_builtin = false;
-  });
-  return RawRegistry();
 }
 
 std::string JoinNames(const std::vector<std::string>& names) {
@@ -220,14 +159,13 @@ std::string JoinNames(const std::vector<std::string>& names) {
 }  // namespace
 
 void RegisterEnv(EnvRegistration registration) {
-  Registry& r = RawRegistry();
-  if (tls_in_builtin) {
-    AddLocked(r, std::move(registration));
-    return;
-  }
-  GetRegistry();  // builtins first, so a duplicate of a builtin is caught
+  SSC_CHECK_MSG(!registration.name.empty(), "env registration without a name");
+  SSC_CHECK_MSG(static_cast<bool>(registration.factory), "env '" + registration.name + "' registered without a factory");
+  Registry& r = GetRegistry();
   std::lock_guard<std::mutex> lock(r.mu);
-  AddLocked(r, std::move(registration));
+  SSC_CHECK_MSG(r.envs.count(registration.name) == 0, "env '" + registration.name + "' registered twice");
+  std::string name = registration.name;
+  r.envs.emplace(std::move(name), std::move(registration));
 }
 
 const EnvRegistration* FindEnv(const std::string& name) {
@@ -246,56 +184,22 @@ std::vector<std::string> RegisteredEnvs() {
 }
 
 Result<std::unique_ptr<Env>> MakeEnv(const std::string& name, const std::map<std::string, std::string>& params) {
+  SSC_ASSIGN_OR_RETURN(EnvParams resolved, ResolveEnvParams(name, params));
   const EnvRegistration* reg = FindEnv(name);
   if (reg == nullptr) {
-    return NotFound("unknown env '" + name + "' (registered: " + JoinNames(RegisteredEnvs()) + ")");
+    return NotFound("env '" + name + "' has a registered spec but this program does not link its implementation " +
+                    "(can make: " + JoinNames(RegisteredEnvs()) + ")");
   }
-  std::map<std::string, std::string> values;
-  std::vector<std::string> declared;
-  for (const auto& p : reg->params) {
-    values[p.name] = p.default_value;
-    declared.push_back(p.name);
-  }
-  for (const auto& [key, value] : params) {
-    if (values.count(key) == 0) {
-      return InvalidArgument("env '" + name + "' has no param '" + key + "' (valid: " + JoinNames(declared) + ")");
-    }
-    values[key] = value;
-  }
-  auto env = reg->factory(EnvParams(name, std::move(values)));
-  if (!env.ok()) return env.status();
-  SSC_CHECK(env.value() != nullptr);
+  SSC_ASSIGN_OR_RETURN(std::unique_ptr<Env> env, reg->factory(resolved));
+  SSC_CHECK(env != nullptr);
+  // HasExpert/ExpertAction find the registration through spec().name.
+  SSC_CHECK_MSG(env->spec().name == name, "env '" + name + "' made an env named '" + env->spec().name + "'");
   return env;
 }
 
 Result<std::unique_ptr<Env>> MakeEnv(std::string_view spec_string) {
-  auto trim = [](std::string_view s) {
-    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-    return s;
-  };
-  std::string_view s = trim(spec_string);
-  const size_t open = s.find('(');
-  std::map<std::string, std::string> params;
-  if (open == std::string_view::npos) return MakeEnv(std::string(s), params);
-  if (s.back() != ')') {
-    return InvalidArgument("env spec '" + std::string(spec_string) + "': missing closing ')'");
-  }
-  const std::string name(trim(s.substr(0, open)));
-  std::string_view body = s.substr(open + 1, s.size() - open - 2);
-  while (!trim(body).empty()) {
-    const size_t comma = body.find(',');
-    std::string_view item = trim(body.substr(0, comma));
-    const size_t eq = item.find('=');
-    if (eq == std::string_view::npos) {
-      return InvalidArgument("env spec '" + std::string(spec_string) + "': '" + std::string(item) +
-                             "' is not key=value");
-    }
-    params[std::string(trim(item.substr(0, eq)))] = std::string(trim(item.substr(eq + 1)));
-    if (comma == std::string_view::npos) break;
-    body.remove_prefix(comma + 1);
-  }
-  return MakeEnv(name, params);
+  SSC_ASSIGN_OR_RETURN(auto parsed, ParseEnvString(spec_string));
+  return MakeEnv(parsed.first, parsed.second);
 }
 
 }  // namespace ssc::env

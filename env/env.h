@@ -1,8 +1,10 @@
 // The environment interface and registry (DESIGN.md "Environment interface").
 //
 // An environment is three things (OpenSpiel GameType / Game / State):
-//   - an EnvSpec: static facts (observation shape, actions, goal space, step limit);
-//   - a registration: name, declared parameters with defaults, a factory;
+//   - an EnvSpec: static facts (observation shape, actions, goal space, step limit), known from
+//     the name and params alone (env/env_spec.h, SpecOf);
+//   - registrations: name, declared parameters with defaults and a spec function (spec side),
+//     a factory and an optional scripted expert (here);
 //   - an Env object holding one episode's mutable state.
 // The base class Env owns step counting, truncation, the reward rule and episode bookkeeping
 // behind a non-virtual public API; an environment implements only the protected Do* hooks
@@ -24,40 +26,18 @@
 #include <string_view>
 #include <vector>
 
+#include "common/base/check.h"
 #include "common/base/rng.h"
 #include "common/base/status.h"
+#include "env/env_spec.h"
 
 namespace ssc::env {
-
-// Bounds of the goals a setter can express: goal[i] in [low[i], high[i]].
-struct GoalSpace {
-  int dim = 0;
-  std::vector<float> low, high;
-};
-
-// Static facts about an environment instance (fixed after construction).
-struct EnvSpec {
-  std::string name;
-  int height = 0, width = 0, channels = 0;  // observation: uint8, HWC
-  int num_actions = 0;
-  GoalSpace goal;
-  int max_steps = 0;  // step limit: the episode is truncated after this many steps
-
-  int obs_size() const { return height * width * channels; }
-};
 
 struct StepResult {
   float reward = 0.0f;     // 0 or 1
   bool done = false;       // success or step limit
   bool truncated = false;  // done because of the step limit, without success
 };
-
-// The setter/judge conditioning input: the first observation resized to 4x4x3 (INTER_AREA),
-// values in [0, 1], HWC order.
-inline constexpr int kConditioningHeight = 4;
-inline constexpr int kConditioningWidth = 4;
-inline constexpr int kConditioningChannels = 3;
-inline constexpr int kConditioningSize = kConditioningHeight * kConditioningWidth * kConditioningChannels;
 
 class Env {
  public:
@@ -137,58 +117,51 @@ class Env {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Registry.
-
-// A declared parameter of an env ("max_steps", "epsilon", ...), with its default as text.
-struct ParamSpec {
-  std::string name;
-  std::string default_value;
-  std::string doc;
-};
-
-// The resolved parameters of one MakeEnv call: every declared param, given or defaulted.
-// Typed getters parse strictly and check a range; errors name env, param, value and range.
-class EnvParams {
- public:
-  EnvParams(std::string env_name, std::map<std::string, std::string> values)
-      : env_name_(std::move(env_name)), values_(std::move(values)) {}
-  Result<int64_t> Int(const std::string& name, int64_t lo, int64_t hi) const;
-  Result<double> Float(const std::string& name, double lo, double hi) const;
-  Result<std::string> Str(const std::string& name) const;
-  const std::map<std::string, std::string>& values() const { return values_; }
-
- private:
-  std::string env_name_;
-  std::map<std::string, std::string> values_;
-};
+// Registry, instance side. An env registers twice, from its own folder: its spec in the spec
+// registry (env/env_spec.h, target ssc::env_spec) and its factory and optional expert here.
+// The two halves are keyed by the same name; MakeEnv resolves params through the spec side.
 
 using EnvFactory = std::function<Result<std::unique_ptr<Env>>(const EnvParams&)>;
+// A scripted expert: the next action for the env's current state and goal (env/experts.h).
+using ExpertFunction = std::function<Result<int>(const Env&)>;
 
 struct EnvRegistration {
   std::string name;
-  std::string doc;  // one line
-  std::vector<ParamSpec> params;
-  EnvFactory factory;
+  EnvFactory factory;     // the env's spec().name must be `name`
+  ExpertFunction expert;  // empty if the env has no scripted expert
 };
 
-// Adds an env to the registry; a duplicate name is a programmer error (aborts).
+// Adds an env's factory to the registry; a duplicate name is a programmer error (aborts).
 void RegisterEnv(EnvRegistration registration);
 
-// Creates a registered env. An unknown name is an error listing the registered envs; an
-// unknown param is an error naming it and listing the valid ones; a bad value names the param.
+// Registers at static initialisation: `const EnvRegistrar kEnv({"name", factory, expert});`
+// at namespace scope in the env's source file.
+struct EnvRegistrar {
+  explicit EnvRegistrar(EnvRegistration registration) { RegisterEnv(std::move(registration)); }
+};
+
+// Wraps an expert written for the concrete env type; the cast is checked (an env of another
+// type under the same name is a programmer error).
+template <typename E>
+ExpertFunction TypedExpert(Result<int> (*action)(const E&)) {
+  return [action](const Env& env) -> Result<int> {
+    const E* typed = dynamic_cast<const E*>(&env);
+    SSC_CHECK_MSG(typed != nullptr, "the expert of env '" + env.spec().name + "' got an env of another type");
+    return action(*typed);
+  };
+}
+
+// Creates a registered env. The params are resolved as SpecOf does (same errors: unknown env
+// lists the registered ones, unknown param names it, bad value names param and range). An env
+// whose spec is registered but whose implementation this program does not link is an error
+// naming it.
 Result<std::unique_ptr<Env>> MakeEnv(const std::string& name, const std::map<std::string, std::string>& params);
 // "alchemy" or "alchemy(objects=3,max_steps=50)".
 Result<std::unique_ptr<Env>> MakeEnv(std::string_view spec_string);
 
-// Sorted names of every registered env.
+// Sorted names of every env this program can make (a factory is registered).
 std::vector<std::string> RegisteredEnvs();
-// nullptr if unknown.
+// nullptr if no factory is registered under `name`.
 const EnvRegistration* FindEnv(const std::string& name);
-
-// Robust registration: static registrars in a static library are dropped by the linker when
-// nothing references their object file, so the registry calls RegisterBuiltinEnvs() (in
-// builtin_envs.cc, one line per env) on first use instead. Adding an env = one folder + one
-// line there.
-void RegisterBuiltinEnvs();
 
 }  // namespace ssc::env

@@ -1,10 +1,7 @@
 // Scripted experts for tests and the viewer: the next action of a shortest plan to the current
-// goal, recomputed from the current state at every call (so they are stateless).
-//  - alchemy: among subsets of the floor objects whose combination (with what is carried)
-//    matches the goal, the one collectable in the fewest steps without touching any other
-//    object (BFS distances + Held-Karp ordering); walks the first leg of that plan.
-//  - location2d, trivial: BFS shortest path to the goal cell; on the goal cell before any
-//    step, a move into a wall if there is one (a no-op that scores), otherwise a step away.
+// goal, recomputed from the current state at every call (so they are stateless). Each env
+// registers its own expert, if it has one, with its factory (EnvRegistration::expert, in the
+// env's folder); these functions look it up by the env's name.
 #pragma once
 
 #include "common/base/status.h"
@@ -12,7 +9,7 @@
 
 namespace ssc::env {
 
-// True if ExpertAction knows this env.
+// True if the env's registration carries an expert.
 bool HasExpert(const Env& env);
 
 // The expert's next action. NotFound: no expert for this env; FailedPrecondition: the goal

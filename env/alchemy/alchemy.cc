@@ -20,14 +20,10 @@ inline uint8_t ToByte(float v) { return static_cast<uint8_t>(std::clamp(v, 0.0f,
 
 }  // namespace
 
-AlchemyEnv::AlchemyEnv(int num_objects, float epsilon, int max_steps)
-    : Env(EnvSpec{/*name=*/"alchemy", /*height=*/kPx, /*width=*/kPx, /*channels=*/3, /*num_actions=*/4,
-                  /*goal=*/GoalSpace{4, {0, 0, 0, 0}, {1, 1, 1, 1}}, /*max_steps=*/max_steps}),
-      num_objects_(num_objects),
-      epsilon_(epsilon),
-      image_(kPx * kPx * 3) {
-  SSC_CHECK_GE(num_objects, 1);
-  SSC_CHECK_LE(num_objects, kMaxObjects);
+AlchemyEnv::AlchemyEnv(const AlchemyConfig& config)
+    : Env(config.Spec()), num_objects_(config.num_objects), epsilon_(config.epsilon), image_(kPx * kPx * 3) {
+  SSC_CHECK_GE(num_objects_, 1);
+  SSC_CHECK_LE(num_objects_, kMaxObjects);
 }
 
 void AlchemyEnv::DoReset(Rng& rng) {
@@ -295,19 +291,37 @@ void AlchemyEnv::DoSampleEvalGoal(Rng& rng, std::span<float> out) const {
   WriteGoal(UniformMaskOfSize(rng, size), out);
 }
 
-EnvRegistration AlchemyRegistration() {
-  return {/*name=*/"alchemy",
-          /*doc=*/"grid-world alchemy (paper B.2): combine two-coloured objects by component-wise max",
-          /*params=*/{{"objects", "4", "objects in the room (1..8)"},
-                      {"epsilon", "0.05", "success tolerance, max-abs over the 4 goal numbers"},
-                      {"max_steps", "100", "step limit"}},
-          /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
-            SSC_ASSIGN_OR_RETURN(int64_t objects, p.Int("objects", 1, AlchemyEnv::kMaxObjects));
-            SSC_ASSIGN_OR_RETURN(double epsilon, p.Float("epsilon", 1e-6, 1.0));
-            SSC_ASSIGN_OR_RETURN(int64_t max_steps, p.Int("max_steps", 1, 1000000));
-            return std::unique_ptr<Env>(new AlchemyEnv(static_cast<int>(objects), static_cast<float>(epsilon),
-                                                       static_cast<int>(max_steps)));
-          }};
+namespace {
+
+// The scripted expert (env/experts.h): among subsets of the floor objects whose combination
+// (with what is carried) matches the goal, the one collectable in the fewest steps without
+// touching any other object; walks the first leg of that plan.
+Result<int> AlchemyExpertAction(const AlchemyEnv& env) {
+  const int budget = env.spec().max_steps - env.steps();
+  const uint32_t all = (1u << env.num_objects()) - 1;
+  const uint32_t floor_mask = all & ~env.picked_mask();
+  int best_steps = budget + 1;
+  uint32_t best_mask = 0;
+  for (uint32_t m = 1; m <= all; ++m) {
+    if ((m & ~floor_mask) != 0) continue;
+    const AlchemyEnv::Object result = env.Combine(m | env.picked_mask());
+    if (!env.GoalMatches(result, env.goal())) continue;
+    const int steps = env.CollectSteps(m);
+    if (steps >= 0 && steps < best_steps) best_steps = steps, best_mask = m;
+  }
+  if (best_mask == 0) {
+    return FailedPrecondition("alchemy expert: no collectable subset of the floor objects matches the goal");
+  }
+  return env.CollectFirstAction(best_mask);
 }
+
+const EnvRegistrar kAlchemyEnv({/*name=*/AlchemyConfig::kName,
+                                /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
+                                  SSC_ASSIGN_OR_RETURN(AlchemyConfig config, AlchemyConfig::FromParams(p));
+                                  return std::unique_ptr<Env>(new AlchemyEnv(config));
+                                },
+                                /*expert=*/TypedExpert(&AlchemyExpertAction)});
+
+}  // namespace
 
 }  // namespace ssc::env

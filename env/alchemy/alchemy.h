@@ -17,19 +17,20 @@
 #include <cstdint>
 #include <vector>
 
+#include "env/alchemy/alchemy_spec.h"
 #include "env/env.h"
 
 namespace ssc::env {
 
 class AlchemyEnv : public Env {
  public:
-  static constexpr int kGrid = 11;      // 9x9 room + wall
-  static constexpr int kCellPx = 2;
-  static constexpr int kMaxObjects = 8;
+  static constexpr int kGrid = AlchemyConfig::kGrid;
+  static constexpr int kCellPx = AlchemyConfig::kCellPx;
+  static constexpr int kMaxObjects = AlchemyConfig::kMaxObjects;
   enum Action { kUp = 0, kDown = 1, kLeft = 2, kRight = 3 };
   using Object = std::array<float, 4>;  // c1 red, c1 blue, c2 red, c2 blue
 
-  AlchemyEnv(int num_objects, float epsilon, int max_steps);
+  explicit AlchemyEnv(const AlchemyConfig& config);
 
   int num_objects() const { return num_objects_; }
   float epsilon() const { return epsilon_; }
@@ -83,7 +84,5 @@ class AlchemyEnv : public Env {
   Object carried_{};
   std::vector<uint8_t> image_;  // the current observation, updated incrementally
 };
-
-EnvRegistration AlchemyRegistration();
 
 }  // namespace ssc::env

@@ -14,16 +14,10 @@ constexpr int kDx[4] = {0, 0, -1, 1};  // up, down, left, right
 constexpr int kDy[4] = {1, -1, 0, 0};
 }  // namespace
 
-Location2dEnv::Location2dEnv(int size, int room, int cell_px, int max_steps)
-    : Env(EnvSpec{/*name=*/"location2d", /*height=*/size * cell_px, /*width=*/size * cell_px, /*channels=*/3,
-                  /*num_actions=*/4,
-                  /*goal=*/GoalSpace{2, {0, 0}, {static_cast<float>(size), static_cast<float>(size)}},
-                  /*max_steps=*/max_steps}),
-      size_(size),
-      room_(room),
-      cell_px_(cell_px) {
-  SSC_CHECK_GE(room, 2);
-  SSC_CHECK_LE(room, size);
+Location2dEnv::Location2dEnv(const Location2dConfig& config)
+    : Env(config.Spec()), size_(config.size), room_(config.room), cell_px_(config.cell_px) {
+  SSC_CHECK_GE(room_, 2);
+  SSC_CHECK_LE(room_, size_);
   for (int y = 0; y < size_; ++y)
     for (int x = 0; x < size_; ++x)
       if (InRoom(x, y)) {
@@ -138,21 +132,34 @@ int Location2dEnv::FirstActionTo(int x, int y) const {
   return -1;
 }
 
-EnvRegistration Location2dRegistration() {
-  return {/*name=*/"location2d",
-          /*doc=*/"2D location finding: reach the cell holding goal (x, y) in an L-shaped room",
-          /*params=*/{{"size", "16", "bounding box side in cells; goals live in [0, size]^2"},
-                      {"room", "10", "the L's extent in cells (2..size); its upper-right quadrant is cut"},
-                      {"cell_px", "2", "pixels per cell in the observation (1..8)"},
-                      {"max_steps", "50", "step limit"}},
-          /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
-            SSC_ASSIGN_OR_RETURN(int64_t size, p.Int("size", 2, 256));
-            SSC_ASSIGN_OR_RETURN(int64_t room, p.Int("room", 2, size));
-            SSC_ASSIGN_OR_RETURN(int64_t cell_px, p.Int("cell_px", 1, 8));
-            SSC_ASSIGN_OR_RETURN(int64_t max_steps, p.Int("max_steps", 1, 1000000));
-            return std::unique_ptr<Env>(new Location2dEnv(static_cast<int>(size), static_cast<int>(room),
-                                                          static_cast<int>(cell_px), static_cast<int>(max_steps)));
-          }};
+namespace {
+
+// The scripted expert (env/experts.h): BFS shortest path to the goal cell; on the goal cell
+// before any step, a move into a wall if there is one (a no-op that scores), otherwise a step
+// away.
+Result<int> Location2dExpertAction(const Location2dEnv& env) {
+  const int gx = static_cast<int>(std::floor(env.goal()[0]));
+  const int gy = static_cast<int>(std::floor(env.goal()[1]));
+  if (!env.InRoom(gx, gy)) return FailedPrecondition("location2d expert: the goal is outside the room");
+  if (gx == env.agent_x() && gy == env.agent_y()) {
+    for (int a = 0; a < 4; ++a)
+      if (!env.InRoom(gx + kDx[a], gy + kDy[a])) return a;
+    return 0;
+  }
+  const int d = env.DistanceTo(gx, gy);
+  if (d < 0 || d > env.spec().max_steps - env.steps()) {
+    return FailedPrecondition("location2d expert: the goal cell is too far for the remaining steps");
+  }
+  return env.FirstActionTo(gx, gy);
 }
+
+const EnvRegistrar kLocation2dEnv({/*name=*/Location2dConfig::kName,
+                                   /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
+                                     SSC_ASSIGN_OR_RETURN(Location2dConfig config, Location2dConfig::FromParams(p));
+                                     return std::unique_ptr<Env>(new Location2dEnv(config));
+                                   },
+                                   /*expert=*/TypedExpert(&Location2dExpertAction)});
+
+}  // namespace
 
 }  // namespace ssc::env

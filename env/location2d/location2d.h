@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "env/env.h"
+#include "env/location2d/location2d_spec.h"
 
 namespace ssc::env {
 
@@ -21,7 +22,7 @@ class Location2dEnv : public Env {
  public:
   enum Action { kUp = 0, kDown = 1, kLeft = 2, kRight = 3 };
 
-  Location2dEnv(int size, int room, int cell_px, int max_steps);
+  explicit Location2dEnv(const Location2dConfig& config);
 
   int box_size() const { return size_; }
   int agent_x() const { return x_; }
@@ -55,7 +56,5 @@ class Location2dEnv : public Env {
   std::vector<uint8_t> background_;  // the room without the agent
   std::vector<uint8_t> image_;       // the current observation, updated incrementally
 };
-
-EnvRegistration Location2dRegistration();
 
 }  // namespace ssc::env

@@ -9,10 +9,7 @@ constexpr uint8_t kFloor = 96;
 constexpr uint8_t kAgent = 255;
 }  // namespace
 
-TrivialEnv::TrivialEnv(int size, int max_steps)
-    : Env(EnvSpec{/*name=*/"trivial", /*height=*/1, /*width=*/size, /*channels=*/3, /*num_actions=*/2,
-                  /*goal=*/GoalSpace{1, {0.0f}, {static_cast<float>(size - 1)}}, /*max_steps=*/max_steps}),
-      size_(size) {}
+TrivialEnv::TrivialEnv(const TrivialConfig& config) : Env(config.Spec()), size_(config.size) {}
 
 void TrivialEnv::DoReset(Rng& rng) { pos_ = static_cast<int>(rng.UniformInt(size_)); }
 
@@ -50,16 +47,28 @@ void TrivialEnv::DoSampleEvalGoal(Rng& rng, std::span<float> out) const {
   out[0] = static_cast<float>(rng.UniformInt(size_));
 }
 
-EnvRegistration TrivialRegistration() {
-  return {/*name=*/"trivial",
-          /*doc=*/"smoke test: 1D corridor, goal = a cell index, 2 actions",
-          /*params=*/{{"size", "5", "corridor length in cells (2..64)"},
-                      {"max_steps", "10", "step limit"}},
-          /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
-            SSC_ASSIGN_OR_RETURN(int64_t size, p.Int("size", 2, 64));
-            SSC_ASSIGN_OR_RETURN(int64_t max_steps, p.Int("max_steps", 1, 1000000));
-            return std::unique_ptr<Env>(new TrivialEnv(static_cast<int>(size), static_cast<int>(max_steps)));
-          }};
+namespace {
+
+// The scripted expert (env/experts.h): walk to the goal cell; on it before any step, a move
+// into an end if the agent stands on one (a no-op that scores), otherwise a step away.
+Result<int> TrivialExpertAction(const TrivialEnv& env) {
+  const int goal = static_cast<int>(std::lround(env.goal()[0]));
+  if (goal < 0 || goal >= env.size()) return FailedPrecondition("trivial expert: the goal is outside the corridor");
+  const int pos = env.position();
+  if (goal == pos) return pos == 0 ? 0 : (pos == env.size() - 1 ? 1 : 0);
+  if (std::abs(goal - pos) > env.spec().max_steps - env.steps()) {
+    return FailedPrecondition("trivial expert: the goal is too far for the remaining steps");
+  }
+  return goal < pos ? 0 : 1;
 }
+
+const EnvRegistrar kTrivialEnv({/*name=*/TrivialConfig::kName,
+                                /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
+                                  SSC_ASSIGN_OR_RETURN(TrivialConfig config, TrivialConfig::FromParams(p));
+                                  return std::unique_ptr<Env>(new TrivialEnv(config));
+                                },
+                                /*expert=*/TypedExpert(&TrivialExpertAction)});
+
+}  // namespace
 
 }  // namespace ssc::env

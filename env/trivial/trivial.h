@@ -6,12 +6,13 @@
 #pragma once
 
 #include "env/env.h"
+#include "env/trivial/trivial_spec.h"
 
 namespace ssc::env {
 
 class TrivialEnv : public Env {
  public:
-  TrivialEnv(int size, int max_steps);
+  explicit TrivialEnv(const TrivialConfig& config);
   int position() const { return pos_; }
   int size() const { return size_; }
 
@@ -29,7 +30,5 @@ class TrivialEnv : public Env {
   int size_;
   int pos_ = 0;
 };
-
-EnvRegistration TrivialRegistration();
 
 }  // namespace ssc::env

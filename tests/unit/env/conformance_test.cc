@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <vector>
 
+#include "common/base/config.h"
 #include "env/env.h"
+#include "env/env_spec.h"
 #include "env/experts.h"
 
 namespace ssc::env {
@@ -24,7 +27,69 @@ void ExpectInBounds(const EnvSpec& spec, std::span<const float> g) {
   }
 }
 
+std::string Describe(const EnvSpec& s) {
+  std::ostringstream os;
+  os << s.name << " " << s.height << "x" << s.width << "x" << s.channels << " actions " << s.num_actions
+     << " max_steps " << s.max_steps << " goal dim " << s.goal.dim << " [";
+  for (int i = 0; i < static_cast<int>(s.goal.low.size()); ++i) os << " " << s.goal.low[i];
+  os << " ] [";
+  for (int i = 0; i < static_cast<int>(s.goal.high.size()); ++i) os << " " << s.goal.high[i];
+  os << " ]";
+  return os.str();
+}
+
+// This binary links ssc::env, so every env with a registered spec must be makeable here (the
+// spec and the implementation registrations both survived the link) and vice versa.
+TEST(RegistryConformanceTest, EverySpecHasAnImplementationAndViceVersa) {
+  const std::vector<std::string> specs = RegisteredEnvSpecs(), envs = RegisteredEnvs();
+  EXPECT_EQ(specs, envs);
+  for (const char* n : {"alchemy", "location2d", "trivial"})
+    EXPECT_NE(std::find(specs.begin(), specs.end(), n), specs.end()) << n;
+}
+
 class ConformanceTest : public ::testing::TestWithParam<std::string> {};
+
+// Values near a param's default that the env may accept: default +- 1 and doubled for an
+// integer, doubled and halved for a number.
+std::vector<std::string> NearbyValues(const std::string& default_value) {
+  if (auto i = ParseInt(default_value); i.ok()) {
+    return {std::to_string(*i + 1), std::to_string(*i - 1), std::to_string(*i * 2)};
+  }
+  if (auto f = ParseFloat(default_value); f.ok()) {
+    std::ostringstream twice, half;
+    twice << *f * 2;
+    half << *f / 2;
+    return {twice.str(), half.str()};
+  }
+  return {};
+}
+
+// SpecOf(name, params) is what MakeEnv(name, params)->spec() is, without constructing the env:
+// with the defaults and with each param moved off its default; where MakeEnv refuses a value,
+// SpecOf refuses it with the same error.
+TEST_P(ConformanceTest, SpecOfMatchesTheInstanceSpec) {
+  const EnvSpecRegistration* reg = FindEnvSpec(GetParam());
+  ASSERT_NE(reg, nullptr);
+  std::vector<std::map<std::string, std::string>> cases = {{}};
+  for (const ParamSpec& p : reg->params)
+    for (const std::string& v : NearbyValues(p.default_value)) cases.push_back({{p.name, v}});
+  int non_default_ok = 0;
+  for (const auto& params : cases) {
+    std::string label;
+    for (const auto& [k, v] : params) label += k + "=" + v;
+    auto env = MakeEnv(GetParam(), params);
+    auto spec = SpecOf(GetParam(), params);
+    ASSERT_EQ(env.ok(), spec.ok()) << label << ": " << env.status().message() << " / " << spec.status().message();
+    if (!env.ok()) {
+      EXPECT_EQ(env.status().message(), spec.status().message()) << label;
+      continue;
+    }
+    EXPECT_TRUE((*env)->spec() == *spec) << label << ": instance " << Describe((*env)->spec()) << " vs SpecOf "
+                                         << Describe(*spec);
+    non_default_ok += !params.empty();
+  }
+  if (!reg->params.empty()) EXPECT_GT(non_default_ok, 0) << "no non-default param value was accepted";
+}
 
 TEST_P(ConformanceTest, SpecShapesMatchObservations) {
   auto env = Make(GetParam());

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "env/env.h"
+#include "env/experts.h"
 
 namespace ssc::env {
 namespace {
@@ -66,26 +70,108 @@ class CountingEnv : public Env {
   void DoSampleEvalGoal(Rng&, std::span<float> out) const override { out[0] = 0; }
 };
 
+Result<std::unique_ptr<Env>> MakeCounting(const EnvParams&) { return std::unique_ptr<Env>(new CountingEnv()); }
+Result<EnvSpec> CountingSpec(const EnvParams&) { return EnvSpec{"counting", 1, 1, 1, 1, GoalSpace{1, {0}, {1}}, 3}; }
+
 TEST(RegistryTest, RuntimeRegistrationAndDuplicateCheck) {
-  RegisterEnv({"counting", "test env", {}, [](const EnvParams&) -> Result<std::unique_ptr<Env>> {
-                 return std::unique_ptr<Env>(new CountingEnv());
-               }});
+  RegisterEnvSpec({"counting", "test env", {}, &CountingSpec});
+  RegisterEnv({"counting", &MakeCounting, /*expert=*/nullptr});
   auto env = MakeEnv("counting", {});
   ASSERT_TRUE(env.ok());
+  auto spec = SpecOf("counting", {});
+  ASSERT_TRUE(spec.ok());
+  EXPECT_EQ(*spec, (*env)->spec());
   // The base truncates at max_steps.
   (*env)->Reset(0);
   const float g = 0.5f;
   (*env)->SetGoal({&g, 1});
+  // No expert in the registration: HasExpert says so and ExpertAction is NotFound.
+  EXPECT_FALSE(HasExpert(**env));
+  auto action = ExpertAction(**env);
+  ASSERT_FALSE(action.ok());
+  EXPECT_EQ(action.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(action.status().message().find("no scripted expert for env 'counting'"), std::string::npos);
   EXPECT_FALSE((*env)->Step(0).done);
   EXPECT_FALSE((*env)->Step(0).done);
   const StepResult r = (*env)->Step(0);
   EXPECT_TRUE(r.done);
   EXPECT_TRUE(r.truncated);
   EXPECT_DEATH((*env)->Step(0), "Step after the episode ended");
-  EXPECT_DEATH(RegisterEnv({"counting", "", {}, [](const EnvParams&) -> Result<std::unique_ptr<Env>> {
-                              return std::unique_ptr<Env>(new CountingEnv());
-                            }}),
-               "registered twice");
+  EXPECT_DEATH(RegisterEnv({"counting", &MakeCounting, nullptr}), "registered twice");
+  EXPECT_DEATH(RegisterEnvSpec({"counting", "", {}, &CountingSpec}), "spec registered twice");
+}
+
+TEST(RegistryTest, EnvWhoseSpecNameDiffersFromItsRegistrationIsAProgrammerError) {
+  // In a child process, so "misnamed" stays unregistered for the other tests of this binary.
+  EXPECT_DEATH(
+      {
+        RegisterEnvSpec({"misnamed", "", {}, &CountingSpec});
+        RegisterEnv({"misnamed", &MakeCounting, nullptr});
+        (void)SpecOf("misnamed", {});
+      },
+      "spec function returned the name 'counting'");
+  EXPECT_DEATH(
+      {
+        RegisterEnvSpec({"misnamed", "", {}, &CountingSpec});
+        RegisterEnv({"misnamed", &MakeCounting, nullptr});
+        (void)MakeEnv("misnamed", {});
+      },
+      "made an env named 'counting'");
+}
+
+TEST(RegistryTest, SpecOnlyEnvCannotBeMadeButHasASpec) {
+  // A process that links ssc::env_spec but not an env's implementation (a learner) knows the
+  // env's spec; MakeEnv then says the implementation is missing. Run in a child process so
+  // "spec_only" stays unregistered for the other tests of this binary.
+  EXPECT_EXIT(
+      {
+        RegisterEnvSpec({"spec_only", "test env", {}, [](const EnvParams&) -> Result<EnvSpec> {
+                           return EnvSpec{"spec_only", 2, 3, 1, 4, GoalSpace{1, {0}, {1}}, 5};
+                         }});
+        auto spec = SpecOf("spec_only", {});
+        auto env = MakeEnv("spec_only", {});
+        std::fprintf(stderr, "spec %s width %d; make: %s\n", spec.ok() ? "ok" : "failed", spec.ok() ? spec->width : 0,
+                     env.ok() ? "ok" : env.status().message().c_str());
+        std::exit(spec.ok() && !env.ok() && env.status().code() == StatusCode::kNotFound ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0),
+      "spec ok width 3; make: env 'spec_only' has a registered spec but this program does not link its "
+      "implementation");
+}
+
+TEST(RegistryTest, SpecOfReadsParamsWithoutAnInstance) {
+  auto spec = SpecOf("location2d(size=20, cell_px=1)");
+  ASSERT_TRUE(spec.ok()) << spec.status().message();
+  EXPECT_EQ(spec->name, "location2d");
+  EXPECT_EQ(spec->height, 20);
+  EXPECT_EQ(spec->goal.high[0], 20.0f);
+  auto alchemy = SpecOf("alchemy", {{"max_steps", "7"}});
+  ASSERT_TRUE(alchemy.ok());
+  EXPECT_EQ(alchemy->max_steps, 7);
+  EXPECT_EQ(alchemy->goal.dim, 4);
+  EXPECT_FALSE(SpecOf("alchemy(objects)").ok());
+  EXPECT_FALSE(SpecOf("alchemy(objects=3").ok());
+}
+
+TEST(RegistryTest, SpecOfAndMakeEnvFailWithTheSameMessage) {
+  const std::vector<std::pair<std::string, std::map<std::string, std::string>>> bad = {
+      {"nope", {}},
+      {"alchemy", {{"colours", "3"}}},
+      {"alchemy", {{"objects", "9"}}},
+      {"location2d", {{"size", "abc"}}},
+      {"location2d", {{"size", "8"}, {"room", "10"}}},
+  };
+  for (const auto& [name, params] : bad) {
+    auto spec = SpecOf(name, params);
+    auto env = MakeEnv(name, params);
+    ASSERT_FALSE(spec.ok()) << name;
+    ASSERT_FALSE(env.ok()) << name;
+    EXPECT_EQ(spec.status().code(), env.status().code()) << name;
+    EXPECT_EQ(spec.status().message(), env.status().message());
+  }
+  auto unknown = SpecOf("nope", {});
+  EXPECT_NE(unknown.status().message().find("unknown env 'nope' (registered: "), std::string::npos);
+  EXPECT_NE(unknown.status().message().find("trivial"), std::string::npos);
 }
 
 TEST(RegistryTest, StepWithoutGoalIsAProgrammerError) {
