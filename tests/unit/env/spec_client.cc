@@ -1,0 +1,9 @@
+#include "tests/unit/env/spec_client.h"
+
+namespace ssc::env {
+
+Result<EnvSpec> ClientSpecOf(const std::string& spec_string) { return SpecOf(std::string_view(spec_string)); }
+
+std::vector<std::string> ClientRegisteredEnvSpecs() { return RegisteredEnvSpecs(); }
+
+}  // namespace ssc::env
