@@ -88,7 +88,9 @@ TEST_P(ConformanceTest, SpecOfMatchesTheInstanceSpec) {
                                          << Describe(*spec);
     non_default_ok += !params.empty();
   }
-  if (!reg->params.empty()) EXPECT_GT(non_default_ok, 0) << "no non-default param value was accepted";
+  if (!reg->params.empty()) {
+    EXPECT_GT(non_default_ok, 0) << "no non-default param value was accepted";
+  }
 }
 
 TEST_P(ConformanceTest, SpecShapesMatchObservations) {
