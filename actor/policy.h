@@ -8,7 +8,7 @@
 
 #include "common/base/config.h"
 #include "common/base/status.h"
-#include "env/env.h"
+#include "env/env_spec.h"
 
 namespace ssc::actor {
 

@@ -9,7 +9,7 @@ add_library(ssc::solver_learner ALIAS ssc_solver_learner)
 target_include_directories(ssc_solver_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_solver_learner
   PUBLIC ssc::base ssc::rl ssc::nn ssc::models
-  PRIVATE ssc::env ssc::dds ssc::process ssc_warnings ssc_arch)
+  PRIVATE ssc::env_spec ssc::dds ssc::process ssc_warnings ssc_arch)
 
 add_executable(solver_learner main.cc)
 target_link_libraries(solver_learner PRIVATE ssc::solver_learner ssc::process ssc_warnings ssc_arch)

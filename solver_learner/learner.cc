@@ -12,7 +12,7 @@
 #include "common/nn/nn.h"
 #include "common/process/process.h"
 #include "common/rl/stats.h"
-#include "env/env.h"
+#include "env/env_spec.h"
 #include "solver_learner/trainer.h"
 
 namespace ssc::solver {
@@ -119,8 +119,7 @@ Status Learner::Init() {
 
   SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "solver_learner", 0, /*indexed=*/false));
   nn::SetNumThreads(static_cast<int>(cfg_.Int("learner.threads")));
-  SSC_ASSIGN_OR_RETURN(std::unique_ptr<env::Env> probe, env::MakeEnv(cfg_.Str("env.name"), cfg_.Map("env.params")));
-  const env::EnvSpec spec = probe->spec();
+  SSC_ASSIGN_OR_RETURN(const env::EnvSpec spec, env::SpecOf(cfg_.Str("env.name"), cfg_.Map("env.params")));
   SSC_ASSIGN_OR_RETURN(models::SolverNetConfig net_config,
                        models::SolverNetConfig::FromConfig(cfg_, spec.height, spec.width, spec.channels,
                                                            spec.num_actions, spec.goal.dim, spec.goal.low,
