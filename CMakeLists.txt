@@ -35,6 +35,7 @@ if(SSC_NATIVE)
 endif()
 
 add_subdirectory(common/base)
+add_subdirectory(common/trajectory)
 add_subdirectory(idl)
 add_subdirectory(common/dds)
 add_subdirectory(common/nn)

@@ -9,7 +9,7 @@ add_library(ssc_actor
 add_library(ssc::actor ALIAS ssc_actor)
 target_include_directories(ssc_actor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_actor
-  PUBLIC ssc::base ssc::env
+  PUBLIC ssc::base ssc::trajectory ssc::env
   PRIVATE ssc::models ssc::nn ssc::dds ssc::rl ssc_warnings ssc_arch)
 
 add_executable(actor main.cc)

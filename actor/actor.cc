@@ -126,10 +126,12 @@ Status Actor::Init() {
   for (int k = 0; k < num_envs_; ++k) {
     SSC_ASSIGN_OR_RETURN(std::unique_ptr<env::Env> e, env::MakeEnv(env_name, env_params));
     if (k == 0) spec_ = e->spec();
-    slots_.push_back(Slot{std::move(e), Rng(DeriveSeed(base_seed, static_cast<uint64_t>(k) + 1)), UnrollBuffer({1, 1, 1, 0, 0}), {}});
+    slots_.push_back(Slot{std::move(e), Rng(DeriveSeed(base_seed, static_cast<uint64_t>(k) + 1)), UnrollBuffer({.unroll_length = 1, .height = 1, .width = 1, .channels = 1, .num_actions = 1}), {}});
   }
   SSC_ASSIGN_OR_RETURN(policy_, SolverPolicy::Create(cfg_, spec_, num_envs_, DeriveSeed(base_seed, 0x5EED)));
-  const UnrollShape ushape{unroll_length_, spec_.obs_size(), spec_.num_actions, spec_.goal.dim, policy_->state_size()};
+  const TrajectoryShape ushape{.unroll_length = unroll_length_, .height = spec_.height, .width = spec_.width,
+                               .channels = spec_.channels, .num_actions = spec_.num_actions,
+                               .goal_dim = spec_.goal.dim, .state_size = policy_->state_size()};
   slots_[0].env->Reset(0);
   SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(cfg_.Str("actor.goal_source"), *slots_[0].env));
 
@@ -226,28 +228,8 @@ Status Actor::FinishEpisode(Slot& s) {
 
 Status Actor::PublishUnroll(Slot& s, int k) {
   const UnrollBuffer& u = s.unroll;
-  dds::Trajectory m{};
-  m.actor_id = id_;
-  m.env_index = static_cast<uint16_t>(k);
-  m.run_id = node_->run_id();
-  m.sequence = traj_sequence_++;
-  m.policy_version = u.policy_version;
-  m.obs_height = static_cast<uint16_t>(spec_.height);
-  m.obs_width = static_cast<uint16_t>(spec_.width);
-  m.obs_channels = static_cast<uint16_t>(spec_.channels);
-  m.unroll_length = static_cast<uint16_t>(unroll_length_);
-  m.num_actions = static_cast<uint16_t>(spec_.num_actions);
-  m.goal_dim = static_cast<uint16_t>(spec_.goal.dim);
-  m.state_size = static_cast<uint16_t>(policy_->state_size());
-  dds::Borrow(m.observations, u.observations());
-  dds::Borrow(m.actions, u.actions());
-  dds::Borrow(m.rewards, u.rewards());
-  dds::Borrow(m.discounts, u.discounts());
-  dds::Borrow(m.behaviour_logits, u.behaviour_logits());
-  dds::Borrow(m.goals, u.goals());
-  dds::BorrowBools(m.episode_start, u.episode_start());
-  dds::Borrow(m.initial_state, u.initial_state_view());
-  m.schema = dds::kSchemaVersion;
+  const dds::Trajectory m =
+      dds::TrajectorySample(u.view(), {id_, static_cast<uint16_t>(k), node_->run_id(), traj_sequence_++});
   // The observations go out from the unroll's own buffer, not a serialized copy.
   const Status st = traj_writer_->WriteShared(m, u.observations_owner(), u.room_before(), u.room_after());
   if (!st.ok()) {

@@ -9,26 +9,26 @@ namespace ssc::actor {
 
 using dds::BufferPool;
 
-UnrollBuffer::UnrollBuffer(const UnrollShape& s)
+UnrollBuffer::UnrollBuffer(const TrajectoryShape& s)
     : shape_(s),
-      obs_pool_(static_cast<size_t>(s.unroll_length + 1) * s.obs_size, dds::kTrajectoryHeadroom,
-                dds::TrajectoryTailroom(s.unroll_length, s.num_actions, s.goal_dim, s.state_size)),
-      goals_(static_cast<size_t>(s.unroll_length + 1) * s.goal_dim),
-      actions_(static_cast<size_t>(s.unroll_length)),
-      rewards_(static_cast<size_t>(s.unroll_length)),
-      discounts_(static_cast<size_t>(s.unroll_length)),
-      logits_(static_cast<size_t>(s.unroll_length) * s.num_actions),
-      episode_start_(static_cast<size_t>(s.unroll_length + 1)),
-      initial_state_(static_cast<size_t>(s.state_size)) {
+      obs_pool_(s.observations_size(), dds::kTrajectoryHeadroom, dds::TrajectoryTailroom(s)),
+      goals_(s.goals_size()),
+      actions_(s.steps()),
+      rewards_(s.steps()),
+      discounts_(s.steps()),
+      logits_(s.logits_size()),
+      episode_start_(s.episode_start_size()),
+      initial_state_(s.initial_state_size()) {
   SSC_CHECK_GT(s.unroll_length, 0);
-  SSC_CHECK_GT(s.obs_size, 0);
+  SSC_CHECK_GT(s.obs_size(), 0u);
   SSC_CHECK_GT(s.num_actions, 0);
   obs_pool_.Unshare(observations_);
 }
 
 std::span<uint8_t> UnrollBuffer::ObsSlot(int t) {
   SSC_CHECK(t >= 0 && t <= shape_.unroll_length);
-  return std::span<uint8_t>(obs_pool_.Payload(observations_), obs_pool_.bytes()).subspan(static_cast<size_t>(t) * shape_.obs_size, shape_.obs_size);
+  const size_t n = shape_.obs_size();
+  return std::span<uint8_t>(obs_pool_.Payload(observations_), obs_pool_.bytes()).subspan(static_cast<size_t>(t) * n, n);
 }
 
 std::span<float> UnrollBuffer::GoalSlot(int t) {
@@ -59,13 +59,26 @@ void UnrollBuffer::StartNext(std::span<const float> state) {
   // buffer, and `last` goes back to the pool until every reader has acknowledged it.
   BufferPool::Buffer last = std::move(observations_);
   obs_pool_.Unshare(observations_);
-  std::copy_n(obs_pool_.Payload(last) + static_cast<std::ptrdiff_t>(T) * shape_.obs_size, shape_.obs_size,
-              obs_pool_.Payload(observations_));
+  const size_t frame = shape_.obs_size();
+  std::copy_n(obs_pool_.Payload(last) + static_cast<size_t>(T) * frame, frame, obs_pool_.Payload(observations_));
   obs_pool_.Return(std::move(last));
   std::copy_n(goals_.begin() + static_cast<std::ptrdiff_t>(T) * shape_.goal_dim, shape_.goal_dim, goals_.begin());
   episode_start_[0] = episode_start_[static_cast<size_t>(T)];
   std::copy(state.begin(), state.end(), initial_state_.begin());
   t_ = 0;
+}
+
+TrajectoryView UnrollBuffer::view() const {
+  return {.shape = shape_,
+          .policy_version = policy_version,
+          .observations = {obs_pool_.Payload(observations_), obs_pool_.bytes()},
+          .actions = actions_,
+          .rewards = rewards_,
+          .discounts = discounts_,
+          .behaviour_logits = logits_,
+          .goals = goals_,
+          .episode_start = episode_start_,
+          .initial_state = initial_state_};
 }
 
 }  // namespace ssc::actor

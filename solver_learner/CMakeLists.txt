@@ -8,7 +8,7 @@ add_library(ssc_solver_learner
 add_library(ssc::solver_learner ALIAS ssc_solver_learner)
 target_include_directories(ssc_solver_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_solver_learner
-  PUBLIC ssc::base ssc::rl ssc::nn ssc::models
+  PUBLIC ssc::base ssc::trajectory ssc::rl ssc::nn ssc::models
   PRIVATE ssc::env ssc::dds ssc_warnings ssc_arch)
 
 add_executable(solver_learner main.cc)

@@ -28,20 +28,7 @@ const char* SourceName(uint8_t kind) {
   return "unknown";
 }
 
-TrajectoryView ViewOf(const dds::Trajectory& t) {
-  TrajectoryView v;
-  v.observations = dds::AsSpan(t.observations);
-  v.actions = dds::AsSpan(t.actions);
-  v.rewards = dds::AsSpan(t.rewards);
-  v.discounts = dds::AsSpan(t.discounts);
-  v.behaviour_logits = dds::AsSpan(t.behaviour_logits);
-  v.goals = dds::AsSpan(t.goals);
-  const auto flags = dds::AsSpan(t.episode_start);
-  v.episode_start = std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(flags.data()), flags.size());
-  v.initial_state = dds::AsSpan(t.initial_state);
-  v.policy_version = t.policy_version;
-  return v;
-}
+using dds::ViewOf;  // a received trajectory as the batch takes it
 
 // Success by goal source from every actor's episode results. Drained between updates on the
 // learner's own thread (non-blocking), so episode counts line up with update counts.
@@ -144,8 +131,10 @@ Status Learner::Init() {
   SSC_ASSIGN_OR_RETURN(TrainerOptions options, TrainerOptions::FromConfig(cfg_));
   trainer_ = std::make_unique<SolverTrainer>(net_config, options,
                                              DeriveSeed(static_cast<uint64_t>(cfg_.Int("experiment.seed")), 0x50171E4));
-  shape_ = BatchShape{unroll_length_, batch_size_, spec.height, spec.width, spec.channels,
-                      spec.num_actions, spec.goal.dim, trainer_->net().state_size()};
+  shape_ = BatchShape{{.unroll_length = unroll_length_, .height = spec.height, .width = spec.width,
+                       .channels = spec.channels, .num_actions = spec.num_actions, .goal_dim = spec.goal.dim,
+                       .state_size = trainer_->net().state_size()},
+                      batch_size_};
   batch_.emplace(shape_);
 
   ckpt_dir_ = std::make_unique<nn::CheckpointDir>(proc_.run_dir.CheckpointDir() + "/solver", static_cast<int>(keep));
@@ -159,8 +148,7 @@ Status Learner::Init() {
 
   SSC_ASSIGN_OR_RETURN(node_, dds::Node::Create(cfg_, "solver_learner", 0,
                                                 {/*xml_copy_path=*/proc_.run_dir.path() + "/cyclonedds.solver_learner.xml"}));
-  SSC_ASSIGN_OR_RETURN(auto tr, node_->TrajectoryReader({spec.height, spec.width, spec.channels, unroll_length_,
-                                                         spec.num_actions, spec.goal.dim, shape_.state_size}));
+  SSC_ASSIGN_OR_RETURN(auto tr, node_->TrajectoryReader(shape_));
   traj_reader_.emplace(std::move(tr));
   SSC_ASSIGN_OR_RETURN(auto pw, node_->ParametersWriter(dds::ParamsTopic::kSolver));
   params_writer_.emplace(std::move(pw));

@@ -1,6 +1,7 @@
 # The DDS layer: RAII owners, QoS profiles, transport XML, validation, typed topics, Node.
 add_library(ssc_dds
   cdr_view.cc
+  trajectory_sample.cc
   trajectory_sertype.cc
   node.cc
   qos_profiles.cc
@@ -10,7 +11,7 @@ add_library(ssc_dds
 )
 add_library(ssc::dds ALIAS ssc_dds)
 target_link_libraries(ssc_dds
-  PUBLIC ssc::base ssc::idl CycloneDDS::ddsc
+  PUBLIC ssc::base ssc::trajectory ssc::idl CycloneDDS::ddsc
   PRIVATE ssc_warnings ssc_arch)
 
 add_subdirectory(tools)

@@ -83,7 +83,7 @@ void Borrow(Seq& seq, const std::vector<T>& data) {
 }
 inline void Borrow(char*& field, const std::string& s) { field = const_cast<char*>(s.c_str()); }
 // std::vector<bool> has no contiguous storage: episode flags travel as std::vector<uint8_t>.
-inline void BorrowBools(dds_sequence_bool& seq, const std::vector<uint8_t>& flags) {
+inline void BorrowBools(dds_sequence_bool& seq, std::span<const uint8_t> flags) {
   static_assert(sizeof(bool) == sizeof(uint8_t));
   seq._buffer = reinterpret_cast<bool*>(const_cast<uint8_t*>(flags.data()));
   seq._length = seq._maximum = static_cast<uint32_t>(flags.size());

@@ -14,6 +14,7 @@
 #include <dds/ddsrt/md5.h>
 
 #include "common/dds/cdr_view.h"
+#include "common/dds/trajectory_sample.h"
 
 namespace ssc::dds {
 namespace {
@@ -449,11 +450,11 @@ ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& 
   return d;
 }
 
-size_t TrajectoryTailroom(int unroll_length, int num_actions, int goal_dim, int state_size) {
-  const size_t T = size_t(std::max(unroll_length, 0)), A = size_t(std::max(num_actions, 0));
-  const size_t G = size_t(std::max(goal_dim, 0)), S = size_t(std::max(state_size, 0));
+size_t TrajectoryTailroom(const TrajectoryShape& shape) {
+  const TrajectoryShape& s = shape;
   // 7 sequences (length word + elements, each up to 7 bytes of alignment) and the schema word.
-  const size_t elements = 4 * (3 * T + T * A + (T + 1) * G + S) + (T + 1);
+  const size_t elements =
+      4 * (3 * s.steps() + s.logits_size() + s.goals_size() + s.initial_state_size()) + s.episode_start_size();
   return elements + 7 * (4 + 7) + 4 + 7 + kPad;
 }
 

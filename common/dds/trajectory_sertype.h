@@ -23,6 +23,7 @@
 #include <dds/ddsi/ddsi_sertype.h>
 
 #include "common/dds/messages.h"
+#include "common/trajectory/trajectory.h"
 
 namespace ssc::dds {
 
@@ -35,7 +36,7 @@ ddsi_sertype* NewTrajectorySertype();
 // dds_writecdr, which takes the reference.
 //
 // If the buffer has at least kTrajectoryHeadroom writable bytes before the observations and
-// TrajectoryTailroom(...) after them (`room_before`, `room_after`), the other fields are
+// TrajectoryTailroom(shape) after them (`room_before`, `room_after`), the other fields are
 // serialized into that room and the whole sample is one piece of the caller's buffer: no
 // fragment is copied at all. Otherwise they are separate pieces.
 ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& msg, std::shared_ptr<const void> keep,
@@ -43,7 +44,7 @@ ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& 
 
 // Room an observation buffer needs around it for a one-piece sample (see above).
 inline constexpr size_t kTrajectoryHeadroom = 64;
-size_t TrajectoryTailroom(int unroll_length, int num_actions, int goal_dim, int state_size);
+size_t TrajectoryTailroom(const TrajectoryShape& shape);
 
 // True when `d` is a gathered trajectory serdata (for tests: the write took the zero-copy path).
 bool IsGatheredTrajectory(const ddsi_serdata* d);

@@ -1,10 +1,13 @@
 #include "common/dds/validate.h"
 
 #include <cmath>
+#include <span>
+#include <type_traits>
 
 #include <fmt/format.h>
 
 #include "common/base/log.h"
+#include "common/dds/trajectory_sample.h"
 
 namespace ssc::dds {
 namespace {
@@ -20,9 +23,8 @@ std::string_view LengthReason(uint64_t got, uint64_t want, std::string_view fiel
   return got > want ? "oversized" : "bad_length";
 }
 
-template <class Seq>
-std::string_view Finite(const Seq& seq, std::string_view field, std::string* detail) {
-  for (float v : AsSpan(seq)) {
+std::string_view Finite(std::span<const float> values, std::string_view field, std::string* detail) {
+  for (float v : values) {
     if (!std::isfinite(v)) {
       SetDetail(detail, fmt::format("{} holds a non-finite value", field));
       return "non_finite";
@@ -115,39 +117,33 @@ TrajectoryValidator::TrajectoryValidator(TrajectoryShape shape, std::shared_ptr<
 std::string_view TrajectoryValidator::Check(const Trajectory& t, std::string* detail) {
   const TrajectoryShape& s = shape_;
   SSC_REJECT_IF(Schema(t.schema, detail));
-  if (t.obs_height != s.height || t.obs_width != s.width || t.obs_channels != s.channels ||
-      t.unroll_length != s.unroll_length || t.num_actions != s.num_actions || t.goal_dim != s.goal_dim ||
-      t.state_size != s.state_size) {
-    SetDetail(detail, fmt::format("header H,W,C,T,A,G,S = {},{},{},{},{},{},{}, expected {},{},{},{},{},{},{}",
-                                  t.obs_height, t.obs_width, t.obs_channels, t.unroll_length, t.num_actions,
-                                  t.goal_dim, t.state_size, s.height, s.width, s.channels, s.unroll_length,
-                                  s.num_actions, s.goal_dim, s.state_size));
+  const TrajectoryView v = ViewOf(t);
+  if (v.shape != s) {
+    const TrajectoryShape& h = v.shape;
+    SetDetail(detail, fmt::format("header T,H,W,C,A,G,S = {},{},{},{},{},{},{}, expected {},{},{},{},{},{},{}",
+                                  h.unroll_length, h.height, h.width, h.channels, h.num_actions, h.goal_dim,
+                                  h.state_size, s.unroll_length, s.height, s.width, s.channels, s.num_actions,
+                                  s.goal_dim, s.state_size));
     return "bad_shape";
   }
-  const uint64_t T = s.unroll_length, A = s.num_actions, G = s.goal_dim;
-  const uint64_t frame = uint64_t(s.height) * s.width * s.channels;
-  SSC_REJECT_IF(LengthReason(t.observations._length, (T + 1) * frame, "observations", detail));
-  SSC_REJECT_IF(LengthReason(t.actions._length, T, "actions", detail));
-  SSC_REJECT_IF(LengthReason(t.rewards._length, T, "rewards", detail));
-  SSC_REJECT_IF(LengthReason(t.discounts._length, T, "discounts", detail));
-  SSC_REJECT_IF(LengthReason(t.behaviour_logits._length, T * A, "behaviour_logits", detail));
-  SSC_REJECT_IF(LengthReason(t.goals._length, (T + 1) * G, "goals", detail));
-  SSC_REJECT_IF(LengthReason(t.episode_start._length, T + 1, "episode_start", detail));
-  SSC_REJECT_IF(LengthReason(t.initial_state._length, uint64_t(s.state_size), "initial_state", detail));
-  SSC_REJECT_IF(Finite(t.rewards, "rewards", detail));
-  SSC_REJECT_IF(Finite(t.discounts, "discounts", detail));
-  SSC_REJECT_IF(Finite(t.behaviour_logits, "behaviour_logits", detail));
-  SSC_REJECT_IF(Finite(t.goals, "goals", detail));
-  SSC_REJECT_IF(Finite(t.initial_state, "initial_state", detail));
-  for (float d : AsSpan(t.discounts)) {
+  SSC_REJECT_IF(VisitTrajectorySpans([&](auto member, const char* name, auto size) {
+    return LengthReason((v.*member).size(), (s.*size)(), name, detail);
+  }));
+  SSC_REJECT_IF(VisitTrajectorySpans([&](auto member, const char* name, auto) {
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(v.*member)>, std::span<const float>>) {
+      return Finite(v.*member, name, detail);
+    }
+    return std::string_view();
+  }));
+  for (float d : v.discounts) {
     if (d < 0.f || d > 1.f) {
       SetDetail(detail, fmt::format("discount {} outside [0, 1]", d));
       return "bad_discount";
     }
   }
-  for (int32_t a : AsSpan(t.actions)) {
-    if (a < 0 || a >= int32_t(A)) {
-      SetDetail(detail, fmt::format("action {} outside [0, {})", a, A));
+  for (int32_t a : v.actions) {
+    if (a < 0 || a >= s.num_actions) {
+      SetDetail(detail, fmt::format("action {} outside [0, {})", a, s.num_actions));
       return "bad_action";
     }
   }
@@ -183,9 +179,9 @@ std::string_view EpisodeValidator::Check(const EpisodeResult& e, std::string* de
   if (e.has_achieved_goal || e.achieved_goal._length != 0) {
     SSC_REJECT_IF(LengthReason(e.achieved_goal._length, uint64_t(s.goal_dim), "achieved_goal", detail));
   }
-  SSC_REJECT_IF(Finite(e.conditioning, "conditioning", detail));
-  SSC_REJECT_IF(Finite(e.goal, "goal", detail));
-  SSC_REJECT_IF(Finite(e.achieved_goal, "achieved_goal", detail));
+  SSC_REJECT_IF(Finite(AsSpan(e.conditioning), "conditioning", detail));
+  SSC_REJECT_IF(Finite(AsSpan(e.goal), "goal", detail));
+  SSC_REJECT_IF(Finite(AsSpan(e.achieved_goal), "achieved_goal", detail));
   if (!std::isfinite(e.feasibility) || !std::isfinite(e.reward)) {
     SetDetail(detail, "feasibility or reward is not finite");
     return "non_finite";
@@ -224,7 +220,7 @@ std::string_view ParametersValidator::Check(const Parameters& p, std::string* de
     return "missing_field";
   }
   if (expected_size_ != 0) SSC_REJECT_IF(LengthReason(p.blob._length, expected_size_, "blob", detail));
-  SSC_REJECT_IF(Finite(p.blob, "blob", detail));
+  SSC_REJECT_IF(Finite(AsSpan(p.blob), "blob", detail));
   auto it = last_version_.find(p.learner_run_id);
   if (it != last_version_.end() && p.version <= it->second) {
     SetDetail(detail, fmt::format("learner run {:x}: version {} after {}", p.learner_run_id, p.version, it->second));

@@ -5,7 +5,7 @@
 //
 // Reject reasons (RejectCounters keys):
 //   wrong_schema     schema field != kSchemaVersion
-//   bad_shape        header dims (H, W, C, T, A, G, S) differ from the configured shape
+//   bad_shape        header dims (T, H, W, C, A, G, S) differ from the configured shape
 //   bad_length       a sequence is shorter than the shape requires (or has a length it never has)
 //   oversized        a sequence is longer than the shape allows
 //   non_finite       NaN or Inf in a float field
@@ -29,17 +29,9 @@
 
 #include "common/base/json.h"
 #include "common/dds/messages.h"
+#include "common/trajectory/trajectory.h"
 
 namespace ssc::dds {
-
-// Shapes a trajectory must have (from the env spec and the config).
-struct TrajectoryShape {
-  int height = 0, width = 0, channels = 0;  // H, W, C
-  int unroll_length = 0;                    // T
-  int num_actions = 0;                      // A
-  int goal_dim = 0;                         // G
-  int state_size = 0;                       // S (LSTM h and c)
-};
 
 struct EpisodeShape {
   int height = 0, width = 0, channels = 0;  // of first_observation; 0: never sent
@@ -63,7 +55,8 @@ class RejectCounters {
 };
 
 // A validator returns the reject reason ("" = accepted). Check() updates the ordering state
-// only for accepted samples. Accept() = Check() + count + log.
+// only for accepted samples. Accept() = Check() + count + log. A trajectory must have the
+// shape the receiver was configured with (from the env spec and the config).
 class TrajectoryValidator {
  public:
   TrajectoryValidator(TrajectoryShape shape, std::shared_ptr<RejectCounters> counters);

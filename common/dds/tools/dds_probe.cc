@@ -234,11 +234,7 @@ Status SubscribeLoop(const Args& a, Node& node, TopicReader<Msg>& reader, Check 
   return Status::Ok();
 }
 
-size_t TrajectoryBytes(const Trajectory& t) {
-  return t.observations._length + 4 * (t.actions._length + t.rewards._length + t.discounts._length +
-                                       t.behaviour_logits._length + t.goals._length + t.initial_state._length) +
-         t.episode_start._length;
-}
+size_t TrajectoryBytes(const Trajectory& t) { return ContentBytes(ViewOf(t)); }
 
 Status Pub(const Args& a, Node& node, uint32_t actor_id) {
   SSC_ASSIGN_OR_RETURN(TrajectoryShape shape, ShapeFromFlags(a));

@@ -1,8 +1,9 @@
 #include "common/dds/tools/synthetic.h"
 
-#include "common/dds/trajectory_sertype.h"
-
+#include <algorithm>
 #include <cstring>
+
+#include "common/dds/trajectory_sertype.h"
 
 #include <fmt/format.h>
 
@@ -34,28 +35,24 @@ uint64_t Fnv1a(const void* data, size_t n, uint64_t h) {
   return h;
 }
 
-static size_t FrameBytes(const TrajectoryShape& s) { return size_t(s.unroll_length + 1) * s.height * s.width * s.channels; }
-
 SyntheticTrajectory::SyntheticTrajectory(const TrajectoryShape& s, uint32_t actor_id)
-    : shape(s),
-      pool(FrameBytes(s), kTrajectoryHeadroom,
-           TrajectoryTailroom(s.unroll_length, s.num_actions, s.goal_dim, s.state_size)),
-      actor_id_(actor_id) {
-  const size_t T = size_t(s.unroll_length);
-  const size_t n = FrameBytes(s);
+    : shape(s), pool(s.observations_size(), kTrajectoryHeadroom, TrajectoryTailroom(s)), actor_id_(actor_id) {
+  const size_t n = s.observations_size();
   frame_pattern.resize(n);
   uint64_t state = Mix(actor_id + 17);
   for (size_t i = 0; i < n; i += 8) {
     state = Mix(state);
     std::memcpy(frame_pattern.data() + i, &state, std::min<size_t>(8, n - i));
   }
-  actions.resize(T);
-  rewards.resize(T);
-  discounts.resize(T);
-  behaviour_logits.resize(T * s.num_actions);
-  goals.resize((T + 1) * s.goal_dim);
-  episode_start.resize(T + 1);
-  initial_state.resize(s.state_size);
+  pool.Unshare(observations);
+  if (n > 0) std::memcpy(pool.Payload(observations), frame_pattern.data(), n);
+  actions.resize(s.steps());
+  rewards.resize(s.steps());
+  discounts.resize(s.steps());
+  behaviour_logits.resize(s.logits_size());
+  goals.resize(s.goals_size());
+  episode_start.resize(s.episode_start_size());
+  initial_state.resize(s.initial_state_size());
 }
 
 const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint16_t env_index) {
@@ -78,56 +75,28 @@ const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint1
   for (size_t i = 0; i < goals.size(); ++i) goals[i] = Unit(seq + 1, i);
   for (int t = 0; t <= T; ++t) episode_start[t] = (t == 0 || (seq + t - 1) % 11 == 0) ? 1 : 0;
   for (size_t i = 0; i < initial_state.size(); ++i) initial_state[i] = Unit(seq + 2, i) * 0.1f;
-
-  msg = Trajectory{};
-  msg.actor_id = actor_id_;
-  msg.env_index = env_index;
-  msg.run_id = run_id;
-  msg.sequence = seq;
-  msg.policy_version = int64_t(seq / 4);
-  msg.obs_height = uint16_t(s.height);
-  msg.obs_width = uint16_t(s.width);
-  msg.obs_channels = uint16_t(s.channels);
-  msg.unroll_length = uint16_t(T);
-  msg.num_actions = uint16_t(s.num_actions);
-  msg.goal_dim = uint16_t(s.goal_dim);
-  msg.state_size = uint16_t(s.state_size);
-  msg.observations._buffer = obs;
-  msg.observations._length = msg.observations._maximum = static_cast<uint32_t>(frame_pattern.size());
-  msg.observations._release = false;
-  Borrow(msg.actions, actions);
-  Borrow(msg.rewards, rewards);
-  Borrow(msg.discounts, discounts);
-  Borrow(msg.behaviour_logits, behaviour_logits);
-  Borrow(msg.goals, goals);
-  BorrowBools(msg.episode_start, episode_start);
-  Borrow(msg.initial_state, initial_state);
-  msg.schema = kSchemaVersion;
+  policy_version = int64_t(seq / 4);
+  msg = TrajectorySample(view(), {actor_id_, env_index, run_id, seq});
   return msg;
 }
 
-size_t SyntheticTrajectory::PayloadBytes() const {
-  return frame_pattern.size() + 4 * (actions.size() + rewards.size() + discounts.size() + behaviour_logits.size() +
-                                    goals.size() + initial_state.size()) +
-         episode_start.size();
+TrajectoryView SyntheticTrajectory::view() const {
+  return {.shape = shape,
+          .policy_version = policy_version,
+          .observations = frame_observations(),
+          .actions = actions,
+          .rewards = rewards,
+          .discounts = discounts,
+          .behaviour_logits = behaviour_logits,
+          .goals = goals,
+          .episode_start = episode_start,
+          .initial_state = initial_state};
 }
 
 std::string CompareSynthetic(const Trajectory& got, SyntheticTrajectory& want) {
   const Trajectory& w = want.Make(got.run_id, got.sequence, got.env_index);
   if (got.actor_id != w.actor_id) return "actor_id";
-  if (got.policy_version != w.policy_version) return "policy_version";
-  if (!SameSeq(got.observations, want.frame_observations())) return "observations";
-  if (!SameSeq(got.actions, want.actions)) return "actions";
-  if (!SameSeq(got.rewards, want.rewards)) return "rewards";
-  if (!SameSeq(got.discounts, want.discounts)) return "discounts";
-  if (!SameSeq(got.behaviour_logits, want.behaviour_logits)) return "behaviour_logits";
-  if (!SameSeq(got.goals, want.goals)) return "goals";
-  if (got.episode_start._length != want.episode_start.size()) return "episode_start";
-  for (size_t i = 0; i < want.episode_start.size(); ++i) {
-    if (got.episode_start._buffer[i] != bool(want.episode_start[i])) return "episode_start";
-  }
-  if (!SameSeq(got.initial_state, want.initial_state)) return "initial_state";
-  return "";
+  return std::string(FirstDifference(ViewOf(got), want.view()));
 }
 
 SyntheticEpisode::SyntheticEpisode(const EpisodeShape& s, uint32_t actor_id) : shape(s), actor_id_(actor_id) {

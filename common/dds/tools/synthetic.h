@@ -4,20 +4,21 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
-#include <memory>
-#include <span>
-
 #include "common/dds/buffer_pool.h"
 #include "common/dds/messages.h"
+#include "common/dds/trajectory_sample.h"
 #include "common/dds/validate.h"
 
 namespace ssc::dds {
 
-// Owns the buffers a Trajectory message borrows. Make takes a fresh observation buffer from the
-// pool while a sample written with WriteShared(msg, observations) still holds the last one.
+// Owns the trajectory a Trajectory message borrows (built by TrajectorySample, as an actor's).
+// Make takes a fresh observation buffer from the pool while a sample written with
+// WriteShared(msg, observations) still holds the last one.
 struct SyntheticTrajectory {
   TrajectoryShape shape;
   std::vector<uint8_t> frame_pattern;  // (T+1)*H*W*C bytes of one actor, computed once
@@ -26,14 +27,18 @@ struct SyntheticTrajectory {
   std::vector<int32_t> actions;
   std::vector<float> rewards, discounts, behaviour_logits, goals, initial_state;
   std::vector<uint8_t> episode_start;
+  int64_t policy_version = -1;
   Trajectory msg{};
 
   SyntheticTrajectory(const TrajectoryShape& s, uint32_t actor_id);
   // Refills every field for `sequence` (cheap: the bulk is a copy of the actor's pattern).
   const Trajectory& Make(uint64_t run_id, uint64_t sequence, uint16_t env_index = 0);
-  size_t PayloadBytes() const;
+  // The last Make's trajectory, over the buffers above.
+  TrajectoryView view() const;
+  size_t PayloadBytes() const { return ContentBytes(view()); }
   // The last Make's observation bytes.
   std::span<const uint8_t> frame_observations() const {
+    if (!observations) return {};
     return {pool.Payload(observations), frame_pattern.size()};
   }
   // WriteShared's room around them.

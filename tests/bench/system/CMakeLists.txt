@@ -1,6 +1,6 @@
 # The learner alone, in-process (the system benchmark's learner baseline; no DDS).
-if(TARGET ssc::solver_learner)
+if(TARGET ssc::solver_learner AND TARGET ssc::actor)
   add_executable(bench_learner_alone bench_learner_alone.cc)
   target_link_libraries(bench_learner_alone
-    PRIVATE ssc::solver_learner ssc::models ssc::nn ssc::env ssc::base ssc_warnings ssc_arch)
+    PRIVATE ssc::solver_learner ssc::actor ssc::models ssc::nn ssc::env ssc::base ssc_warnings ssc_arch)
 endif()

@@ -2,8 +2,9 @@
 // (actor.unroll_length x learner.batch_size, the config's env and solver net), with no DDS and
 // no other process competing for the cores. Each update does what solver_learner does per
 // batch: B SetColumn copies into the batch, then one V-trace update. The trajectories are
-// real env frames (random actions, oracle goals, uniform behaviour logits), made once before
-// timing. Thread budget: learner.threads (nn::SetNumThreads), as solver_learner.
+// real env frames (random actions, oracle goals, uniform behaviour logits) recorded by the
+// actor's UnrollBuffer once before timing. Thread budget: learner.threads
+// (nn::SetNumThreads), as solver_learner.
 // Prints one JSON line: {"bench":"learner_alone","frames_per_s":..,...}.
 //
 //   bench_learner_alone --config CFG [--set key=value ...] [--updates 300] [--warmup 20] [--seed 1]
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "actor/unroll.h"
 #include "common/base/config.h"
 #include "common/base/flags.h"
 #include "common/base/json.h"
@@ -25,27 +27,18 @@
 
 namespace {
 
+using ssc::actor::UnrollBuffer;
 using ssc::solver::BatchShape;
-using ssc::solver::TrajectoryView;
 
-// One trajectory in topic layout, owned.
-struct Trajectory {
-  std::vector<uint8_t> observations, episode_start;
-  std::vector<int32_t> actions;
-  std::vector<float> rewards, discounts, behaviour_logits, goals, initial_state;
-  TrajectoryView View() const {
-    return {observations, actions, rewards, discounts, behaviour_logits, goals, episode_start, initial_state, 0};
-  }
-};
-
-// `count` consecutive unrolls of T steps from one env with random actions and oracle goals
-// (a new episode, with a new goal, whenever one ends).
-ssc::Result<std::vector<Trajectory>> MakeTrajectories(const ssc::Config& cfg, const BatchShape& s, int count,
-                                                      uint64_t seed) {
+// `count` consecutive unrolls of T steps from one env with random actions, oracle goals and
+// uniform behaviour logits (a new episode, with a new goal, whenever one ends), each recorded
+// into its own UnrollBuffer as an actor records them.
+ssc::Result<std::vector<UnrollBuffer>> MakeTrajectories(const ssc::Config& cfg, const BatchShape& s, int count,
+                                                        uint64_t seed) {
   SSC_ASSIGN_OR_RETURN(auto env, ssc::env::MakeEnv(cfg.Str("env.name"), cfg.Map("env.params")));
   ssc::Rng rng(seed);
-  const size_t obs = static_cast<size_t>(s.obs_size()), g = static_cast<size_t>(s.goal_dim);
-  std::vector<float> goal(g);
+  std::vector<float> goal(static_cast<size_t>(s.goal_dim));
+  const std::vector<float> logits(static_cast<size_t>(s.num_actions), 0.f);
   uint64_t episode = 0;
   auto new_episode = [&] {
     env->Reset(ssc::DeriveSeed(seed, ++episode));
@@ -54,27 +47,19 @@ ssc::Result<std::vector<Trajectory>> MakeTrajectories(const ssc::Config& cfg, co
   };
   new_episode();
   bool start = true;
-  std::vector<Trajectory> out(static_cast<size_t>(count));
-  for (Trajectory& tr : out) {
-    const size_t t1 = static_cast<size_t>(s.unroll_length) + 1;
-    tr.observations.resize(t1 * obs);
-    tr.episode_start.resize(t1);
-    tr.goals.resize(t1 * g);
-    tr.actions.resize(t1 - 1);
-    tr.rewards.resize(t1 - 1);
-    tr.discounts.resize(t1 - 1);
-    tr.behaviour_logits.assign((t1 - 1) * static_cast<size_t>(s.num_actions), 0.f);
-    tr.initial_state.assign(static_cast<size_t>(s.state_size), 0.f);
-    for (size_t t = 0; t < t1; ++t) {
-      env->Observe(std::span(tr.observations).subspan(t * obs, obs));
-      tr.episode_start[t] = start ? 1 : 0;
-      std::copy(goal.begin(), goal.end(), tr.goals.begin() + static_cast<std::ptrdiff_t>(t * g));
-      if (t + 1 == t1) break;  // the bootstrap frame is the next unroll's first
+  std::vector<UnrollBuffer> out;
+  out.reserve(static_cast<size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    UnrollBuffer& u = out.emplace_back(s);
+    u.policy_version = 0;
+    for (int t = 0; t <= s.unroll_length; ++t) {
+      env->Observe(u.ObsSlot(t));
+      u.SetEpisodeStart(t, start);
+      std::copy(goal.begin(), goal.end(), u.GoalSlot(t).begin());
+      if (t == s.unroll_length) break;  // the bootstrap frame is the next unroll's first
       const int a = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(s.num_actions)));
       const ssc::env::StepResult r = env->Step(a);
-      tr.actions[t] = a;
-      tr.rewards[t] = r.reward;
-      tr.discounts[t] = r.done ? 0.f : 1.f;
+      u.RecordStep(a, r.reward, r.done ? 0.f : 1.f, logits);
       start = r.done;
       if (r.done) new_episode();
     }
@@ -105,26 +90,26 @@ ssc::Status Run(int argc, char** argv) {
                                                                 spec.goal.high));
   SSC_ASSIGN_OR_RETURN(ssc::solver::TrainerOptions options, ssc::solver::TrainerOptions::FromConfig(cfg));
   ssc::solver::SolverTrainer trainer(net_config, options, static_cast<uint64_t>(seed));
-  const BatchShape shape{static_cast<int>(cfg.Int("actor.unroll_length")),
-                         static_cast<int>(cfg.Int("learner.batch_size")),
-                         spec.height,
-                         spec.width,
-                         spec.channels,
-                         spec.num_actions,
-                         spec.goal.dim,
-                         trainer.net().state_size()};
+  const BatchShape shape{{.unroll_length = static_cast<int>(cfg.Int("actor.unroll_length")),
+                          .height = spec.height,
+                          .width = spec.width,
+                          .channels = spec.channels,
+                          .num_actions = spec.num_actions,
+                          .goal_dim = spec.goal.dim,
+                          .state_size = trainer.net().state_size()},
+                         static_cast<int>(cfg.Int("learner.batch_size"))};
   if (shape.unroll_length < 1 || shape.batch_size < 1) {
     return ssc::InvalidArgument("actor.unroll_length and learner.batch_size must be >= 1");
   }
   // A pool of 4 batches' worth of trajectories, cycled (so consecutive batches differ).
   const int pool = 4 * shape.batch_size;
-  SSC_ASSIGN_OR_RETURN(std::vector<Trajectory> trajectories,
+  SSC_ASSIGN_OR_RETURN(std::vector<UnrollBuffer> trajectories,
                        MakeTrajectories(cfg, shape, pool, static_cast<uint64_t>(seed)));
   ssc::solver::TrajectoryBatch batch(shape);
   int next = 0;
   auto update = [&] {
     for (int b = 0; b < shape.batch_size; ++b) {
-      batch.SetColumn(b, trajectories[static_cast<size_t>(next)].View());
+      batch.SetColumn(b, trajectories[static_cast<size_t>(next)].view());
       next = (next + 1) % pool;
     }
     return trainer.Update(batch);

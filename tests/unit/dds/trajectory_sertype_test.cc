@@ -144,18 +144,19 @@ TEST_P(GatheredTest, DeserializesLikeTheGeneratedType) {
   dds_sample_free(&out, TopicTraits<Trajectory>::Descriptor(), DDS_FREE_CONTENTS);
 }
 
-const auto kShapes = ::testing::Values(TrajectoryShape{6, 5, 3, 4, 3, 2, 8},      // 450 obs bytes
-                                       TrajectoryShape{1, 1, 1, 0, 3, 2, 8},      // 1 byte, no steps
-                                       TrajectoryShape{5, 5, 1, 4, 3, 2, 8},      // 125
-                                       TrajectoryShape{3, 3, 3, 2, 5, 3, 0},      // 81, no state
-                                       TrajectoryShape{72, 96, 3, 100, 9, 3, 512}  // ~2 MB
+// TrajectoryShape{T, H, W, C, A, G, S}.
+const auto kShapes = ::testing::Values(TrajectoryShape{4, 6, 5, 3, 3, 2, 8},      // 450 obs bytes
+                                       TrajectoryShape{0, 1, 1, 1, 3, 2, 8},      // 1 byte, no steps
+                                       TrajectoryShape{4, 5, 5, 1, 3, 2, 8},      // 125
+                                       TrajectoryShape{2, 3, 3, 3, 5, 3, 0},      // 81, no state
+                                       TrajectoryShape{100, 72, 96, 3, 9, 3, 512}  // ~2 MB
 );
 INSTANTIATE_TEST_SUITE_P(Shapes, GatheredTest, kShapes);
 INSTANTIATE_TEST_SUITE_P(Shapes, FragmentTest, ::testing::Combine(kShapes, ::testing::Bool()));
 
 TEST(TrajectorySertype, TooLittleRoomFallsBackToPieces) {
   SertypePtr type(NewTrajectorySertype());
-  SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
+  SyntheticTrajectory synth({4, 6, 5, 3, 3, 2, 8}, 7);
   const Trajectory& msg = synth.Make(1, 0);
   SerdataPtr pieces(NewGatheredTrajectory(type.get(), msg, synth.observations));
   const std::vector<uint8_t> want = Bytes(pieces.get());
@@ -170,7 +171,7 @@ TEST(TrajectorySertype, TooLittleRoomFallsBackToPieces) {
 
 TEST(TrajectorySertype, HoldsTheObservationOwnerExactlyAsLongAsTheSample) {
   SertypePtr type(NewTrajectorySertype());
-  SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
+  SyntheticTrajectory synth({4, 6, 5, 3, 3, 2, 8}, 7);
   const Trajectory& msg = synth.Make(1, 0);
   const long before = synth.observations.use_count();  // synth's only
   ddsi_serdata* d = NewGatheredTrajectory(type.get(), msg, synth.observations);
@@ -197,7 +198,7 @@ TEST(TrajectorySertype, HoldsTheObservationOwnerExactlyAsLongAsTheSample) {
 
 TEST(TrajectorySertype, KeysAreTheActorId) {
   SertypePtr type(NewTrajectorySertype());
-  SyntheticTrajectory a({6, 5, 3, 4, 3, 2, 8}, 7), b({6, 5, 3, 4, 3, 2, 8}, 8);
+  SyntheticTrajectory a({4, 6, 5, 3, 3, 2, 8}, 7), b({4, 6, 5, 3, 3, 2, 8}, 8);
   SerdataPtr da(NewGatheredTrajectory(type.get(), a.Make(1, 0), a.observations));
   SerdataPtr da2(ddsi_serdata_from_sample(type.get(), SDK_DATA, &a.Make(1, 1)));
   SerdataPtr db(NewGatheredTrajectory(type.get(), b.Make(1, 0), b.observations));
@@ -221,7 +222,7 @@ TEST(TrajectorySertype, KeysAreTheActorId) {
 
 TEST(TrajectorySertype, AMalformedReceivedSampleIsRefusedNotRead) {
   SertypePtr type(NewTrajectorySertype());
-  SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
+  SyntheticTrajectory synth({4, 6, 5, 3, 3, 2, 8}, 7);
   std::vector<uint8_t> bytes = Bytes(SerdataPtr(ddsi_serdata_from_sample(type.get(), SDK_DATA, &synth.Make(1, 0))).get());
   // The observations' length word (after the header and 48 bytes of fixed fields) overruns.
   const uint32_t huge = 0x7fffffff;
@@ -236,7 +237,7 @@ TEST(TrajectorySertype, AMalformedReceivedSampleIsRefusedNotRead) {
 // Through Cyclone: a topic on the sertype, a gathered write (dds_writecdr), and a reader
 // that takes it both serialized (what the learner does) and deserialized.
 TEST(TrajectorySertype, AGatheredWriteReachesReadersIntact) {
-  SyntheticTrajectory synth({6, 5, 3, 4, 3, 2, 8}, 7);
+  SyntheticTrajectory synth({4, 6, 5, 3, 3, 2, 8}, 7);
   const std::vector<uint8_t> want = GeneratedTypeBytes(synth.Make(99, 0), kDomain);  // before our domain exists
   const dds_entity_t domain = dds_create_domain(kDomain, kLoopback);
   ASSERT_GT(domain, 0);
@@ -260,7 +261,7 @@ TEST(TrajectorySertype, AGatheredWriteReachesReadersIntact) {
   void* sample = nullptr;
   ASSERT_EQ(dds_take(rd, &sample, &info, 1, 1), 1);
   ASSERT_TRUE(info.valid_data);
-  SyntheticTrajectory expected({6, 5, 3, 4, 3, 2, 8}, 7);
+  SyntheticTrajectory expected({4, 6, 5, 3, 3, 2, 8}, 7);
   EXPECT_EQ(CompareSynthetic(*static_cast<Trajectory*>(sample), expected), "");
   EXPECT_EQ(static_cast<Trajectory*>(sample)->sequence, 1u);
   dds_return_loan(rd, &sample, 1);

@@ -11,8 +11,8 @@
 namespace ssc::dds {
 namespace {
 
-const TrajectoryShape kShape{/*height=*/6, /*width=*/5, /*channels=*/3, /*unroll_length=*/4,
-                             /*num_actions=*/3, /*goal_dim=*/2, /*state_size=*/8};
+const TrajectoryShape kShape{.unroll_length = 4, .height = 6, .width = 5, .channels = 3,
+                             .num_actions = 3, .goal_dim = 2, .state_size = 8};
 
 class TrajectoryValidatorTest : public ::testing::Test {
  protected:

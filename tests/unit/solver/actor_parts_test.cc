@@ -12,8 +12,12 @@
 namespace ssc::actor {
 namespace {
 
+// 3-byte frames (1x3x1).
+const TrajectoryShape kShape{.unroll_length = 2, .height = 1, .width = 3, .channels = 1,
+                             .num_actions = 2, .goal_dim = 1, .state_size = 2};
+
 TEST(UnrollBufferTest, LastObservationStartsTheNextUnroll) {
-  UnrollBuffer u({/*unroll_length=*/2, /*obs_size=*/3, /*num_actions=*/2, /*goal_dim=*/1, /*state_size=*/2});
+  UnrollBuffer u(kShape);
   const float logits[2] = {0.1f, 0.2f};
   for (int t = 0; t <= 2; ++t) {
     for (auto& b : u.ObsSlot(t)) b = static_cast<uint8_t>(10 * t);
@@ -22,21 +26,22 @@ TEST(UnrollBufferTest, LastObservationStartsTheNextUnroll) {
     if (t < 2) u.RecordStep(t, t == 1 ? 1.f : 0.f, t == 1 ? 0.f : 1.f, logits);
   }
   ASSERT_TRUE(u.full());
-  EXPECT_EQ(u.discounts()[1], 0.f);
-  EXPECT_EQ(u.rewards()[1], 1.f);
+  EXPECT_EQ(u.view().discounts[1], 0.f);
+  EXPECT_EQ(u.view().rewards[1], 1.f);
   const float state[2] = {0.5f, -0.5f};
   u.StartNext(state);
   EXPECT_EQ(u.steps(), 0);
-  EXPECT_EQ(u.observations()[0], 20);  // observation T is observation 0 of the next unroll
-  EXPECT_EQ(u.goals()[0], 2.f);
-  EXPECT_EQ(u.episode_start()[0], 1);
-  EXPECT_EQ(u.initial_state_view()[1], -0.5f);
+  const TrajectoryView v = u.view();
+  EXPECT_EQ(v.observations[0], 20);  // observation T is observation 0 of the next unroll
+  EXPECT_EQ(v.goals[0], 2.f);
+  EXPECT_EQ(v.episode_start[0], 1);
+  EXPECT_EQ(v.initial_state[1], -0.5f);
 }
 
 // A published unroll's observations go out from the buffer itself (WriteShared): while the
 // sample holds it, the next unroll must record elsewhere and leave those bytes alone.
 TEST(UnrollBufferTest, NextUnrollNeverWritesTheBufferAPublishedSampleHolds) {
-  UnrollBuffer u({/*unroll_length=*/2, /*obs_size=*/3, /*num_actions=*/2, /*goal_dim=*/1, /*state_size=*/2});
+  UnrollBuffer u(kShape);
   const float logits[2] = {0.f, 0.f};
   const float state[2] = {0.f, 0.f};
   auto fill = [&](uint8_t base) {
@@ -47,17 +52,17 @@ TEST(UnrollBufferTest, NextUnrollNeverWritesTheBufferAPublishedSampleHolds) {
   };
   fill(10);
   std::shared_ptr<const void> in_flight = u.observations_owner();  // what Cyclone would hold
-  const uint8_t* held = u.observations().data();
-  const std::vector<uint8_t> sent(held, held + u.observations().size());
+  const uint8_t* held = u.view().observations.data();
+  const std::vector<uint8_t> sent(held, held + u.view().observations.size());
   u.StartNext(state);
   fill(50);
   EXPECT_TRUE(std::equal(sent.begin(), sent.end(), held));  // untouched while in flight
-  EXPECT_NE(u.observations().data(), held);
-  EXPECT_EQ(u.observations()[0], 50);
+  EXPECT_NE(u.view().observations.data(), held);
+  EXPECT_EQ(u.view().observations[0], 50);
   in_flight.reset();  // acknowledged: the buffer is free again
   u.StartNext(state);
-  EXPECT_EQ(u.observations().data(), held);  // reused, not a third allocation
-  EXPECT_EQ(u.observations()[0], 52);        // observation T of the last unroll
+  EXPECT_EQ(u.view().observations.data(), held);  // reused, not a third allocation
+  EXPECT_EQ(u.view().observations[0], 52);        // observation T of the last unroll
 }
 
 TEST(GoalSourceTest, RandomStaysInBoundsAndOracleIsValid) {

@@ -17,7 +17,9 @@ constexpr int kT = 3, kB = 2, kA = 3, kD = 4;
 
 // A tiny batch with an episode end in column 1 and rewards, random behaviour logits.
 TrajectoryBatch TinyBatch(Rng& rng) {
-  TrajectoryBatch batch(BatchShape{kT, kB, 1, 1, 1, kA, 1, 0});
+  const TrajectoryShape shape{.unroll_length = kT, .height = 1, .width = 1, .channels = 1, .num_actions = kA,
+                              .goal_dim = 1};
+  TrajectoryBatch batch(BatchShape{shape, kB});
   for (int t = 0; t < kT; ++t) {
     for (int b = 0; b < kB; ++b) {
       const size_t row = static_cast<size_t>(t) * kB + b;
@@ -161,7 +163,9 @@ TEST(ImpalaLossTest, OnPolicyLogRhosAreZero) {
 }
 
 TEST(BatchTest, StacksTimeMajorAndKeepsInitialState) {
-  const BatchShape s{2, 3, 1, 2, 1, 2, 1, 2};
+  const TrajectoryShape shape{.unroll_length = 2, .height = 1, .width = 2, .channels = 1,
+                              .num_actions = 2, .goal_dim = 1, .state_size = 2};
+  const BatchShape s{shape, 3};
   TrajectoryBatch batch(s);
   for (int b = 0; b < 3; ++b) {
     std::vector<uint8_t> obs = {uint8_t(10 * b), uint8_t(10 * b + 1), uint8_t(10 * b + 2), uint8_t(10 * b + 3),
@@ -171,7 +175,16 @@ TEST(BatchTest, StacksTimeMajorAndKeepsInitialState) {
     std::vector<float> logits = {1, 2, 3, 4}, goals = {float(b), float(b) + .5f, float(b) + .75f};
     std::vector<uint8_t> starts = {1, 0, uint8_t(b == 2)};
     std::vector<float> state = {float(b), -float(b)};
-    batch.SetColumn(b, {obs, actions, rewards, discounts, logits, goals, starts, state, /*policy_version=*/7 + b});
+    batch.SetColumn(b, {.shape = shape,
+                        .policy_version = 7 + b,
+                        .observations = obs,
+                        .actions = actions,
+                        .rewards = rewards,
+                        .discounts = discounts,
+                        .behaviour_logits = logits,
+                        .goals = goals,
+                        .episode_start = starts,
+                        .initial_state = state});
   }
   // Observation (t=2, b=1), first byte: row 2*3+1, 2 bytes per frame.
   EXPECT_EQ(batch.observations[(2 * 3 + 1) * 2], 14);

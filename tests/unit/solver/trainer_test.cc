@@ -39,7 +39,9 @@ TrainerOptions Options() {
 // Random frames and goals in [0, 16], an episode end with reward 1 in column 0.
 TrajectoryBatch RandomBatch(const models::SolverNetConfig& c, int t, int b, uint64_t seed) {
   Rng rng(seed);
-  TrajectoryBatch batch(BatchShape{t, b, c.height, c.width, c.channels_in, c.num_actions, c.goal_dim, 2 * c.lstm});
+  TrajectoryBatch batch(BatchShape{{.unroll_length = t, .height = c.height, .width = c.width, .channels = c.channels_in,
+                                    .num_actions = c.num_actions, .goal_dim = c.goal_dim, .state_size = 2 * c.lstm},
+                                   b});
   for (uint8_t& p : batch.observations) p = static_cast<uint8_t>(rng.UniformInt(256));
   for (float& g : batch.goals) g = static_cast<float>(rng.Uniform(0.0, 16.0));
   for (int j = 0; j < b; ++j) batch.episode_start[static_cast<size_t>(j)] = 1;
