@@ -5,3 +5,7 @@ endif()
 if(TARGET ssc::actor)
   ssc_unit_test(solver_actor_test SOURCES actor_parts_test.cc LIBS ssc::actor ssc::env)
 endif()
+if(TARGET ssc::actor AND TARGET ssc::solver_learner)
+  ssc_unit_test(solver_trajectory_roundtrip_test SOURCES trajectory_roundtrip_test.cc
+                LIBS ssc::actor ssc::solver_learner ssc::dds)
+endif()
