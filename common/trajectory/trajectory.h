@@ -11,7 +11,6 @@
 #include <cstring>
 #include <span>
 #include <string_view>
-#include <type_traits>
 
 namespace ssc {
 
