@@ -18,20 +18,7 @@
 namespace ssc::solver {
 namespace {
 
-TrajectoryView ViewOf(const dds::Trajectory& t) {
-  TrajectoryView v;
-  v.observations = dds::AsSpan(t.observations);
-  v.actions = dds::AsSpan(t.actions);
-  v.rewards = dds::AsSpan(t.rewards);
-  v.discounts = dds::AsSpan(t.discounts);
-  v.behaviour_logits = dds::AsSpan(t.behaviour_logits);
-  v.goals = dds::AsSpan(t.goals);
-  const auto flags = dds::AsSpan(t.episode_start);
-  v.episode_start = std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(flags.data()), flags.size());
-  v.initial_state = dds::AsSpan(t.initial_state);
-  v.policy_version = t.policy_version;
-  return v;
-}
+using dds::ViewOf;  // a received trajectory as the batch takes it
 
 // Where in the goal box the trained steps' goals lie: per goal dimension, the fraction of
 // trained steps in each of kBins equal bins of [low, high]. Shows what the solver trains on
@@ -126,8 +113,10 @@ Status Learner::Init() {
                                                            spec.goal.high));
   SSC_ASSIGN_OR_RETURN(TrainerOptions options, TrainerOptions::FromConfig(cfg_));
   trainer_ = std::make_unique<SolverTrainer>(net_config, options, rt_->Seed(0x50171E4));
-  shape_ = BatchShape{unroll_length_, batch_size_, spec.height, spec.width, spec.channels,
-                      spec.num_actions, spec.goal.dim, trainer_->net().state_size()};
+  shape_ = BatchShape{{.unroll_length = unroll_length_, .height = spec.height, .width = spec.width,
+                       .channels = spec.channels, .num_actions = spec.num_actions, .goal_dim = spec.goal.dim,
+                       .state_size = trainer_->net().state_size()},
+                      batch_size_};
   batch_.emplace(shape_);
   trained_goals_.emplace(spec.goal.low, spec.goal.high);
 
@@ -141,8 +130,7 @@ Status Learner::Init() {
   }
   updates_at_start_ = trainer_->updates();
 
-  SSC_ASSIGN_OR_RETURN(auto tr, rt_->node().TrajectoryReader({spec.height, spec.width, spec.channels, unroll_length_,
-                                                              spec.num_actions, spec.goal.dim, shape_.state_size}));
+  SSC_ASSIGN_OR_RETURN(auto tr, rt_->node().TrajectoryReader(shape_));
   traj_reader_.emplace(std::move(tr));
   SSC_ASSIGN_OR_RETURN(auto pw, process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSolver, "solver"));
   params_.emplace(std::move(pw));
