@@ -1,10 +1,12 @@
 # ssc::models: the paper's networks (appendix A) built from ssc::nn: solver ResNet+LSTM,
-# setter RealNVP flow, judge, Wasserstein critic, Goal GAN, conditioning ResNet.
+# setter RealNVP flow (and SetterNet, the actor's setter), judge, Wasserstein critic, Goal GAN,
+# conditioning ResNet.
 add_library(ssc_models
   extra_ops.cc
   layers.cc
   real_nvp.cc
   setter_models.cc
+  setter_net.cc
   solver_net.cc
 )
 add_library(ssc::models ALIAS ssc_models)

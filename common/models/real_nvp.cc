@@ -19,6 +19,9 @@ Result<RealNvpConfig> RealNvpConfig::FromConfig(const Config& config, std::vecto
   c.feature_dim = feature_dim;
   c.blocks = static_cast<int>(config.Int("setter.blocks"));
   c.hidden = static_cast<int>(config.Int("setter.hidden"));
+  c.highway_layers = static_cast<int>(config.Int("setter.highway_layers"));
+  c.feature_scale = static_cast<float>(config.Float("setter.feature_scale"));
+  c.edge_margin = static_cast<float>(config.Float("setter.edge_margin"));
   SSC_RETURN_IF_ERROR(c.Validate().WithContext("setter flow config"));
   return c;
 }
@@ -35,7 +38,10 @@ Status RealNvpConfig::Validate() const {
   if (feature_dim < 0) return InvalidArgument("feature_dim must be >= 0");
   if (blocks < 1) return InvalidArgument("setter.blocks must be >= 1, got " + std::to_string(blocks));
   if (hidden < 1) return InvalidArgument("setter.hidden must be >= 1, got " + std::to_string(hidden));
-  if (highway_layers < 0) return InvalidArgument("highway_layers must be >= 0");
+  if (highway_layers < 0) return InvalidArgument("setter.highway_layers must be >= 0, got " + std::to_string(highway_layers));
+  if (!(edge_margin > 0.f && edge_margin < 0.5f))
+    return InvalidArgument("setter.edge_margin must be in (0, 0.5), got " + std::to_string(edge_margin));
+  if (!std::isfinite(feature_scale)) return InvalidArgument("setter.feature_scale must be finite");
   if (!(min_scale > 0.f)) return InvalidArgument("min_scale must be > 0");
   return Status::Ok();
 }
@@ -52,7 +58,8 @@ std::vector<int> Range(int begin, int end) {
   return v;
 }
 constexpr float kTwoOverPi = static_cast<float>(2.0 / std::numbers::pi);
-constexpr float kClampMargin = 1e-6f;
+constexpr float kCondClip = 8.f;
+Tensor SoftClip(Tensor x) { return x / nn::Sqrt(nn::Square(x) * (1.f / (kCondClip * kCondClip)) + 1.f); }
 }  // namespace
 
 RealNvp::RealNvp(const RealNvpConfig& config, nn::ParamStore& store, const std::string& prefix)
@@ -105,7 +112,13 @@ Tensor RealNvp::Conditioning(Graph& g, Tensor f, Tensor features, int64_t rows) 
 }
 
 std::pair<Tensor, Tensor> RealNvp::ScaleShift(Graph& g, const Coupling& k, Tensor x, Tensor conditioning) const {
-  const Tensor in = k.cond.empty() ? conditioning : nn::Concat({SelectColumns(x, k.cond), conditioning}, -1);
+  // The networks see the conditioning coordinates soft-clipped, x / sqrt(1 + (x / c)^2) with
+  // c = kCondClip: near a bound x reaches ~64 (edge_margin 0.01) and, fed raw, drove an
+  // initial coupling's scale to ~0.08 and -log p of a corner goal to ~1e5; clipped, ~2.8e3.
+  // Within |x| < 3 (the Gaussian bulk) the clip changes x by < 7%; a bounded atan input
+  // instead cost the flow its heavy tails (coverage reached 1.04 instead of 1.31 of the
+  // uniform 1.39 nats in the same steps; tests/unit/setter, measured).
+  const Tensor in = k.cond.empty() ? conditioning : nn::Concat({SoftClip(SelectColumns(x, k.cond)), conditioning}, -1);
   const Tensor s = nn::Softplus(k.scale.Forward(g, in)) + config_.min_scale;
   return {s, k.shift.Forward(g, in)};
 }
@@ -149,7 +162,7 @@ RealNvp::Output RealNvp::Invert(Graph& g, Tensor goal, Tensor f, Tensor features
                 "setter goal must be [N," + std::to_string(config_.goal_dim) + "]");
   const Tensor cond = Conditioning(g, f, features, goal.dim(0));
   const Tensor y = nn::Clip((goal - g.Constant({config_.goal_dim}, mid_)) / g.Constant({config_.goal_dim}, half_range_),
-                            -1.f + kClampMargin, 1.f - kClampMargin);
+                            -1.f + config_.edge_margin, 1.f - config_.edge_margin);
   Tensor x = Tan(y * (1.f / kTwoOverPi));
   Tensor log_det = SquashLogDet(g, x);
   for (auto it = couplings_.rbegin(); it != couplings_.rend(); ++it) {

@@ -8,12 +8,22 @@
 // is transformed, conditioned on the left), right->left, and an interlaced split (odd
 // indices transformed, conditioned on even ones). A coupling transforms x_t <- x_t * s + m,
 // with s = min_scale + softplus(.) and m from two separate highway networks (layers.h) of
-// [x_cond, f, feature_scale * features]. Couplings that would transform no coordinate are
+// [clip(x_cond), f, feature_scale * features], clip(x) = x / sqrt(1 + (x/8)^2) (about x in
+// the Gaussian bulk, bounded by 8 for goals on the bounds where x reaches ~64). Couplings that would transform no coordinate are
 // left out, so for d = 1 each block is one affine map of x whose scale and shift depend only
 // on the conditioning (still invertible, exact log-det).
 //
 // log p(g | f) = log N(z; 0, I) - sum over couplings of sum log s
 //                - sum_d [log(2/pi) - log(1 + x_d^2)] - sum_d log((high_d - low_d) / 2).
+//
+// Goals on the box's bounds: Invert clamps y = (g - mid) / half_range into
+// [-(1 - edge_margin), 1 - edge_margin] before the tan. Achieved goals often lie exactly on a
+// bound and the validity noise pushes them outward; with a clamp at 1e-6 of the half-range
+// one such goal had x = tan(pi/2 (1 - 1e-6)) ~ 6.4e5 and -log p ~ 2e11 at initialisation.
+// With edge_margin = 0.01, |x| <= 63.7 and an initial flow gives -log p ~ 2e3 per clamped
+// coordinate (measured in tests/unit/setter). Generate is unchanged (onto the whole box);
+// Generate and Invert are exact inverses, with exact log-densities, for every goal whose y lies
+// inside the clamp; Invert of a goal in the margin returns z and log p of its clamped point.
 #pragma once
 
 #include <string>
@@ -32,10 +42,12 @@ struct RealNvpConfig {
   float feature_scale = 0.1f;        // paper: 0.1 for the setter's visual input
   int blocks = 3;                    // setter.blocks
   int hidden = 32;                   // setter.hidden (paper: 32 / 128 / 512)
-  int highway_layers = 1;            // highway blocks between the in and out layers
+  int highway_layers = 3;            // highway blocks between the in and out layers (paper: 3)
   float min_scale = 0.01f;           // s >= min_scale keeps every coupling invertible
+  float edge_margin = 0.01f;         // Invert clamps |y| to 1 - edge_margin (in (0, 0.5))
 
-  // setter.blocks and setter.hidden from the config; the rest from the env's goal space.
+  // setter.blocks, setter.hidden, setter.highway_layers, setter.feature_scale and
+  // setter.edge_margin from the config; the rest from the env's goal space.
   static Result<RealNvpConfig> FromConfig(const Config& config, std::vector<float> low, std::vector<float> high,
                                           int feature_dim);
   Status Validate() const;
@@ -52,9 +64,9 @@ class RealNvp {
   // g = S(z, f). z [N, d], f [N, 1], features [N, feature_dim] (omit when feature_dim = 0).
   // Differentiable w.r.t. parameters and all inputs (feasibility and coverage losses).
   Output Generate(nn::Graph& g, nn::Tensor z, nn::Tensor f, nn::Tensor features = {}) const;
-  // z = S^-1(g, f) with log p(g | f) (validity loss). Goals are clamped into the open box
-  // (at 1e-6 of the half-range from the bounds) so that the inverse squashing stays finite;
-  // outside that margin the gradient w.r.t. g is zero.
+  // z = S^-1(g, f) with log p(g | f) (validity loss). Goals are clamped to edge_margin of
+  // the half-range inside the box (see the top of this file); in the margin and outside the
+  // box the gradient w.r.t. g is zero.
   Output Invert(nn::Graph& g, nn::Tensor goal, nn::Tensor f, nn::Tensor features = {}) const;
 
   const RealNvpConfig& config() const { return config_; }

@@ -1,6 +1,7 @@
 #include "common/models/setter_models.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace ssc::models {
@@ -13,7 +14,14 @@ Result<JudgeConfig> JudgeConfig::FromConfig(const Config& config, int goal_dim, 
   c.goal_dim = goal_dim;
   c.feature_dim = feature_dim;
   c.hidden = static_cast<int>(config.Int("judge.hidden"));
+  c.layers = static_cast<int>(config.Int("judge.layers"));
+  c.feature_scale = static_cast<float>(config.Float("judge.feature_scale"));
+  c.logit_bound = static_cast<float>(config.Float("judge.logit_bound"));
   if (c.hidden < 1) return InvalidArgument("judge.hidden must be >= 1, got " + std::to_string(c.hidden));
+  if (c.layers < 0) return InvalidArgument("judge.layers must be >= 0, got " + std::to_string(c.layers));
+  if (!std::isfinite(c.feature_scale)) return InvalidArgument("judge.feature_scale must be finite");
+  if (!(c.logit_bound >= 0.f) || !std::isfinite(c.logit_bound))
+    return InvalidArgument("judge.logit_bound must be >= 0 (0: off), got " + std::to_string(c.logit_bound));
   if (goal_dim < 1) return InvalidArgument("judge goal dimension must be >= 1");
   if (feature_dim < 0) return InvalidArgument("judge feature dimension must be >= 0");
   return c;
@@ -28,13 +36,17 @@ Judge::Judge(const JudgeConfig& config, nn::ParamStore& store, const std::string
 Tensor Judge::Logit(Graph& g, Tensor goal, Tensor features) const {
   SSC_CHECK_MSG(goal.valid() && goal.shape().rank() == 2 && goal.dim(1) == config_.goal_dim,
                 "judge goal must be [N," + std::to_string(config_.goal_dim) + "]");
+  Tensor raw;
   if (config_.feature_dim == 0) {
     SSC_CHECK_MSG(!features.valid(), "judge configured without features was given features");
-    return mlp_.Forward(g, goal);
+    raw = mlp_.Forward(g, goal);
+  } else {
+    SSC_CHECK_MSG(features.valid() && features.shape() == (nn::Shape{goal.dim(0), config_.feature_dim}),
+                  "judge features must be [N," + std::to_string(config_.feature_dim) + "]");
+    raw = mlp_.Forward(g, nn::Concat({goal, features * config_.feature_scale}, -1));
   }
-  SSC_CHECK_MSG(features.valid() && features.shape() == (nn::Shape{goal.dim(0), config_.feature_dim}),
-                "judge features must be [N," + std::to_string(config_.feature_dim) + "]");
-  return mlp_.Forward(g, nn::Concat({goal, features * config_.feature_scale}, -1));
+  if (config_.logit_bound <= 0.f) return raw;
+  return nn::Tanh(raw * (1.f / config_.logit_bound)) * config_.logit_bound;
 }
 
 WassersteinCritic::WassersteinCritic(const CriticConfig& config, nn::ParamStore& store, const std::string& prefix)

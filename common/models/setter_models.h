@@ -12,13 +12,17 @@
 
 namespace ssc::models {
 
-// Judge J(g [, features]): MLP (3 x 64, leaky ReLU) -> one feasibility logit.
+// Judge J(g [, features]): MLP (3 x 64, leaky ReLU) -> one feasibility logit. With a logit
+// bound b > 0 the logit is b tanh(raw / b): |J| < b, so a judge that has seen only successes
+// cannot drive (J - logit f)^2 of the feasibility loss arbitrarily high.
 struct JudgeConfig {
   int goal_dim = 1;
   int feature_dim = 0;           // conditioning features concatenated to the goal (0: none)
   float feature_scale = 1e-6f;   // paper: 1e-7 (alchemy) / 1e-6 (recoloured colour finding)
   int hidden = 64;               // judge.hidden
-  int layers = 3;
+  int layers = 3;                // judge.layers
+  float logit_bound = 0.f;       // judge.logit_bound (0: unbounded, the paper)
+  // judge.hidden, judge.layers, judge.feature_scale, judge.logit_bound.
   static Result<JudgeConfig> FromConfig(const Config& config, int goal_dim, int feature_dim);
 };
 class Judge {

@@ -131,11 +131,15 @@ TEST_P(RealNvpDimTest, LogProbMatchesNumericalJacobian) {
   }
 }
 
-TEST_P(RealNvpDimTest, GradientsMatchFiniteDifferences) {
-  const int d = GetParam();
+// Gradients of Generate and Invert at every goal dimension with one highway layer per
+// coupling network, and at the paper's three layers for d <= 4 (at d = 8 with three layers
+// float round-off of the loss reaches 3e-4 on single coordinates, above the check's 2e-4).
+void CheckFlowGradients(int d, int highway_layers) {
   const int features = 2, n = 3;
   nn::ParamStore store;
-  RealNvp flow(FlowConfig(d, features, /*hidden=*/6), store);
+  RealNvpConfig config = FlowConfig(d, features, /*hidden=*/6);
+  config.highway_layers = highway_layers;
+  RealNvp flow(config, store);
   Randomize(store, 30 + d, 0.2);
   Rng rng(200 + d);
   std::vector<float> z = Normals(static_cast<size_t>(n * d), rng);
@@ -181,6 +185,12 @@ TEST_P(RealNvpDimTest, GradientsMatchFiniteDifferences) {
   ExpectGradientsMatch("flow f", f, gf, eval, {}, smooth);
   ExpectGradientsMatch("flow features", feat, gfeat, eval, {}, smooth);
   ExpectGradientsMatch("flow goal", goal, ggoal, eval, {}, smooth);
+}
+
+TEST_P(RealNvpDimTest, GradientsMatchFiniteDifferences) {
+  const int d = GetParam();
+  CheckFlowGradients(d, 1);
+  if (d <= 4) CheckFlowGradients(d, 3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, RealNvpDimTest, ::testing::Values(1, 2, 4, 8));
@@ -297,6 +307,78 @@ TEST(RealNvpTest, FitsAGoalClusterByMaximumLikelihood) {
   }
   EXPECT_NEAR(mx, 0.75, 0.05);
   EXPECT_NEAR(my, 0.25, 0.05);
+}
+
+}  // namespace
+}  // namespace ssc::models
+
+namespace ssc::models {
+namespace {
+
+// Goals exactly on every bound of the box and slightly outside it (validity noise pushes
+// achieved goals out) keep a finite, moderate log-density: Invert clamps them to edge_margin
+// of the half-range inside the box. Measured at initialisation: -log p ~ 2.0e3 per clamped
+// coordinate with edge_margin 0.01 (it was ~2e11 with the former 1e-6 clamp).
+TEST(RealNvpTest, GoalsOnAndOutsideTheBoundsHaveModerateLogDensity) {
+  nn::ParamStore store;
+  RealNvpConfig c = FlowConfig(2);
+  RealNvp flow(c, store);
+  store.Initialize(7);
+  std::vector<float> goals;
+  std::vector<int> clamped;
+  for (int a = 0; a < 5; ++a)
+    for (int b = 0; b < 5; ++b) {
+      int k = 0;
+      for (int i : {a, b}) {
+        const size_t dim = goals.size() % 2;
+        const float lo = c.low[dim], hi = c.high[dim], range = hi - lo;
+        const float v[5] = {lo, hi, lo - 0.01f * range, hi + 0.01f * range, 0.5f * (lo + hi)};
+        goals.push_back(v[i]);
+        k += i < 4;
+      }
+      clamped.push_back(k);
+    }
+  const int64_t n = static_cast<int64_t>(clamped.size());
+  nn::Graph g;
+  const nn::Tensor goal = g.Variable({n, 2}, goals);
+  const auto inv = flow.Invert(g, goal, g.Full({n, 1}, 0.5f));
+  store.ZeroGrad();
+  g.Backward(-nn::Mean(inv.log_prob));
+  for (int64_t i = 0; i < n; ++i) {
+    const float nll = -inv.log_prob.data()[i];
+    ASSERT_TRUE(std::isfinite(nll)) << i;
+    EXPECT_LT(nll, 2100.f * static_cast<float>(clamped[static_cast<size_t>(i)]) + 10.f) << "goal " << i;
+  }
+  for (float v : store.grads()) ASSERT_TRUE(std::isfinite(v));
+  // A goal on a bound and one outside it are the same clamped point.
+  g.Reset();
+  nn::NoGradGuard no_grad(g);
+  const float lo = c.low[0], hi = c.high[0], mid1 = 0.5f * (c.low[1] + c.high[1]);
+  const float margin = c.edge_margin * 0.5f * (hi - lo);
+  const std::vector<float> same = {hi, mid1, hi + 1.f, mid1, hi - margin, mid1};
+  const auto out = flow.Invert(g, g.Constant({3, 2}, same), g.Full({3, 1}, 0.5f));
+  EXPECT_EQ(out.log_prob.data()[0], out.log_prob.data()[1]);
+  EXPECT_NEAR(out.log_prob.data()[0], out.log_prob.data()[2], 1e-2f * std::abs(out.log_prob.data()[2]));
+}
+
+// Inside the clamp, Generate and Invert stay exact inverses: latents whose goals land within
+// the last 2% of the half-range (but inside the clamp) round-trip.
+TEST(RealNvpTest, InverseIsExactUpToTheEdgeMargin) {
+  nn::ParamStore store;
+  RealNvpConfig c = FlowConfig(1);
+  c.edge_margin = 0.01f;
+  RealNvp flow(c, store);
+  store.Initialize(8);
+  nn::Graph g;
+  nn::NoGradGuard no_grad(g);
+  // Near-identity flow at init: x ~ z, y = (2/pi) atan(z); |z| = 30 gives |y| = 0.979.
+  const std::vector<float> z = {-30.f, -10.f, 10.f, 30.f};
+  const auto fwd = flow.Generate(g, g.Constant({4, 1}, z), g.Full({4, 1}, 0.5f));
+  const auto inv = flow.Invert(g, fwd.value, g.Full({4, 1}, 0.5f));
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(inv.value.data()[i], z[static_cast<size_t>(i)], 2e-3f * std::abs(z[static_cast<size_t>(i)])) << i;
+    EXPECT_NEAR(inv.log_prob.data()[i], fwd.log_prob.data()[i], 1e-3f * std::abs(fwd.log_prob.data()[i])) << i;
+  }
 }
 
 }  // namespace

@@ -60,6 +60,21 @@ TEST(JudgeTest, GradientsWithAndWithoutFeatures) {
   }
 }
 
+// With a logit bound b the judge's logit is b tanh(raw / b): same gradients check, and
+// |J| <= b however large the raw logit.
+TEST(JudgeTest, BoundedLogitGradientsAndRange) {
+  nn::ParamStore store;
+  Judge judge({/*goal_dim=*/2, /*feature_dim=*/0, /*feature_scale=*/1.f, /*hidden=*/8, /*layers=*/2,
+               /*logit_bound=*/1.5f},
+              store);
+  store.Initialize(6);
+  CheckModel("bounded judge", store, 4, 2, [&](nn::Graph& g, nn::Tensor x) { return judge.Logit(g, x); }, 7);
+  nn::Graph g;
+  nn::NoGradGuard no_grad(g);
+  const nn::Tensor far = judge.Logit(g, g.Constant({2, 2}, std::vector<float>{1e4f, -1e4f, -1e4f, 1e4f}));
+  for (int i = 0; i < 2; ++i) EXPECT_LE(std::abs(far.data()[i]), 1.5f);
+}
+
 TEST(JudgeTest, OutputIsOneLogitPerGoalAndFeaturesAreScaled) {
   nn::ParamStore store;
   Judge judge({/*goal_dim=*/2, /*feature_dim=*/2, /*feature_scale=*/0.f, /*hidden=*/8, /*layers=*/3}, store);
