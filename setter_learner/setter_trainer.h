@@ -1,0 +1,200 @@
+// The setter learner's training step without any transport (paper section 3.3 and the
+// "Setter-Learner loop" of appendix A.2): setter (RealNVP), judge, optional desirability
+// critic and optional conditioning ResNet, their Adam optimizers, and checkpoints of all of
+// it. The setter_learner process feeds it from DDS through a SetterReplay; tests feed it
+// directly.
+//
+// One Step(batch):
+//   1. judge: sigmoid cross-entropy of J(g [, features]) against the solver's success;
+//   2. desirability on: critic D on E_desired[D(g)] - E_setter[D(S(z,f))], then its
+//      parameters are clipped to [-clip, clip] (before the setter step, appendix A);
+//   3. setter: one step on the weighted sum of the enabled losses (z ~ N(0,I), f ~ U(0,1) per
+//      batch row, conditioned on that row's episode):
+//        validity     -log p(g_achieved + xi | f), xi ~ U(0, delta * range) per coordinate,
+//                     over the rows with an achieved goal, each with its own f ~ U(0,1)
+//        feasibility  (J(S(z,f)) - logit f)^2, gradient through the judge (not stepped by it)
+//        coverage     log p(S(z,f) | f)
+//        desirability beta * D(S(z,f)): minimising moves the setter toward low D, which the
+//                     critic assigns to desired goals
+//      and, when switched on, the anti-collapse remedies (loss normalisation, entropy floor;
+//      bounded judge logits and label smoothing act on the judge).
+//
+// Parameter groups and optimizers: the conditioning ResNet is shared by setter and judge
+// (appendix A.1) and trained by both losses, each through its own Adam (as one optimizer per
+// model, both covering the shared network, would). Stores: conditioning, setter flow, judge,
+// critic, trainer state (running loss magnitudes); optimizers: judge, judge_conditioning,
+// setter, setter_conditioning, critic (those that exist).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/base/config.h"
+#include "common/base/rng.h"
+#include "common/base/status.h"
+#include "common/models/setter_models.h"
+#include "common/models/setter_net.h"
+#include "common/nn/nn.h"
+#include "setter_learner/setter_example.h"
+
+namespace ssc::setter {
+
+struct LossSwitch {
+  bool on = true;
+  float weight = 1.f;
+};
+
+enum class LossNormalization { kNone, kFeasibility, kAll };
+
+struct SetterOptions {
+  nn::AdamOptions adam{/*learning_rate=*/3e-4f};  // setter.learning_rate (every optimizer)
+  int batch_size = 64;                             // setter.batch_size
+  int replay_capacity = 10000;                     // setter.replay_capacity
+  double replay_ratio = 1.0;                       // setter.replay_ratio (the learner loop's)
+  float validity_noise = 0.02f;                    // setter.validity_noise (fraction of the range)
+  LossSwitch validity{true, 1.f}, feasibility{true, 1.f}, coverage{true, 1.f};
+  LossSwitch desirability{false, 1.f};             // weight = beta_des
+  std::vector<int> critic_hidden = {64, 64, 64};   // setter.critic_hidden
+  float critic_clip = 0.1f;                        // setter.critic_clip
+  float label_smoothing = 0.f;                     // judge.label_smoothing
+  LossNormalization loss_normalization = LossNormalization::kNone;
+  float loss_normalization_decay = 0.99f;
+  float entropy_floor_weight = 0.f;                // 0: off
+  float entropy_floor_gap = 1.f;                   // nats below the uniform entropy of the box
+
+  // The setter.* training keys and judge.label_smoothing.
+  static Result<SetterOptions> FromConfig(const Config& config);
+  Status Validate() const;
+};
+
+struct JudgeStepStats {
+  float loss = 0.f;          // mean sigmoid cross-entropy (against the smoothed targets)
+  float accuracy = 0.f;      // fraction with (J > 0) == success
+  std::optional<float> auc;  // nullopt when the batch has one class only
+  float mean_logit = 0.f;
+  float success_rate = 0.f;  // of the batch
+};
+
+struct SetterLossStats {
+  // Unweighted values of the enabled losses (nullopt: off, or no validity sample).
+  std::optional<float> validity, feasibility, coverage, desirability, entropy_floor;
+  int validity_samples = 0;
+  float total = 0.f;    // the optimised sum (weights and normalisation applied)
+  float entropy = 0.f;  // -mean log p(S(z,f) | f) of this step's samples (nats)
+};
+
+struct SetterStepStats {
+  int64_t step = 0;  // steps() after this one
+  JudgeStepStats judge;
+  std::optional<float> wasserstein;  // desirability on: E_setter[D] - E_desired[D] before the critic step
+  SetterLossStats setter;
+};
+
+class SetterTrainer {
+ public:
+  // `judge.goal_dim` / `feature_dim` must match `net` (SSC_CHECK); use Create from a config.
+  SetterTrainer(const models::SetterNetConfig& net, const models::JudgeConfig& judge, const SetterOptions& options,
+                uint64_t seed);
+  SetterTrainer(const SetterTrainer&) = delete;
+  SetterTrainer& operator=(const SetterTrainer&) = delete;
+  static Result<std::unique_ptr<SetterTrainer>> Create(const Config& config, const models::SetterEnvSpec& spec,
+                                                       uint64_t seed);
+
+  // Whether `e` fits this trainer (sizes, finiteness, the desired goal when desirability is
+  // on); InvalidArgument with a one-line reason otherwise. Step requires valid examples.
+  Status Validate(const SetterExample& e) const;
+
+  // The three updates of one setter-learner step, in this order (one batch for all three).
+  SetterStepStats Step(std::span<const SetterExample> batch);
+  // Its parts, also usable alone (tests train a judge or a setter in isolation).
+  JudgeStepStats TrainJudge(std::span<const SetterExample> batch);
+  // Requires desirability on. Returns the Wasserstein estimate before the update.
+  float TrainCritic(std::span<const SetterExample> batch);
+  SetterLossStats TrainSetter(std::span<const SetterExample> batch);
+
+  // Evaluation, no training. `conditioning`: one example per row for conditioned setters (its
+  // conditioning / first_observation), empty for "none".
+  // Goals S(z, f) [n * goal_dim] for latents z [n * goal_dim] and f [n]; log p in log_prob if given.
+  std::vector<float> Generate(std::span<const float> z, std::span<const float> f,
+                              std::span<const SetterExample> conditioning, std::vector<float>* log_prob = nullptr);
+  // log p(goal | f) [n] for goals [n * goal_dim] (through the clamped inverse).
+  std::vector<float> LogProb(std::span<const float> goals, std::span<const float> f,
+                             std::span<const SetterExample> conditioning);
+  // Judge logits [n] for goals [n * goal_dim].
+  std::vector<float> JudgeLogits(std::span<const float> goals, std::span<const SetterExample> conditioning);
+  // Critic scores [n] (desirability on).
+  std::vector<float> CriticScores(std::span<const float> goals);
+  // goal dim 2 only (else FailedPrecondition): p(g | f) at the centres of an n x n grid over
+  // the goal box, for each f in fs: out[k * n * n + iy * n + ix] with
+  // g = (low0 + (ix + 0.5) range0 / n, low1 + (iy + 0.5) range1 / n). `conditioning`: the
+  // episode to condition on (required when conditioned, else ignored; nullptr allowed).
+  Result<std::vector<float>> DensityGrid(int n, std::span<const float> fs, const SetterExample* conditioning);
+
+  // Published setter parameters (setter_net.h "Published blob"): load into SetterNet.
+  std::vector<float> PublishBlob() const;
+  uint64_t publish_layout_hash() const { return publish_hash_; }
+
+  // Everything: parameters of every store, every optimizer's state, the step counter and the
+  // trainer's RNG, so that a restored trainer's next Step equals the original's.
+  nn::Checkpoint MakeCheckpoint() const;
+  // Unchanged on error (layout, optimizer sizes, missing counters or RNG).
+  Status Restore(const nn::Checkpoint& ckpt);
+
+  int64_t steps() const { return steps_; }
+  const SetterOptions& options() const { return options_; }
+  const models::SetterNetConfig& net_config() const { return net_config_; }
+  const models::JudgeConfig& judge_config() const { return judge_.config(); }
+  // Entropy of the uniform distribution on the goal box: sum log(high - low) (nats).
+  double uniform_entropy() const { return uniform_entropy_; }
+  // The running loss magnitudes of setter.loss_normalization: validity, feasibility,
+  // coverage, desirability (0 until a loss has been seen).
+  std::span<const float> loss_magnitudes() const;
+  nn::ParamStore& judge_store() { return judge_store_; }
+  nn::ParamStore& setter_store() { return flow_store_; }
+  nn::ParamStore& conditioning_store() { return cond_store_; }
+  nn::ParamStore& critic_store() { return critic_store_; }
+
+ private:
+  struct Group {
+    std::string name;
+    nn::ParamStore* store;
+    nn::Adam* adam;
+  };
+  // One batch as graph inputs.
+  struct Columns {
+    int64_t n = 0;
+    std::vector<float> goals, labels, floats, desired, achieved;
+    std::vector<uint8_t> obs;
+    std::vector<int> achieved_rows;
+  };
+  void Gather(std::span<const SetterExample> batch);
+  void GatherConditioning(std::span<const SetterExample> rows, int64_t n);
+  nn::Tensor Features(int64_t n);  // from columns_.floats / obs
+  float SampleFeasibility();
+  std::vector<nn::ParamEntry> CombinedLayout(bool publish_only) const;
+  std::vector<nn::ParamStore*> Stores();
+  std::vector<const nn::ParamStore*> Stores() const;
+
+  models::SetterNetConfig net_config_;
+  SetterOptions options_;
+  nn::ParamStore cond_store_, flow_store_, judge_store_, critic_store_, state_store_;
+  models::SetterFeatures features_;
+  models::RealNvp flow_;
+  models::Judge judge_;
+  std::unique_ptr<models::WassersteinCritic> critic_;
+  int loss_magnitude_ = -1;  // index in state_store_
+  std::unique_ptr<nn::Adam> judge_opt_, judge_cond_opt_, setter_opt_, setter_cond_opt_, critic_opt_;
+  std::vector<Group> groups_;
+  uint64_t publish_hash_ = 0;
+  double uniform_entropy_ = 0;
+  Rng rng_;
+  nn::Graph graph_;
+  Columns columns_;
+  int64_t steps_ = 0;
+};
+
+}  // namespace ssc::setter

@@ -1,0 +1,337 @@
+// The setter trainer's plumbing: config, validation, checkpoints, publishing into SetterNet,
+// the anti-collapse switches, metrics helpers and the replay.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/models/setter_net.h"
+#include "setter_learner/setter_example.h"
+#include "setter_learner/setter_metrics.h"
+#include "setter_learner/setter_trainer.h"
+#include "tests/unit/setter/setter_test_util.h"
+
+namespace ssc::setter {
+namespace {
+
+using models::SetterConditioningKind;
+using testing::Entropy;
+using testing::MakeExample;
+using testing::OnlyLosses;
+using testing::SampleSetter;
+using testing::TinyJudge;
+using testing::TinyNet;
+
+std::vector<SetterExample> RandomBatch(const models::SetterNetConfig& net, int n, Rng& rng, bool desired = false) {
+  std::vector<SetterExample> batch;
+  for (int i = 0; i < n; ++i) {
+    SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), rng.Uniform() < 0.4, rng);
+    e.has_achieved_goal = rng.Uniform() < 0.7;
+    if (e.has_achieved_goal) e.achieved_goal = testing::UniformGoal(net, rng);
+    if (desired) e.desired_goal = testing::UniformGoal(net, rng);
+    batch.push_back(std::move(e));
+  }
+  return batch;
+}
+
+TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
+  Config config;
+  auto o = SetterOptions::FromConfig(config);
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  EXPECT_FLOAT_EQ(o->adam.learning_rate, 3e-4f);
+  EXPECT_TRUE(o->validity.on && o->feasibility.on && o->coverage.on);
+  EXPECT_FALSE(o->desirability.on);
+  EXPECT_FLOAT_EQ(o->critic_clip, 0.1f);
+  EXPECT_EQ(o->loss_normalization, LossNormalization::kNone);
+  EXPECT_EQ(o->entropy_floor_weight, 0.f);
+  EXPECT_EQ(o->label_smoothing, 0.f);
+  models::SetterEnvSpec spec{{0.f, 0.f}, {1.f, 1.f}};
+  auto trainer = SetterTrainer::Create(config, spec, 1);
+  ASSERT_TRUE(trainer.ok()) << trainer.status().message();
+  const auto& net = (*trainer)->net_config();
+  EXPECT_EQ(net.flow.blocks, 3);
+  EXPECT_EQ(net.flow.highway_layers, 3);
+  EXPECT_EQ(net.flow.hidden, 32);
+  EXPECT_FLOAT_EQ(net.flow.feature_scale, 0.1f);
+  EXPECT_EQ((*trainer)->judge_config().hidden, 64);
+  EXPECT_EQ((*trainer)->judge_config().layers, 3);
+  EXPECT_FLOAT_EQ((*trainer)->judge_config().feature_scale, 1e-6f);
+
+  for (auto [key, value] : {std::pair{"setter.loss_normalization", "sometimes"}, {"setter.conditioning", "pixels"},
+                            {"setter.validity_weight", "-1"}, {"judge.label_smoothing", "1"},
+                            {"setter.edge_margin", "0"}, {"judge.logit_bound", "-2"}}) {
+    Config bad;
+    ASSERT_TRUE(bad.Set(key, value).ok());
+    auto t = SetterTrainer::Create(bad, spec, 1);
+    ASSERT_FALSE(t.ok()) << key;
+    EXPECT_NE(t.status().message().find(key), std::string::npos) << t.status().message();
+  }
+  Config resize;
+  ASSERT_TRUE(resize.Set("setter.conditioning", "resize4").ok());
+  auto r = SetterTrainer::Create(resize, spec, 1);  // no conditioning size in the spec
+  ASSERT_FALSE(r.ok());
+}
+
+TEST(SetterTrainerTest, ValidateRejectsMalformedExamples) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f}, SetterConditioningKind::kResize4);
+  SetterTrainer t(net, TinyJudge(net), OnlyLosses(true, true, true, true), 1);
+  Rng rng(1);
+  SetterExample good = MakeExample(net, {0.5f, 0.5f}, true, rng);
+  good.desired_goal = {0.1f, 0.2f};
+  EXPECT_TRUE(t.Validate(good).ok());
+  auto expect_bad = [&](SetterExample e, const char* what) {
+    const Status s = t.Validate(e);
+    EXPECT_FALSE(s.ok()) << what;
+    EXPECT_NE(s.message().find(what), std::string::npos) << s.message();
+  };
+  SetterExample e = good;
+  e.goal = {0.5f};
+  expect_bad(e, "goal");
+  e = good;
+  e.goal[1] = std::nanf("");
+  expect_bad(e, "goal");
+  e = good;
+  e.has_achieved_goal = true;
+  expect_bad(e, "achieved");
+  e = good;
+  e.conditioning.pop_back();
+  expect_bad(e, "conditioning");
+  e = good;
+  e.desired_goal.clear();
+  expect_bad(e, "desired");
+}
+
+// A checkpoint (through its serialised bytes) restores a trainer of another seed so that the
+// next step gives bit-identical statistics and parameters; every parameter group, optimizer
+// and the RNG are covered (resnet conditioning, desirability and loss normalisation on).
+TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
+  const auto net = TinyNet({0.f, -1.f}, {2.f, 1.f}, SetterConditioningKind::kResnet);
+  SetterOptions o = OnlyLosses(true, true, true, true);
+  o.loss_normalization = LossNormalization::kAll;
+  SetterTrainer a(net, TinyJudge(net), o, 21);
+  Rng rng(22);
+  for (int i = 0; i < 3; ++i) a.Step(RandomBatch(net, 16, rng, true));
+  const auto bytes = nn::SerializeCheckpoint(a.MakeCheckpoint());
+  const auto next = RandomBatch(net, 16, rng, true);
+  const SetterStepStats sa = a.Step(next);
+
+  SetterTrainer b(net, TinyJudge(net), o, 99);
+  auto ckpt = nn::ParseCheckpoint(bytes);
+  ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
+  ASSERT_TRUE(b.Restore(*ckpt).ok());
+  EXPECT_EQ(b.steps(), 3);
+  const SetterStepStats sb = b.Step(next);
+  EXPECT_EQ(sa.step, sb.step);
+  EXPECT_EQ(sa.judge.loss, sb.judge.loss);
+  EXPECT_EQ(sa.wasserstein, sb.wasserstein);
+  EXPECT_EQ(sa.setter.total, sb.setter.total);
+  EXPECT_EQ(sa.setter.validity, sb.setter.validity);
+  EXPECT_EQ(sa.setter.feasibility, sb.setter.feasibility);
+  const auto ca = a.MakeCheckpoint(), cb = b.MakeCheckpoint();
+  EXPECT_EQ(ca.params, cb.params);
+  EXPECT_EQ(ca.optimizer_slots, cb.optimizer_slots);
+  EXPECT_EQ(ca.counters, cb.counters);
+
+  // Another layout is refused and leaves the trainer as it was.
+  auto other_net = net;
+  other_net.flow.hidden = 8;
+  SetterTrainer c(other_net, TinyJudge(other_net), o, 5);
+  const auto before = c.MakeCheckpoint();
+  const Status s = c.Restore(*ckpt);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("layout"), std::string::npos) << s.message();
+  EXPECT_EQ(c.MakeCheckpoint().params, before.params);
+  EXPECT_EQ(c.steps(), 0);
+}
+
+// What the trainer publishes loads into the actor's SetterNet, which then generates the same
+// goals as the trainer's setter for the same (z, f, conditioning), and Sample draws its z
+// from the given RNG.
+TEST(SetterTrainerTest, PublishedBlobLoadsIntoSetterNetAndGeneratesTheSameGoals) {
+  for (auto kind : {SetterConditioningKind::kNone, SetterConditioningKind::kResize4, SetterConditioningKind::kResnet}) {
+    SCOPED_TRACE(models::SetterConditioningName(kind));
+    const auto net = TinyNet({0.f, -1.f, 2.f}, {2.f, 1.f, 5.f}, kind);
+    SetterTrainer t(net, TinyJudge(net), OnlyLosses(true, true, true), 31);
+    Rng rng(32);
+    for (int i = 0; i < 3; ++i) t.Step(RandomBatch(net, 16, rng));
+    models::SetterNet s(net);
+    const auto blob = t.PublishBlob();
+    EXPECT_EQ(s.num_params(), blob.size());
+    EXPECT_EQ(s.layout_hash(), t.publish_layout_hash());
+    ASSERT_TRUE(s.Load(blob, t.publish_layout_hash()).ok());
+    const auto episodes = RandomBatch(net, 8, rng);
+    std::vector<float> z(8 * 3), f(8);
+    for (float& v : z) v = static_cast<float>(rng.Normal());
+    for (float& v : f) v = static_cast<float>(rng.Uniform(0.01, 0.99));
+    const auto conditioning = kind == SetterConditioningKind::kNone ? std::span<const SetterExample>()
+                                                                    : std::span<const SetterExample>(episodes);
+    std::vector<float> lp;
+    const auto goals = t.Generate(z, f, conditioning, &lp);
+    for (int i = 0; i < 8; ++i) {
+      std::vector<float> g(3);
+      const float log_prob = s.Generate(f[static_cast<size_t>(i)], std::span<const float>(z).subspan(3 * static_cast<size_t>(i), 3),
+                                        episodes[static_cast<size_t>(i)].conditioning,
+                                        episodes[static_cast<size_t>(i)].first_observation, g);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(g[static_cast<size_t>(k)], goals[static_cast<size_t>(3 * i + k)], 1e-5f);
+      EXPECT_NEAR(log_prob, lp[static_cast<size_t>(i)], 1e-3f);
+    }
+    Rng r1(77), r2(77);
+    std::vector<float> sampled(3), direct(3), zz(3);
+    s.Sample(0.3f, episodes[0].conditioning, episodes[0].first_observation, r1, sampled);
+    for (float& v : zz) v = static_cast<float>(r2.Normal());
+    s.Generate(0.3f, zz, episodes[0].conditioning, episodes[0].first_observation, direct);
+    EXPECT_EQ(sampled, direct);
+    // A blob of another layout is refused.
+    EXPECT_FALSE(s.Load(blob, t.publish_layout_hash() ^ 1).ok());
+    EXPECT_FALSE(s.Load(std::span<const float>(blob).first(blob.size() - 1), t.publish_layout_hash()).ok());
+  }
+}
+
+// Remedy (a): bounded judge logits stay inside (-b, b) however far training on successes
+// only pushes them; label smoothing e makes that training converge to logit(1 - e/2)
+// instead of growing. Measured after 300 all-success steps: unbounded mean logit 10.3,
+// bounded (b = 3) 2.99, smoothed (e = 0.1) 2.94 (logit 0.95 = 2.94).
+TEST(SetterRemediesTest, BoundedLogitsAndLabelSmoothingLimitASaturatedJudge) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  auto train = [&](float bound, float smoothing) {
+    auto judge = TinyJudge(net);
+    judge.logit_bound = bound;
+    SetterOptions o = OnlyLosses(false, false, true);
+    o.label_smoothing = smoothing;
+    SetterTrainer t(net, judge, o, 41);
+    Rng rng(42);
+    JudgeStepStats st;
+    for (int step = 0; step < 300; ++step) {
+      std::vector<SetterExample> batch;
+      for (int i = 0; i < 64; ++i) batch.push_back(MakeExample(net, testing::UniformGoal(net, rng), true, rng));
+      st = t.TrainJudge(batch);
+    }
+    std::vector<float> goals;
+    for (int i = 0; i < 500; ++i) {
+      const auto g = testing::UniformGoal(net, rng);
+      goals.insert(goals.end(), g.begin(), g.end());
+    }
+    for (float g : {-50.f, 50.f}) goals.insert(goals.end(), {g, g});  // far outside: raw logits are huge
+    return t.JudgeLogits(goals, {});
+  };
+  auto mean = [](const std::vector<float>& v) {
+    double m = 0;
+    for (size_t i = 0; i + 2 < v.size(); ++i) m += v[i];
+    return m / static_cast<double>(v.size() - 2);
+  };
+  const auto plain = train(0.f, 0.f), bounded = train(3.f, 0.f), smoothed = train(0.f, 0.1f);
+  EXPECT_GT(mean(plain), 5.0);
+  for (float v : bounded) EXPECT_LE(std::abs(v), 3.f);
+  EXPECT_GT(mean(bounded), 2.5);
+  EXPECT_NEAR(mean(smoothed), std::log(0.95 / 0.05), 0.3);
+}
+
+// Remedies (b) and (c) against the collapse after mastery: a saturated synthetic judge
+// J(g) = 6 - 12 |g0 - 0.5| (+6 inside, 0 on the g0 edges). The paper's feasibility +
+// coverage fold the setter's mass onto the edges (entropy far below the uniform 0 nats);
+// normalising the feasibility loss by its running magnitude, or the entropy floor, keep it
+// near uniform. Measured after 300 steps: paper -1.85, normalised (feasibility or all: the
+// coverage loss is below 1 nat, so "all" leaves it alone) -0.51, floor (gap 0.5, weight 100)
+// -0.61.
+TEST(SetterRemediesTest, NormalisationAndEntropyFloorPreventCollapseOnASaturatedJudge) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  auto run = [&](LossNormalization norm, float floor_weight) {
+    SetterOptions o = OnlyLosses(false, true, true);
+    o.loss_normalization = norm;
+    o.entropy_floor_weight = floor_weight;
+    o.entropy_floor_gap = 0.5f;
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 51);
+    // |x| = 1.25 (leaky(x) + leaky(-x)) for the leaky-ReLU slope 0.2.
+    nn::ParamStore& s = t.judge_store();
+    for (float& v : s.values()) v = 0.f;
+    float* w0 = s.value(s.Find("judge/h0/w"));  // [2, 4]
+    float* b0 = s.value(s.Find("judge/h0/b"));
+    float* wo = s.value(s.Find("judge/out/w"));
+    w0[0] = 1.f;
+    b0[0] = -0.5f;
+    w0[1] = -1.f;
+    b0[1] = 0.5f;
+    wo[0] = wo[1] = -12.f * 1.25f;
+    s.value(s.Find("judge/out/b"))[0] = 6.f;
+    Rng rng(52);
+    std::vector<SetterExample> batch;
+    for (int i = 0; i < 64; ++i) batch.push_back(MakeExample(net, testing::UniformGoal(net, rng), true, rng));
+    for (int step = 0; step < 300; ++step) t.TrainSetter(batch);
+    const std::vector<float> probe = {0.5f, 0.3f, 0.f, 0.3f, 0.25f, 0.9f};
+    const auto j = t.JudgeLogits(probe, {});
+    EXPECT_NEAR(j[0], 6.f, 1e-4f);
+    EXPECT_NEAR(j[1], 0.f, 1e-4f);
+    EXPECT_NEAR(j[2], 3.f, 1e-4f);
+    return Entropy(SampleSetter(t, 4000, rng));
+  };
+  const double paper = run(LossNormalization::kNone, 0.f);
+  const double normalised = run(LossNormalization::kFeasibility, 0.f);
+  const double floored = run(LossNormalization::kNone, 100.f);
+  const double all = run(LossNormalization::kAll, 0.f);
+  EXPECT_LT(paper, -1.0);
+  EXPECT_GT(normalised, -0.75) << "paper " << paper;
+  EXPECT_GT(all, -0.75) << "paper " << paper;
+  EXPECT_GT(floored, -0.5 - 0.2) << "paper " << paper;
+}
+
+TEST(SetterMetricsTest, AucCalibrationAndDensityGrid) {
+  EXPECT_DOUBLE_EQ(*BinaryAuc(std::vector<float>{0.1f, 0.4f, 0.35f, 0.8f}, std::vector<float>{0, 0, 1, 1}), 0.75);
+  EXPECT_DOUBLE_EQ(*BinaryAuc(std::vector<float>{1, 1, 1}, std::vector<float>{0, 1, 1}), 0.5);
+  EXPECT_FALSE(BinaryAuc(std::vector<float>{1, 2}, std::vector<float>{1, 1}).has_value());
+
+  FeasibilityCalibration cal;
+  cal.Add(0.1f, false);
+  cal.Add(0.2f, true);
+  cal.Add(0.25f, true);
+  cal.Add(1.0f, true);
+  EXPECT_EQ(cal.count(0), 2);
+  EXPECT_DOUBLE_EQ(*cal.success_rate(0), 0.5);
+  EXPECT_EQ(cal.count(1), 1);
+  EXPECT_FALSE(cal.success_rate(2).has_value());
+  EXPECT_DOUBLE_EQ(*cal.success_rate(3), 1.0);
+  cal.Reset();
+  EXPECT_EQ(cal.count(0), 0);
+
+  // The grid's densities match LogProb and integrate to ~1 over the box.
+  const auto net = TinyNet({-1.f, 0.f}, {1.f, 3.f});
+  SetterTrainer t(net, TinyJudge(net), OnlyLosses(true, true, true), 61);
+  Rng rng(62);
+  for (int i = 0; i < 5; ++i) t.Step(RandomBatch(net, 16, rng));
+  const int n = 60;
+  const std::vector<float> fs = {0.25f, 0.5f, 0.75f};
+  auto grid = t.DensityGrid(n, fs, nullptr);
+  ASSERT_TRUE(grid.ok()) << grid.status().message();
+  ASSERT_EQ(grid->size(), fs.size() * n * n);
+  const double cell = (2.0 / n) * (3.0 / n);
+  for (size_t k = 0; k < fs.size(); ++k) {
+    double total = 0;
+    for (int i = 0; i < n * n; ++i) total += (*grid)[k * n * n + static_cast<size_t>(i)] * cell;
+    EXPECT_NEAR(total, 1.0, 0.05) << "f " << fs[k];
+  }
+  // Cell (ix = 7, iy = 40) at f = 0.5.
+  const std::vector<float> g = {-1.f + 7.5f * 2.f / n, 40.5f * 3.f / n};
+  const auto lp = t.LogProb(g, std::vector<float>{0.5f}, {});
+  EXPECT_NEAR((*grid)[1 * n * n + 40 * n + 7], std::exp(lp[0]), 1e-4f * std::exp(lp[0]));
+
+  const auto net3 = TinyNet({0.f, 0.f, 0.f}, {1.f, 1.f, 1.f});
+  SetterTrainer t3(net3, TinyJudge(net3), OnlyLosses(true, true, true), 63);
+  EXPECT_FALSE(t3.DensityGrid(10, fs, nullptr).ok());
+}
+
+TEST(SetterReplayTest, KeepsTheMostRecentAndSamplesThemUniformly) {
+  SetterReplay replay(10);
+  for (int i = 0; i < 25; ++i) {
+    SetterExample e;
+    e.goal = {static_cast<float>(i)};
+    replay.Add(std::move(e));
+  }
+  EXPECT_EQ(replay.size(), 10);
+  EXPECT_EQ(replay.total_added(), 25);
+  Rng rng(3);
+  std::vector<int> counts(25, 0);
+  for (const SetterExample& e : replay.Sample(5000, rng)) ++counts[static_cast<size_t>(e.goal[0])];
+  for (int i = 0; i < 15; ++i) EXPECT_EQ(counts[static_cast<size_t>(i)], 0) << i;
+  for (int i = 15; i < 25; ++i) EXPECT_NEAR(counts[static_cast<size_t>(i)], 500, 100) << i;
+}
+
+}  // namespace
+}  // namespace ssc::setter
