@@ -123,7 +123,7 @@ Status Actor::Init() {
                                .channels = spec_.channels, .num_actions = spec_.num_actions,
                                .goal_dim = spec_.goal.dim, .state_size = policy_->state_size()};
   slots_[0].env->Reset(0);
-  SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(cfg_.Str("actor.goal_source"), *slots_[0].env));
+  SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(cfg_.Str("actor.goal_source"), *slots_[0].env, {&cfg_, rt_.get()}));
 
   dds::Node& node = rt_->node();
   SSC_ASSIGN_OR_RETURN(auto tw, node.TrajectoryWriter());
@@ -261,6 +261,7 @@ void Actor::Report(bool final) {
 Status Actor::Run() {
   if (cfg_.Bool("actor.wait_for_params")) {
     SSC_RETURN_IF_ERROR(solver_params_->WaitForFirst(*rt_, cfg_.Float("actor.param_wait_report_s"), load_policy_));
+    SSC_RETURN_IF_ERROR(goal_source_->WaitUntilReady(cfg_.Float("actor.param_wait_report_s")));
   } else {
     log::Info("acting with own initial parameters (version -1) until the learner publishes");
   }

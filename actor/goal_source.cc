@@ -3,6 +3,8 @@
 #include <vector>
 
 #include "common/base/check.h"
+#include "common/models/setter_net.h"
+#include "common/process/process.h"
 
 namespace ssc::actor {
 
@@ -32,7 +34,52 @@ void DesiredGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<fl
   ctx.env.SampleDesiredGoal(rng, goal);
 }
 
-Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env::Env& probe) {
+SetterGoalSource::SetterGoalSource(std::unique_ptr<models::SetterNet> net,
+                                   std::unique_ptr<process::ParamSubscriber> params, process::Runtime& rt)
+    : net_(std::move(net)), params_(std::move(params)), rt_(rt) {}
+SetterGoalSource::~SetterGoalSource() = default;
+
+Result<std::unique_ptr<GoalSource>> SetterGoalSource::Create(const Config& cfg, const env::EnvSpec& spec,
+                                                             process::Runtime& rt) {
+  const models::SetterEnvSpec setter_spec{spec.goal.low, spec.goal.high, env::kConditioningSize,
+                                          spec.height, spec.width, spec.channels};
+  SSC_ASSIGN_OR_RETURN(models::SetterNetConfig net_config, models::SetterNetConfig::FromConfig(cfg, setter_spec));
+  auto net = std::make_unique<models::SetterNet>(net_config);
+  SSC_ASSIGN_OR_RETURN(process::ParamSubscriber sub,
+                       process::ParamSubscriber::Create(rt, dds::ParamsTopic::kSetter, "setter", net->layout_hash(),
+                                                        net->num_params()));
+  return std::unique_ptr<GoalSource>(
+      new SetterGoalSource(std::move(net), std::make_unique<process::ParamSubscriber>(std::move(sub)), rt));
+}
+
+int64_t SetterGoalSource::version() const { return params_->version(); }
+
+void SetterGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
+  net_->Sample(ctx.feasibility, ctx.conditioning, ctx.first_observation, rng, goal);
+}
+
+Status SetterGoalSource::WaitUntilReady(double report_s) {
+  return params_->WaitForFirst(rt_, report_s, [this](std::span<const float> blob, uint64_t hash) {
+    return net_->Load(blob, hash);
+  });
+}
+
+Status SetterGoalSource::OnUnrollBoundary() {
+  Result<bool> got = params_->Poll(0.0, [this](std::span<const float> blob, uint64_t hash) {
+    return net_->Load(blob, hash);
+  });
+  if (!got.ok() && got.status().code() != StatusCode::kCancelled) return got.status();
+  return Status::Ok();
+}
+
+Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env::Env& probe,
+                                                   const GoalSourceDeps& deps) {
+  if (name == dds::GoalSourceName(dds::kGoalSetter)) {
+    if (deps.config == nullptr || deps.runtime == nullptr) {
+      return FailedPrecondition("actor.goal_source 'setter' needs the actor's config and DDS runtime");
+    }
+    return SetterGoalSource::Create(*deps.config, probe.spec(), *deps.runtime);
+  }
   if (name == dds::GoalSourceName(dds::kGoalUniform)) return std::unique_ptr<GoalSource>(new UniformGoalSource());
   if (name == dds::GoalSourceName(dds::kGoalOracle)) {
     SSC_RETURN_IF_ERROR(OracleGoalSource::CheckSupported(probe));

@@ -20,6 +20,14 @@
 #include "common/dds/messages.h"
 #include "env/env.h"
 
+namespace ssc::models {
+class SetterNet;
+}
+namespace ssc::process {
+class Runtime;
+class ParamSubscriber;
+}
+
 namespace ssc::actor {
 
 // What a goal source may condition on, for one new episode.
@@ -47,6 +55,9 @@ class GoalSource {
   virtual dds::GoalSource kind() const = 0;
   // Version of the model behind the goals (setter parameters); -1 for fixed distributions.
   virtual int64_t version() const { return -1; }
+  // Called once before the first episode when the actor waits for its peers
+  // (actor.wait_for_params): a learned source blocks here until its first parameters arrive.
+  virtual Status WaitUntilReady(double report_s) { return Status::Ok(); }
   // Called by the actor between unrolls, never inside one: a learned source applies newer
   // parameters here (non-blocking). Fixed distributions have nothing to do.
   virtual Status OnUnrollBoundary() { return Status::Ok(); }
@@ -78,8 +89,39 @@ class DesiredGoalSource final : public GoalSource {
   dds::GoalSource kind() const override { return dds::kGoalDesired; }
 };
 
+// The newest setter from setter_learner (paper appendix A.2, "Solver-Actor loop"): a goal
+// S(z, f) for the episode's f, conditioned on its first observation when the setter is
+// (setter.conditioning); newer setter parameters are applied between unrolls. With
+// actor.wait_for_params it waits for the first snapshot, so every setter goal has a known
+// version; if the setter learner goes away it keeps using the last one it had.
+class SetterGoalSource final : public GoalSource {
+ public:
+  static Result<std::unique_ptr<GoalSource>> Create(const Config& cfg, const env::EnvSpec& spec, process::Runtime& rt);
+  ~SetterGoalSource() override;
+  void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
+  dds::GoalSource kind() const override { return dds::kGoalSetter; }
+  int64_t version() const override;
+  Status WaitUntilReady(double report_s) override;
+  Status OnUnrollBoundary() override;
+
+ private:
+  SetterGoalSource(std::unique_ptr<models::SetterNet> net, std::unique_ptr<process::ParamSubscriber> params,
+                   process::Runtime& rt);
+  std::unique_ptr<models::SetterNet> net_;
+  std::unique_ptr<process::ParamSubscriber> params_;
+  process::Runtime& rt_;
+};
+
+// What a learned source needs beyond the env: the config and the process's runtime (its DDS
+// node). Fixed distributions need neither.
+struct GoalSourceDeps {
+  const Config* config = nullptr;
+  process::Runtime* runtime = nullptr;
+};
+
 // The source named by actor.goal_source. `probe` is an env of the run (reset), used to check
 // the source works with it.
-Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env::Env& probe);
+Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env::Env& probe,
+                                                   const GoalSourceDeps& deps = {});
 
 }  // namespace ssc::actor

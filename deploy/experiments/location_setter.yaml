@@ -1,0 +1,52 @@
+# The setter-solver curriculum on 2D location finding (paper appendix A, supplementary figure
+# on the curriculum heat map): the L-shaped room fills the bottom-left of a 16x16 goal box; the
+# setter (RealNVP, unconditioned: the room is the same every episode) learns where the room is
+# (validity), how hard each goal is for the solver through the judge (feasibility), and to
+# spread out (coverage). The solver is the small net of location_oracle.yaml.
+#   deploy/run_local.sh deploy/experiments/location_setter.yaml
+experiment:
+  name: location_setter
+  seed: 1
+transport:
+  domain_id: 19
+  lease_s: 3
+env:
+  name: location2d
+  params:
+    size: 16
+    room: 10
+    cell_px: 1
+    max_steps: 50
+solver:
+  channels: [8, 16]
+  blocks: 1
+  torso: 64
+  goal_embed: 32
+  lstm: 64
+  policy_hidden: 32
+  value_hidden: 32
+actor:
+  num_envs: 16
+  unroll_length: 20
+  goal_source: setter
+  eval_envs: 2  # + 2 envs on the eval distribution, never trained on
+learner:
+  batch_size: 8
+  learning_rate: 0.0006
+  rmsprop_epsilon: 0.00001
+  entropy_cost: 0.005
+  lr_anneal_updates: 6250  # linearly to 0 at 1M env steps: late transient collapses otherwise
+  publish_every: 2
+  max_updates: 6250  # 1M env steps (unroll 20 x batch 8 per update)
+  checkpoint_interval_s: 60
+metrics:
+  report_interval_s: 5
+setter:
+  hidden: 32
+  batch_size: 64
+  replay_capacity: 5000
+  replay_ratio: 1
+  learning_rate: 0.0003
+  publish_every: 5
+  density_every_updates: 200
+  checkpoint_interval_s: 60
