@@ -112,7 +112,7 @@ constexpr ConfigKey kSchema[] = {
     {"judge.layers", T::kInt, "3", "judge MLP hidden layers", "[1,64]"},
     {"judge.feature_scale", T::kFloat, "0.000001", "constant multiplying the conditioning features before the judge sees them (paper: 1e-6 recoloured colour finding, 1e-7 alchemy)", "[0,inf)"},
     {"judge.logit_bound", T::kFloat, "0", "judge logit J = b tanh(raw / b) with this b, for the judge loss and the feasibility loss (0: unbounded, the paper)", "[0,inf)"},
-    {"judge.label_smoothing", T::kFloat, "0", "judge targets success (1 - e) + e / 2 with this e (0: the paper)", "[0,1]"},
+    {"judge.label_smoothing", T::kFloat, "0", "judge targets success (1 - e) + e / 2 with this e (0: the paper)", "[0,1)"},
 
     // --- metrics and progress.
     {"metrics.report_interval_s", T::kFloat, "5", "seconds between progress lines and metrics records", "(0,3600]"},

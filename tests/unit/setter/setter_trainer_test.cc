@@ -59,11 +59,10 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   for (auto [key, value] : {std::pair{"setter.loss_normalization", "sometimes"}, {"setter.conditioning", "pixels"},
                             {"setter.validity_weight", "-1"}, {"judge.label_smoothing", "1"},
                             {"setter.edge_margin", "0"}, {"judge.logit_bound", "-2"}}) {
-    Config bad;
-    ASSERT_TRUE(bad.Set(key, value).ok());
-    auto t = SetterTrainer::Create(bad, spec, 1);
-    ASSERT_FALSE(t.ok()) << key;
-    EXPECT_NE(t.status().message().find(key), std::string::npos) << t.status().message();
+    Config bad;  // the schema refuses the value when it is set, naming the key
+    const Status st = bad.Set(key, value);
+    ASSERT_FALSE(st.ok()) << key;
+    EXPECT_NE(st.message().find(key), std::string::npos) << st.message();
   }
   Config resize;
   ASSERT_TRUE(resize.Set("setter.conditioning", "resize4").ok());

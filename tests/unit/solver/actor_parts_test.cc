@@ -127,13 +127,22 @@ TEST(GoalSourceTest, EveryConfigurableSourceIsImplemented) {
   while (start <= allowed.size()) {
     const size_t bar = std::min(allowed.find('|', start), allowed.size());
     const std::string name(allowed.substr(start, bar - start));
+    start = bar + 1;
+    if (name == "setter") {
+      // A learned source needs the actor's DDS runtime (its integration tests run it); without
+      // one it is a clear error, not another source.
+      auto s = MakeGoalSource(name, **env);
+      ASSERT_FALSE(s.ok());
+      EXPECT_NE(s.status().message().find("runtime"), std::string::npos);
+      ++n;
+      continue;
+    }
     auto s = MakeGoalSource(name, **env);
     ASSERT_TRUE(s.ok()) << name << ": " << s.status().message();
     EXPECT_EQ(dds::GoalSourceName((*s)->kind()), name);
     ++n;
-    start = bar + 1;
   }
-  EXPECT_GE(n, 3);
+  EXPECT_EQ(n, 4);
 }
 
 }  // namespace
