@@ -181,9 +181,9 @@ Status Learner::WriteDensity() {
   for (size_t k = 0; k < std::size(kDensityFeasibilities); ++k) {
     std::vector<double> d(grid.begin() + static_cast<std::ptrdiff_t>(k * cells),
                           grid.begin() + static_cast<std::ptrdiff_t>((k + 1) * cells));
-    by_f.Add(fmt::format("{:.2f}", kDensityFeasibilities[k]), d);
+    by_f.Add(fmt::format("f{:03.0f}", 100.0 * kDensityFeasibilities[k]), d);
   }
-  line.Add("density", by_f);
+  line.Add("density", by_f);  // "f025": p(g | f = 0.25) at the grid cells, row-major from (low0, low1)
   std::ofstream out(density_path_, std::ios::app);
   out << line.Str() << "\n";
   if (!out) return Unavailable("cannot append to '" + density_path_ + "'");
@@ -222,12 +222,13 @@ void Learner::Report(bool final) {
   m.Add("uniform_entropy", trainer_->uniform_entropy());
   AddOptional(m, "wasserstein", wasserstein_);
   m.Add("setter_lag", setter_lag_.Json());
-  // Feasibility calibration: mean solver success of setter goals per f bucket of width 0.25.
+  // Feasibility calibration: mean solver success of setter goals per f bucket of width 0.25
+  // ("f025_050": f in [0.25, 0.5)).
   auto calibration_json = [](const FeasibilityCalibration& c) {
     JsonObject o;
     for (int b = 0; b < FeasibilityCalibration::kBuckets; ++b) {
       const auto r = c.success_rate(b);
-      o.Add(fmt::format("{:.2f}", 0.125 + 0.25 * b),
+      o.Add(fmt::format("f{:03d}_{:03d}", 25 * b, 25 * (b + 1)),
             JsonObject().Add("episodes", c.count(b)).Add("success", r ? *r : std::nan("")));
     }
     return o;

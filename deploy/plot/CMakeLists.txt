@@ -11,3 +11,8 @@ target_link_libraries(ssc_plot
 add_executable(plot_metrics plot_metrics.cc)
 target_link_libraries(plot_metrics
   PRIVATE ssc::plot ssc::base opencv_core opencv_imgproc opencv_imgcodecs ssc_warnings ssc_arch)
+
+# plot_curriculum: the setter's density snapshots as heat maps with the env's valid region.
+add_executable(plot_curriculum plot_curriculum.cc)
+target_link_libraries(plot_curriculum
+  PRIVATE ssc::process ssc::env opencv_core opencv_imgproc opencv_imgcodecs ssc_warnings ssc_arch)
