@@ -1,0 +1,237 @@
+#!/usr/bin/env python3
+"""Curriculum benchmark: 2D location finding (deploy/experiments/location_setter.yaml), the
+solver trained by the real system (solver_learner + setter_learner + actors over DDS on
+localhost) under four goal sources:
+  setter_paper    the setter with the paper's losses exactly (section 3.3)
+  setter_remedy   the setter with the anti-collapse remedy (--remedy, see REMEDY below)
+  uniform         uniform goals over the goal box
+  oracle          the env's valid goals (uniform over the room)
+per seed, to --frames env steps. Every solver checkpoint (--every updates) is evaluated by
+solver_eval on the env's fixed eval distribution (>= 500 episodes, the same for every
+checkpoint): the whole curve is reported. For the setter conditions it also reports, over
+training, the setter's mass on the room and the number of room cells holding more than 0.2% of
+its mass (plot_curriculum --stats on the density snapshots), and the feasibility calibration
+table (mean solver success of setter goals per f bucket) after --calib-after env steps.
+Prints one JSON line. Targets: the setter reaches 0.95 eval no later than the oracle; with the
+remedy it stays >= 0.95 to the end and keeps mass on >= 90% of the room's cells at f >= 0.5;
+calibration is ordered and each bucket within 0.15 of its f after --calib-after steps.
+
+  tests/bench/curriculum/run_curriculum_bench.py [--bin build/release/bin] [--seeds 3,4]
+      [--frames 3000000] [--conditions setter_paper,setter_remedy,uniform,oracle] [--actors 2]
+"""
+import argparse
+import bisect
+import glob
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+# The remedy chosen by measurement (tests/bench/curriculum/README.md has the runs): bounded
+# judge logits keep (J - logit f)^2 of the easy interior goals from growing to 25-100 once the
+# solver masters the room, and normalising the feasibility loss by its running magnitude
+# keeps it from dwarfing validity and coverage.
+REMEDY = ["judge.logit_bound=3", "setter.loss_normalization=feasibility"]
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
+ap.add_argument("--config", default="deploy/experiments/location_setter.yaml")
+ap.add_argument("--seeds", default="3,4")
+ap.add_argument("--frames", type=int, default=3_000_000)
+ap.add_argument("--every", type=int, default=1250, help="solver checkpoint every N updates")
+ap.add_argument("--episodes", type=int, default=500)
+ap.add_argument("--actors", type=int, default=2)
+ap.add_argument("--calib-after", type=int, default=500_000)
+ap.add_argument("--conditions", default="setter_paper,setter_remedy,uniform,oracle")
+ap.add_argument("--remedy", default=",".join(REMEDY), help="config overrides of setter_remedy, comma-separated")
+ap.add_argument("--set", action="append", default=[], help="extra override for every run, key=value")
+ap.add_argument("--keep", default="", help="keep run directories under this folder")
+args = ap.parse_args()
+repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+os.chdir(repo)
+if args.episodes < 500:
+    sys.exit("run_curriculum_bench: --episodes must be >= 500")
+for exe in ("solver_learner", "setter_learner", "actor", "solver_eval", "plot_curriculum"):
+    if not os.path.exists(os.path.join(args.bin, exe)):
+        sys.exit(f"run_curriculum_bench: {os.path.join(args.bin, exe)} is missing (build the release preset)")
+
+CONDITIONS = {
+    "setter_paper": ["actor.goal_source=setter"],
+    "setter_remedy": ["actor.goal_source=setter"] + [kv for kv in args.remedy.split(",") if kv],
+    "uniform": ["actor.goal_source=uniform"],
+    "oracle": ["actor.goal_source=oracle"],
+}
+
+
+def ask(keys, sets):
+    cmd = [os.path.join(args.bin, "solver_learner"), "--config", args.config]
+    for kv in sets:
+        cmd += ["--set", kv]
+    for k in keys:
+        cmd += ["--get", k]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"run_curriculum_bench: reading {keys}: {r.stderr.strip()}")
+    return r.stdout.split("\n")[:len(keys)]
+
+
+unroll, batch = [int(v) for v in ask(["actor.unroll_length", "learner.batch_size"], args.set)]
+updates = -(-args.frames // (unroll * batch))
+root = args.keep or tempfile.mkdtemp(prefix="ssc_curriculum_bench_")
+os.makedirs(root, exist_ok=True)
+
+
+def records(path):
+    out = []
+    if os.path.exists(path):
+        for line in open(path):
+            try:
+                out.append(json.loads(line))
+            except json.JSONDecodeError:
+                pass
+    return out
+
+
+def frames_at(t, learner):
+    """Solver env steps at unix time t (interpolated from the solver learner's records)."""
+    ts = [r["t"] for r in learner]
+    i = bisect.bisect_left(ts, t)
+    if i == 0:
+        return learner[0]["frames"] if learner else 0
+    if i >= len(ts):
+        return learner[-1]["frames"]
+    a, b = learner[i - 1], learner[i]
+    w = (t - a["t"]) / max(1e-9, b["t"] - a["t"])
+    return int(a["frames"] + w * (b["frames"] - a["frames"]))
+
+
+def run(cond, seed, domain):
+    name = f"curriculum_{cond}_seed{seed}"
+    sets = [f"experiment.name={name}", f"experiment.run_root={root}", f"experiment.seed={seed}",
+            f"transport.domain_id={domain}", f"learner.max_updates={updates}",
+            f"learner.lr_anneal_updates={updates}", f"learner.checkpoint_every_updates={args.every}",
+            "learner.keep_checkpoints=100000", "setter.checkpoint_interval_s=100000",
+            "metrics.report_interval_s=5"] + CONDITIONS[cond] + args.set
+    flat = sum([["--set", kv] for kv in sets], [])
+    run_dir = os.path.join(root, name)
+    os.makedirs(run_dir, exist_ok=True)
+    procs = []
+
+    def spawn(exe, extra=()):
+        log = open(os.path.join(run_dir, f"{exe}_{len(procs)}.stdout"), "w")
+        procs.append(subprocess.Popen([os.path.join(args.bin, exe), "--config", args.config] + flat + list(extra),
+                                      stdout=log, stderr=subprocess.STDOUT))
+        return procs[-1]
+
+    t0 = time.time()
+    learner = spawn("solver_learner")
+    if cond.startswith("setter"):
+        spawn("setter_learner")
+    for i in range(args.actors):
+        spawn("actor", ["--id", str(i)])
+    while learner.poll() is None:
+        for p in procs[1:]:
+            if p.poll() not in (None, 0):
+                for q in procs:
+                    if q.poll() is None:
+                        q.kill()
+                sys.exit(f"run_curriculum_bench: {p.args[0]} exited with {p.returncode} in {run_dir}")
+        time.sleep(1)
+    train_s = time.time() - t0
+    for p in procs[1:]:
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+    for p in procs[1:]:
+        try:
+            p.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+    if learner.returncode != 0:
+        sys.exit(f"run_curriculum_bench: solver_learner exited with {learner.returncode} in {run_dir}")
+
+    ckpts = sorted(glob.glob(os.path.join(run_dir, "checkpoints", "solver", "ckpt-*.ssc")))
+    ev = subprocess.run([os.path.join(args.bin, "solver_eval"), "--config", args.config, "--episodes",
+                         str(args.episodes)] + flat + ["--set", "actor.num_envs=100"] + ckpts,
+                        check=True, capture_output=True, text=True)
+    curve = sorted((json.loads(l) for l in ev.stdout.splitlines() if l.startswith("{")), key=lambda r: r["frames"])
+    first = lambda thr: next((r["frames"] for r in curve if r["success"] >= thr), None)
+    out = {"seed": seed, "train_s": round(train_s, 1),
+           "curve": [[r["frames"], round(r["success"], 4)] for r in curve],
+           "frames_to_0.95": first(0.95)}
+    reached = out["frames_to_0.95"]
+    out["min_success_after_0.95"] = (min(r["success"] for r in curve if r["frames"] >= reached)
+                                     if reached is not None else None)
+    learner_recs = [r for r in records(os.path.join(run_dir, "solver_learner.metrics.jsonl")) if "frames" in r]
+    if cond.startswith("setter"):
+        dens = os.path.join(run_dir, "setter_density.jsonl")
+        st = subprocess.run([os.path.join(args.bin, "plot_curriculum"), "--config", args.config] + flat +
+                            [dens, "--stats", "--out", os.path.join(run_dir, "curriculum.png")],
+                            check=True, capture_output=True, text=True)
+        snaps = [json.loads(l) for l in st.stdout.splitlines() if l.startswith("{")]
+        setter_recs = records(os.path.join(run_dir, "setter_learner.metrics.jsonl"))
+        out["room"] = [{"frames": frames_at(s["t"], learner_recs) if "t" in s else None, "step": s["step"],
+                        "valid_fraction": {k: round(v, 4) for k, v in s["valid_fraction"].items()},
+                        "covered_cells": s["covered_cells"], "room_cells": s["valid_cells"]}
+                       for s in (dict(x, t=y.get("t")) for x, y in zip(snaps, records(dens)))]
+        # Calibration after calib_after env steps: episodes and successes summed per f bucket.
+        sums = {}
+        for r in setter_recs:
+            if "calibration" not in r or frames_at(r["t"], learner_recs) < args.calib_after:
+                continue
+            for b, v in r["calibration"].items():
+                if v["episodes"] and v["success"] is not None:
+                    e, s = sums.get(b, (0, 0.0))
+                    sums[b] = (e + v["episodes"], s + v["success"] * v["episodes"])
+        out["calibration"] = {b: {"episodes": e, "success": round(s / e, 4)} for b, (e, s) in sorted(sums.items())}
+        out["heat_map"] = os.path.join(run_dir, "curriculum.png")
+    return out
+
+
+result = {"bench": "curriculum", "env": "location2d", "config": args.config, "frames_budget": args.frames,
+          "eval_episodes": args.episodes, "actors": args.actors, "remedy": args.remedy.split(","),
+          "conditions": {}}
+t_start = time.time()
+domain = 80
+for cond in args.conditions.split(","):
+    if cond not in CONDITIONS:
+        sys.exit(f"run_curriculum_bench: unknown condition '{cond}' (known: {', '.join(CONDITIONS)})")
+    result["conditions"][cond] = []
+    for seed in [int(s) for s in args.seeds.split(",")]:
+        domain += 1
+        result["conditions"][cond].append(run(cond, seed, domain))
+        print(f"run_curriculum_bench: {cond} seed {seed} done ({time.time() - t_start:.0f} s)", file=sys.stderr)
+
+C = result["conditions"]
+
+
+def reach(cond):
+    return [s["frames_to_0.95"] for s in C.get(cond, [])]
+
+
+targets = {}
+if "oracle" in C:
+    for cond in ("setter_paper", "setter_remedy"):
+        if cond in C:
+            targets[f"{cond}_reaches_0.95_no_later_than_oracle"] = all(
+                s is not None and o is not None and s <= o for s, o in zip(reach(cond), reach("oracle")))
+if "setter_remedy" in C:
+    rem = C["setter_remedy"]
+    targets["remedy_stays_0.95_to_end"] = all(s["min_success_after_0.95"] is not None and
+                                              s["min_success_after_0.95"] >= 0.95 for s in rem)
+    targets["remedy_covers_0.9_of_room_at_f>=0.5"] = all(
+        all(r["covered_cells"][f] >= 0.9 * r["room_cells"] for r in s["room"] if r["frames"] and
+            r["frames"] >= args.calib_after for f in ("f050", "f075"))
+        for s in rem)
+    for s in rem:
+        cal = s["calibration"]
+        keys = sorted(cal)
+        rates = [cal[k]["success"] for k in keys]
+        centres = [0.125 + 0.25 * i for i in range(len(keys))]
+        s["calibration_ordered"] = all(a < b for a, b in zip(rates, rates[1:]))
+        s["calibration_within_0.15"] = all(abs(r - c) <= 0.15 for r, c in zip(rates, centres))
+result["targets"] = targets
+result["wall_s"] = round(time.time() - t_start, 1)
+print(json.dumps(result))
