@@ -24,7 +24,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CycloneDDS REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# nlohmann-json3-dev (/usr/share/cmake/nlohmann_json): JSON lines written and read.
+find_package(nlohmann_json 3.10 REQUIRED)
+# libcli11-dev (/usr/share/cmake/CLI11): command-line flags of every process.
+find_package(CLI11 2.1 REQUIRED)
+# libgif-dev (CMake's FindGIF module): the env viewer's animated GIFs.
+find_package(GIF 5 REQUIRED)
 
 # Warnings are PRIVATE to each target: ssc_warnings(target).
 add_library(ssc_warnings INTERFACE)

@@ -9,20 +9,21 @@ packages=(
   build-essential          # g++ and make
   cmake                    # >= 3.25, the build
   ninja-build              # the presets' generator
-  pkg-config               # locating system libraries
   libeigen3-dev            # tensors and GEMM for common/nn
   cyclonedds-dev           # DDS transport (C API, idlc)
   cyclonedds-tools         # ddsperf: the transport benchmark's baseline
+  libopencv-dev            # image resize, PNG output and drawing of plots (core, imgproc, imgcodecs)
+  libgtest-dev             # unit and integration tests
+  libyaml-cpp-dev          # experiment configs are YAML (common/base/config.cc)
+  libfmt-dev               # log formatting (std::format is not in g++ 12)
+  nlohmann-json3-dev       # JSON: metrics lines, counters, benchmark output, the plot tool's reader
+  libcli11-dev             # command-line flags of every process (common/base/flags.cc)
+  libgif-dev               # animated GIFs of the env viewer (env/tools/gif_writer.cc)
+  python3                  # plotting/bench helper scripts, the solver system test
+  # Planned, not built yet: the 3D room environment of the paper (physics and off-screen
+  # rendering). Installed now so a machine set up today can build it when it lands.
   libbullet-dev            # physics for the 3D room
   libosmesa6-dev           # off-screen rendering for the 3D room
-  libopencv-dev            # image resize, PNG/video output, plots
-  libgtest-dev             # unit and integration tests
-  libbenchmark-dev         # micro-benchmarks
-  libyaml-cpp-dev          # experiment configs are YAML
-  libfmt-dev               # log formatting (std::format is not in g++ 12)
-  python3                  # plotting/bench helper scripts
-  procps                   # pkill/pgrep used by launch scripts and tests
-  iproute2                 # `ip` for interface checks in transport configuration
 )
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(

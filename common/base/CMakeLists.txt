@@ -10,5 +10,5 @@ add_library(ssc_base
 add_library(ssc::base ALIAS ssc_base)
 target_include_directories(ssc_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_base
-  PUBLIC fmt::fmt Threads::Threads
-  PRIVATE yaml-cpp ssc_warnings)
+  PUBLIC fmt::fmt Threads::Threads nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp CLI11::CLI11 ssc_warnings)

@@ -42,8 +42,8 @@ void MetricsWriter::Write(const JsonObject& fields) {
   std::snprintf(stamp, sizeof stamp, "{\"t\":%.3f}", WallSeconds());  // millisecond resolution
   std::string s = stamp;
   if (!fields.empty()) {
-    s.pop_back();
-    s += "," + fields.Str().substr(1);
+    s.back() = ',';
+    s.append(fields.Str(), 1);
   }
   std::fputs(s.c_str(), file_.get());
   std::fputc('\n', file_.get());
