@@ -2,65 +2,119 @@
 
 #include <cstdio>
 
+#include <CLI/CLI.hpp>
+
 #include "common/base/check.h"
 
 namespace ssc {
+namespace {
 
-Flags::Flags(std::string program, std::string summary) : program_(std::move(program)), summary_(std::move(summary)) {
-  Value("config", "", "experiment config YAML (deploy/experiments/*.yaml)");
-  specs_["set"] = {false, "", "override a config key: --set key=value (repeatable)"};
-  Switch("help", "print this help");
+// "key: value" lines of Config::Dump() as a map.
+std::map<std::string, std::string> DumpLines(const std::string& dump) {
+  std::map<std::string, std::string> out;
+  size_t start = 0;
+  while (start < dump.size()) {
+    size_t end = dump.find('\n', start);
+    if (end == std::string::npos) end = dump.size();
+    const std::string line = dump.substr(start, end - start);
+    if (const size_t sep = line.find(": "); sep != std::string::npos) {
+      out.emplace(line.substr(0, sep), line.substr(sep + 2));
+    }
+    start = end + 1;
+  }
+  return out;
 }
 
+}  // namespace
+
+Flags::Flags(std::string program, std::string summary)
+    : program_(std::move(program)), app_(std::make_unique<CLI::App>(std::move(summary), program_)) {
+  // A value flag given twice keeps the last value; --set and --get collect every occurrence.
+  app_->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  // Unknown arguments are collected and reported by Parse() with their name.
+  app_->allow_extras(true);
+  app_->set_help_flag("--help", "print this help and exit");
+  Value("config", "", "experiment config YAML (deploy/experiments/*.yaml)");
+  app_->add_option("--set", overrides_, "override a config key: --set key=value (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
+  app_->add_flag("--print-config", print_config_,
+                 "print the effective config (after --config and --set), one 'key: value' per line, sorted, "
+                 "and exit");
+  app_->add_option("--get", get_keys_,
+                   "print the effective value of config key KEY and exit (repeatable: one line per key)")
+      ->type_name("KEY")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
+}
+
+Flags::~Flags() = default;
+
 Flags& Flags::Value(const std::string& name, std::string default_value, std::string help) {
-  specs_[name] = {false, default_value, std::move(help)};
-  values_[name] = std::move(default_value);
+  SSC_CHECK_MSG(!values_.count(name) && !switches_.count(name), "flag declared twice: --" + name);
+  std::string& slot = values_[name];
+  slot = default_value;
+  if (!default_value.empty()) help += " (default: " + default_value + ")";
+  app_->add_option("--" + name, slot, std::move(help))->type_name("VALUE");
   return *this;
 }
 
 Flags& Flags::Switch(const std::string& name, std::string help) {
-  specs_[name] = {true, "", std::move(help)};
+  SSC_CHECK_MSG(!values_.count(name) && !switches_.count(name), "flag declared twice: --" + name);
+  bool& slot = switches_[name];
+  slot = false;
+  app_->add_flag("--" + name, slot, std::move(help));
+  return *this;
+}
+
+Flags& Flags::AllowPositional() {
+  if (!allow_positional_) {
+    allow_positional_ = true;
+    app_->add_option("args", positional_, "arguments")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  }
   return *this;
 }
 
 Status Flags::Parse(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0) {
-      if (!allow_positional_) return InvalidArgument("unexpected argument '" + arg + "' (see --help)");
-      positional_.push_back(arg);
-      continue;
-    }
-    std::string name = arg.substr(2);
-    std::string value;
-    bool has_value = false;
-    if (auto eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      has_value = true;
-    }
-    auto it = specs_.find(name);
-    if (it == specs_.end()) return InvalidArgument("unknown flag '--" + name + "' (see --help)");
-    if (it->second.is_switch) {
-      if (has_value) return InvalidArgument("flag '--" + name + "' takes no value");
-      values_[name] = "1";
-      continue;
-    }
-    if (!has_value) {
-      if (i + 1 >= argc) return InvalidArgument("flag '--" + name + "' needs a value");
-      value = argv[++i];
-    }
-    if (name == "set") {
-      overrides_.push_back(value);
-    } else {
-      values_[name] = value;
-    }
-  }
-  if (Has("help")) {
+  try {
+    app_->parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
     std::fputs(Usage().c_str(), stdout);
     return Cancelled("help printed");
+  } catch (const CLI::ParseError& e) {
+    return InvalidArgument(std::string(e.what()) + " (see --help)");
+  }
+  for (const std::string& extra : app_->remaining()) {
+    if (!extra.empty() && extra[0] == '-') {
+      return InvalidArgument("unknown flag '" + extra.substr(0, extra.find('=')) + "' (see --help)");
+    }
+  }
+  if (!app_->remaining().empty()) {
+    return InvalidArgument("unexpected argument '" + app_->remaining().front() + "' (see --help)");
+  }
+  if (print_config_ && !get_keys_.empty()) return InvalidArgument("give --print-config or --get, not both");
+  if (print_config_ || !get_keys_.empty()) {
+    SSC_ASSIGN_OR_RETURN(const std::string text, ConfigQuery());
+    std::fputs(text.c_str(), stdout);
+    std::fflush(stdout);
+    return Cancelled("config printed");
   }
   return Status::Ok();
+}
+
+Result<std::string> Flags::ConfigQuery() const {
+  SSC_ASSIGN_OR_RETURN(const Config cfg, LoadConfig());
+  const std::string dump = cfg.Dump();
+  if (print_config_) return dump;
+  const std::map<std::string, std::string> lines = DumpLines(dump);
+  std::string out;
+  for (const std::string& key : get_keys_) {
+    auto it = lines.find(key);
+    if (it == lines.end()) return InvalidArgument("--get: '" + key + "' is not a config key (see --print-config)");
+    out += it->second + "\n";
+  }
+  return out;
 }
 
 const std::string& Flags::Get(const std::string& name) const {
@@ -69,18 +123,13 @@ const std::string& Flags::Get(const std::string& name) const {
   return it->second;
 }
 
-bool Flags::Has(const std::string& name) const { return values_.count(name) && specs_.at(name).is_switch; }
-
-std::string Flags::Usage() const {
-  std::string out = "usage: " + program_ + " [flags]\n" + summary_ + "\n\nflags:\n";
-  for (const auto& [name, spec] : specs_) {
-    out += "  --" + name + (spec.is_switch ? "" : " VALUE");
-    out += "\n      " + spec.help;
-    if (!spec.default_value.empty()) out += " (default: " + spec.default_value + ")";
-    out += "\n";
-  }
-  return out;
+bool Flags::Has(const std::string& name) const {
+  auto it = switches_.find(name);
+  SSC_CHECK_MSG(it != switches_.end(), "flag not declared or not a switch: " + name);
+  return it->second;
 }
+
+std::string Flags::Usage() const { return app_->help(); }
 
 Result<Config> Flags::LoadConfig() const {
   const std::string& path = Get("config");

@@ -1,24 +1,39 @@
-// Command-line flags shared by every process: --config FILE, --set key=value (repeatable),
-// plus flags a process declares. An unknown flag is an error naming it.
+// Command-line flags shared by every process, over CLI11: --config FILE, --set key=value
+// (repeatable), --help, --print-config and --get KEY (print the effective config, or one value
+// of it, and exit 0: scripts ask a process instead of parsing YAML), plus flags a process
+// declares. An unknown flag is an error naming it.
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "common/base/config.h"
 #include "common/base/status.h"
 
+namespace CLI {
+class App;
+}  // namespace CLI
+
 namespace ssc {
 
 class Flags {
  public:
   explicit Flags(std::string program, std::string summary);
-  // A flag with a value (--name VALUE or --name=VALUE).
+  ~Flags();
+  Flags(const Flags&) = delete;
+  Flags& operator=(const Flags&) = delete;
+
+  // A flag with a value (--name VALUE or --name=VALUE); given twice, the last one wins.
   Flags& Value(const std::string& name, std::string default_value, std::string help);
   // A boolean switch (--name).
   Flags& Switch(const std::string& name, std::string help);
-  // Parses argv. Returns Cancelled after printing usage for --help.
+  // Arguments that are not flags are collected in positional() instead of being an error.
+  Flags& AllowPositional();
+  // Parses argv. Returns Cancelled after printing to stdout for --help (the usage),
+  // --print-config (Config::Dump() of the effective config) and --get KEY (that key's value,
+  // one line per --get); a config that fails to load is returned as its error.
   Status Parse(int argc, char** argv);
 
   const std::string& Get(const std::string& name) const;
@@ -31,19 +46,23 @@ class Flags {
   Result<Config> LoadConfig() const;
 
  private:
-  struct Spec { bool is_switch; std::string default_value; std::string help; };
-  std::string program_, summary_;
-  std::map<std::string, Spec> specs_;
+  // --print-config / --get: the text to print, or the config's error.
+  Result<std::string> ConfigQuery() const;
+
+  std::string program_;
+  std::unique_ptr<CLI::App> app_;
+  // CLI11 writes parsed values through references into these (std::map nodes do not move).
   std::map<std::string, std::string> values_;
+  std::map<std::string, bool> switches_;
   std::vector<std::string> positional_;
   std::vector<std::string> overrides_;
+  std::vector<std::string> get_keys_;
+  bool print_config_ = false;
   bool allow_positional_ = false;
-
- public:
-  Flags& AllowPositional() { allow_positional_ = true; return *this; }
 };
 
-// main() helper: prints "<program>: error: <message>" and returns the exit code for a status.
+// main() helper: prints "<program>: error: <message>" and returns the exit code for a status
+// (0 for ok and Cancelled, 2 otherwise).
 int ExitWithError(const std::string& program, const Status& status);
 
 }  // namespace ssc
