@@ -1,117 +1,62 @@
 #include "deploy/plot/metrics_file.h"
 
-#include <cctype>
-#include <charconv>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
 
 namespace ssc::plot {
 namespace {
 
-class Parser {
- public:
-  explicit Parser(std::string_view s) : s_(s) {}
+using Json = nlohmann::json;
 
-  Status ParseTop(Record* out) {
-    SkipSpace();
-    SSC_RETURN_IF_ERROR(Object("", out));
-    SkipSpace();
-    if (pos_ != s_.size()) return Error("trailing characters");
-    return Status::Ok();
+// Numbers and booleans (1/0) under their dotted key; objects recurse; strings, arrays and
+// null carry no curve point and are skipped.
+void Flatten(const Json& j, const std::string& key, Record* out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) Flatten(v, key.empty() ? k : key + "." + k, out);
+  } else if (j.is_boolean()) {
+    (*out)[key] = j.get<bool>() ? 1.0 : 0.0;
+  } else if (j.is_number()) {
+    (*out)[key] = j.get<double>();
   }
+}
 
- private:
-  Status Error(const std::string& what) const {
-    return InvalidArgument(what + " at column " + std::to_string(pos_ + 1));
+// nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 7: ..." as
+// "parse error at column 7: ..." (the caller adds file and line).
+std::string ParseErrorText(std::string what) {
+  if (what.rfind("[json.exception.", 0) == 0) {
+    if (const size_t close = what.find("] "); close != std::string::npos) what.erase(0, close + 2);
   }
-  void SkipSpace() {
-    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-  }
-  bool Consume(char c) {
-    SkipSpace();
-    if (pos_ < s_.size() && s_[pos_] == c) {
-      ++pos_;
-      return true;
-    }
-    return false;
-  }
-  Status String(std::string* out) {
-    if (!Consume('"')) return Error("expected '\"'");
-    out->clear();
-    while (pos_ < s_.size() && s_[pos_] != '"') {
-      if (s_[pos_] == '\\') {
-        ++pos_;
-        if (pos_ >= s_.size()) break;
-        if (s_[pos_] == 'u') pos_ += 4;  // keys and labels are ASCII; skip escaped code points
-        else out->push_back(s_[pos_]);
-        ++pos_;
-      } else {
-        out->push_back(s_[pos_++]);
-      }
-    }
-    if (pos_ >= s_.size()) return Error("unterminated string");
-    ++pos_;
-    return Status::Ok();
-  }
-  Status Value(const std::string& key, Record* out) {
-    SkipSpace();
-    if (pos_ >= s_.size()) return Error("expected a value");
-    const char c = s_[pos_];
-    if (c == '{') return Object(key, out);
-    if (c == '[') return Array();
-    if (c == '"') {
-      std::string ignored;
-      return String(&ignored);
-    }
-    for (std::string_view word : {"true", "false", "null"}) {
-      if (s_.substr(pos_, word.size()) == word) {
-        pos_ += word.size();
-        if (word == "true") (*out)[key] = 1.0;
-        if (word == "false") (*out)[key] = 0.0;
-        return Status::Ok();
-      }
-    }
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(s_.data() + pos_, s_.data() + s_.size(), v);
-    if (ec != std::errc()) return Error("expected a number");
-    pos_ = static_cast<size_t>(end - s_.data());
-    (*out)[key] = v;
-    return Status::Ok();
-  }
-  Status Array() {
-    Consume('[');
-    if (Consume(']')) return Status::Ok();
-    Record ignored;
-    do {
-      SSC_RETURN_IF_ERROR(Value("", &ignored));
-    } while (Consume(','));
-    if (!Consume(']')) return Error("expected ']'");
-    return Status::Ok();
-  }
-  Status Object(const std::string& prefix, Record* out) {
-    if (!Consume('{')) return Error("expected '{'");
-    if (Consume('}')) return Status::Ok();
-    do {
-      std::string key;
-      SkipSpace();
-      SSC_RETURN_IF_ERROR(String(&key));
-      if (!Consume(':')) return Error("expected ':'");
-      SSC_RETURN_IF_ERROR(Value(prefix.empty() ? key : prefix + "." + key, out));
-    } while (Consume(','));
-    if (!Consume('}')) return Error("expected '}'");
-    return Status::Ok();
-  }
+  if (const size_t at = what.find(" at line 1, column "); at != std::string::npos) what.replace(at, 19, " at column ");
+  return what;
+}
 
-  std::string_view s_;
-  size_t pos_ = 0;
+// The parse, and whether a failure ran into the end of the line (the line was cut short).
+struct Parsed {
+  Result<Record> record;
+  bool truncated = false;
 };
+
+Parsed Parse(std::string_view line) {
+  Json j;
+  try {
+    j = Json::parse(line);
+  } catch (const Json::parse_error& e) {
+    // e.byte is 1-based; the end of input reads as the character after the last one.
+    return {InvalidArgument(ParseErrorText(e.what())), e.byte > line.size()};
+  }
+  if (!j.is_object()) {
+    return {InvalidArgument("not a JSON object: '" + std::string(line.substr(0, 40)) + (line.size() > 40 ? "...'" : "'")),
+            false};
+  }
+  Record r;
+  Flatten(j, "", &r);
+  return {std::move(r), false};
+}
 
 }  // namespace
 
-Result<Record> ParseMetricsLine(std::string_view line) {
-  Record r;
-  SSC_RETURN_IF_ERROR(Parser(line).ParseTop(&r));
-  return r;
-}
+Result<Record> ParseMetricsLine(std::string_view line) { return Parse(line).record; }
 
 Result<std::vector<Record>> ReadMetricsFile(const std::string& path) {
   std::ifstream in(path);
@@ -121,12 +66,12 @@ Result<std::vector<Record>> ReadMetricsFile(const std::string& path) {
   std::vector<Record> records;
   for (size_t i = 0; i < lines.size(); ++i) {
     if (lines[i].find_first_not_of(" \t\r") == std::string::npos) continue;
-    Result<Record> r = ParseMetricsLine(lines[i]);
-    if (!r.ok()) {
-      if (i + 1 == lines.size()) break;  // truncated by a kill mid-write
-      return r.status().WithContext(path + ":" + std::to_string(i + 1));
+    Parsed p = Parse(lines[i]);
+    if (!p.record.ok()) {
+      if (p.truncated && i + 1 == lines.size()) break;  // the writer was killed mid-line
+      return p.record.status().WithContext(path + ":" + std::to_string(i + 1));
     }
-    records.push_back(std::move(r).value());
+    records.push_back(std::move(p.record).value());
   }
   return records;
 }

@@ -13,11 +13,12 @@ namespace ssc::plot {
 
 using Record = std::map<std::string, double>;
 
-// Parses one JSON object line. A malformed line is an error naming the column.
+// Parses one JSON object line (nlohmann::json). A malformed line is an error naming the column.
 Result<Record> ParseMetricsLine(std::string_view line);
 
 // Every line of a file; a malformed line is an error naming file and line number, except a
-// truncated last line (a process killed mid-write), which is skipped.
+// truncated last line (a process killed mid-write: the parse ran into the end of the line),
+// which is skipped. A complete but malformed last line is an error too.
 Result<std::vector<Record>> ReadMetricsFile(const std::string& path);
 
 // A metrics file gathers every start of a process (a fresh run restarts its counters; a
