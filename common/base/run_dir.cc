@@ -42,7 +42,7 @@ void MetricsWriter::Write(const JsonObject& fields) {
   std::snprintf(stamp, sizeof stamp, "{\"t\":%.3f}", WallSeconds());  // millisecond resolution
   std::string s = stamp;
   if (!fields.empty()) {
-    s.back() = ',';
+    s.back() = ',';  // appended, not "," + ...: operator+ trips a GCC 12 -Wrestrict false positive
     s.append(fields.Str(), 1);
   }
   std::fputs(s.c_str(), file_.get());

@@ -7,7 +7,7 @@
 // (Tensor::Matrix()); this is the view the ops broadcast over.
 #pragma once
 
-#include <Eigen/Core>
+#include "common/nn/eigen.h"
 
 #include <array>
 #include <cstdint>

@@ -8,7 +8,7 @@
 // here. Prints one JSON line. Shapes must match torch_solver.py's SHAPES.
 //
 //   bench_nn [--threads 1,2] [--shapes 72x96,22x22] [--min_seconds 2] [--unroll 20] [--batch 16]
-#include <Eigen/Core>
+#include "common/nn/eigen.h"  // first: Eigen with GCC 12's AVX-512 false positive silenced
 
 #include <algorithm>
 #include <chrono>

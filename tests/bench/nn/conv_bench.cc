@@ -53,7 +53,8 @@ struct Torso {
     int64_t cin = in_channels;
     for (int i = 0; i < 3; ++i) {
       Section sec{};
-      const std::string p = "s" + std::to_string(i);
+      std::string p = "s";
+      p += std::to_string(i);  // not "s" + to_string(i): a GCC 12 -Wrestrict false positive
       sec.conv_w = s.Add(p + "/conv/w", {9 * cin, channels[i]});
       sec.conv_b = s.Add(p + "/conv/b", {channels[i]}, Init::Zeros());
       for (int j = 0; j < 4; ++j) {
