@@ -6,8 +6,9 @@
 #
 #   deploy/run_local.sh CONFIG [--actors N] [--resume] [--set key=value ...]
 #
-# Binaries: $SSC_BIN (default: build/release/bin, else build/ci/bin; with neither, it builds
-# the release preset first).
+# Binaries: $SSC_BIN (default: build/release/bin, else build/ci/bin; with neither, it installs
+# the dependencies and builds the release preset first, one status line each, their full
+# output in build/setup.log).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -35,32 +36,39 @@ if [[ -z "$bin" ]]; then
   for d in build/release/bin build/ci/bin; do [[ -x "$d/solver_learner" ]] && { bin=$d; break; }; done
 fi
 if [[ -z "$bin" ]]; then
-  # A fresh clone: install what is missing and build the release preset once.
-  echo "run_local: no build found, installing dependencies and building the release preset"
-  deploy/install_deps.sh
-  cmake --preset release >/dev/null
-  cmake --build --preset release --target solver_learner actor plot_metrics
+  # A fresh clone: install what is missing and build the release preset once, quietly.
+  mkdir -p build
+  setup_log=$PWD/build/setup.log
+  : >"$setup_log"
+  step() {  # step MESSAGE COMMAND...: one status line; the command's output goes to $setup_log
+    local message=$1 t0=$SECONDS
+    shift
+    printf 'run_local: %s... ' "$message"
+    echo "=== $message: $*" >>"$setup_log"
+    if "$@" >>"$setup_log" 2>&1; then
+      echo "done ($((SECONDS - t0)) s)"
+    else
+      echo "failed"
+      echo "run_local: the last lines of $setup_log:" >&2
+      tail -n 25 "$setup_log" >&2
+      echo "run_local: '$message' failed; the full output is in $setup_log" >&2
+      exit 1
+    fi
+  }
+  echo "run_local: no build found, setting up (output in $setup_log)"
+  step "installing dependencies" deploy/install_deps.sh
+  step "configuring release" cmake --preset release
+  step "building release" cmake --build --preset release --target solver_learner actor plot_metrics
   bin=build/release/bin
 fi
 for exe in solver_learner actor plot_metrics; do
   [[ -x "$bin/$exe" ]] || { echo "run_local: '$bin/$exe' missing: build first (cmake --preset release && cmake --build --preset release) or set SSC_BIN" >&2; exit 2; }
 done
 
-# experiment.name / experiment.run_root: the last --set wins, else the YAML's experiment block.
-yaml_key() {  # yaml_key SECTION KEY: value of "KEY:" inside the top-level "SECTION:" block
-  awk -v sec="$1" -v key="$2" '
-    /^[^ #][^:]*:/ { insec = ($0 ~ "^" sec ":") }
-    insec && $0 ~ "^[ ]+" key ":" { sub("^[ ]+" key ":[ ]*", ""); sub("[ ]*#.*$", ""); gsub("\"", ""); print; exit }
-  ' "$config"
-}
-name=$(yaml_key experiment name); root=$(yaml_key experiment run_root)
-for ((i = 1; i < ${#sets[@]}; i += 2)); do
-  case "${sets[i]}" in
-    experiment.name=*) name=${sets[i]#experiment.name=} ;;
-    experiment.run_root=*) root=${sets[i]#experiment.run_root=} ;;
-  esac
-done
-name=${name:-default}; root=${root:-runs}
+# experiment.name / experiment.run_root of the effective config (YAML, --set, schema defaults),
+# asked of a process: every process reads the same schema. A bad config fails here, naming it.
+exp=$("$bin/solver_learner" --config "$config" "${sets[@]}" --get experiment.name --get experiment.run_root) || exit 2
+{ read -r name; read -r root; } <<<"$exp"
 run_dir="$root/$name"
 mkdir -p "$run_dir"
 echo "run_local: experiment '$name' -> $run_dir, 1 solver_learner + $actors actors"

@@ -34,22 +34,22 @@ if args.episodes < 500:
     sys.exit("run_learning_bench: --episodes must be >= 500 (the benchmark's eval size)")
 
 
-def config_int(key):
-    """Reads actor.unroll_length / learner.batch_size from the YAML or the overrides."""
+def config_ints(*keys):
+    """Effective integer values of config keys (the YAML, the --set overrides, the schema's
+    defaults), asked of a process (--get): scripts do not parse YAML themselves."""
+    cmd = [os.path.join(args.bin, "solver_learner"), "--config", args.config]
     for kv in args.set:
-        if kv.startswith(key + "="):
-            return int(kv.split("=", 1)[1])
-    section, name = key.split(".")
-    insec = False
-    for line in open(args.config):
-        if line and not line[0].isspace() and ":" in line:
-            insec = line.startswith(section + ":")
-        elif insec and line.strip().startswith(name + ":"):
-            return int(line.split(":", 1)[1].split("#")[0])
-    sys.exit(f"run_learning_bench: {key} not in {args.config}")
+        cmd += ["--set", kv]
+    for key in keys:
+        cmd += ["--get", key]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"run_learning_bench: reading {', '.join(keys)} of {args.config}: {r.stderr.strip()}")
+    return [int(v) for v in r.stdout.splitlines()]
 
 
-frames_per_update = config_int("actor.unroll_length") * config_int("learner.batch_size")
+unroll_length, batch_size = config_ints("actor.unroll_length", "learner.batch_size")
+frames_per_update = unroll_length * batch_size
 updates = -(-args.frames // frames_per_update)
 root = tempfile.mkdtemp(prefix="ssc_learning_bench_")
 result = {"bench": "learning", "env": "location2d", "goal_source": "oracle", "config": args.config,

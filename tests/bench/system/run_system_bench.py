@@ -103,19 +103,17 @@ def learner_figures(name):
 
 
 # --- 1. learner alone on synthetic trajectories ------------------------------------------------
-def cfg_value(key, default=None):
-    section, k = key.split(".")
-    insec = False
-    for line in open(args.config):
-        if line and not line[0].isspace() and ":" in line:
-            insec = line.startswith(section + ":")
-        elif insec and line.strip().startswith(k + ":"):
-            return line.split(":", 1)[1].split("#")[0].strip()
-    return default
+def config_ints(*keys):
+    """Effective integer values of config keys (the YAML, then the schema's defaults), asked of
+    a process (--get): scripts do not parse YAML themselves."""
+    cmd = [os.path.join(args.bin, "solver_learner"), "--config", args.config] + sum([["--get", k] for k in keys], [])
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"run_system_bench: reading {', '.join(keys)} of {args.config}: {r.stderr.strip()}")
+    return [int(v) for v in r.stdout.splitlines()]
 
 
-T = int(cfg_value("actor.unroll_length", 20))
-B = int(cfg_value("learner.batch_size", 16))
+T, B = config_ints("actor.unroll_length", "learner.batch_size")
 results = {"bench": "system", "config": args.config, "unroll_length": T, "batch_size": B, "threads_per_process": 1}
 
 # In-process (bench_learner_alone): SolverTrainer updates on batches of the config's shape made
