@@ -42,6 +42,8 @@ def config_ints(*keys):
         cmd += ["--set", kv]
     for key in keys:
         cmd += ["--get", key]
+    if not os.access(cmd[0], os.X_OK):
+        sys.exit(f"run_learning_bench: {cmd[0]} not found (build the release preset or pass --bin)")
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"run_learning_bench: reading {', '.join(keys)} of {args.config}: {r.stderr.strip()}")

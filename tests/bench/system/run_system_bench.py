@@ -107,6 +107,8 @@ def config_ints(*keys):
     """Effective integer values of config keys (the YAML, then the schema's defaults), asked of
     a process (--get): scripts do not parse YAML themselves."""
     cmd = [os.path.join(args.bin, "solver_learner"), "--config", args.config] + sum([["--get", k] for k in keys], [])
+    if not os.access(cmd[0], os.X_OK):
+        sys.exit(f"run_system_bench: {cmd[0]} not found (build the release preset or pass --bin)")
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"run_system_bench: reading {', '.join(keys)} of {args.config}: {r.stderr.strip()}")
