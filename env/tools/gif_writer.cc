@@ -1,7 +1,11 @@
 #include "env/tools/gif_writer.h"
 
+#include <fcntl.h>
 #include <gif_lib.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <unordered_map>
 #include <vector>
 
@@ -37,9 +41,16 @@ Status GifWriter::Open(const std::string& path, int width, int height, int delay
     return InvalidArgument("gif '" + path + "': frame delay must be in [0, 65535] centiseconds, got " +
                            std::to_string(delay_centiseconds));
   }
+  // Opened here, not by EGifOpenFileName, which creates files with mode 0600: the GIF gets the
+  // permissions of any other file the process writes (0666 less the umask).
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) return NotFound("cannot open '" + path + "' for writing: " + std::strerror(errno));
   int err = 0;
-  gif_ = EGifOpenFileName(path.c_str(), /*TestExistence=*/false, &err);
-  if (gif_ == nullptr) return NotFound("cannot open '" + path + "' for writing: " + ErrorText(err));
+  gif_ = EGifOpenFileHandle(fd, &err);  // owns fd once it succeeds (EGifCloseFile closes it)
+  if (gif_ == nullptr) {
+    ::close(fd);
+    return Unavailable("gif '" + path + "': " + ErrorText(err));
+  }
   path_ = path;
   width_ = width;
   height_ = height;

@@ -1,11 +1,13 @@
 #include "env/tools/gif_writer.h"
 
 #include <gif_lib.h>
+#include <sys/stat.h>
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <vector>
 
 namespace ssc::env {
@@ -107,6 +109,24 @@ TEST(GifWriterTest, FrameWithMoreThan256ColoursIsQuantised) {
   EXPECT_EQ(d.Rgb(0, 0, 0)[0], 0);
   EXPECT_EQ(d.Rgb(0, 0, 0)[2], 255);
   std::remove(path.c_str());
+}
+
+TEST(GifWriterTest, FileGetsTheModeOfAnyOtherFileWritten) {
+  // giflib's EGifOpenFileName would create it 0600.
+  const std::string gif = ::testing::TempDir() + "/gif_writer_mode.gif";
+  const std::string other = ::testing::TempDir() + "/gif_writer_mode.txt";
+  std::remove(gif.c_str());
+  std::remove(other.c_str());
+  GifWriter w;
+  ASSERT_TRUE(w.Open(gif, 2, 2, 10).ok());
+  ASSERT_TRUE(w.Close().ok());
+  std::ofstream(other) << "x";
+  struct stat gs{}, os{};
+  ASSERT_EQ(::stat(gif.c_str(), &gs), 0);
+  ASSERT_EQ(::stat(other.c_str(), &os), 0);
+  EXPECT_EQ(gs.st_mode & 0777, os.st_mode & 0777);
+  std::remove(gif.c_str());
+  std::remove(other.c_str());
 }
 
 TEST(GifWriterTest, BadPathAndSizeAreErrors) {
