@@ -52,7 +52,7 @@ Flags::Flags(std::string program, std::string summary)
 Flags::~Flags() = default;
 
 Flags& Flags::Value(const std::string& name, std::string default_value, std::string help) {
-  SSC_CHECK_MSG(!values_.count(name) && !switches_.count(name), "flag declared twice: --" + name);
+  SSC_CHECK_MSG(app_->get_option_no_throw("--" + name) == nullptr, "flag declared twice (or reserved): --" + name);
   std::string& slot = values_[name];
   slot = default_value;
   if (!default_value.empty()) help += " (default: " + default_value + ")";
@@ -61,7 +61,7 @@ Flags& Flags::Value(const std::string& name, std::string default_value, std::str
 }
 
 Flags& Flags::Switch(const std::string& name, std::string help) {
-  SSC_CHECK_MSG(!values_.count(name) && !switches_.count(name), "flag declared twice: --" + name);
+  SSC_CHECK_MSG(app_->get_option_no_throw("--" + name) == nullptr, "flag declared twice (or reserved): --" + name);
   bool& slot = switches_[name];
   slot = false;
   app_->add_flag("--" + name, slot, std::move(help));

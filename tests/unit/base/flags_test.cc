@@ -142,6 +142,14 @@ TEST(Flags, PrintConfigAndGetTogetherAreAnError) {
   EXPECT_EQ(out, "");
 }
 
+TEST(FlagsDeathTest, RedeclaringAFlagOrAReservedOneIsAProgrammerError) {
+  Flags f("prog", "test");
+  f.Value("id", "0", "id");
+  EXPECT_DEATH(f.Value("id", "1", "again"), "--id");
+  EXPECT_DEATH(f.Switch("set", "mine"), "--set");
+  EXPECT_DEATH(f.Switch("help", "mine"), "--help");
+}
+
 TEST(Flags, UnknownConfigKeyViaSetFailsOnLoad) {
   Flags f("prog", "test");
   ASSERT_TRUE(ParseArgs(f, {"--set", "learner.nope=1"}).ok());
