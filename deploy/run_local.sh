@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# The main job on one machine: 1 solver_learner + N actors on localhost, in the DDS partition
-# of experiment.name. Shows the learner's progress, stops everything at the end (the learner
-# reaching learner.max_updates, or every actor reaching actor.max_frames) or on Ctrl-C, and
-# leaves metrics, logs and runs/<name>/learning_curve.png.
+# The main job on one machine: 1 solver_learner + N actors on localhost (+ 1 setter_learner
+# when actor.goal_source is setter), in the DDS partition of experiment.name. Shows the
+# learners' progress, stops everything at the end (the solver learner reaching
+# learner.max_updates, or every actor reaching actor.max_frames) or on Ctrl-C, and leaves
+# metrics, logs and, in runs/<name>/, learning_curve.png (+ curriculum.png, the setter's density
+# over training with the room outlined, and calibration.png, solver success per desired
+# feasibility, for the setter).
 #
 #   deploy/run_local.sh CONFIG [--actors N] [--resume] [--set key=value ...]
 #
@@ -58,20 +61,23 @@ if [[ -z "$bin" ]]; then
   echo "run_local: no build found, setting up (output in $setup_log)"
   step "installing dependencies" deploy/install_deps.sh
   step "configuring release" cmake --preset release
-  step "building release" cmake --build --preset release --target solver_learner actor plot_metrics
+  step "building release" cmake --build --preset release --target solver_learner setter_learner actor plot_metrics plot_curriculum
   bin=build/release/bin
 fi
-for exe in solver_learner actor plot_metrics; do
+for exe in solver_learner setter_learner actor plot_metrics plot_curriculum; do
   [[ -x "$bin/$exe" ]] || { echo "run_local: '$bin/$exe' missing: build first (cmake --preset release && cmake --build --preset release) or set SSC_BIN" >&2; exit 2; }
 done
 
 # experiment.name / experiment.run_root of the effective config (YAML, --set, schema defaults),
 # asked of a process: every process reads the same schema. A bad config fails here, naming it.
-exp=$("$bin/solver_learner" --config "$config" "${sets[@]}" --get experiment.name --get experiment.run_root) || exit 2
-{ read -r name; read -r root; } <<<"$exp"
+exp=$("$bin/solver_learner" --config "$config" "${sets[@]}" --get experiment.name --get experiment.run_root \
+  --get actor.goal_source) || exit 2
+{ read -r name; read -r root; read -r goal_source; } <<<"$exp"
 run_dir="$root/$name"
 mkdir -p "$run_dir"
-echo "run_local: experiment '$name' -> $run_dir, 1 solver_learner + $actors actors"
+with_setter=0
+[[ "$goal_source" == setter ]] && with_setter=1
+echo "run_local: experiment '$name' -> $run_dir, 1 solver_learner$([[ $with_setter == 1 ]] && echo " + 1 setter_learner") + $actors actors (goals: $goal_source)"
 
 pids=()
 stop_all() {
@@ -95,6 +101,10 @@ trap 'echo "run_local: interrupted, stopping"; finish; exit 130' INT TERM
 "$bin/solver_learner" --config "$config" "${sets[@]}" "${resume[@]}" 2> >(tee -a "$run_dir/solver_learner.stderr" >&2) &
 learner=$!
 pids+=("$learner")
+if [[ $with_setter == 1 ]]; then
+  "$bin/setter_learner" --config "$config" "${sets[@]}" "${resume[@]}" 2> >(tee -a "$run_dir/setter_learner.stderr" >&2) &
+  pids+=($!)
+fi
 actor_pids=()
 for ((i = 0; i < actors; i++)); do
   "$bin/actor" --config "$config" "${sets[@]}" --id "$i" 2>>"$run_dir/actor_$i.stderr" &
@@ -107,7 +117,7 @@ status=0
 while true; do
   if ! kill -0 "$learner" 2>/dev/null; then
     wait "$learner" || status=$?
-    echo "run_local: solver_learner finished (exit $status), stopping actors"
+    echo "run_local: solver_learner finished (exit $status), stopping the others"
     break
   fi
   alive=0
@@ -121,7 +131,21 @@ done
 finish
 
 "$bin/plot_metrics" --out "$run_dir/learning_curve.png" --x frames --title "$name" \
-  --panel "success_oracle,success_random,success_setter,success_eval;loss.total,loss.policy,loss.baseline;entropy;policy_lag.mean,policy_lag.max" \
-  "$run_dir/solver_learner.metrics.jsonl" || echo "run_local: no learning curve (no learner metrics yet)"
+  --panel "success_eval,success_oracle,success_uniform,success_setter,success_desired;loss.total,loss.policy,loss.baseline;entropy;policy_lag.mean,policy_lag.max" \
+  "$run_dir/solver_learner.metrics.jsonl" && echo "run_local: learning curve: $run_dir/learning_curve.png" \
+  || echo "run_local: no learning curve (no learner metrics yet)"
+if [[ $with_setter == 1 ]]; then
+  if [[ -s "$run_dir/setter_density.jsonl" ]]; then
+    "$bin/plot_curriculum" --config "$config" "${sets[@]}" "$run_dir/setter_density.jsonl" --out "$run_dir/curriculum.png" \
+      2>/dev/null && echo "run_local: curriculum heat map: $run_dir/curriculum.png" \
+      || echo "run_local: no curriculum heat map (plot_curriculum failed)"
+  else
+    echo "run_local: no curriculum heat map (setter.density_every_updates is 0 or no snapshot yet)"
+  fi
+  "$bin/plot_metrics" --out "$run_dir/calibration.png" --x updates --title "$name: solver success by desired feasibility f" \
+    --panel "calibration.f000_025.success,calibration.f025_050.success,calibration.f050_075.success,calibration.f075_100.success;judge.loss;judge.auc;setter_entropy,uniform_entropy" \
+    "$run_dir/setter_learner.metrics.jsonl" && echo "run_local: calibration: $run_dir/calibration.png" \
+    || echo "run_local: no calibration plot (no setter metrics yet)"
+fi
 echo "run_local: metrics and logs in $run_dir/"
 exit "$status"
