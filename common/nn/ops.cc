@@ -1,5 +1,7 @@
 // Element-wise, broadcasting, shape, reduction, loss and recurrent ops. Every op is a
 // forward function and, right below or above it, its backward.
+#include "common/nn/eigen.h"  // first: see its comment
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -34,6 +36,20 @@ Tensor UnaryForward(Tensor x, BackwardFn bw, F f) {
   float* o = y.data();
   const int64_t n = x.size();
   for (int64_t i = 0; i < n; ++i) o[i] = f(a[i]);
+  return y;
+}
+
+// The same with f applied to the whole buffer as an Eigen array expression, for the
+// transcendental ops Eigen vectorizes (tanh, logistic): the scalar libm calls were 45% of a
+// setter step (perf, location_setter.yaml: expm1f inside tanhf 30%, expf inside the sigmoid 15%).
+template <typename F>
+Tensor UnaryForwardArray(Tensor x, BackwardFn bw, F f) {
+  Graph& g = G(x);
+  Tensor y = g.NewNode(x.shape(), {x}, bw);
+  g.node(y).assigns_grads = true;
+  const Eigen::Map<const Eigen::ArrayXf> a(x.data(), x.size());
+  Eigen::Map<Eigen::ArrayXf> o(y.data(), x.size());
+  o = f(a);
   return y;
 }
 
@@ -491,8 +507,12 @@ Tensor LeakyRelu(Tensor x, float slope) {
   y.graph()->node(y).fparam[0] = slope;
   return y;
 }
-Tensor Tanh(Tensor x) { return UnaryForward(x, &TanhBw, [](float v) { return std::tanh(v); }); }
-Tensor Sigmoid(Tensor x) { return UnaryForward(x, &SigmoidBw, [](float v) { return StableSigmoid(v); }); }
+Tensor Tanh(Tensor x) {
+  return UnaryForwardArray(x, &TanhBw, [](const auto& a) { return a.tanh(); });
+}
+Tensor Sigmoid(Tensor x) {
+  return UnaryForwardArray(x, &SigmoidBw, [](const auto& a) { return a.logistic(); });
+}
 Tensor Atan(Tensor x) { return UnaryForward(x, &AtanBw, [](float v) { return std::atan(v); }); }
 Tensor Softplus(Tensor x) { return UnaryForward(x, &SoftplusBw, [](float v) { return StableSoftplus(v); }); }
 Tensor LogSigmoid(Tensor x) {
