@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -135,53 +134,18 @@ void Env::SampleEvalGoal(Rng& rng, std::span<float> out) const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Registry: a function-local static, so registrars in other translation units may run in any
-// order during static initialisation.
-
-namespace {
-
-struct Registry {
-  std::mutex mu;
-  std::map<std::string, EnvRegistration> envs;
-};
-
-Registry& GetRegistry() {
-  static Registry r;
-  return r;
-}
-
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-}  // namespace
+// Registry (NamedRegistry, env_spec.h).
 
 void RegisterEnv(EnvRegistration registration) {
   SSC_CHECK_MSG(!registration.name.empty(), "env registration without a name");
   SSC_CHECK_MSG(static_cast<bool>(registration.factory), "env '" + registration.name + "' registered without a factory");
-  Registry& r = GetRegistry();
-  std::lock_guard<std::mutex> lock(r.mu);
-  SSC_CHECK_MSG(r.envs.count(registration.name) == 0, "env '" + registration.name + "' registered twice");
-  std::string name = registration.name;
-  r.envs.emplace(std::move(name), std::move(registration));
+  const std::string name = registration.name;
+  SSC_CHECK_MSG(NamedRegistry<EnvRegistration>::Get().Add(std::move(registration)), "env '" + name + "' registered twice");
 }
 
-const EnvRegistration* FindEnv(const std::string& name) {
-  Registry& r = GetRegistry();
-  std::lock_guard<std::mutex> lock(r.mu);
-  auto it = r.envs.find(name);
-  return it == r.envs.end() ? nullptr : &it->second;
-}
+const EnvRegistration* FindEnv(const std::string& name) { return NamedRegistry<EnvRegistration>::Get().Find(name); }
 
-std::vector<std::string> RegisteredEnvs() {
-  Registry& r = GetRegistry();
-  std::lock_guard<std::mutex> lock(r.mu);
-  std::vector<std::string> names;
-  for (const auto& [name, reg] : r.envs) names.push_back(name);
-  return names;
-}
+std::vector<std::string> RegisteredEnvs() { return NamedRegistry<EnvRegistration>::Get().Names(); }
 
 Result<std::unique_ptr<Env>> MakeEnv(const std::string& name, const std::map<std::string, std::string>& params) {
   SSC_ASSIGN_OR_RETURN(EnvParams resolved, ResolveEnvParams(name, params));

@@ -1,7 +1,6 @@
 #include "env/env_spec.h"
 
 #include <cmath>
-#include <mutex>
 #include <sstream>
 
 #include "common/base/check.h"
@@ -49,20 +48,7 @@ Result<std::string> EnvParams::Str(const std::string& name) const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Registry: a function-local static, so registrars in other translation units may run in any
-// order during static initialisation.
-
-namespace {
-
-struct SpecRegistry {
-  std::mutex mu;
-  std::map<std::string, EnvSpecRegistration> envs;
-};
-
-SpecRegistry& GetSpecRegistry() {
-  static SpecRegistry r;
-  return r;
-}
+// Registry.
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
@@ -70,32 +56,19 @@ std::string JoinNames(const std::vector<std::string>& names) {
   return out;
 }
 
-}  // namespace
-
 void RegisterEnvSpec(EnvSpecRegistration registration) {
   SSC_CHECK_MSG(!registration.name.empty(), "env spec registration without a name");
   SSC_CHECK_MSG(static_cast<bool>(registration.spec),
                 "env '" + registration.name + "' registered without a spec function");
-  SpecRegistry& r = GetSpecRegistry();
-  std::lock_guard<std::mutex> lock(r.mu);
-  SSC_CHECK_MSG(r.envs.count(registration.name) == 0, "env '" + registration.name + "' spec registered twice");
-  std::string name = registration.name;
-  r.envs.emplace(std::move(name), std::move(registration));
+  const std::string name = registration.name;
+  SSC_CHECK_MSG(NamedRegistry<EnvSpecRegistration>::Get().Add(std::move(registration)),
+                "env '" + name + "' spec registered twice");
 }
 
-std::vector<std::string> RegisteredEnvSpecs() {
-  SpecRegistry& r = GetSpecRegistry();
-  std::lock_guard<std::mutex> lock(r.mu);
-  std::vector<std::string> names;
-  for (const auto& [name, reg] : r.envs) names.push_back(name);
-  return names;
-}
+std::vector<std::string> RegisteredEnvSpecs() { return NamedRegistry<EnvSpecRegistration>::Get().Names(); }
 
 const EnvSpecRegistration* FindEnvSpec(const std::string& name) {
-  SpecRegistry& r = GetSpecRegistry();
-  std::lock_guard<std::mutex> lock(r.mu);
-  auto it = r.envs.find(name);
-  return it == r.envs.end() ? nullptr : &it->second;
+  return NamedRegistry<EnvSpecRegistration>::Get().Find(name);
 }
 
 Result<EnvParams> ResolveEnvParams(const std::string& name, const std::map<std::string, std::string>& params) {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -86,6 +87,43 @@ struct EnvSpecRegistration {
 
 // Adds an env's spec to the registry; a duplicate name is a programmer error (aborts).
 void RegisterEnvSpec(EnvSpecRegistration registration);
+
+// Name -> registration, behind a mutex; one per registration type, a function-local static so
+// registrars in other translation units may run in any order during static initialisation.
+// Shared by the spec registry here and the instance registry of env.h.
+template <class Registration>
+class NamedRegistry {
+ public:
+  static NamedRegistry& Get() {
+    static NamedRegistry r;
+    return r;
+  }
+  // False (nothing added) if the name is taken.
+  bool Add(Registration registration) {
+    std::lock_guard<std::mutex> lock(mu_);
+    std::string name = registration.name;
+    return items_.emplace(std::move(name), std::move(registration)).second;
+  }
+  // nullptr if unknown. Registrations are never removed, so the pointer stays valid.
+  const Registration* Find(const std::string& name) const {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = items_.find(name);
+    return it == items_.end() ? nullptr : &it->second;
+  }
+  std::vector<std::string> Names() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    std::vector<std::string> names;
+    for (const auto& [name, reg] : items_) names.push_back(name);
+    return names;
+  }
+
+ private:
+  mutable std::mutex mu_;
+  std::map<std::string, Registration> items_;
+};
+
+// "a, b, c" (error messages listing the registered envs or params).
+std::string JoinNames(const std::vector<std::string>& names);
 
 // Registers at static initialisation: `const EnvSpecRegistrar kSpec(MySpecRegistration());`
 // at namespace scope in the env's spec source file.

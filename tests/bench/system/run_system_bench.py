@@ -3,7 +3,9 @@
   1. learner alone (first and again last; the better run is the baseline): bench_learner_alone, SolverTrainer updates in-process on batches of the real
      shape (no DDS, nothing else running) -> learner frames/s;
   2. actors alone: actors with their own fixed parameters and no learner -> env frames/s;
-  3. full system: solver_learner + 1, 2, 4, 8 actors -> learner frames/s and policy lag.
+  3. full system: solver_learner + 1, 2, 4, 8 actors -> learner frames/s and policy lag;
+  4. the same with goals from the setter and a setter_learner on the same cores, alternated with
+     a run without it -> the frames/s ratio (target >= 0.85), setter updates/s and setter lag.
 Prints one JSON line with every figure and ratio = best full system / min(learner alone,
 actors alone) (target >= 0.9). The learner and the actors share the machine's cores in the full
 system but had them to themselves when measured alone, so the JSON also gives shared_core_bound:
@@ -28,6 +30,8 @@ ap.add_argument("--config", default="deploy/experiments/location_oracle.yaml")
 ap.add_argument("--updates", type=int, default=300, help="learner updates per measured phase")
 ap.add_argument("--actor-frames", type=int, default=400000, help="frames per actor in the actors-alone phase")
 ap.add_argument("--counts", default="1,2,4,8")
+ap.add_argument("--setter-actors", type=int, default=2, help="actors in the with/without setter learner phase")
+ap.add_argument("--setter-rounds", type=int, default=3, help="alternating with/without setter learner rounds")
 args = ap.parse_args()
 os.chdir(os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
 root = tempfile.mkdtemp(prefix="ssc_system_bench_")
@@ -163,6 +167,53 @@ for n in [int(c) for c in args.counts.split(",")]:
     fps, lag = learner_figures(name)
     full[str(n)] = {"fps": round(fps, 1), "policy_lag_mean": round(lag["mean"], 2), "policy_lag_max": lag["max"]}
 results["full_system"] = full
+
+
+# --- 4. the full system with the setter learner ----------------------------------------------------
+# The same solver learner and actor count with goals from the setter (actor.goal_source=setter)
+# and a setter_learner sharing the cores, against the same run with oracle goals and no setter
+# learner; alternated `--setter-rounds` times (the machine drifts within minutes), the ratio is
+# the median of the per-round ratios. Target: >= 0.85.
+def setter_round(n, r, with_setter):
+    name = f"setter_{'on' if with_setter else 'off'}_{n}_{r}"
+    domain = 110 + 2 * r + (1 if with_setter else 0)
+    extra = ["actor.goal_source=setter"] if with_setter else []
+    learner_log = os.path.join(root, f"{name}.log")
+    learner = spawn([os.path.join(args.bin, "solver_learner"), "--config", args.config] +
+                    sets(name, domain, [f"learner.max_updates={args.updates}"] + extra), learner_log)
+    ps = []
+    if with_setter:
+        ps.append(spawn([os.path.join(args.bin, "setter_learner"), "--config", args.config] +
+                        sets(name, domain, extra), os.path.join(root, f"{name}_setter.log")))
+    ps += [spawn([os.path.join(args.bin, "actor"), "--config", args.config] + sets(name, domain, extra) +
+                 ["--id", str(i)], os.path.join(root, f"{name}_actor_{i}.log")) for i in range(n)]
+    wait_learner(learner, learner_log, name)
+    stop(ps)
+    fps, lag = learner_figures(name)
+    out = {"fps": round(fps, 1), "policy_lag_mean": round(lag["mean"], 2)}
+    if with_setter:
+        srs = [x for x in records(name, "setter_learner") if "updates" in x]
+        first, last = srs[0], srs[-1]
+        dt = last["elapsed_s"] - first["elapsed_s"]
+        out["setter_updates_per_s"] = round((last["updates"] - first["updates"]) / dt, 2) if dt > 0 else 0.0
+        lags = [x["setter_lag"]["mean"] for x in srs if x.get("setter_lag", {}).get("max", 0) > 0]
+        out["setter_lag_mean"] = round(sum(lags) / len(lags), 2) if lags else None
+        # On the actors: setter learner version minus the version an actor's newest episode used.
+        actor_v = [x.get("setter_version", -1) for i in range(n) for x in records(name, f"actor_{i}")[-1:]]
+        out["actor_setter_versions"] = actor_v
+        out["setter_learner_version"] = last.get("version")
+    return out
+
+
+setter_rounds = []
+for r in range(args.setter_rounds):
+    on = setter_round(args.setter_actors, r, True)
+    off = setter_round(args.setter_actors, r, False)
+    setter_rounds.append({"with_setter": on, "without": off, "ratio": round(on["fps"] / off["fps"], 3) if off["fps"] else None})
+ratios = sorted(x["ratio"] for x in setter_rounds if x["ratio"] is not None)
+results["setter_system"] = {"actors": args.setter_actors, "rounds": setter_rounds,
+                            "ratio": ratios[len(ratios) // 2] if ratios else None,
+                            "target": "solver frames/s with the setter learner >= 0.85 of without"}
 learner_alone_runs.append(learner_alone())
 results["learner_alone_runs_fps"] = [round(x, 1) for x in learner_alone_runs]
 results["learner_alone_fps"] = max(learner_alone_runs)
