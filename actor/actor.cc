@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,7 @@ struct Episode {
   std::vector<float> goal;
   std::vector<float> achieved;
   std::vector<float> desired;  // a sample of this episode's desired distribution
+  std::optional<bool> goal_valid;  // could an expert achieve the goal (nullopt: the env cannot tell)
 };
 
 // One environment. Eval slots (actor.eval_envs) run only the fixed eval distribution with the
@@ -91,6 +93,9 @@ class Actor {
   process::Cadence report_;
   rl::RateMeter fps_meter_;
   process::SuccessBySource tally_;        // since the last report
+  // Training goals an expert could achieve, by goal source, since the last report (envs that
+  // can tell): the fraction of setter goals that are valid.
+  std::map<dds::GoalSource, std::pair<int64_t, int64_t>> valid_goals_;  // source -> (valid, judged)
   process::SuccessBySource tally_total_;  // whole run
 };
 
@@ -175,6 +180,12 @@ void Actor::StartEpisode(Slot& s, int t) {
     ep.setter_version = goal_source_->version();
   }
   s.env->SetGoal(ep.goal);
+  ep.goal_valid = s.eval ? std::nullopt : s.env->IsValidGoal(ep.goal);
+  if (ep.goal_valid) {
+    auto& [valid, judged] = valid_goals_[ep.source];
+    valid += *ep.goal_valid ? 1 : 0;
+    ++judged;
+  }
   s.env->Observe(s.unroll.ObsSlot(t));
   std::copy(ep.goal.begin(), ep.goal.end(), s.unroll.GoalSlot(t).begin());
   s.unroll.SetEpisodeStart(t, true);
@@ -250,10 +261,20 @@ void Actor::Report(bool final) {
       .Add("inference_fraction", inference_s_ / elapsed)
       .Add("publish_fraction", publish_s_ / elapsed);
   tally_.AddTo(m);
+  JsonObject valid_json;
+  std::string valid_text;
+  for (const auto& [source, counts] : valid_goals_) {
+    const double f = static_cast<double>(counts.first) / static_cast<double>(std::max<int64_t>(1, counts.second));
+    valid_json.Add(dds::GoalSourceName(source), f);
+    valid_text += fmt::format(" {}={:.2f}", dds::GoalSourceName(source), f);
+  }
+  m.Add("valid_goal_fraction", valid_json);
   if (final) m.Add("final", true).Add("episode_total", tally_total_.tally().Json());
-  log::Info("frames {} ({:.0f}/s) episodes {} version {} success{}{}", frames_, fps, episodes_,
-            solver_params_->version(), tally_.ProgressText(),
+  log::Info("frames {} ({:.0f}/s) episodes {} version {} setter {} success{}{}{}", frames_, fps, episodes_,
+            solver_params_->version(), goal_source_->version(), tally_.ProgressText(),
+            valid_text.empty() ? "" : " valid goals" + valid_text,
             traj_drops_ ? fmt::format(" dropped {}", traj_drops_) : "");
+  valid_goals_.clear();
   rt_->Report(std::move(m));
   tally_.Reset();
 }

@@ -121,6 +121,12 @@ bool Env::SampleValidGoal(Rng& rng, std::span<float> out) const {
   return DoSampleValidGoal(rng, out);
 }
 
+std::optional<bool> Env::IsValidGoal(std::span<const float> goal) const {
+  SSC_CHECK_MSG(reset_, "IsValidGoal before the first Reset");
+  SSC_CHECK_EQ(static_cast<int>(goal.size()), spec_.goal.dim);
+  return DoIsValidGoal(goal);
+}
+
 void Env::SampleDesiredGoal(Rng& rng, std::span<float> out) const {
   SSC_CHECK_MSG(reset_, "SampleDesiredGoal before the first Reset");
   SSC_CHECK_EQ(static_cast<int>(out.size()), spec_.goal.dim);

@@ -21,6 +21,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -75,6 +76,9 @@ class Env {
   // they are deterministic given the episode seed and the rng state.
   // Oracle: a goal an expert can achieve in this episode; false if the env cannot know.
   bool SampleValidGoal(Rng& rng, std::span<float> out) const;
+  // Whether an expert could achieve `goal` from the current state within the remaining steps
+  // (the oracle's support: what a setter goal should be); nullopt if the env cannot know.
+  std::optional<bool> IsValidGoal(std::span<const float> goal) const;
   // The desired goal distribution (paper section 3.3, desirability loss).
   void SampleDesiredGoal(Rng& rng, std::span<float> out) const;
   // The fixed test distribution every condition is evaluated on.
@@ -100,6 +104,7 @@ class Env {
   virtual bool DoAchievedGoal(std::span<float> out) const = 0;
   virtual bool DoGoalMatches(std::span<const float> achieved, std::span<const float> goal) const = 0;
   virtual bool DoSampleValidGoal(Rng& rng, std::span<float> out) const = 0;
+  virtual std::optional<bool> DoIsValidGoal(std::span<const float> goal) const = 0;
   virtual void DoSampleDesiredGoal(Rng& rng, std::span<float> out) const = 0;
   virtual void DoSampleEvalGoal(Rng& rng, std::span<float> out) const = 0;
 

@@ -279,6 +279,23 @@ bool AlchemyEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
   return true;
 }
 
+// Valid: some non-empty subset of the floor objects, collectable without touching any other
+// within the remaining steps, combines (with what is carried) into an object matching the goal:
+// the support of the oracle.
+std::optional<bool> AlchemyEnv::DoIsValidGoal(std::span<const float> goal) const {
+  const int budget = spec().max_steps - steps();
+  const uint32_t all = (1u << num_objects_) - 1;
+  const uint32_t floor_mask = all & ~picked_mask_;
+  for (uint32_t m = 1; m <= all; ++m) {
+    if ((m & ~floor_mask) != 0) continue;
+    const Object g = Combine(m | picked_mask_);
+    if (!DoGoalMatches(g, goal)) continue;
+    const int collect = CollectSteps(m);
+    if (collect >= 0 && collect <= budget) return true;
+  }
+  return false;
+}
+
 // Desired (paper B.2): the hardest tasks, combining half of the objects (n/2, at least 1),
 // uniform over those subsets of this episode's objects.
 void AlchemyEnv::DoSampleDesiredGoal(Rng& rng, std::span<float> out) const {

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "env/alchemy/alchemy_spec.h"
@@ -59,6 +60,7 @@ class AlchemyEnv : public Env {
   bool DoAchievedGoal(std::span<float> out) const override;
   bool DoGoalMatches(std::span<const float> achieved, std::span<const float> goal) const override;
   bool DoSampleValidGoal(Rng& rng, std::span<float> out) const override;
+  std::optional<bool> DoIsValidGoal(std::span<const float> goal) const override;
   void DoSampleDesiredGoal(Rng& rng, std::span<float> out) const override;
   void DoSampleEvalGoal(Rng& rng, std::span<float> out) const override;
 

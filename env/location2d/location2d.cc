@@ -85,6 +85,11 @@ bool Location2dEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
   return true;
 }
 
+// Valid: a point in a room cell (every room cell is reachable within the step limit).
+std::optional<bool> Location2dEnv::DoIsValidGoal(std::span<const float> goal) const {
+  return InRoom(static_cast<int>(std::floor(goal[0])), static_cast<int>(std::floor(goal[1])));
+}
+
 // Desired: the upper arm of the L (y >= room/2), uniform.
 void Location2dEnv::DoSampleDesiredGoal(Rng& rng, std::span<float> out) const {
   UniformInCell(rng, desired_cells_[rng.UniformInt(desired_cells_.size())], out);

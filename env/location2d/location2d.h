@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "env/env.h"
@@ -41,6 +42,7 @@ class Location2dEnv : public Env {
   bool DoAchievedGoal(std::span<float> out) const override;
   bool DoGoalMatches(std::span<const float> achieved, std::span<const float> goal) const override;
   bool DoSampleValidGoal(Rng& rng, std::span<float> out) const override;
+  std::optional<bool> DoIsValidGoal(std::span<const float> goal) const override;
   void DoSampleDesiredGoal(Rng& rng, std::span<float> out) const override;
   void DoSampleEvalGoal(Rng& rng, std::span<float> out) const override;
 

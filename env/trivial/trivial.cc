@@ -37,6 +37,11 @@ bool TrivialEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
   return true;
 }
 
+// Valid: within 0.5 of a cell (GoalMatches), every cell being reachable.
+std::optional<bool> TrivialEnv::DoIsValidGoal(std::span<const float> goal) const {
+  return goal[0] >= -0.5f && goal[0] <= static_cast<float>(size_) - 0.5f;
+}
+
 // Desired: the far end of the corridor.
 void TrivialEnv::DoSampleDesiredGoal(Rng& rng, std::span<float> out) const {
   out[0] = static_cast<float>(size_ - 1);

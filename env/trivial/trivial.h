@@ -5,6 +5,8 @@
 // goal is always the agent's cell index. Observation 1 x size x 3: floor grey, agent white.
 #pragma once
 
+#include <optional>
+
 #include "env/env.h"
 #include "env/trivial/trivial_spec.h"
 
@@ -23,6 +25,7 @@ class TrivialEnv : public Env {
   bool DoAchievedGoal(std::span<float> out) const override;
   bool DoGoalMatches(std::span<const float> achieved, std::span<const float> goal) const override;
   bool DoSampleValidGoal(Rng& rng, std::span<float> out) const override;
+  std::optional<bool> DoIsValidGoal(std::span<const float> goal) const override;
   void DoSampleDesiredGoal(Rng& rng, std::span<float> out) const override;
   void DoSampleEvalGoal(Rng& rng, std::span<float> out) const override;
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <optional>
 #include <vector>
 
 #include "common/base/config.h"
@@ -282,6 +283,42 @@ TEST_P(ConformanceTest, ExpertReachesOracleGoals) {
     }
     EXPECT_TRUE(env->success()) << "seed " << seed;
   }
+}
+
+// IsValidGoal is the oracle's support: every oracle goal is valid; where an expert exists, a
+// uniform goal the expert reaches was valid and one it cannot reach (FailedPrecondition) was not.
+TEST_P(ConformanceTest, IsValidGoalAgreesWithTheOracleAndTheExpert) {
+  auto env = Make(GetParam());
+  const EnvSpec& spec = env->spec();
+  std::vector<float> goal(spec.goal.dim);
+  Rng rng(91);
+  int valid = 0, invalid = 0;
+  for (uint64_t seed = 0; seed < 100; ++seed) {
+    env->Reset(seed);
+    if (!env->SampleValidGoal(rng, goal)) continue;
+    const std::optional<bool> v = env->IsValidGoal(goal);
+    if (!v) GTEST_SKIP() << GetParam() << " cannot tell valid goals";
+    EXPECT_TRUE(*v) << "oracle goal judged invalid, seed " << seed;
+    if (!HasExpert(*env)) continue;
+    // A uniform goal: the expert's verdict on it must match IsValidGoal.
+    env->Reset(seed);
+    for (int d = 0; d < spec.goal.dim; ++d) goal[d] = static_cast<float>(rng.Uniform(spec.goal.low[d], spec.goal.high[d]));
+    const bool judged = *env->IsValidGoal(goal);
+    env->SetGoal(goal);
+    bool reachable = true;
+    while (!env->episode_done()) {
+      auto a = ExpertAction(*env);
+      if (!a.ok()) {
+        reachable = false;
+        break;
+      }
+      env->Step(*a);
+    }
+    reachable = reachable && env->success();
+    EXPECT_EQ(judged, reachable) << "seed " << seed;
+    (judged ? valid : invalid) += 1;
+  }
+  if (HasExpert(*env)) EXPECT_GT(valid + invalid, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEnvs, ConformanceTest, ::testing::ValuesIn(RegisteredEnvs()),

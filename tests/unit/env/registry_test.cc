@@ -66,6 +66,7 @@ class CountingEnv : public Env {
   bool DoAchievedGoal(std::span<float>) const override { return false; }
   bool DoGoalMatches(std::span<const float>, std::span<const float>) const override { return false; }
   bool DoSampleValidGoal(Rng&, std::span<float>) const override { return false; }
+  std::optional<bool> DoIsValidGoal(std::span<const float>) const override { return std::nullopt; }
   void DoSampleDesiredGoal(Rng&, std::span<float> out) const override { out[0] = 0; }
   void DoSampleEvalGoal(Rng&, std::span<float> out) const override { out[0] = 0; }
 };
