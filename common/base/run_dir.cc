@@ -1,5 +1,6 @@
 #include "common/base/run_dir.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -29,7 +30,34 @@ Result<RunDir> RunDir::Open(const Config& cfg) {
   return d;
 }
 
+namespace {
+
+// A process killed mid-write leaves a last line without its newline; a restarted process
+// (--resume) appending after it would glue its first record to that fragment. The fragment is
+// cut off first (a kill loses at most that one record).
+Status DropPartialLastLine(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) return Status::Ok();  // no file yet, or empty
+  std::ifstream in(path, std::ios::binary);
+  std::string tail;
+  const std::streamoff want = static_cast<std::streamoff>(std::min<std::uintmax_t>(size, 1 << 20));
+  in.seekg(-want, std::ios::end);
+  tail.resize(static_cast<size_t>(want));
+  in.read(tail.data(), want);
+  if (!in || tail.back() == '\n') return Status::Ok();
+  const size_t nl = tail.rfind('\n');
+  const std::uintmax_t keep = nl == std::string::npos ? size - static_cast<std::uintmax_t>(want) : size - (tail.size() - nl - 1);
+  std::filesystem::resize_file(path, keep, ec);
+  if (ec) return Unavailable("cannot cut the partial last line of '" + path + "': " + ec.message());
+  log::Warn("metrics file '{}' ended in a partial line (a killed process); cut it off", path);
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<MetricsWriter> MetricsWriter::Open(const std::string& path) {
+  SSC_RETURN_IF_ERROR(DropPartialLastLine(path));
   MetricsWriter w;
   w.file_.reset(std::fopen(path.c_str(), "a"));
   if (!w.file_) return Unavailable("cannot open metrics file '" + path + "'");
