@@ -18,6 +18,7 @@ min(L, A_max, cores / (1/L + 1/A_1)), and ratio_vs_shared_core_bound.
 """
 import argparse
 import json
+import statistics
 import os
 import subprocess
 import sys
@@ -210,9 +211,9 @@ for r in range(args.setter_rounds):
     on = setter_round(args.setter_actors, r, True)
     off = setter_round(args.setter_actors, r, False)
     setter_rounds.append({"with_setter": on, "without": off, "ratio": round(on["fps"] / off["fps"], 3) if off["fps"] else None})
-ratios = sorted(x["ratio"] for x in setter_rounds if x["ratio"] is not None)
+ratios = [x["ratio"] for x in setter_rounds if x["ratio"] is not None]
 results["setter_system"] = {"actors": args.setter_actors, "rounds": setter_rounds,
-                            "ratio": ratios[len(ratios) // 2] if ratios else None,
+                            "ratio": round(statistics.median(ratios), 3) if ratios else None,
                             "target": "solver frames/s with the setter learner >= 0.85 of without"}
 learner_alone_runs.append(learner_alone())
 results["learner_alone_runs_fps"] = [round(x, 1) for x in learner_alone_runs]
