@@ -1,0 +1,16 @@
+# Real solver_learner + setter_learner + actor processes over DDS on localhost (own domain and
+# partition per test). alchemy and setter_restart run the setter conditioned on the first
+# observation on a small alchemy; goal_sources runs every goal source on the trivial corridor.
+if(TARGET solver_learner AND TARGET setter_learner AND TARGET actor)
+  foreach(case alchemy goal_sources setter_restart)
+    if(case STREQUAL goal_sources)
+      set(config ${PROJECT_SOURCE_DIR}/deploy/experiments/trivial_smoke.yaml)
+    else()
+      set(config ${CMAKE_CURRENT_SOURCE_DIR}/alchemy_setter_test.yaml)
+    endif()
+    add_test(NAME setter_system_${case}
+             COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/setter_system_test.py $<TARGET_FILE_DIR:solver_learner>
+                     ${config} ${case})
+    set_tests_properties(setter_system_${case} PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE)
+  endforeach()
+endif()

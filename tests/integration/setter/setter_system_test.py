@@ -1,0 +1,362 @@
+#!/usr/bin/env python3
+"""Integration tests of the setter system (paper appendix A.2): a real solver_learner, a real
+setter_learner and real actors over DDS on localhost, each test in its own experiment
+(partition), domain and run root.
+
+  setter_system_test.py BIN_DIR CONFIG CASE      CASE: alchemy | goal_sources | setter_restart
+
+alchemy and setter_restart take the alchemy test config (setter conditioned on resize4);
+goal_sources takes trivial_smoke.yaml and sets a tiny setter itself.
+"""
+import glob
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+BIN, CONFIG, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
+# Own domains: the DDS integration tests use 101..110, the solver ones 61..64, benchmarks 70..
+DOMAIN = {"alchemy": 121, "goal_sources": 122, "setter_restart": 123}[CASE]
+ROOT = tempfile.mkdtemp(prefix=f"ssc_setter_{CASE}_")
+BASE_NAME = f"setter_it_{CASE}_{os.getpid()}"
+NAME = BASE_NAME
+RUN = os.path.join(ROOT, NAME)
+procs = []
+# SIGTERM to exit: a hang guard, not a performance bound (the solver test allows 5 s).
+STOP_LIMIT_S = 10.0
+
+
+def set_experiment(name):
+    global NAME, RUN
+    NAME = name
+    RUN = os.path.join(ROOT, NAME)
+
+
+def fail(msg):
+    print(f"FAIL [{CASE}]: {msg}", file=sys.stderr)
+    for p in procs:
+        if p.poll() is None:
+            p.kill()
+    for f in sorted(os.listdir(RUN)) if os.path.isdir(RUN) else []:
+        if f.endswith(".log"):
+            print(f"--- {f} (tail)", file=sys.stderr)
+            with open(os.path.join(RUN, f)) as fh:
+                print("".join(fh.readlines()[-15:]), file=sys.stderr)
+    sys.exit(1)
+
+
+def common_sets(extra=()):
+    s = [f"experiment.name={NAME}", f"experiment.run_root={ROOT}", f"transport.domain_id={DOMAIN}",
+         "metrics.report_interval_s=1", "transport.lease_s=2"] + list(extra)
+    out = []
+    for kv in s:
+        out += ["--set", kv]
+    return out
+
+
+def start(exe, args, extra=()):
+    log = open(os.path.join(ROOT, f"{NAME}_{exe}_{len(procs)}.stderr"), "w")
+    p = subprocess.Popen([os.path.join(BIN, exe), "--config", CONFIG] + common_sets(extra) + args,
+                         stdout=log, stderr=subprocess.STDOUT)
+    procs.append(p)
+    return p
+
+
+def records(process):
+    path = os.path.join(RUN, f"{process}.metrics.jsonl")
+    out = []
+    if os.path.exists(path):
+        with open(path) as fh:
+            for line in fh:
+                try:
+                    out.append(json.loads(line))
+                except json.JSONDecodeError:
+                    pass  # a line being written
+    return out
+
+
+def latest(process, key):
+    return max((r.get(key, -1) for r in records(process)), default=-1)
+
+
+def read_log(process):
+    path = os.path.join(RUN, f"{process}.log")
+    return open(path).read() if os.path.exists(path) else ""
+
+
+def wait_until(pred, timeout, what):
+    # `timeout` only guards against a hang; every wait is for a count.
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if pred():
+            return
+        for p in procs:
+            if p.poll() not in (None, 0):
+                fail(f"{p.args[0]} exited with {p.returncode} while waiting for {what}")
+        time.sleep(0.5)
+    fail(f"timed out after {timeout} s waiting for {what}")
+
+
+def stop_all(sig=signal.SIGTERM, limit=STOP_LIMIT_S):
+    """Signals every live process, waits for all and requires exit code 0."""
+    live = [p for p in procs if p.poll() is None]
+    for p in live:
+        p.send_signal(sig)
+    t0 = time.time()
+    for p in live:
+        try:
+            p.wait(timeout=max(0.1, limit - (time.time() - t0)))
+        except subprocess.TimeoutExpired:
+            fail(f"{p.args[0]} still running {limit} s after {sig.name}")
+    for p in procs:
+        if p.returncode != 0:
+            fail(f"{' '.join(p.args[:1] + p.args[-2:])} exited with {p.returncode}")
+    return time.time() - t0
+
+
+def check_nothing_rejected(processes):
+    for proc in processes:
+        rs = records(proc)
+        if not rs:
+            fail(f"{proc} wrote no metrics records")
+        for r in rs:
+            bad = {k: v for k, v in r.get("rejected", {}).items() if v}
+            if bad:
+                fail(f"{proc} rejected DDS samples: {bad} (record at {r.get('elapsed_s')} s)")
+
+
+def versions_received(process, what):
+    """Versions from 'received <what> parameters version N' and '<what> parameters from learner run R, version N'."""
+    out = []
+    for line in read_log(process).splitlines():
+        if f"received {what} parameters version" in line:
+            out.append(int(line.split("version")[1].split()[0]))
+        elif f"{what} parameters from learner run" in line:
+            out.append(int(line.split("version")[1].split()[0]))
+    return out
+
+
+def finite(x):
+    return isinstance(x, (int, float)) and math.isfinite(x)
+
+
+def case_alchemy():
+    # A fixed number of setter steps (a count) with 2 actors proposing setter goals conditioned
+    # on the first observation (resize4): the judge learns, setter versions reach the actors,
+    # every result arrives valid and eval episodes never reach the replay.
+    updates = 300
+    start("solver_learner", [])
+    # Records 4x as often as the others, so the judge loss has a few records to compare
+    # however fast the 300 steps go.
+    start("setter_learner", [], [f"setter.max_updates={updates}", "metrics.report_interval_s=0.25"])
+    start("actor", ["--id", "0"])
+    start("actor", ["--id", "1"])
+    setter = procs[1]
+    wait_until(lambda: setter.poll() is not None, 400, f"{updates} setter updates")
+    if setter.returncode != 0:
+        fail(f"setter_learner exited with {setter.returncode}")
+    # The actors keep acting on the last setter; let each write a record after the end.
+    at_end = {a: len(records(a)) for a in ("actor_0", "actor_1")}
+    wait_until(lambda: all(len(records(a)) >= n + 2 for a, n in at_end.items()), 60, "actor records after the setter's end")
+    took = stop_all()
+
+    srec = records("setter_learner")
+    final = [r for r in srec if r.get("final")]
+    if not final or final[-1]["updates"] != updates or final[-1]["version"] != updates:
+        fail(f"setter final record {final[-1] if final else None}, expected updates = version = {updates}")
+    if f"setter checkpoint at update {updates} (end" not in read_log("setter_learner"):
+        fail(f"no end-of-run setter checkpoint at update {updates}")
+    losses = [r["judge"]["loss"] for r in srec if finite(r.get("judge", {}).get("loss"))]
+    if len(losses) < 4:
+        fail(f"only {len(losses)} setter records with a judge loss")
+    tail = losses[-3:]
+    if sum(tail) / len(tail) >= losses[0]:
+        fail(f"judge loss did not fall: first record {losses[0]:.4f}, mean of the last 3 {sum(tail) / len(tail):.4f} "
+             f"(all: {[round(x, 3) for x in losses]})")
+    last = srec[-1]
+    if last.get("received", 0) <= 0:
+        fail(f"setter learner received no episode results ({last.get('received')})")
+    if any(r.get("invalid", 0) != 0 for r in srec):
+        fail(f"setter learner dropped invalid results: {max(r.get('invalid', 0) for r in srec)}")
+    if last.get("eval_skipped", 0) <= 0:
+        fail("setter learner skipped no eval episodes although actor.eval_envs > 0")
+    if last["eval_skipped"] >= last["received"]:
+        fail(f"every received result was an eval episode ({last['eval_skipped']} of {last['received']})")
+    calib = sum(b["episodes"] for r in srec for b in r.get("calibration", {}).values())
+    if calib <= 0:
+        fail("no setter-goal episode reached the calibration")
+    check_nothing_rejected(["setter_learner", "solver_learner", "actor_0", "actor_1"])
+    for a in ("actor_0", "actor_1"):
+        got = versions_received(a, "setter")
+        if not got:
+            fail(f"{a} never logged receiving setter parameters")
+        sv = [r["setter_version"] for r in records(a) if "setter_version" in r]
+        if not sv or max(sv) <= 0:
+            fail(f"{a} setter_version never passed 0: {sv}")
+        if sv != sorted(sv):
+            fail(f"{a} setter_version went backwards within one setter run: {sv}")
+        if max(sv) > updates:
+            fail(f"{a} setter_version {max(sv)} beyond the setter's last step {updates}")
+        if not any(r.get("episode", {}).get("setter", {}).get("episodes", 0) > 0 for r in records(a)):
+            fail(f"{a} reported no setter-goal episodes")
+    setter_eps = [r["episode"]["setter"] for r in srec if r.get("episode", {}).get("setter", {}).get("episodes")]
+    wins = sum(e["episodes"] * e["success"] for e in setter_eps)
+    print(f"setter goals solved: {wins:.0f} of {sum(e['episodes'] for e in setter_eps)}")
+    print(f"judge loss {losses[0]:.3f} -> {sum(tail) / len(tail):.3f} over {updates} setter steps; "
+          f"received {last['received']} (eval skipped {last['eval_skipped']}); actors' setter versions up to "
+          f"{[max(r['setter_version'] for r in records(a)) for a in ('actor_0', 'actor_1')]}; SIGTERM stop {took:.2f} s")
+
+
+# A tiny setter for the 1-D corridor (goal_sources runs on trivial_smoke.yaml).
+TINY_SETTER = ["setter.blocks=1", "setter.hidden=8", "setter.highway_layers=1", "setter.batch_size=8",
+               "setter.replay_capacity=500", "judge.hidden=8", "judge.layers=1"]
+
+
+def case_goal_sources():
+    # Every goal source end to end: the solver learner reaches a few updates and reports
+    # success for the source and for the eval episodes; nothing is rejected anywhere.
+    updates = 30
+    summary = []
+    for source in ("uniform", "oracle", "desired", "setter"):
+        set_experiment(f"{BASE_NAME}_{source}")
+        procs.clear()
+        extra = [f"actor.goal_source={source}", "actor.eval_envs=2", f"learner.max_updates={updates}"] + TINY_SETTER
+        start("solver_learner", [], extra)
+        if source == "setter":
+            start("setter_learner", [], extra)
+        start("actor", ["--id", "0"], extra)
+        learner = procs[0]
+        wait_until(lambda: learner.poll() is not None, 240, f"{updates} solver updates with goal source {source}")
+        if learner.returncode != 0:
+            fail(f"solver_learner exited with {learner.returncode} (goal source {source})")
+        if source == "setter":
+            wait_until(lambda: latest("setter_learner", "updates") > 0, 60, "a setter step")
+        stop_all()
+        lrec = records("solver_learner")
+        if not any(f"success_{source}" in r for r in lrec):
+            fail(f"solver learner reported no success_{source}")
+        if not any("success_eval" in r for r in lrec):
+            fail(f"solver learner reported no success_eval (goal source {source})")
+        others = {k for r in lrec for k in r if k.startswith("success_")} - {f"success_{source}", "success_eval"}
+        if others:
+            fail(f"goal source {source}: the solver learner saw episodes of {sorted(others)}")
+        final = [r for r in lrec if r.get("final")]
+        if not final or final[-1]["updates"] != updates:
+            fail(f"goal source {source}: final learner record {final[-1] if final else None}")
+        arec = records("actor_0")
+        sv = [r["setter_version"] for r in arec if "setter_version" in r]
+        watched = ["solver_learner", "actor_0"]
+        if source == "setter":
+            watched.append("setter_learner")
+            if not sv or min(sv) < 0:
+                fail(f"setter goals without a setter version: {sv}")
+            srec = records("setter_learner")
+            if srec[-1].get("received", 0) <= 0 or any(r.get("invalid", 0) for r in srec):
+                fail(f"setter learner: received {srec[-1].get('received')}, invalid {srec[-1].get('invalid')}")
+        elif any(v != -1 for v in sv):
+            fail(f"goal source {source} reported a setter version: {sorted(set(sv))}")
+        check_nothing_rejected(watched)
+        n = sum(r.get("episode", {}).get(source, {}).get("episodes", 0) for r in lrec)
+        summary.append(f"{source}: {n} episodes")
+    print("; ".join(summary))
+
+
+def newest_checkpoint_step():
+    files = sorted(glob.glob(os.path.join(RUN, "checkpoints", "setter", "ckpt-*.ssc")))
+    return int(os.path.basename(files[-1])[5:17]) if files else -1
+
+
+def case_setter_restart():
+    # SIGKILL the setter learner (no final checkpoint: the periodic one, setter.checkpoint_interval_s
+    # = 1 in the config, is what it resumes from), keep the rest running, then --resume it.
+    start("solver_learner", [])
+    start("setter_learner", [])
+    start("actor", ["--id", "0"])
+    start("actor", ["--id", "1"])
+    setter = procs[1]
+    actors = ("actor_0", "actor_1")
+
+    def periodic_checkpoints():
+        return [int(l.split("checkpoint at update")[1].split()[0]) for l in read_log("setter_learner").splitlines()
+                if "setter checkpoint at update" in l and "(interval" in l]
+
+    wait_until(lambda: latest("setter_learner", "updates") >= 40 and any(s > 0 for s in periodic_checkpoints())
+               and all(latest(a, "setter_version") > 0 for a in actors), 300,
+               "40 setter updates, a periodic checkpoint and setter versions on both actors")
+    setter.send_signal(signal.SIGKILL)
+    setter.wait()
+    procs.remove(setter)
+    saved = newest_checkpoint_step()
+    if saved <= 0:
+        fail(f"no setter checkpoint with a step > 0 on disk ({saved})")
+    if saved < max(periodic_checkpoints()):
+        fail(f"newest checkpoint on disk (step {saved}) is older than the log's newest: {periodic_checkpoints()}")
+
+    # Outage: the actors keep acting on the setter they had, the solver keeps learning.
+    at_kill = {a: len(records(a)) for a in actors}
+    solver_at_kill = latest("solver_learner", "updates")
+    wait_until(lambda: all(len(records(a)) >= n + 6 for a, n in at_kill.items())
+               and latest("solver_learner", "updates") >= solver_at_kill + 10, 120,
+               "actor records and solver updates while the setter learner is down")
+    held = {}
+    for a, n in at_kill.items():
+        # The first two records after the kill may still show a snapshot in flight at the kill.
+        window = records(a)[n + 2:]
+        versions = {r["setter_version"] for r in window}
+        if len(versions) != 1 or min(versions) < 0:
+            fail(f"{a} setter_version changed or was unset while the setter learner was down: {sorted(versions)}")
+        frames = [r["frames"] for r in window]
+        if frames[-1] <= frames[0]:
+            fail(f"{a} stopped acting while the setter learner was down (frames {frames})")
+        setter_eps = sum(r.get("episode", {}).get("setter", {}).get("episodes", 0) for r in window)
+        if setter_eps <= 0:
+            fail(f"{a} ran no setter-goal episodes while the setter learner was down")
+        held[a] = versions.pop()
+
+    old_log = read_log("setter_learner")
+    old_actor_logs = {a: read_log(a) for a in actors}
+    resumed = start("setter_learner", ["--resume"])
+    new_log = lambda: read_log("setter_learner")[len(old_log):]
+    wait_until(lambda: "resumed from checkpoint: step" in new_log(), 120, "the resumed setter learner to load")
+    line = [l for l in new_log().splitlines() if "resumed from checkpoint: step" in l][0]
+    step = int(line.split("step")[-1].split()[0])
+    if step != saved:
+        fail(f"resumed from step {step}, the newest checkpoint on disk is step {saved}")
+    n_old = len(records("setter_learner"))
+    wait_until(lambda: any(r.get("version", -1) > step for r in records("setter_learner")[n_old:]), 120,
+               f"the resumed setter learner to publish a version > {step}")
+    n_actor = {a: len(records(a)) for a in actors}
+
+    def actor_got_newer(a):
+        lines = read_log(a)[len(old_actor_logs[a]):].splitlines()
+        got = [int(l.split("version")[1].split()[0]) for l in lines if "setter parameters from learner run" in l]
+        return bool(got) and any(r["setter_version"] > step for r in records(a)[n_actor[a]:])
+
+    wait_until(lambda: all(actor_got_newer(a) for a in actors), 120, f"both actors to use setter versions > {step}")
+    srec = records("setter_learner")[n_old:]
+    first_new = min(r["updates"] for r in srec)
+    if first_new < step:
+        fail(f"resumed setter learner reported update {first_new} < the checkpoint's step {step}")
+
+    took = stop_all()
+    log = read_log("setter_learner")[len(old_log):]
+    stops = [int(l.split("checkpoint at update")[1].split()[0]) for l in log.splitlines()
+             if "setter checkpoint at update" in l and "(shutdown" in l]
+    if not stops:
+        fail("no shutdown checkpoint in the resumed setter learner's log after SIGTERM")
+    final = [r for r in records("setter_learner")[n_old:] if r.get("final")]
+    if not final or final[-1]["updates"] != stops[-1] or final[-1]["version"] != stops[-1]:
+        fail(f"final setter record {final[-1] if final else None}, shutdown checkpoint at {stops[-1]}")
+    if newest_checkpoint_step() != stops[-1]:
+        fail(f"newest checkpoint on disk {newest_checkpoint_step()}, shutdown checkpoint at {stops[-1]}")
+    check_nothing_rejected(["setter_learner", "solver_learner"] + list(actors))
+    print(f"killed after checkpoint {saved}; actors held setter versions {held} during the outage; resumed at "
+          f"step {step}, shut down at {stops[-1]}; SIGTERM stop {took:.2f} s")
+
+
+{"alchemy": case_alchemy, "goal_sources": case_goal_sources, "setter_restart": case_setter_restart}[CASE]()
+print(f"PASS [{CASE}]")
