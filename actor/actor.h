@@ -1,4 +1,4 @@
-// The actor process (DESIGN.md "What the user runs"): K environments stepped in lockstep with
+// The actor process (the paper's solver-actor, appendix A.2): K environments stepped in lockstep with
 // one batched inference of the solver net per step; one Trajectory per environment every
 // actor.unroll_length steps, one EpisodeResult per finished episode; newer solver parameters
 // applied between unrolls (non-blocking).

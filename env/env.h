@@ -1,4 +1,4 @@
-// The environment interface and registry (DESIGN.md "Environment interface").
+// The environment interface and registry.
 //
 // An environment is three things (OpenSpiel GameType / Game / State):
 //   - an EnvSpec: static facts (observation shape, actions, goal space, step limit), known from

@@ -1,4 +1,4 @@
-// The spec side of the environment registry (DESIGN.md "Environment interface"): what a
+// The spec side of the environment registry: what a
 // process needs to know about an env without stepping it.
 //
 // Every env registers here its name, one-line doc, declared parameters and a spec function

@@ -1,4 +1,4 @@
-// The IMPALA actor-critic loss over a time-major batch (Espeholt et al. 2018; REFERENCE.md):
+// The IMPALA actor-critic loss over a time-major batch (Espeholt et al. 2018, and DeepMind's scalable_agent vtrace.py):
 //   policy gradient   -sum_s log pi(a_s|x_s) A_s
 //   baseline          0.5 * baseline_cost * sum_s (v_s - V(x_s))^2
 //   entropy           entropy_cost * sum_s sum_a pi log pi

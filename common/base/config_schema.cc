@@ -52,7 +52,7 @@ constexpr ConfigKey kSchema[] = {
     {"actor.max_unacked_unrolls", T::kInt, "2", "unrolls published before waiting for the learner to acknowledge them (bounds policy lag)", "[1,1000000]"},
     {"actor.wait_for_params", T::kBool, "true", "wait for the learner's first parameters before acting (false: act with own initial parameters, version -1, never trained on)"},
 
-    // --- solver learner (IMPALA, V-trace; REFERENCE.md defaults).
+    // --- solver learner (IMPALA, V-trace; the defaults of Espeholt et al. 2018).
     {"learner.batch_size", T::kInt, "16", "trajectories per update (B)", "[1,4096]"},
     {"learner.learning_rate", T::kFloat, "0.0002", "RMSProp learning rate", "[0,inf)"},
     {"learner.lr_anneal_updates", T::kInt, "0", "anneal the learning rate linearly to 0 over this many updates, then hold 0 (IMPALA's schedule; 0: constant)", "[0,inf]"},

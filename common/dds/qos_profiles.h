@@ -1,4 +1,4 @@
-// Every QoS of the system, named in one place (DESIGN.md "Topics").
+// Every QoS of the system, named in one place (common/dds/README.md lists the topics).
 //
 //   trajectory, episode_result: reliable + KEEP_ALL, max_samples_per_instance = queue (per
 //       actor, the key), so a slow reader stops acknowledging and dds_write blocks up to

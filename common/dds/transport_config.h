@@ -2,7 +2,7 @@
 // The XML goes into CYCLONEDDS_URI (inline) before the participant is created, and a copy
 // can be written next to the run's logs (runs/<name>/cyclonedds.<process>.xml).
 //
-// Settings and why (REFERENCE.md "Cyclone DDS 0.10"):
+// Settings and why (Cyclone DDS 0.10, measured on loopback):
 //   Interfaces/NetworkInterface   transport.interface (name, or an address), checked with
 //                                 getifaddrs first: an unknown one is a one-line error.
 //   AllowMulticast false + Peers  unicast discovery: 127.0.0.1 on one host, else one peer per

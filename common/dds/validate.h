@@ -1,4 +1,4 @@
-// Validation of every received sample before it touches a learner (DESIGN.md "Topics"): the
+// Validation of every received sample before it touches a learner: the
 // schema version, every sequence length against the configured shapes, finite floats, value
 // ranges, and ordering per writer. A bad sample is counted by reason, logged once per reason
 // and dropped; nothing here aborts on bad input.
