@@ -318,7 +318,9 @@ TEST_P(ConformanceTest, IsValidGoalAgreesWithTheOracleAndTheExpert) {
     EXPECT_EQ(judged, reachable) << "seed " << seed;
     (judged ? valid : invalid) += 1;
   }
-  if (HasExpert(*env)) EXPECT_GT(valid + invalid, 0);
+  if (HasExpert(*env)) {
+    EXPECT_GT(valid + invalid, 0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEnvs, ConformanceTest, ::testing::ValuesIn(RegisteredEnvs()),
