@@ -9,113 +9,30 @@ alchemy and setter_restart take the alchemy test config (setter conditioned on r
 goal_sources takes trivial_smoke.yaml and sets a tiny setter itself.
 """
 import glob
-import json
 import math
 import os
 import signal
-import subprocess
 import sys
-import tempfile
-import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from harness import Harness  # noqa: E402
 
 BIN, CONFIG, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
 # Own domains: the DDS integration tests use 101..110, the solver ones 61..64, benchmarks 70..
-DOMAIN = {"alchemy": 121, "goal_sources": 122, "setter_restart": 123}[CASE]
-ROOT = tempfile.mkdtemp(prefix=f"ssc_setter_{CASE}_")
-BASE_NAME = f"setter_it_{CASE}_{os.getpid()}"
-NAME = BASE_NAME
-RUN = os.path.join(ROOT, NAME)
-procs = []
+H = Harness(BIN, CONFIG, CASE, {"alchemy": 121, "goal_sources": 122, "setter_restart": 123}[CASE], "setter")
+BASE_NAME = H.base_name
+procs, fail, start, records, read_log, wait_until = H.procs, H.fail, H.start, H.records, H.read_log, H.wait_until
+set_experiment = H.set_experiment
 # SIGTERM to exit: a hang guard, not a performance bound (the solver test allows 5 s).
 STOP_LIMIT_S = 10.0
-
-
-def set_experiment(name):
-    global NAME, RUN
-    NAME = name
-    RUN = os.path.join(ROOT, NAME)
-
-
-def fail(msg):
-    print(f"FAIL [{CASE}]: {msg}", file=sys.stderr)
-    for p in procs:
-        if p.poll() is None:
-            p.kill()
-    for f in sorted(os.listdir(RUN)) if os.path.isdir(RUN) else []:
-        if f.endswith(".log"):
-            print(f"--- {f} (tail)", file=sys.stderr)
-            with open(os.path.join(RUN, f)) as fh:
-                print("".join(fh.readlines()[-15:]), file=sys.stderr)
-    sys.exit(1)
-
-
-def common_sets(extra=()):
-    s = [f"experiment.name={NAME}", f"experiment.run_root={ROOT}", f"transport.domain_id={DOMAIN}",
-         "metrics.report_interval_s=1", "transport.lease_s=2"] + list(extra)
-    out = []
-    for kv in s:
-        out += ["--set", kv]
-    return out
-
-
-def start(exe, args, extra=()):
-    log = open(os.path.join(ROOT, f"{NAME}_{exe}_{len(procs)}.stderr"), "w")
-    p = subprocess.Popen([os.path.join(BIN, exe), "--config", CONFIG] + common_sets(extra) + args,
-                         stdout=log, stderr=subprocess.STDOUT)
-    procs.append(p)
-    return p
-
-
-def records(process):
-    path = os.path.join(RUN, f"{process}.metrics.jsonl")
-    out = []
-    if os.path.exists(path):
-        with open(path) as fh:
-            for line in fh:
-                try:
-                    out.append(json.loads(line))
-                except json.JSONDecodeError:
-                    pass  # a line being written
-    return out
-
 
 def latest(process, key):
     return max((r.get(key, -1) for r in records(process)), default=-1)
 
 
-def read_log(process):
-    path = os.path.join(RUN, f"{process}.log")
-    return open(path).read() if os.path.exists(path) else ""
-
-
-def wait_until(pred, timeout, what):
-    # `timeout` only guards against a hang; every wait is for a count.
-    t0 = time.time()
-    while time.time() - t0 < timeout:
-        if pred():
-            return
-        for p in procs:
-            if p.poll() not in (None, 0):
-                fail(f"{p.args[0]} exited with {p.returncode} while waiting for {what}")
-        time.sleep(0.5)
-    fail(f"timed out after {timeout} s waiting for {what}")
-
-
 def stop_all(sig=signal.SIGTERM, limit=STOP_LIMIT_S):
     """Signals every live process, waits for all and requires exit code 0."""
-    live = [p for p in procs if p.poll() is None]
-    for p in live:
-        p.send_signal(sig)
-    t0 = time.time()
-    for p in live:
-        try:
-            p.wait(timeout=max(0.1, limit - (time.time() - t0)))
-        except subprocess.TimeoutExpired:
-            fail(f"{p.args[0]} still running {limit} s after {sig.name}")
-    for p in procs:
-        if p.returncode != 0:
-            fail(f"{' '.join(p.args[:1] + p.args[-2:])} exited with {p.returncode}")
-    return time.time() - t0
+    return H.stop_all(sig, limit, require_zero=True)
 
 
 def check_nothing_rejected(processes):
@@ -266,7 +183,7 @@ def case_goal_sources():
 
 
 def newest_checkpoint_step():
-    files = sorted(glob.glob(os.path.join(RUN, "checkpoints", "setter", "ckpt-*.ssc")))
+    files = sorted(glob.glob(os.path.join(H.run, "checkpoints", "setter", "ckpt-*.ssc")))
     return int(os.path.basename(files[-1])[5:17]) if files else -1
 
 

@@ -4,63 +4,20 @@ localhost, each test in its own experiment (partition), domain and run root.
 
   solver_system_test.py BIN_DIR CONFIG CASE      CASE: learn | restart | resume | eval_never_trains
 """
-import json
 import os
 import signal
-import subprocess
 import sys
-import tempfile
-import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from harness import Harness  # noqa: E402
 
 BIN, CONFIG, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
-DOMAIN = {"learn": 61, "restart": 62, "resume": 63, "eval_never_trains": 64}[CASE]
-ROOT = tempfile.mkdtemp(prefix=f"ssc_solver_{CASE}_")
-NAME = f"solver_it_{CASE}_{os.getpid()}"
-RUN = os.path.join(ROOT, NAME)
-procs = []
-
-
-def fail(msg):
-    print(f"FAIL [{CASE}]: {msg}", file=sys.stderr)
-    for p in procs:
-        if p.poll() is None:
-            p.kill()
-    for f in sorted(os.listdir(RUN)) if os.path.isdir(RUN) else []:
-        if f.endswith(".log"):
-            print(f"--- {f} (tail)", file=sys.stderr)
-            with open(os.path.join(RUN, f)) as fh:
-                print("".join(fh.readlines()[-15:]), file=sys.stderr)
-    sys.exit(1)
-
-
-def common_sets(extra=()):
-    s = [f"experiment.name={NAME}", f"experiment.run_root={ROOT}", f"transport.domain_id={DOMAIN}",
-         "metrics.report_interval_s=1", "transport.lease_s=2"] + list(extra)
-    out = []
-    for kv in s:
-        out += ["--set", kv]
-    return out
-
-
-def start(exe, args, extra=()):
-    log = open(os.path.join(ROOT, f"{exe}_{len(procs)}.stderr"), "w")
-    p = subprocess.Popen([os.path.join(BIN, exe), "--config", CONFIG] + common_sets(extra) + args,
-                         stdout=log, stderr=subprocess.STDOUT)
-    procs.append(p)
-    return p
+H = Harness(BIN, CONFIG, CASE, {"learn": 61, "restart": 62, "resume": 63, "eval_never_trains": 64}[CASE], "solver")
+procs, fail, start, read_log, wait_until = H.procs, H.fail, H.start, H.read_log, H.wait_until
 
 
 def records(process="solver_learner"):
-    path = os.path.join(RUN, f"{process}.metrics.jsonl")
-    out = []
-    if os.path.exists(path):
-        with open(path) as fh:
-            for line in fh:
-                try:
-                    out.append(json.loads(line))
-                except json.JSONDecodeError:
-                    pass  # a line being written
-    return out
+    return H.records(process)
 
 
 def latest_updates():
@@ -68,34 +25,8 @@ def latest_updates():
     return max((x.get("updates", 0) for x in r), default=0)
 
 
-def wait_until(pred, timeout, what):
-    t0 = time.time()
-    while time.time() - t0 < timeout:
-        if pred():
-            return
-        for p in procs:
-            if p.poll() not in (None, 0):
-                fail(f"{p.args[0]} exited with {p.returncode} while waiting for {what}")
-        time.sleep(0.5)
-    fail(f"timed out after {timeout} s waiting for {what}")
-
-
-def read_log(process):
-    path = os.path.join(RUN, f"{process}.log")
-    return open(path).read() if os.path.exists(path) else ""
-
-
 def stop_all_and_time(sig=signal.SIGTERM, limit=5.0):
-    live = [p for p in procs if p.poll() is None]
-    for p in live:
-        p.send_signal(sig)
-    t0 = time.time()
-    for p in live:
-        try:
-            p.wait(timeout=max(0.1, limit - (time.time() - t0)))
-        except subprocess.TimeoutExpired:
-            fail(f"{p.args[0]} still running {limit} s after SIGTERM")
-    return time.time() - t0
+    return H.stop_all(sig, limit)
 
 
 def case_learn():
