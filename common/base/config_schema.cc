@@ -68,7 +68,7 @@ constexpr ConfigKey kSchema[] = {
     {"learner.publish_every", T::kInt, "1", "publish parameters every N updates", "[1,inf]"},
     {"learner.checkpoint_interval_s", T::kFloat, "60", "seconds between checkpoints (and one at shutdown)", "(0,inf)"},
     {"learner.max_updates", T::kInt, "0", "stop after this many updates (0: run until stopped)", "[0,inf]"},
-    {"learner.threads", T::kInt, "1", "compute threads", "[1,64]"},
+    {"learner.threads", T::kInt, "1", "compute threads of each learner process (solver_learner, setter_learner)", "[1,64]"},
     {"learner.checkpoint_every_updates", T::kInt, "0", "also checkpoint every N updates (0: off; benchmarks evaluate these)", "[0,inf]"},
     {"learner.keep_checkpoints", T::kInt, "3", "newest checkpoints kept on disk", "[1,100000]"},
 
