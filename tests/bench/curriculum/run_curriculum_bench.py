@@ -30,7 +30,7 @@ import sys
 import tempfile
 import time
 
-# The remedy chosen by measurement (tests/bench/curriculum/README.md has the runs): bounded
+# The remedy chosen by measurement on seed 1 (tests/bench/curriculum/README.md has the runs): bounded
 # judge logits keep (J - logit f)^2 of the easy interior goals from growing to 25-100 once the
 # solver masters the room, and normalising the feasibility loss by its running magnitude
 # keeps it from dwarfing validity and coverage.
