@@ -30,6 +30,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from config_query import config_values  # noqa: E402
+
 # The remedy chosen by measurement on seed 1 (tests/bench/curriculum/README.md has the runs): bounded
 # judge logits keep (J - logit f)^2 of the easy interior goals from growing to 25-100 once the
 # solver masters the room, and normalising the feasibility loss by its running magnitude
@@ -66,19 +69,8 @@ CONDITIONS = {
 }
 
 
-def ask(keys, sets):
-    cmd = [os.path.join(args.bin, "solver_learner"), "--config", args.config]
-    for kv in sets:
-        cmd += ["--set", kv]
-    for k in keys:
-        cmd += ["--get", k]
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"run_curriculum_bench: reading {keys}: {r.stderr.strip()}")
-    return r.stdout.split("\n")[:len(keys)]
-
-
-unroll, batch = [int(v) for v in ask(["actor.unroll_length", "learner.batch_size"], args.set)]
+unroll, batch = [int(v) for v in config_values(args.bin, args.config, ["actor.unroll_length", "learner.batch_size"],
+                                                args.set, "run_curriculum_bench")]
 updates = -(-args.frames // (unroll * batch))
 root = args.keep or tempfile.mkdtemp(prefix="ssc_curriculum_bench_")
 os.makedirs(root, exist_ok=True)

@@ -18,6 +18,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from config_query import config_values  # noqa: E402
+
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
 ap.add_argument("--config", default="deploy/experiments/location_oracle.yaml")
@@ -35,19 +38,7 @@ if args.episodes < 500:
 
 
 def config_ints(*keys):
-    """Effective integer values of config keys (the YAML, the --set overrides, the schema's
-    defaults), asked of a process (--get): scripts do not parse YAML themselves."""
-    cmd = [os.path.join(args.bin, "solver_learner"), "--config", args.config]
-    for kv in args.set:
-        cmd += ["--set", kv]
-    for key in keys:
-        cmd += ["--get", key]
-    if not os.access(cmd[0], os.X_OK):
-        sys.exit(f"run_learning_bench: {cmd[0]} not found (build the release preset or pass --bin)")
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"run_learning_bench: reading {', '.join(keys)} of {args.config}: {r.stderr.strip()}")
-    return [int(v) for v in r.stdout.splitlines()]
+    return [int(v) for v in config_values(args.bin, args.config, keys, args.set, "run_learning_bench")]
 
 
 unroll_length, batch_size = config_ints("actor.unroll_length", "learner.batch_size")
