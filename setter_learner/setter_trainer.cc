@@ -21,6 +21,12 @@ Result<float> NonNegative(const Config& cfg, const char* key) {
   return static_cast<float>(v);
 }
 
+Result<FeasibilityForm> ParseFeasibilityForm(const std::string& s) {
+  if (s == "goal") return FeasibilityForm::kGoal;
+  if (s == "group") return FeasibilityForm::kGroup;
+  return InvalidArgument("setter.feasibility_form '" + s + "' is not one of goal, group");
+}
+
 Result<LossNormalization> ParseNormalization(const std::string& s) {
   if (s == "none") return LossNormalization::kNone;
   if (s == "feasibility") return LossNormalization::kFeasibility;
@@ -33,6 +39,10 @@ bool AllFinite(std::span<const float> v) {
 }
 
 float Logit(float f) { return std::log(f / (1.f - f)); }
+
+// log sum_j exp x[k, j] for x [K, M] -> [K, 1], stable: x - log_softmax(x) is that value in
+// every column.
+Tensor LogSumExpLast(Tensor x) { return nn::Slice(x - nn::LogSoftmax(x), -1, 0, 1); }
 
 // Rows `rows` of x [N, D] (contiguous runs become one slice each).
 Tensor SelectRows(Tensor x, std::span<const int> rows) {
@@ -76,6 +86,8 @@ Result<SetterOptions> SetterOptions::FromConfig(const Config& cfg) {
   SSC_ASSIGN_OR_RETURN(o.feasibility.weight, NonNegative(cfg, "setter.feasibility_weight"));
   SSC_ASSIGN_OR_RETURN(o.coverage.weight, NonNegative(cfg, "setter.coverage_weight"));
   SSC_ASSIGN_OR_RETURN(o.desirability.weight, NonNegative(cfg, "setter.desirability_weight"));
+  SSC_ASSIGN_OR_RETURN(o.feasibility_form, ParseFeasibilityForm(cfg.Str("setter.feasibility_form")));
+  o.feasibility_group = static_cast<int>(cfg.Int("setter.feasibility_group"));
   o.critic_hidden.clear();
   for (int64_t h : cfg.IntList("setter.critic_hidden")) o.critic_hidden.push_back(static_cast<int>(h));
   o.critic_clip = static_cast<float>(cfg.Float("setter.critic_clip"));
@@ -97,6 +109,8 @@ Status SetterOptions::Validate() const {
   if (!(validity_noise >= 0.f && validity_noise < 1.f)) return InvalidArgument("setter.validity_noise must be in [0, 1)");
   for (const LossSwitch* s : {&validity, &feasibility, &coverage, &desirability})
     if (!(s->weight >= 0.f) || !std::isfinite(s->weight)) return InvalidArgument("setter loss weights must be >= 0");
+  if (feasibility_group < 1)
+    return InvalidArgument("setter.feasibility_group must be >= 1, got " + std::to_string(feasibility_group));
   if (critic_hidden.empty()) return InvalidArgument("setter.critic_hidden is empty");
   for (int h : critic_hidden)
     if (h < 1) return InvalidArgument("setter.critic_hidden widths must be >= 1, got " + std::to_string(h));
@@ -318,13 +332,25 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   flow_store_.ZeroGrad();
   cond_store_.ZeroGrad();
   const Tensor features = Features(n);
+  // Group form: rows [k G, (k + 1) G) share f and the episode of row k G (the last n mod G
+  // rows keep their own and take no part in the feasibility loss). Goal form: G = 1.
+  const int64_t group =
+      options_.feasibility_form == FeasibilityForm::kGroup ? std::min<int64_t>(options_.feasibility_group, n) : 1;
+  const int64_t groups = n / group, grouped = groups * group;
   std::vector<float> z(static_cast<size_t>(n * d)), f(static_cast<size_t>(n)), logit_f(static_cast<size_t>(n));
   for (float& v : z) v = static_cast<float>(rng_.Normal());
-  for (size_t i = 0; i < f.size(); ++i) {
-    f[i] = SampleFeasibility();
-    logit_f[i] = Logit(f[i]);
+  for (int64_t i = 0; i < n; ++i) {
+    const size_t u = static_cast<size_t>(i);
+    f[u] = i < grouped && i % group != 0 ? f[u - 1] : SampleFeasibility();
+    logit_f[u] = Logit(f[u]);
   }
-  const auto gen = flow_.Generate(graph_, graph_.Constant({n, d}, z), graph_.Constant({n, 1}, f), features);
+  Tensor gen_features = features;
+  if (group > 1 && features.valid()) {
+    std::vector<int> rows(static_cast<size_t>(n));
+    for (int64_t i = 0; i < n; ++i) rows[static_cast<size_t>(i)] = static_cast<int>(i < grouped ? i / group * group : i);
+    gen_features = SelectRows(features, rows);
+  }
+  const auto gen = flow_.Generate(graph_, graph_.Constant({n, d}, z), graph_.Constant({n, 1}, f), gen_features);
   const Tensor mean_log_prob = nn::Mean(gen.log_prob);
   SetterLossStats st;
   st.entropy = -mean_log_prob.item();
@@ -345,8 +371,18 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
     st.validity_samples = static_cast<int>(m);
   }
   if (options_.feasibility.on) {
-    const Tensor j = judge_.Logit(graph_, gen.value, features);
-    losses[kFeasibility] = nn::Mean(nn::Square(j - graph_.Constant({n, 1}, logit_f)));
+    const Tensor j = judge_.Logit(graph_, gen.value, gen_features);
+    if (group == 1) {
+      losses[kFeasibility] = nn::Mean(nn::Square(j - graph_.Constant({n, 1}, logit_f)));
+    } else {
+      // logit of the group's mean success m = log m - log(1 - m), each term a log-mean-exp
+      // of log sigmoid(+-J): finite however saturated the judge is.
+      const Tensor jg = nn::Reshape(nn::Slice(j, 0, 0, grouped), {groups, group});
+      const Tensor logit_mean = LogSumExpLast(nn::LogSigmoid(jg)) - LogSumExpLast(nn::LogSigmoid(nn::Neg(jg)));
+      std::vector<float> target(static_cast<size_t>(groups));
+      for (int64_t k = 0; k < groups; ++k) target[static_cast<size_t>(k)] = logit_f[static_cast<size_t>(k * group)];
+      losses[kFeasibility] = nn::Mean(nn::Square(logit_mean - graph_.Constant({groups, 1}, target)));
+    }
   }
   if (options_.coverage.on) losses[kCoverage] = mean_log_prob;
   if (options_.desirability.on) losses[kDesirability] = nn::Mean(critic_->Score(graph_, gen.value));

@@ -12,7 +12,8 @@
 //      batch row, conditioned on that row's episode):
 //        validity     -log p(g_achieved + xi | f), xi ~ U(0, delta * range) per coordinate,
 //                     over the rows with an achieved goal, each with its own f ~ U(0,1)
-//        feasibility  (J(S(z,f)) - logit f)^2, gradient through the judge (not stepped by it)
+//        feasibility  (J(S(z,f)) - logit f)^2, gradient through the judge (not stepped by it);
+//                     or its group form (FeasibilityForm::kGroup)
 //        coverage     log p(S(z,f) | f)
 //        desirability beta * D(S(z,f)): minimising moves the setter toward low D, which the
 //                     critic assigns to desired goals
@@ -50,6 +51,16 @@ struct LossSwitch {
 
 enum class LossNormalization { kNone, kFeasibility, kAll };
 
+// What the feasibility loss asks to have feasibility f (setter.feasibility_form).
+//   kGoal  (paper, section 3.3): every goal, (J(S(z,f)) - logit f)^2.
+//   kGroup: the average goal. The batch's rows form groups of `feasibility_group` that share
+//          one f and one episode's conditioning; each group's loss is
+//          (logit(mean_i sigmoid J_i) - logit f)^2. A setter can then meet f with a mixture
+//          of goals the solver always solves and goals it never does, which is the only way
+//          once it has mastered every valid goal; with coverage, that mixture spreads over the
+//          whole valid region instead of folding onto its edge.
+enum class FeasibilityForm { kGoal, kGroup };
+
 struct SetterOptions {
   nn::AdamOptions adam{/*learning_rate=*/3e-4f};  // setter.learning_rate (every optimizer)
   int batch_size = 64;                             // setter.batch_size
@@ -58,6 +69,8 @@ struct SetterOptions {
   float validity_noise = 0.02f;                    // setter.validity_noise (fraction of the range)
   LossSwitch validity{true, 1.f}, feasibility{true, 1.f}, coverage{true, 1.f};
   LossSwitch desirability{false, 1.f};             // weight = beta_des
+  FeasibilityForm feasibility_form = FeasibilityForm::kGoal;  // setter.feasibility_form
+  int feasibility_group = 8;                                   // setter.feasibility_group
   std::vector<int> critic_hidden = {64, 64, 64};   // setter.critic_hidden
   float critic_clip = 0.1f;                        // setter.critic_clip
   float label_smoothing = 0.f;                     // judge.label_smoothing

@@ -91,6 +91,8 @@ constexpr ConfigKey kSchema[] = {
     {"setter.validity_weight", T::kFloat, "1", "weight of the validity loss in the setter loss", "[0,inf)"},
     {"setter.loss_feasibility", T::kBool, "true", "feasibility loss (J(S(z,f)) - logit f)^2 on"},
     {"setter.feasibility_weight", T::kFloat, "1", "weight of the feasibility loss in the setter loss", "[0,inf)"},
+    {"setter.feasibility_form", T::kString, "goal", "goal (paper): each goal's (J(S(z,f)) - logit f)^2 | group: (logit(mean sigmoid J) - logit f)^2 over setter.feasibility_group goals that share f and the episode, so a mixture of easy and hard goals can be feasible on average", "goal|group"},
+    {"setter.feasibility_group", T::kInt, "8", "goals per shared f (and episode) in setter.feasibility_form=group", "[1,65536]"},
     {"setter.loss_coverage", T::kBool, "true", "coverage loss log p(S(z,f) | f) on"},
     {"setter.coverage_weight", T::kFloat, "1", "weight of the coverage loss in the setter loss", "[0,inf)"},
     {"setter.loss_desirability", T::kBool, "false", "desirability on: a Wasserstein critic against the episodes' desired-goal samples, setter loss beta * E[D(S(z,f))]"},

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "common/models/setter_net.h"
 #include "setter_learner/setter_example.h"
@@ -270,6 +271,79 @@ TEST(SetterRemediesTest, NormalisationAndEntropyFloorPreventCollapseOnASaturated
   EXPECT_GT(normalised, -0.75) << "paper " << paper;
   EXPECT_GT(all, -0.75) << "paper " << paper;
   EXPECT_GT(floored, -0.5 - 0.2) << "paper " << paper;
+}
+
+// Remedy (d), the group form of the feasibility loss, on a mastered "room": a fixed judge
+// J(g) = 6 - 24 |g0 - 0.5| (+6 on the room g0 in [0.25, 0.75], where the solver always
+// succeeds, -6 at the box's g0 edges), achieved goals uniform on the room. The paper's
+// per-goal form can meet f only where J = logit f, on two thin strips at the room's edge;
+// the group form meets f on average with a mixture of room and outside goals, so the goals
+// for f = 0.25, 0.5, 0.75 are calibrated (mean sigmoid J within 0.1 of f) and at f = 0.5 they
+// cover the room's 10 x 10 cells (each >= 0.2% of the mass). Measured after 400 steps: MEASURE.
+TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  struct Outcome {
+    std::vector<double> mean_success;
+    int covered = 0;
+  };
+  auto run = [&](FeasibilityForm form) {
+    SetterOptions o = OnlyLosses(true, true, true);
+    o.feasibility_form = form;
+    o.feasibility.weight = 3.f;
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 61);
+    nn::ParamStore& s = t.judge_store();
+    for (float& v : s.values()) v = 0.f;
+    float* w0 = s.value(s.Find("judge/h0/w"));  // [2, 4]
+    float* b0 = s.value(s.Find("judge/h0/b"));
+    float* wo = s.value(s.Find("judge/out/w"));
+    w0[0] = 1.f;
+    b0[0] = -0.5f;
+    w0[1] = -1.f;
+    b0[1] = 0.5f;
+    wo[0] = wo[1] = -24.f * 1.25f;  // |x| = 1.25 (leaky(x) + leaky(-x)), slope 0.2
+    s.value(s.Find("judge/out/b"))[0] = 6.f;
+    Rng rng(62);
+    for (int step = 0; step < 1000; ++step) {
+      std::vector<SetterExample> batch;
+      for (int i = 0; i < 64; ++i) {
+        SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), true, rng);
+        e.has_achieved_goal = true;
+        e.achieved_goal = {static_cast<float>(rng.Uniform(0.25, 0.75)), rng.UniformF()};
+        batch.push_back(std::move(e));
+      }
+      t.TrainSetter(batch);
+    }
+    const std::vector<float> probe = {0.5f, 0.3f, 0.25f, 0.3f, 0.f, 0.9f};
+    const auto j = t.JudgeLogits(probe, {});
+    EXPECT_NEAR(j[0], 6.f, 1e-4f);
+    EXPECT_NEAR(j[1], 0.f, 1e-4f);
+    EXPECT_NEAR(j[2], -6.f, 1e-4f);
+    Outcome out;
+    for (float f : {0.25f, 0.5f, 0.75f}) {
+      const auto smp = SampleSetter(t, 4000, rng, f);
+      const auto logits = t.JudgeLogits(smp.goals, {});
+      double mean = 0;
+      for (float l : logits) mean += 1.0 / (1.0 + std::exp(-l));
+      out.mean_success.push_back(mean / static_cast<double>(logits.size()));
+      if (f != 0.5f) continue;
+      std::vector<int> cells(100, 0);
+      for (size_t i = 0; i < smp.f.size(); ++i) {
+        const float x = smp.goals[2 * i], y = smp.goals[2 * i + 1];
+        if (x < 0.25f || x >= 0.75f || y < 0.f || y >= 1.f) continue;
+        ++cells[static_cast<size_t>(static_cast<int>((x - 0.25f) / 0.05f) * 10 + static_cast<int>(y / 0.1f))];
+      }
+      for (int c : cells) out.covered += c >= 0.002 * 4000;
+    }
+    std::printf("form %d: mean success %.3f %.3f %.3f, covered %d of 100\n", static_cast<int>(form), out.mean_success[0],
+                out.mean_success[1], out.mean_success[2], out.covered);
+    return out;
+  };
+  const Outcome paper = run(FeasibilityForm::kGoal), group = run(FeasibilityForm::kGroup);
+  EXPECT_NEAR(group.mean_success[0], 0.25, 0.1);
+  EXPECT_NEAR(group.mean_success[1], 0.5, 0.1);
+  EXPECT_NEAR(group.mean_success[2], 0.75, 0.1);
+  EXPECT_GE(group.covered, 90);
+  EXPECT_LT(paper.covered, 50);
 }
 
 TEST(SetterMetricsTest, AucCalibrationAndDensityGrid) {
