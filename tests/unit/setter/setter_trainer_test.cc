@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 
 #include "common/models/setter_net.h"
 #include "setter_learner/setter_example.h"
@@ -45,6 +44,7 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   EXPECT_EQ(o->loss_normalization, LossNormalization::kNone);
   EXPECT_EQ(o->entropy_floor_weight, 0.f);
   EXPECT_EQ(o->label_smoothing, 0.f);
+  EXPECT_EQ(o->feasibility_form, FeasibilityForm::kGoal);
   models::SetterEnvSpec spec{{0.f, 0.f}, {1.f, 1.f}};
   auto trainer = SetterTrainer::Create(config, spec, 1);
   ASSERT_TRUE(trainer.ok()) << trainer.status().message();
@@ -59,7 +59,8 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
 
   for (auto [key, value] : {std::pair{"setter.loss_normalization", "sometimes"}, {"setter.conditioning", "pixels"},
                             {"setter.validity_weight", "-1"}, {"judge.label_smoothing", "1"},
-                            {"setter.edge_margin", "0"}, {"judge.logit_bound", "-2"}}) {
+                            {"setter.edge_margin", "0"}, {"judge.logit_bound", "-2"},
+                            {"setter.feasibility_form", "mean"}, {"setter.feasibility_group", "0"}}) {
     Config bad;  // the schema refuses the value when it is set, naming the key
     const Status st = bad.Set(key, value);
     ASSERT_FALSE(st.ok()) << key;
@@ -141,6 +142,28 @@ TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
   EXPECT_NE(s.message().find("layout"), std::string::npos) << s.message();
   EXPECT_EQ(c.MakeCheckpoint().params, before.params);
   EXPECT_EQ(c.steps(), 0);
+}
+
+// The group form on a conditioned setter (each group takes its first row's episode) with
+// batches that are a multiple of the group, ragged (13 = 3 groups of 4 + 1 row on its own)
+// and smaller than one group: every loss is finite and the parameters move.
+TEST(SetterTrainerTest, GroupFeasibilityHandlesConditioningAndRaggedBatches) {
+  const auto net = TinyNet({0.f, -1.f}, {2.f, 1.f}, SetterConditioningKind::kResize4);
+  SetterOptions o = OnlyLosses(true, true, true);
+  o.feasibility_form = FeasibilityForm::kGroup;
+  o.feasibility_group = 4;
+  SetterTrainer t(net, TinyJudge(net), o, 23);
+  Rng rng(24);
+  for (int n : {16, 13, 3, 1}) {
+    const auto values = [&] { return std::vector<float>(t.setter_store().values().begin(), t.setter_store().values().end()); };
+    const std::vector<float> before = values();
+    const SetterStepStats st = t.Step(RandomBatch(net, n, rng, false));
+    ASSERT_TRUE(st.setter.feasibility.has_value()) << n;
+    EXPECT_TRUE(std::isfinite(*st.setter.feasibility)) << n;
+    EXPECT_GE(*st.setter.feasibility, 0.f) << n;
+    EXPECT_TRUE(std::isfinite(st.setter.total)) << n;
+    EXPECT_NE(values(), before) << n;
+  }
 }
 
 // What the trainer publishes loads into the actor's SetterNet, which then generates the same
@@ -279,7 +302,9 @@ TEST(SetterRemediesTest, NormalisationAndEntropyFloorPreventCollapseOnASaturated
 // per-goal form can meet f only where J = logit f, on two thin strips at the room's edge;
 // the group form meets f on average with a mixture of room and outside goals, so the goals
 // for f = 0.25, 0.5, 0.75 are calibrated (mean sigmoid J within 0.1 of f) and at f = 0.5 they
-// cover the room's 10 x 10 cells (each >= 0.2% of the mass). Measured after 400 steps: MEASURE.
+// cover the room's 10 x 10 cells (each >= 0.2% of the mass). Feasibility weight 3 (against
+// validity's pull into the room). Measured after 1000 steps: paper 0.27 0.51 0.78, 24 cells;
+// group 0.30 0.56 0.79, 99 cells.
 TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) {
   const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
   struct Outcome {
@@ -334,8 +359,6 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
       }
       for (int c : cells) out.covered += c >= 0.002 * 4000;
     }
-    std::printf("form %d: mean success %.3f %.3f %.3f, covered %d of 100\n", static_cast<int>(form), out.mean_success[0],
-                out.mean_success[1], out.mean_success[2], out.covered);
     return out;
   };
   const Outcome paper = run(FeasibilityForm::kGoal), group = run(FeasibilityForm::kGroup);
