@@ -13,7 +13,8 @@ training, the setter's mass on the room and the number of room cells holding mor
 its mass (plot_curriculum --stats on the density snapshots), and the feasibility calibration
 table (mean solver success of setter goals per f bucket) after --calib-after env steps.
 Prints one JSON line. Targets: the setter reaches 0.95 eval no later than the oracle; with the
-remedy it stays >= 0.95 to the end and keeps mass on >= 90% of the room's cells at f >= 0.5;
+remedy it stays >= 0.95 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and
+0.75 once the solver has first reached 0.95;
 calibration is ordered and each bucket within 0.15 of its f after --calib-after steps.
 
   tests/bench/curriculum/run_curriculum_bench.py [--bin build/release/bin] [--seeds 3,4]
@@ -106,7 +107,11 @@ def run(cond, seed, domain):
             f"transport.domain_id={domain}", f"learner.max_updates={updates}",
             f"learner.lr_anneal_updates={updates}", f"learner.checkpoint_every_updates={args.every}",
             "learner.keep_checkpoints=100000", "setter.checkpoint_interval_s=100000",
-            "metrics.report_interval_s=5"] + CONDITIONS[cond] + args.set
+            "metrics.report_interval_s=5",
+            # 8 x 8 density points per room cell: with 2 x 2 the point nearest a wall of the
+            # box sits where the atan squashing needs |x| ~ 20, and the cells along the walls
+            # read as nearly empty even when the setter's goals land there.
+            "setter.density_grid=128"] + CONDITIONS[cond] + args.set
     flat = sum([["--set", kv] for kv in sets], [])
     run_dir = os.path.join(root, name)
     os.makedirs(run_dir, exist_ok=True)
@@ -213,9 +218,19 @@ if "setter_remedy" in C:
     rem = C["setter_remedy"]
     targets["remedy_stays_0.95_to_end"] = all(s["min_success_after_0.95"] is not None and
                                               s["min_success_after_0.95"] >= 0.95 for s in rem)
-    targets["remedy_covers_0.9_of_room_at_f>=0.5"] = all(
-        all(r["covered_cells"][f] >= 0.9 * r["room_cells"] for r in s["room"] if r["frames"] and
-            r["frames"] >= args.calib_after for f in ("f050", "f075"))
+    # Coverage is asked of the curriculum after mastery (the solver's first eval >= 0.95): before
+    # that, calibration itself keeps the f = 0.75 goals on the part of the room the solver can
+    # already reach. The minimum from --calib-after on is reported too.
+    for cond in ("setter_paper", "setter_remedy"):
+        for s in C.get(cond, []):
+            def min_covered(since):
+                snaps = [r for r in s["room"] if r["frames"] and since is not None and r["frames"] >= since]
+                return {f: min((r["covered_cells"][f] for r in snaps), default=None) for f in ("f050", "f075")}
+            s["min_covered_cells_after_0.95"] = min_covered(s["frames_to_0.95"])
+            s["min_covered_cells_after_calib"] = min_covered(args.calib_after)
+    targets["remedy_covers_0.9_of_room_at_f>=0.5_after_0.95"] = all(
+        s["room"] and all(v is not None and v >= 0.9 * s["room"][0]["room_cells"]
+                          for v in s["min_covered_cells_after_0.95"].values())
         for s in rem)
     for s in rem:
         cal = s["calibration"]

@@ -105,4 +105,20 @@ inline void SetLinearJudge(SetterTrainer& t, float bias, float slope) {
   s.value(bo)[0] = bias;
 }
 
+// Sets the judge (TinyJudge layout, layers = 1, hidden >= 2) to J(g) = bias + slope |g0 - 0.5|:
+// hidden units 0 and 1 carry leaky(g0 - 0.5) and leaky(0.5 - g0), whose sum is 0.8 |g0 - 0.5|
+// for the leaky-ReLU slope 0.2.
+inline void SetAbsJudge(SetterTrainer& t, float bias, float slope) {
+  nn::ParamStore& s = t.judge_store();
+  for (float& v : s.values()) v = 0.f;
+  const int w0 = s.Find("judge/h0/w"), b0 = s.Find("judge/h0/b"), wo = s.Find("judge/out/w"), bo = s.Find("judge/out/b");
+  SSC_CHECK(w0 >= 0 && b0 >= 0 && wo >= 0 && bo >= 0);
+  s.value(w0)[0] = 1.f;  // [goal_dim, hidden]: g0 -> units 0 and 1
+  s.value(b0)[0] = -0.5f;
+  s.value(w0)[1] = -1.f;
+  s.value(b0)[1] = 0.5f;
+  s.value(wo)[0] = s.value(wo)[1] = slope * 1.25f;
+  s.value(bo)[0] = bias;
+}
+
 }  // namespace ssc::setter::testing

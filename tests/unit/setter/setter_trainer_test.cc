@@ -263,18 +263,7 @@ TEST(SetterRemediesTest, NormalisationAndEntropyFloorPreventCollapseOnASaturated
     o.entropy_floor_weight = floor_weight;
     o.entropy_floor_gap = 0.5f;
     SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 51);
-    // |x| = 1.25 (leaky(x) + leaky(-x)) for the leaky-ReLU slope 0.2.
-    nn::ParamStore& s = t.judge_store();
-    for (float& v : s.values()) v = 0.f;
-    float* w0 = s.value(s.Find("judge/h0/w"));  // [2, 4]
-    float* b0 = s.value(s.Find("judge/h0/b"));
-    float* wo = s.value(s.Find("judge/out/w"));
-    w0[0] = 1.f;
-    b0[0] = -0.5f;
-    w0[1] = -1.f;
-    b0[1] = 0.5f;
-    wo[0] = wo[1] = -12.f * 1.25f;
-    s.value(s.Find("judge/out/b"))[0] = 6.f;
+    testing::SetAbsJudge(t, 6.f, -12.f);
     Rng rng(52);
     std::vector<SetterExample> batch;
     for (int i = 0; i < 64; ++i) batch.push_back(MakeExample(net, testing::UniformGoal(net, rng), true, rng));
@@ -316,17 +305,7 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
     o.feasibility_form = form;
     o.feasibility.weight = 3.f;
     SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 61);
-    nn::ParamStore& s = t.judge_store();
-    for (float& v : s.values()) v = 0.f;
-    float* w0 = s.value(s.Find("judge/h0/w"));  // [2, 4]
-    float* b0 = s.value(s.Find("judge/h0/b"));
-    float* wo = s.value(s.Find("judge/out/w"));
-    w0[0] = 1.f;
-    b0[0] = -0.5f;
-    w0[1] = -1.f;
-    b0[1] = 0.5f;
-    wo[0] = wo[1] = -24.f * 1.25f;  // |x| = 1.25 (leaky(x) + leaky(-x)), slope 0.2
-    s.value(s.Find("judge/out/b"))[0] = 6.f;
+    testing::SetAbsJudge(t, 6.f, -24.f);
     Rng rng(62);
     for (int step = 0; step < 1000; ++step) {
       std::vector<SetterExample> batch;
