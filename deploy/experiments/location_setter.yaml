@@ -4,6 +4,11 @@
 # (validity), how hard each goal is for the solver through the judge (feasibility), and to
 # spread out (coverage). The solver is the small net of location_oracle.yaml.
 #   deploy/run_local.sh deploy/experiments/location_setter.yaml
+# These are the paper's losses. Past mastery (beyond this job's 1M env steps) they fold the
+# setter's mass onto the room's edge; the remedy measured in tests/bench/curriculum keeps the
+# whole room covered and calibrated:
+#   deploy/run_local.sh deploy/experiments/location_setter.yaml --set setter.feasibility_form=group \
+#     --set setter.feasibility_weight=3 --set judge.logit_bound=3 --set setter.replay_ratio=8
 experiment:
   name: location_setter
   seed: 1

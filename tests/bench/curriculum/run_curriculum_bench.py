@@ -34,11 +34,14 @@ import time
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from config_query import config_values  # noqa: E402
 
-# The remedy chosen by measurement on seed 1 (tests/bench/curriculum/README.md has the runs): bounded
-# judge logits keep (J - logit f)^2 of the easy interior goals from growing to 25-100 once the
-# solver masters the room, and normalising the feasibility loss by its running magnitude
-# keeps it from dwarfing validity and coverage.
-REMEDY = ["judge.logit_bound=3", "setter.loss_normalization=feasibility"]
+# The remedy chosen by measurement on seed 1 (tests/bench/curriculum/README.md has the runs): the
+# group form of the feasibility loss asks goals sharing f to be feasible f on average, so once
+# the solver has mastered the room the setter meets low f with goals outside it instead of
+# folding onto the room's edge; bounded judge logits keep the judge's gradient alive where it
+# is saturated, and 8 setter steps per batch of new results keep the flow's density up to date
+# with the judge (and fill the room's cells along the box's walls).
+REMEDY = ["setter.feasibility_form=group", "setter.feasibility_weight=3", "judge.logit_bound=3",
+          "setter.replay_ratio=8"]
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
@@ -53,13 +56,16 @@ ap.add_argument("--conditions", default="setter_paper,setter_remedy,uniform,orac
 ap.add_argument("--remedy", default=",".join(REMEDY), help="config overrides of setter_remedy, comma-separated")
 ap.add_argument("--set", action="append", default=[], help="extra override for every run, key=value")
 ap.add_argument("--keep", default="", help="keep run directories under this folder")
+ap.add_argument("--merge", nargs="+", default=[], metavar="FILE[:COND,...]",
+                help="run nothing: merge the JSON lines of earlier runs (each file's last one, only the named "
+                     "conditions if given; a later file's seed replaces an earlier one's) and judge the targets on them")
 args = ap.parse_args()
 repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 os.chdir(repo)
 if args.episodes < 500:
     sys.exit("run_curriculum_bench: --episodes must be >= 500")
 for exe in ("solver_learner", "setter_learner", "actor", "solver_eval", "plot_curriculum"):
-    if not os.path.exists(os.path.join(args.bin, exe)):
+    if not args.merge and not os.path.exists(os.path.join(args.bin, exe)):
         sys.exit(f"run_curriculum_bench: {os.path.join(args.bin, exe)} is missing (build the release preset)")
 
 CONDITIONS = {
@@ -70,11 +76,12 @@ CONDITIONS = {
 }
 
 
-unroll, batch = [int(v) for v in config_values(args.bin, args.config, ["actor.unroll_length", "learner.batch_size"],
-                                                args.set, "run_curriculum_bench")]
-updates = -(-args.frames // (unroll * batch))
-root = args.keep or tempfile.mkdtemp(prefix="ssc_curriculum_bench_")
-os.makedirs(root, exist_ok=True)
+if not args.merge:
+    unroll, batch = [int(v) for v in config_values(args.bin, args.config, ["actor.unroll_length", "learner.batch_size"],
+                                                    args.set, "run_curriculum_bench")]
+    updates = -(-args.frames // (unroll * batch))
+    root = args.keep or tempfile.mkdtemp(prefix="ssc_curriculum_bench_")
+    os.makedirs(root, exist_ok=True)
 
 
 def records(path):
@@ -193,6 +200,8 @@ result = {"bench": "curriculum", "env": "location2d", "config": args.config, "fr
 t_start = time.time()
 domain = 80
 for cond in args.conditions.split(","):
+    if args.merge:
+        break
     if cond not in CONDITIONS:
         sys.exit(f"run_curriculum_bench: unknown condition '{cond}' (known: {', '.join(CONDITIONS)})")
     result["conditions"][cond] = []
@@ -200,20 +209,40 @@ for cond in args.conditions.split(","):
         domain += 1
         result["conditions"][cond].append(run(cond, seed, domain))
         print(f"run_curriculum_bench: {cond} seed {seed} done ({time.time() - t_start:.0f} s)", file=sys.stderr)
+if args.merge:
+    result.update(frames_budget=None, remedy=None, merged={})
+    for spec in args.merge:
+        path, _, only = spec.partition(":")
+        try:
+            line = [l for l in open(path) if l.startswith("{")][-1]
+        except (OSError, IndexError):
+            sys.exit(f"run_curriculum_bench: --merge {path}: no JSON line to read")
+        part = json.loads(line)
+        keep = only.split(",") if only else list(part["conditions"])
+        for cond in keep:
+            if cond not in part["conditions"]:
+                sys.exit(f"run_curriculum_bench: --merge {path} has no condition '{cond}'")
+            runs = {s["seed"]: s for s in result["conditions"].get(cond, [])}
+            runs.update({s["seed"]: s for s in part["conditions"][cond]})
+            result["conditions"][cond] = [runs[k] for k in sorted(runs)]
+            result["merged"].setdefault(cond, []).append(
+                {"from": path, "seeds": [s["seed"] for s in part["conditions"][cond]],
+                 "frames_budget": part["frames_budget"]} | ({"remedy": part["remedy"]} if cond == "setter_remedy" else {}))
 
 C = result["conditions"]
 
 
 def reach(cond):
-    return [s["frames_to_0.95"] for s in C.get(cond, [])]
+    return {s["seed"]: s["frames_to_0.95"] for s in C.get(cond, [])}
 
 
 targets = {}
 if "oracle" in C:
     for cond in ("setter_paper", "setter_remedy"):
         if cond in C:
+            oracle = reach("oracle")
             targets[f"{cond}_reaches_0.95_no_later_than_oracle"] = all(
-                s is not None and o is not None and s <= o for s, o in zip(reach(cond), reach("oracle")))
+                s is not None and oracle.get(seed) is not None and s <= oracle[seed] for seed, s in reach(cond).items())
 if "setter_remedy" in C:
     rem = C["setter_remedy"]
     targets["remedy_stays_0.95_to_end"] = all(s["min_success_after_0.95"] is not None and
@@ -228,17 +257,24 @@ if "setter_remedy" in C:
                 return {f: min((r["covered_cells"][f] for r in snaps), default=None) for f in ("f050", "f075")}
             s["min_covered_cells_after_0.95"] = min_covered(s["frames_to_0.95"])
             s["min_covered_cells_after_calib"] = min_covered(args.calib_after)
+            after = [r for r in s["room"] if r["frames"] and s["frames_to_0.95"] is not None and
+                     r["frames"] >= s["frames_to_0.95"]]
+            s["snapshots_covering_0.9_after_0.95"] = (
+                f"{sum(all(r['covered_cells'][f] >= 0.9 * r['room_cells'] for f in ('f050', 'f075')) for r in after)}"
+                f"/{len(after)}")
     targets["remedy_covers_0.9_of_room_at_f>=0.5_after_0.95"] = all(
         s["room"] and all(v is not None and v >= 0.9 * s["room"][0]["room_cells"]
                           for v in s["min_covered_cells_after_0.95"].values())
         for s in rem)
-    for s in rem:
+    for s in C.get("setter_paper", []) + rem:
         cal = s["calibration"]
         keys = sorted(cal)
         rates = [cal[k]["success"] for k in keys]
         centres = [0.125 + 0.25 * i for i in range(len(keys))]
         s["calibration_ordered"] = all(a < b for a, b in zip(rates, rates[1:]))
         s["calibration_within_0.15"] = all(abs(r - c) <= 0.15 for r, c in zip(rates, centres))
+    targets["remedy_calibration_ordered"] = all(s["calibration_ordered"] for s in rem)
+    targets["remedy_calibration_within_0.15"] = all(s["calibration_within_0.15"] for s in rem)
 result["targets"] = targets
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
