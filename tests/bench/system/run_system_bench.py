@@ -36,6 +36,8 @@ ap.add_argument("--actor-frames", type=int, default=400000, help="frames per act
 ap.add_argument("--counts", default="1,2,4,8")
 ap.add_argument("--setter-actors", type=int, default=2, help="actors in the with/without setter learner phase")
 ap.add_argument("--setter-rounds", type=int, default=3, help="alternating with/without setter learner rounds")
+ap.add_argument("--setter-set", action="append", default=[], metavar="KEY=VALUE",
+                help="config override of the with-setter rounds only (e.g. the curriculum remedy's keys)")
 args = ap.parse_args()
 os.chdir(os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
 root = tempfile.mkdtemp(prefix="ssc_system_bench_")
@@ -173,7 +175,7 @@ results["full_system"] = full
 def setter_round(n, r, with_setter):
     name = f"setter_{'on' if with_setter else 'off'}_{n}_{r}"
     domain = 110 + 2 * r + (1 if with_setter else 0)
-    extra = ["actor.goal_source=setter"] if with_setter else []
+    extra = ["actor.goal_source=setter"] + args.setter_set if with_setter else []
     learner_log = os.path.join(root, f"{name}.log")
     learner = spawn([os.path.join(args.bin, "solver_learner"), "--config", args.config] +
                     sets(name, domain, [f"learner.max_updates={args.updates}"] + extra), learner_log)
@@ -207,7 +209,7 @@ for r in range(args.setter_rounds):
     off = setter_round(args.setter_actors, r, False)
     setter_rounds.append({"with_setter": on, "without": off, "ratio": round(on["fps"] / off["fps"], 3) if off["fps"] else None})
 ratios = [x["ratio"] for x in setter_rounds if x["ratio"] is not None]
-results["setter_system"] = {"actors": args.setter_actors, "rounds": setter_rounds,
+results["setter_system"] = {"actors": args.setter_actors, "setter_sets": args.setter_set, "rounds": setter_rounds,
                             "ratio": round(statistics.median(ratios), 3) if ratios else None,
                             "target": "solver frames/s with the setter learner >= 0.85 of without"}
 learner_alone_runs.append(learner_alone())
