@@ -64,6 +64,7 @@ class Actor {
   const uint32_t id_;
   std::unique_ptr<process::Runtime> rt_;  // first: its DDS node outlives the readers/writers below
   int num_envs_ = 0, eval_envs_ = 0, unroll_length_ = 0;
+  double feasibility_power_ = 1.0;
   int64_t max_frames_ = 0;
   env::EnvSpec spec_;
   std::unique_ptr<GoalSource> goal_source_;
@@ -103,6 +104,7 @@ Status Actor::Init() {
   // Ranges are checked by the config schema.
   num_envs_ = static_cast<int>(cfg_.Int("actor.num_envs"));
   eval_envs_ = static_cast<int>(cfg_.Int("actor.eval_envs"));
+  feasibility_power_ = cfg_.Float("actor.feasibility_power");
   unroll_length_ = static_cast<int>(cfg_.Int("actor.unroll_length"));
   max_frames_ = cfg_.Int("actor.max_frames");
   max_unacked_unrolls_ = static_cast<int>(cfg_.Int("actor.max_unacked_unrolls"));
@@ -163,8 +165,7 @@ Status Actor::Init() {
 void Actor::StartEpisode(Slot& s, int t) {
   s.env->Reset(s.rng.Next());
   Episode& ep = s.episode;
-  // f ~ U(0,1) kept away from exactly 0 and 1 (logit(f) must stay finite for the setter).
-  ep.feasibility = static_cast<float>(1e-6 + (1.0 - 2e-6) * s.rng.Uniform());
+  ep.feasibility = SampleFeasibility(s.rng, feasibility_power_);
   ep.episode_return = 0.0f;
   s.env->FirstObservation(ep.first_observation);
   s.env->ConditioningObservation(ep.conditioning);

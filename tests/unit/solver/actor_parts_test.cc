@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -110,6 +111,28 @@ TEST(GoalSourceTest, DesiredFollowsTheEnvsDesiredDistribution) {
   Rng rng(2);
   (*s)->Sample(ctx, rng, goal);
   EXPECT_EQ(goal[0], (*env)->spec().goal.high[0]);  // the corridor's far end
+}
+
+// actor.feasibility_power k: f = u^(1/k) has density k f^(k-1), mean k / (k + 1) and
+// P(f < 0.25) = 0.25^k; k = 1 is the paper's U(0,1) draw. Never exactly 0 or 1.
+TEST(GoalSourceTest, FeasibilityPowerSkewsTowardHighFAndStaysInside) {
+  for (double k : {1.0, 2.0, 3.0}) {
+    Rng rng(7);
+    const int n = 200000;
+    double sum = 0;
+    int low = 0;
+    for (int i = 0; i < n; ++i) {
+      const float f = SampleFeasibility(rng, k);
+      ASSERT_GT(f, 0.f);
+      ASSERT_LT(f, 1.f);
+      sum += f;
+      low += f < 0.25f;
+    }
+    EXPECT_NEAR(sum / n, k / (k + 1), 0.005) << "power " << k;
+    EXPECT_NEAR(static_cast<double>(low) / n, std::pow(0.25, k), 0.005) << "power " << k;
+  }
+  Rng a(3), b(3);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(SampleFeasibility(a, 2.0), SampleFeasibility(b, 2.0));
 }
 
 TEST(GoalSourceTest, EveryConfigurableSourceIsImplemented) {
