@@ -15,6 +15,7 @@
 #include "common/base/log.h"
 #include "common/base/rng.h"
 #include "common/dds/dds.h"
+#include "common/models/setter_net.h"
 #include "common/nn/nn.h"
 #include "common/process/process.h"
 #include "common/rl/stats.h"
@@ -165,7 +166,7 @@ Status Actor::Init() {
 void Actor::StartEpisode(Slot& s, int t) {
   s.env->Reset(s.rng.Next());
   Episode& ep = s.episode;
-  ep.feasibility = SampleFeasibility(s.rng, feasibility_power_);
+  ep.feasibility = models::SampleFeasibility(s.rng, feasibility_power_);
   ep.episode_return = 0.0f;
   s.env->FirstObservation(ep.first_observation);
   s.env->ConditioningObservation(ep.conditioning);

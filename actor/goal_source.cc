@@ -1,6 +1,5 @@
 #include "actor/goal_source.h"
 
-#include <cmath>
 #include <vector>
 
 #include "common/base/check.h"
@@ -8,11 +7,6 @@
 #include "common/process/process.h"
 
 namespace ssc::actor {
-
-float SampleFeasibility(Rng& rng, double power) {
-  const double u = power == 1.0 ? rng.Uniform() : std::pow(rng.Uniform(), 1.0 / power);
-  return static_cast<float>(1e-6 + (1.0 - 2e-6) * u);
-}
 
 void UniformGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
   const env::GoalSpace& space = ctx.env.spec().goal;

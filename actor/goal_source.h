@@ -33,7 +33,7 @@ namespace ssc::actor {
 // What a goal source may condition on, for one new episode.
 struct EpisodeContext {
   const env::Env& env;                   // reset to the new episode; its spec gives the goal space
-  float feasibility;                     // SampleFeasibility: in (0, 1), never exactly 0 or 1
+  float feasibility;                     // models::SampleFeasibility: in (0, 1), never 0 or 1
   std::span<const uint8_t> first_observation;  // uint8 HWC
   std::span<const float> conditioning;         // env::kConditioningSize floats in [0,1]
 };
@@ -64,11 +64,6 @@ class GoalSource {
   // Called when an episode whose goal this source proposed ends.
   virtual void OnEpisodeEnd(const EpisodeOutcome& outcome) {}
 };
-
-// An episode's desired feasibility f = u^(1/power), u ~ U(0,1) (density power f^(power-1);
-// power 1 is the paper's f ~ U(0,1), appendix A), kept within 1e-6 of (0, 1) so that logit f
-// stays finite for the setter. power >= 1 (actor.feasibility_power).
-float SampleFeasibility(Rng& rng, double power);
 
 // Uniform over [low, high] of every goal dimension.
 class UniformGoalSource final : public GoalSource {

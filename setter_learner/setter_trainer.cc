@@ -260,11 +260,6 @@ void SetterTrainer::Gather(std::span<const SetterExample> batch) {
 
 Tensor SetterTrainer::Features(int64_t n) { return features_.Compute(graph_, n, columns_.floats, columns_.obs); }
 
-float SetterTrainer::SampleFeasibility() {
-  // As the actor draws it: U(0, 1) kept off 0 and 1 so that logit f stays finite.
-  return static_cast<float>(1e-6 + (1.0 - 2e-6) * rng_.Uniform());
-}
-
 JudgeStepStats SetterTrainer::TrainJudge(std::span<const SetterExample> batch) {
   Gather(batch);
   const int64_t n = columns_.n;
@@ -309,7 +304,7 @@ float SetterTrainer::TrainCritic(std::span<const SetterExample> batch) {
     nn::NoGradGuard no_grad(graph_);
     std::vector<float> z(static_cast<size_t>(n * d)), f(static_cast<size_t>(n));
     for (float& v : z) v = static_cast<float>(rng_.Normal());
-    for (float& v : f) v = SampleFeasibility();
+    for (float& v : f) v = models::SampleFeasibility(rng_);
     setter_goals = flow_.Generate(graph_, graph_.Constant({n, d}, z), graph_.Constant({n, 1}, f), Features(n)).value;
   }
   // Paper section 3.3: L_disc = E_desired[D(g)] - E_setter[D(S(z,f))]. Minimising it makes D
@@ -337,19 +332,16 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   const int64_t group =
       options_.feasibility_form == FeasibilityForm::kGroup ? std::min<int64_t>(options_.feasibility_group, n) : 1;
   const int64_t groups = n / group, grouped = groups * group;
+  std::vector<int> leader(static_cast<size_t>(n));  // row i takes its f and episode from row leader[i]
+  for (int64_t i = 0; i < n; ++i) leader[static_cast<size_t>(i)] = static_cast<int>(i < grouped ? i / group * group : i);
   std::vector<float> z(static_cast<size_t>(n * d)), f(static_cast<size_t>(n)), logit_f(static_cast<size_t>(n));
   for (float& v : z) v = static_cast<float>(rng_.Normal());
-  for (int64_t i = 0; i < n; ++i) {
-    const size_t u = static_cast<size_t>(i);
-    f[u] = i < grouped && i % group != 0 ? f[u - 1] : SampleFeasibility();
-    logit_f[u] = Logit(f[u]);
+  for (size_t i = 0; i < f.size(); ++i) {
+    const size_t l = static_cast<size_t>(leader[i]);
+    f[i] = l == i ? models::SampleFeasibility(rng_) : f[l];
+    logit_f[i] = Logit(f[i]);
   }
-  Tensor gen_features = features;
-  if (group > 1 && features.valid()) {
-    std::vector<int> rows(static_cast<size_t>(n));
-    for (int64_t i = 0; i < n; ++i) rows[static_cast<size_t>(i)] = static_cast<int>(i < grouped ? i / group * group : i);
-    gen_features = SelectRows(features, rows);
-  }
+  const Tensor gen_features = group > 1 && features.valid() ? SelectRows(features, leader) : features;
   const auto gen = flow_.Generate(graph_, graph_.Constant({n, d}, z), graph_.Constant({n, 1}, f), gen_features);
   const Tensor mean_log_prob = nn::Mean(gen.log_prob);
   SetterLossStats st;
@@ -364,7 +356,7 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
       const float range = net_config_.flow.high[k] - net_config_.flow.low[k];
       noisy[i] += static_cast<float>(rng_.Uniform(0.0, static_cast<double>(options_.validity_noise * range)));
     }
-    for (float& v : fv) v = SampleFeasibility();
+    for (float& v : fv) v = models::SampleFeasibility(rng_);
     const Tensor fe = features.valid() ? SelectRows(features, columns_.achieved_rows) : Tensor();
     const auto inv = flow_.Invert(graph_, graph_.Constant({m, d}, noisy), graph_.Constant({m, 1}, fv), fe);
     losses[kValidity] = -nn::Mean(inv.log_prob);

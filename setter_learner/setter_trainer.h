@@ -187,7 +187,6 @@ class SetterTrainer {
   void Gather(std::span<const SetterExample> batch);
   void GatherConditioning(std::span<const SetterExample> rows, int64_t n);
   nn::Tensor Features(int64_t n);  // from columns_.floats / obs
-  float SampleFeasibility();
   std::vector<nn::ParamEntry> CombinedLayout(bool publish_only) const;
   std::vector<nn::ParamStore*> Stores();
   std::vector<const nn::ParamStore*> Stores() const;

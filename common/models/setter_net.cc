@@ -1,8 +1,14 @@
 #include "common/models/setter_net.h"
 
+#include <cmath>
 #include <string>
 
 namespace ssc::models {
+
+float SampleFeasibility(Rng& rng, double power) {
+  const double u = power == 1.0 ? rng.Uniform() : std::pow(rng.Uniform(), 1.0 / power);
+  return static_cast<float>(1e-6 + (1.0 - 2e-6) * u);
+}
 
 Result<SetterConditioningKind> ParseSetterConditioning(std::string_view name) {
   if (name == "none") return SetterConditioningKind::kNone;

@@ -116,4 +116,10 @@ class SetterNet {
   std::vector<float> z_;
 };
 
+// A desired feasibility f = u^(1/power), u ~ U(0,1) (density power f^(power-1); power 1 is the
+// paper's f ~ U(0,1), appendix A), kept within 1e-6 of (0, 1) so that logit f stays finite for
+// the setter. Drawn by the actor per episode (actor.feasibility_power) and by the setter
+// trainer per loss sample (power 1). power >= 1.
+float SampleFeasibility(Rng& rng, double power = 1.0);
+
 }  // namespace ssc::models

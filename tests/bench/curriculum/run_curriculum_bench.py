@@ -199,9 +199,7 @@ result = {"bench": "curriculum", "env": "location2d", "config": args.config, "fr
           "conditions": {}}
 t_start = time.time()
 domain = 80
-for cond in args.conditions.split(","):
-    if args.merge:
-        break
+for cond in [] if args.merge else args.conditions.split(","):
     if cond not in CONDITIONS:
         sys.exit(f"run_curriculum_bench: unknown condition '{cond}' (known: {', '.join(CONDITIONS)})")
     result["conditions"][cond] = []
@@ -250,22 +248,22 @@ if "setter_remedy" in C:
     # Coverage is asked of the curriculum after mastery (the solver's first eval >= 0.95): before
     # that, calibration itself keeps the f = 0.75 goals on the part of the room the solver can
     # already reach. The minimum from --calib-after on is reported too.
-    for cond in ("setter_paper", "setter_remedy"):
-        for s in C.get(cond, []):
-            def min_covered(since):
-                snaps = [r for r in s["room"] if r["frames"] and since is not None and r["frames"] >= since]
-                return {f: min((r["covered_cells"][f] for r in snaps), default=None) for f in ("f050", "f075")}
-            s["min_covered_cells_after_0.95"] = min_covered(s["frames_to_0.95"])
-            s["min_covered_cells_after_calib"] = min_covered(args.calib_after)
-            after = [r for r in s["room"] if r["frames"] and s["frames_to_0.95"] is not None and
-                     r["frames"] >= s["frames_to_0.95"]]
-            s["snapshots_covering_0.9_after_0.95"] = (
-                f"{sum(all(r['covered_cells'][f] >= 0.9 * r['room_cells'] for f in ('f050', 'f075')) for r in after)}"
-                f"/{len(after)}")
+    def since(s, frames):
+        return [r for r in s["room"] if r["frames"] and frames is not None and r["frames"] >= frames]
+
+    def min_cells(snaps):
+        return {f: min((r["covered_cells"][f] for r in snaps), default=None) for f in ("f050", "f075")}
+
+    def covers(r):
+        return all(r["covered_cells"][f] >= 0.9 * r["room_cells"] for f in ("f050", "f075"))
+
+    for s in C.get("setter_paper", []) + rem:
+        after = since(s, s["frames_to_0.95"])
+        s["min_covered_cells_after_0.95"] = min_cells(after)
+        s["min_covered_cells_after_calib"] = min_cells(since(s, args.calib_after))
+        s["snapshots_covering_0.9_after_0.95"] = f"{sum(map(covers, after))}/{len(after)}"
     targets["remedy_covers_0.9_of_room_at_f>=0.5_after_0.95"] = all(
-        s["room"] and all(v is not None and v >= 0.9 * s["room"][0]["room_cells"]
-                          for v in s["min_covered_cells_after_0.95"].values())
-        for s in rem)
+        bool(after) and all(map(covers, after)) for after in (since(s, s["frames_to_0.95"]) for s in rem))
     for s in C.get("setter_paper", []) + rem:
         cal = s["calibration"]
         keys = sorted(cal)

@@ -8,6 +8,7 @@
 
 #include "actor/goal_source.h"
 #include "actor/unroll.h"
+#include "common/models/setter_net.h"
 #include "env/env.h"
 
 namespace ssc::actor {
@@ -122,7 +123,7 @@ TEST(GoalSourceTest, FeasibilityPowerSkewsTowardHighFAndStaysInside) {
     double sum = 0;
     int low = 0;
     for (int i = 0; i < n; ++i) {
-      const float f = SampleFeasibility(rng, k);
+      const float f = models::SampleFeasibility(rng, k);
       ASSERT_GT(f, 0.f);
       ASSERT_LT(f, 1.f);
       sum += f;
@@ -132,7 +133,7 @@ TEST(GoalSourceTest, FeasibilityPowerSkewsTowardHighFAndStaysInside) {
     EXPECT_NEAR(static_cast<double>(low) / n, std::pow(0.25, k), 0.005) << "power " << k;
   }
   Rng a(3), b(3);
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(SampleFeasibility(a, 2.0), SampleFeasibility(b, 2.0));
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(models::SampleFeasibility(a, 2.0), models::SampleFeasibility(b, 2.0));
 }
 
 TEST(GoalSourceTest, EveryConfigurableSourceIsImplemented) {
