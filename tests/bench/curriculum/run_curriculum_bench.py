@@ -269,8 +269,9 @@ if "setter_remedy" in C:
         keys = sorted(cal)
         rates = [cal[k]["success"] for k in keys]
         centres = [0.125 + 0.25 * i for i in range(len(keys))]
-        s["calibration_ordered"] = all(a < b for a, b in zip(rates, rates[1:]))
-        s["calibration_within_0.15"] = all(abs(r - c) <= 0.15 for r, c in zip(rates, centres))
+        full = len(rates) == 4  # a bucket without episodes after --calib-after is not calibrated
+        s["calibration_ordered"] = full and all(a < b for a, b in zip(rates, rates[1:]))
+        s["calibration_within_0.15"] = full and all(abs(r - c) <= 0.15 for r, c in zip(rates, centres))
     targets["remedy_calibration_ordered"] = all(s["calibration_ordered"] for s in rem)
     targets["remedy_calibration_within_0.15"] = all(s["calibration_within_0.15"] for s in rem)
 result["targets"] = targets
