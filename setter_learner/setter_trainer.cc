@@ -24,7 +24,8 @@ Result<float> NonNegative(const Config& cfg, const char* key) {
 Result<FeasibilityForm> ParseFeasibilityForm(const std::string& s) {
   if (s == "goal") return FeasibilityForm::kGoal;
   if (s == "group") return FeasibilityForm::kGroup;
-  return InvalidArgument("setter.feasibility_form '" + s + "' is not one of goal, group");
+  if (s == "blend") return FeasibilityForm::kBlend;
+  return InvalidArgument("setter.feasibility_form '" + s + "' is not one of goal, group, blend");
 }
 
 Result<LossNormalization> ParseNormalization(const std::string& s) {
@@ -88,6 +89,8 @@ Result<SetterOptions> SetterOptions::FromConfig(const Config& cfg) {
   SSC_ASSIGN_OR_RETURN(o.desirability.weight, NonNegative(cfg, "setter.desirability_weight"));
   SSC_ASSIGN_OR_RETURN(o.feasibility_form, ParseFeasibilityForm(cfg.Str("setter.feasibility_form")));
   o.feasibility_group = static_cast<int>(cfg.Int("setter.feasibility_group"));
+  o.blend_from = static_cast<float>(cfg.Float("setter.feasibility_blend_from"));
+  o.blend_to = static_cast<float>(cfg.Float("setter.feasibility_blend_to"));
   o.critic_hidden.clear();
   for (int64_t h : cfg.IntList("setter.critic_hidden")) o.critic_hidden.push_back(static_cast<int>(h));
   o.critic_clip = static_cast<float>(cfg.Float("setter.critic_clip"));
@@ -111,6 +114,9 @@ Status SetterOptions::Validate() const {
     if (!(s->weight >= 0.f) || !std::isfinite(s->weight)) return InvalidArgument("setter loss weights must be >= 0");
   if (feasibility_group < 1)
     return InvalidArgument("setter.feasibility_group must be >= 1, got " + std::to_string(feasibility_group));
+  if (!(blend_from >= 0.f && blend_from < blend_to && blend_to <= 1.f))
+    return InvalidArgument("setter.feasibility_blend_from and _to must satisfy 0 <= from < to <= 1, got " +
+                           std::to_string(blend_from) + " and " + std::to_string(blend_to));
   if (critic_hidden.empty()) return InvalidArgument("setter.critic_hidden is empty");
   for (int h : critic_hidden)
     if (h < 1) return InvalidArgument("setter.critic_hidden widths must be >= 1, got " + std::to_string(h));
@@ -327,10 +333,27 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   flow_store_.ZeroGrad();
   cond_store_.ZeroGrad();
   const Tensor features = Features(n);
-  // Group form: rows [k G, (k + 1) G) share f and the episode of row k G (the last n mod G
-  // rows keep their own and take no part in the feasibility loss). Goal form: G = 1.
-  const int64_t group =
-      options_.feasibility_form == FeasibilityForm::kGroup ? std::min<int64_t>(options_.feasibility_group, n) : 1;
+  SetterLossStats st;
+  // The weight of the group form in the feasibility loss: 0 (goal), 1 (group), or the blend's
+  // ramp on the judge's mean success on the achieved goals (kept from the last step when the
+  // batch has none).
+  float a = options_.feasibility_form == FeasibilityForm::kGroup ? 1.f : 0.f;
+  if (options_.feasibility.on && options_.feasibility_form == FeasibilityForm::kBlend) {
+    if (!columns_.achieved_rows.empty()) {
+      nn::NoGradGuard no_grad(graph_);
+      const int64_t m = static_cast<int64_t>(columns_.achieved_rows.size());
+      const Tensor fe = features.valid() ? SelectRows(features, columns_.achieved_rows) : Tensor();
+      const float mastery =
+          nn::Mean(nn::Sigmoid(judge_.Logit(graph_, graph_.Constant({m, d}, columns_.achieved), fe))).item();
+      st.achieved_feasibility = mastery;
+      blend_ = std::clamp((mastery - options_.blend_from) / (options_.blend_to - options_.blend_from), 0.f, 1.f);
+    }
+    a = blend_;
+    st.blend = a;
+  }
+  // Group form (a > 0): rows [k G, (k + 1) G) share f and the episode of row k G (the last
+  // n mod G rows keep their own and take no part in the group loss). Goal form: G = 1.
+  const int64_t group = a > 0.f ? std::min<int64_t>(options_.feasibility_group, n) : 1;
   const int64_t groups = n / group, grouped = groups * group;
   std::vector<int> leader(static_cast<size_t>(n));  // row i takes its f and episode from row leader[i]
   for (int64_t i = 0; i < n; ++i) leader[static_cast<size_t>(i)] = static_cast<int>(i < grouped ? i / group * group : i);
@@ -344,7 +367,6 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   const Tensor gen_features = group > 1 && features.valid() ? SelectRows(features, leader) : features;
   const auto gen = flow_.Generate(graph_, graph_.Constant({n, d}, z), graph_.Constant({n, 1}, f), gen_features);
   const Tensor mean_log_prob = nn::Mean(gen.log_prob);
-  SetterLossStats st;
   st.entropy = -mean_log_prob.item();
 
   std::array<Tensor, kNumLosses> losses;
@@ -364,17 +386,20 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   }
   if (options_.feasibility.on) {
     const Tensor j = judge_.Logit(graph_, gen.value, gen_features);
-    if (group == 1) {
-      losses[kFeasibility] = nn::Mean(nn::Square(j - graph_.Constant({n, 1}, logit_f)));
-    } else {
+    Tensor goal_loss, group_loss;
+    if (a < 1.f || group == 1) goal_loss = nn::Mean(nn::Square(j - graph_.Constant({n, 1}, logit_f)));
+    if (a > 0.f && group > 1) {
       // logit of the group's mean success m = log m - log(1 - m), each term a log-mean-exp
       // of log sigmoid(+-J): finite however saturated the judge is.
       const Tensor jg = nn::Reshape(nn::Slice(j, 0, 0, grouped), {groups, group});
       const Tensor logit_mean = LogSumExpLast(nn::LogSigmoid(jg)) - LogSumExpLast(nn::LogSigmoid(nn::Neg(jg)));
       std::vector<float> target(static_cast<size_t>(groups));
       for (int64_t k = 0; k < groups; ++k) target[static_cast<size_t>(k)] = logit_f[static_cast<size_t>(k * group)];
-      losses[kFeasibility] = nn::Mean(nn::Square(logit_mean - graph_.Constant({groups, 1}, target)));
+      group_loss = nn::Mean(nn::Square(logit_mean - graph_.Constant({groups, 1}, target)));
     }
+    if (!group_loss.valid()) losses[kFeasibility] = goal_loss;
+    else if (!goal_loss.valid()) losses[kFeasibility] = group_loss;
+    else losses[kFeasibility] = goal_loss * (1.f - a) + group_loss * a;
   }
   if (options_.coverage.on) losses[kCoverage] = mean_log_prob;
   if (options_.desirability.on) losses[kDesirability] = nn::Mean(critic_->Score(graph_, gen.value));

@@ -13,7 +13,7 @@
 //        validity     -log p(g_achieved + xi | f), xi ~ U(0, delta * range) per coordinate,
 //                     over the rows with an achieved goal, each with its own f ~ U(0,1)
 //        feasibility  (J(S(z,f)) - logit f)^2, gradient through the judge (not stepped by it);
-//                     or its group form (FeasibilityForm::kGroup)
+//                     or its group or blend form (FeasibilityForm)
 //        coverage     log p(S(z,f) | f)
 //        desirability beta * D(S(z,f)): minimising moves the setter toward low D, which the
 //                     critic assigns to desired goals
@@ -59,7 +59,13 @@ enum class LossNormalization { kNone, kFeasibility, kAll };
 //          of goals the solver always solves and goals it never does, which is the only way
 //          once it has mastered every valid goal; with coverage, that mixture spreads over the
 //          whole valid region instead of folding onto its edge.
-enum class FeasibilityForm { kGoal, kGroup };
+//   kBlend: (1 - a) kGoal + a kGroup, on the same grouped rows. a rises from 0 to 1 as the
+//          judge's mean predicted success on the batch's achieved goals, m, goes from
+//          `blend_from` to `blend_to`: m is the judge's estimate of how much of where the
+//          solver goes it can reach on demand, so the setter proposes goals of intermediate
+//          difficulty (the paper's curriculum) while the solver is learning, and meets f on
+//          average once it has mastered the region it explores.
+enum class FeasibilityForm { kGoal, kGroup, kBlend };
 
 struct SetterOptions {
   nn::AdamOptions adam{/*learning_rate=*/3e-4f};  // setter.learning_rate (every optimizer)
@@ -71,6 +77,8 @@ struct SetterOptions {
   LossSwitch desirability{false, 1.f};             // weight = beta_des
   FeasibilityForm feasibility_form = FeasibilityForm::kGoal;  // setter.feasibility_form
   int feasibility_group = 8;                                   // setter.feasibility_group
+  float blend_from = 0.6f;                                     // setter.feasibility_blend_from
+  float blend_to = 0.9f;                                       // setter.feasibility_blend_to
   std::vector<int> critic_hidden = {64, 64, 64};   // setter.critic_hidden
   float critic_clip = 0.1f;                        // setter.critic_clip
   float label_smoothing = 0.f;                     // judge.label_smoothing
@@ -98,6 +106,9 @@ struct SetterLossStats {
   int validity_samples = 0;
   float total = 0.f;    // the optimised sum (weights and normalisation applied)
   float entropy = 0.f;  // -mean log p(S(z,f) | f) of this step's samples (nats)
+  // Blend form only: the judge's mean sigmoid J on the batch's achieved goals (nullopt without
+  // an achieved goal) and the weight a of the group form this step.
+  std::optional<float> achieved_feasibility, blend;
 };
 
 struct SetterStepStats {
@@ -207,6 +218,7 @@ class SetterTrainer {
   nn::Graph graph_;
   Columns columns_;
   int64_t steps_ = 0;
+  float blend_ = 0.f;  // the blend form's last weight, kept for a batch without achieved goals
 };
 
 }  // namespace ssc::setter

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <utility>
 
 #include "common/models/setter_net.h"
 #include "setter_learner/setter_example.h"
@@ -60,11 +62,20 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   for (auto [key, value] : {std::pair{"setter.loss_normalization", "sometimes"}, {"setter.conditioning", "pixels"},
                             {"setter.validity_weight", "-1"}, {"judge.label_smoothing", "1"},
                             {"setter.edge_margin", "0"}, {"judge.logit_bound", "-2"},
-                            {"setter.feasibility_form", "mean"}, {"setter.feasibility_group", "0"}}) {
+                            {"setter.feasibility_form", "mean"}, {"setter.feasibility_group", "0"},
+                            {"setter.feasibility_blend_to", "1.5"}}) {
     Config bad;  // the schema refuses the value when it is set, naming the key
     const Status st = bad.Set(key, value);
     ASSERT_FALSE(st.ok()) << key;
     EXPECT_NE(st.message().find(key), std::string::npos) << st.message();
+  }
+  {  // each blend bound is in range alone; together they must rise
+    Config bad;
+    ASSERT_TRUE(bad.Set("setter.feasibility_blend_from", "0.8").ok());
+    ASSERT_TRUE(bad.Set("setter.feasibility_blend_to", "0.7").ok());
+    const auto b = SetterOptions::FromConfig(bad);
+    ASSERT_FALSE(b.ok());
+    EXPECT_NE(b.status().message().find("setter.feasibility_blend_from"), std::string::npos) << b.status().message();
   }
   Config resize;
   ASSERT_TRUE(resize.Set("setter.conditioning", "resize4").ok());
@@ -164,6 +175,56 @@ TEST(SetterTrainerTest, GroupFeasibilityHandlesConditioningAndRaggedBatches) {
     EXPECT_TRUE(std::isfinite(st.setter.total)) << n;
     EXPECT_NE(values(), before) << n;
   }
+}
+
+// The blend form is exactly the paper's per-goal form while the judge says the solver rarely
+// reaches its achieved goals on demand (mean sigmoid J below blend_from), exactly the group
+// form once it says it always does (above blend_to), and in between weighs the group form by
+// the linear ramp it reports. Same seed, same batches: the parameters after 3 steps are equal.
+TEST(SetterTrainerTest, BlendFeasibilityIsTheGoalFormBeforeMasteryAndTheGroupFormAfter) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  auto make = [&](FeasibilityForm form, float judge_bias) {
+    SetterOptions o = OnlyLosses(true, true, true);
+    o.feasibility_form = form;
+    o.feasibility_group = 4;
+    o.blend_from = 0.3f;
+    o.blend_to = 0.7f;
+    auto t = std::make_unique<SetterTrainer>(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 71);
+    testing::SetAbsJudge(*t, judge_bias, -4.f);  // J = bias at g0 = 0.5, lower away from it
+    return t;
+  };
+  // Achieved goals at g0 = 0.5: the judge's mean success there is sigmoid(bias).
+  auto batch = [&](Rng& rng) {
+    std::vector<SetterExample> b;
+    for (int i = 0; i < 16; ++i) {
+      SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), i % 2 == 0, rng);
+      e.has_achieved_goal = true;
+      e.achieved_goal = {0.5f, rng.UniformF()};
+      b.push_back(std::move(e));
+    }
+    return b;
+  };
+  auto params = [](SetterTrainer& t) { return std::vector<float>(t.setter_store().values().begin(), t.setter_store().values().end()); };
+  for (const auto& [bias, reference] : {std::pair{-3.f, FeasibilityForm::kGoal}, std::pair{3.f, FeasibilityForm::kGroup}}) {
+    SCOPED_TRACE(bias);
+    auto blend = make(FeasibilityForm::kBlend, bias), ref = make(reference, bias);
+    Rng r1(72), r2(72);
+    for (int step = 0; step < 3; ++step) {
+      const SetterLossStats sb = blend->TrainSetter(batch(r1)), sr = ref->TrainSetter(batch(r2));
+      ASSERT_TRUE(sb.achieved_feasibility.has_value() && sb.blend.has_value());
+      EXPECT_NEAR(*sb.achieved_feasibility, 1.f / (1.f + std::exp(-bias)), 1e-5f);
+      EXPECT_EQ(*sb.blend, bias < 0.f ? 0.f : 1.f);
+      EXPECT_FALSE(sr.blend.has_value());
+      EXPECT_EQ(*sb.feasibility, *sr.feasibility);
+    }
+    EXPECT_EQ(params(*blend), params(*ref));
+  }
+  // sigmoid(0) = 0.5: half-way up the ramp from 0.3 to 0.7.
+  auto mid = make(FeasibilityForm::kBlend, 0.f);
+  Rng r3(73);
+  const SetterLossStats sm = mid->TrainSetter(batch(r3));
+  EXPECT_NEAR(*sm.blend, 0.5f, 1e-5f);
+  EXPECT_TRUE(std::isfinite(*sm.feasibility));
 }
 
 // What the trainer publishes loads into the actor's SetterNet, which then generates the same
