@@ -6,7 +6,7 @@ localhost) under four goal sources:
   setter_remedy   the setter with the anti-collapse remedy (--remedy, see REMEDY below)
   uniform         uniform goals over the goal box
   oracle          the env's valid goals (uniform over the room)
-per seed, to --frames env steps. Every solver checkpoint (--every updates) is evaluated by
+per seed, to --frames env steps. Every solver checkpoint (one per --every env steps) is evaluated by
 solver_eval on the env's fixed eval distribution (>= 500 episodes, the same for every
 checkpoint): the whole curve is reported. For the setter conditions it also reports, over
 training, the setter's mass on the room and the number of room cells holding more than 0.2% of
@@ -48,7 +48,7 @@ ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
 ap.add_argument("--config", default="deploy/experiments/location_setter.yaml")
 ap.add_argument("--seeds", default="3,4")
 ap.add_argument("--frames", type=int, default=3_000_000)
-ap.add_argument("--every", type=int, default=1250, help="solver checkpoint every N updates")
+ap.add_argument("--every", type=int, default=200_000, help="solver checkpoint every N env steps")
 ap.add_argument("--episodes", type=int, default=500)
 ap.add_argument("--actors", type=int, default=2)
 ap.add_argument("--calib-after", type=int, default=500_000)
@@ -80,6 +80,7 @@ if not args.merge:
     unroll, batch = [int(v) for v in config_values(args.bin, args.config, ["actor.unroll_length", "learner.batch_size"],
                                                     args.set, "run_curriculum_bench")]
     updates = -(-args.frames // (unroll * batch))
+    every_updates = max(1, args.every // (unroll * batch))
     root = args.keep or tempfile.mkdtemp(prefix="ssc_curriculum_bench_")
     os.makedirs(root, exist_ok=True)
 
@@ -112,7 +113,7 @@ def run(cond, seed, domain):
     name = f"curriculum_{cond}_seed{seed}"
     sets = [f"experiment.name={name}", f"experiment.run_root={root}", f"experiment.seed={seed}",
             f"transport.domain_id={domain}", f"learner.max_updates={updates}",
-            f"learner.lr_anneal_updates={updates}", f"learner.checkpoint_every_updates={args.every}",
+            f"learner.lr_anneal_updates={updates}", f"learner.checkpoint_every_updates={every_updates}",
             "learner.keep_checkpoints=100000", "setter.checkpoint_interval_s=100000",
             "metrics.report_interval_s=5",
             # 8 x 8 density points per room cell: with 2 x 2 the point nearest a wall of the
