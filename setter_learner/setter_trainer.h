@@ -77,8 +77,8 @@ struct SetterOptions {
   LossSwitch desirability{false, 1.f};             // weight = beta_des
   FeasibilityForm feasibility_form = FeasibilityForm::kGoal;  // setter.feasibility_form
   int feasibility_group = 8;                                   // setter.feasibility_group
-  float blend_from = 0.6f;                                     // setter.feasibility_blend_from
-  float blend_to = 0.9f;                                       // setter.feasibility_blend_to
+  float blend_from = 0.5f;                                     // setter.feasibility_blend_from
+  float blend_to = 0.8f;                                       // setter.feasibility_blend_to
   std::vector<int> critic_hidden = {64, 64, 64};   // setter.critic_hidden
   float critic_clip = 0.1f;                        // setter.critic_clip
   float label_smoothing = 0.f;                     // judge.label_smoothing

@@ -5,10 +5,13 @@
 # spread out (coverage). The solver is the small net of location_oracle.yaml.
 #   deploy/run_local.sh deploy/experiments/location_setter.yaml
 # These are the paper's losses. Past mastery (beyond this job's 1M env steps) they fold the
-# setter's mass onto the room's edge; the remedy measured in tests/bench/curriculum keeps the
-# whole room covered and calibrated:
-#   deploy/run_local.sh deploy/experiments/location_setter.yaml --set setter.feasibility_form=group \
-#     --set setter.feasibility_weight=3 --set judge.logit_bound=3 --set setter.replay_ratio=8
+# setter's mass onto the room's edge; the remedy measured in tests/bench/curriculum (the paper's
+# per-goal feasibility loss while the solver learns, its group form once the judge says the
+# solver reaches where it goes; a stronger coverage loss) keeps the whole room covered and
+# calibrated:
+#   deploy/run_local.sh deploy/experiments/location_setter.yaml --set setter.feasibility_form=blend \
+#     --set setter.feasibility_weight=3 --set setter.coverage_weight=2 --set judge.logit_bound=3 \
+#     --set setter.replay_ratio=8
 experiment:
   name: location_setter
   seed: 1
@@ -36,13 +39,16 @@ actor:
   goal_source: setter
   eval_envs: 2  # + 2 envs on the eval distribution, never trained on
 learner:
-  batch_size: 8
+  # 16, not 8: the blend remedy (without its coverage weight) first reached eval 0.95 at 0.6M / 0.8M / 1.0M (seeds 1, 3, 4)
+  # against 1.2M / 1.0M / 1.4M at 8; the oracle and the paper's losses move by a checkpoint
+  # either way (tests/bench/curriculum/README.md).
+  batch_size: 16
   learning_rate: 0.0006
   rmsprop_epsilon: 0.00001
   entropy_cost: 0.005
-  lr_anneal_updates: 6250  # linearly to 0 at 1M env steps: late transient collapses otherwise
+  lr_anneal_updates: 3125  # linearly to 0 at 1M env steps: late transient collapses otherwise
   publish_every: 2
-  max_updates: 6250  # 1M env steps (unroll 20 x batch 8 per update)
+  max_updates: 3125  # 1M env steps (unroll 20 x batch 16 per update)
   checkpoint_interval_s: 60
 metrics:
   report_interval_s: 5

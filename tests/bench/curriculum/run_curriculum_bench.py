@@ -34,14 +34,16 @@ import time
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from config_query import config_values  # noqa: E402
 
-# The remedy chosen by measurement on seed 1 (tests/bench/curriculum/README.md has the runs): the
-# group form of the feasibility loss asks goals sharing f to be feasible f on average, so once
-# the solver has mastered the room the setter meets low f with goals outside it instead of
-# folding onto the room's edge; bounded judge logits keep the judge's gradient alive where it
-# is saturated, and 8 setter steps per batch of new results keep the flow's density up to date
-# with the judge (and fill the room's cells along the box's walls).
-REMEDY = ["setter.feasibility_form=group", "setter.feasibility_weight=3", "judge.logit_bound=3",
-          "setter.replay_ratio=8"]
+# The remedy chosen by measurement (tests/bench/curriculum/README.md has every run): the blend
+# form of the feasibility loss is the paper's per-goal form while the solver learns (goals on
+# its frontier) and moves to the group form (goals sharing f feasible f on average) as the
+# judge's mean success on achieved goals rises, so once the solver has mastered the room the
+# setter meets low f with goals outside it instead of folding onto the room's edge. Bounded
+# judge logits keep the judge's gradient alive where it is saturated; 8 setter steps per batch
+# of new results and a coverage weight of 2 grow the flow's density on the room's cells along
+# the box's walls.
+REMEDY = ["setter.feasibility_form=blend", "setter.feasibility_weight=3", "setter.coverage_weight=2",
+          "judge.logit_bound=3", "setter.replay_ratio=8"]
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
