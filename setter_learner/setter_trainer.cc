@@ -158,6 +158,7 @@ SetterTrainer::SetterTrainer(const models::SetterNetConfig& net, const models::J
     critic_ = std::make_unique<models::WassersteinCritic>(cc, critic_store_, "critic");
   }
   loss_magnitude_ = state_store_.Add("trainer/loss_magnitude", {kNumLosses}, nn::Init::Zeros());
+  blend_ = state_store_.Add("trainer/feasibility_blend", {1}, nn::Init::Zeros());
   cond_store_.Initialize(DeriveSeed(seed, 1));
   flow_store_.Initialize(DeriveSeed(seed, 2));
   judge_store_.Initialize(DeriveSeed(seed, 3));
@@ -335,10 +336,11 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   const Tensor features = Features(n);
   SetterLossStats st;
   // The weight of the group form in the feasibility loss: 0 (goal), 1 (group), or the blend's
-  // ramp on the judge's mean success on the achieved goals (kept from the last step when the
-  // batch has none).
+  // ramp on the judge's mean success on the achieved goals (kept, and checkpointed, from the
+  // last step when the batch has none).
   float a = options_.feasibility_form == FeasibilityForm::kGroup ? 1.f : 0.f;
   if (options_.feasibility.on && options_.feasibility_form == FeasibilityForm::kBlend) {
+    float& blend = state_store_.value(blend_)[0];
     if (!columns_.achieved_rows.empty()) {
       nn::NoGradGuard no_grad(graph_);
       const int64_t m = static_cast<int64_t>(columns_.achieved_rows.size());
@@ -346,9 +348,9 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
       const float mastery =
           nn::Mean(nn::Sigmoid(judge_.Logit(graph_, graph_.Constant({m, d}, columns_.achieved), fe))).item();
       st.achieved_feasibility = mastery;
-      blend_ = std::clamp((mastery - options_.blend_from) / (options_.blend_to - options_.blend_from), 0.f, 1.f);
+      blend = std::clamp((mastery - options_.blend_from) / (options_.blend_to - options_.blend_from), 0.f, 1.f);
     }
-    a = blend_;
+    a = blend;
     st.blend = a;
   }
   // Group form (a > 0): rows [k G, (k + 1) G) share f and the episode of row k G (the last
@@ -386,20 +388,19 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   }
   if (options_.feasibility.on) {
     const Tensor j = judge_.Logit(graph_, gen.value, gen_features);
-    Tensor goal_loss, group_loss;
-    if (a < 1.f || group == 1) goal_loss = nn::Mean(nn::Square(j - graph_.Constant({n, 1}, logit_f)));
-    if (a > 0.f && group > 1) {
+    const auto goal_loss = [&] { return nn::Mean(nn::Square(j - graph_.Constant({n, 1}, logit_f))); };
+    if (group == 1) {
+      losses[kFeasibility] = goal_loss();
+    } else {  // a > 0
       // logit of the group's mean success m = log m - log(1 - m), each term a log-mean-exp
       // of log sigmoid(+-J): finite however saturated the judge is.
       const Tensor jg = nn::Reshape(nn::Slice(j, 0, 0, grouped), {groups, group});
       const Tensor logit_mean = LogSumExpLast(nn::LogSigmoid(jg)) - LogSumExpLast(nn::LogSigmoid(nn::Neg(jg)));
       std::vector<float> target(static_cast<size_t>(groups));
       for (int64_t k = 0; k < groups; ++k) target[static_cast<size_t>(k)] = logit_f[static_cast<size_t>(k * group)];
-      group_loss = nn::Mean(nn::Square(logit_mean - graph_.Constant({groups, 1}, target)));
+      const Tensor group_loss = nn::Mean(nn::Square(logit_mean - graph_.Constant({groups, 1}, target)));
+      losses[kFeasibility] = a < 1.f ? goal_loss() * (1.f - a) + group_loss * a : group_loss;
     }
-    if (!group_loss.valid()) losses[kFeasibility] = goal_loss;
-    else if (!goal_loss.valid()) losses[kFeasibility] = group_loss;
-    else losses[kFeasibility] = goal_loss * (1.f - a) + group_loss * a;
   }
   if (options_.coverage.on) losses[kCoverage] = mean_log_prob;
   if (options_.desirability.on) losses[kDesirability] = nn::Mean(critic_->Score(graph_, gen.value));

@@ -23,8 +23,8 @@
 // Parameter groups and optimizers: the conditioning ResNet is shared by setter and judge
 // (appendix A.1) and trained by both losses, each through its own Adam (as one optimizer per
 // model, both covering the shared network, would). Stores: conditioning, setter flow, judge,
-// critic, trainer state (running loss magnitudes); optimizers: judge, judge_conditioning,
-// setter, setter_conditioning, critic (those that exist).
+// critic, trainer state (running loss magnitudes, the blend form's weight); optimizers: judge,
+// judge_conditioning, setter, setter_conditioning, critic (those that exist).
 #pragma once
 
 #include <cstdint>
@@ -210,6 +210,8 @@ class SetterTrainer {
   models::Judge judge_;
   std::unique_ptr<models::WassersteinCritic> critic_;
   int loss_magnitude_ = -1;  // index in state_store_
+  int blend_ = -1;           // index in state_store_: the blend form's last weight (for a batch
+                             // without achieved goals)
   std::unique_ptr<nn::Adam> judge_opt_, judge_cond_opt_, setter_opt_, setter_cond_opt_, critic_opt_;
   std::vector<Group> groups_;
   uint64_t publish_hash_ = 0;
@@ -218,7 +220,6 @@ class SetterTrainer {
   nn::Graph graph_;
   Columns columns_;
   int64_t steps_ = 0;
-  float blend_ = 0.f;  // the blend form's last weight, kept for a batch without achieved goals
 };
 
 }  // namespace ssc::setter

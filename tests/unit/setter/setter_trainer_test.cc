@@ -219,6 +219,19 @@ TEST(SetterTrainerTest, BlendFeasibilityIsTheGoalFormBeforeMasteryAndTheGroupFor
     }
     EXPECT_EQ(params(*blend), params(*ref));
   }
+  // A batch without achieved goals keeps the last weight, across a checkpoint too.
+  {
+    auto t = make(FeasibilityForm::kBlend, 3.f);
+    Rng r(74);
+    ASSERT_EQ(*t->TrainSetter(batch(r)).blend, 1.f);
+    auto restored = make(FeasibilityForm::kBlend, 3.f);
+    ASSERT_TRUE(restored->Restore(t->MakeCheckpoint()).ok());
+    std::vector<SetterExample> none = batch(r);
+    for (SetterExample& e : none) e.has_achieved_goal = false;
+    const SetterLossStats sn = restored->TrainSetter(none);
+    EXPECT_FALSE(sn.achieved_feasibility.has_value());
+    EXPECT_EQ(*sn.blend, 1.f);
+  }
   // sigmoid(0) = 0.5: half-way up the ramp from 0.3 to 0.7.
   auto mid = make(FeasibilityForm::kBlend, 0.f);
   Rng r3(73);
