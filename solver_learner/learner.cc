@@ -69,6 +69,7 @@ class Learner {
  private:
   Status Publish();
   void Report(bool final);
+  void TraceUpdate(const UpdateStats& st, const rl::MinMeanMax& lag);
 
   const Config& cfg_;
   LearnerFlags flags_;
@@ -80,6 +81,7 @@ class Learner {
   std::optional<process::Checkpointer> ckpt_;
   std::optional<TrajectoryBatch> batch_;
   std::optional<GoalHistogram> trained_goals_;
+  std::optional<MetricsWriter> update_trace_;  // learner.update_trace: one line per update
 
   std::optional<dds::TopicReader<dds::Trajectory>> traj_reader_;
   std::optional<process::ParamPublisher> params_;
@@ -119,6 +121,10 @@ Status Learner::Init() {
                       batch_size_};
   batch_.emplace(shape_);
   trained_goals_.emplace(spec.goal.low, spec.goal.high);
+  if (cfg_.Bool("learner.update_trace")) {
+    SSC_ASSIGN_OR_RETURN(MetricsWriter w, MetricsWriter::Open(rt_->run_dir().path() + "/solver_learner.updates.jsonl"));
+    update_trace_.emplace(std::move(w));
+  }
 
   ckpt_.emplace(rt_->run_dir(), "solver", static_cast<int>(cfg_.Int("learner.keep_checkpoints")),
                 cfg_.Float("learner.checkpoint_interval_s"), cfg_.Int("learner.checkpoint_every_updates"));
@@ -146,6 +152,33 @@ Status Learner::Init() {
 Status Learner::Publish() {
   const nn::ParamStore& store = trainer_->store();
   return params_->Publish(trainer_->updates(), store.values(), store.layout_hash());
+}
+
+void Learner::TraceUpdate(const UpdateStats& st, const rl::MinMeanMax& lag) {
+  // The batch's rewards and episode ends (discount 0) say whether a dip starts in the data or
+  // in the update.
+  double reward = 0.0;
+  int64_t ends = 0;
+  for (float r : batch_->rewards) reward += r;
+  for (float d : batch_->discounts) ends += d == 0.0f ? 1 : 0;
+  JsonObject o;
+  o.Add("update", trainer_->updates())
+      .Add("frames", trainer_->frames())
+      .Add("learning_rate", trainer_->learning_rate())
+      .Add("loss", JsonObject()
+                       .Add("policy", st.loss.policy_loss)
+                       .Add("baseline", st.loss.baseline_loss)
+                       .Add("entropy", st.loss.entropy_loss))
+      .Add("grad_norm", st.grad_norm)
+      .Add("entropy", st.loss.mean_entropy)
+      .Add("value", st.loss.mean_value)
+      .Add("vs", st.loss.mean_vs)
+      .Add("rho", st.loss.mean_rho)
+      .Add("clipped_fraction", st.loss.clipped_fraction)
+      .Add("lag", lag.Json())
+      .Add("reward", reward)
+      .Add("episode_ends", ends);
+  update_trace_->Write(o);
 }
 
 void Learner::Report(bool final) {
@@ -226,11 +259,13 @@ Status Learner::Run() {
       queue_wait_.Add(t_batch - batch_start);
       wait_s_ += t_batch - batch_start;
       const int64_t version = trainer_->updates();
+      rl::MinMeanMax batch_lag;
       for (int b = 0; b < batch_size_; ++b) {
         const dds::Trajectory& t = loans[static_cast<size_t>(b)].get();
         batch_->SetColumn(b, ViewOf(t));
         trained_goals_->Add(dds::AsSpan(t.goals), unroll_length_);
         lag_.Add(static_cast<double>(version - t.policy_version));
+        batch_lag.Add(static_cast<double>(version - t.policy_version));
       }
       loans.clear();  // returns the loans to the reader
       const UpdateStats st = trainer_->Update(*batch_);
@@ -243,6 +278,7 @@ Status Learner::Run() {
       grad_norm_.Add(st.grad_norm);
       rho_.Add(st.loss.mean_rho);
       value_.Add(st.loss.mean_value);
+      if (update_trace_) TraceUpdate(st, batch_lag);
       if (!std::isfinite(st.total_loss)) {
         result = Internal("non-finite loss at update " + std::to_string(trainer_->updates()));
         break;

@@ -71,6 +71,7 @@ constexpr ConfigKey kSchema[] = {
     {"learner.max_updates", T::kInt, "0", "stop after this many updates (0: run until stopped)", "[0,inf]"},
     {"learner.threads", T::kInt, "1", "compute threads of each learner process (solver_learner, setter_learner)", "[1,64]"},
     {"learner.checkpoint_every_updates", T::kInt, "0", "also checkpoint every N updates (0: off; benchmarks evaluate these)", "[0,inf]"},
+    {"learner.update_trace", T::kBool, "false", "also write one JSON line per update (loss terms, gradient norm before clipping, entropy, value, rho, lag, rewards in the batch) to runs/<name>/solver_learner.updates.jsonl: a finer look at a transient than the metrics windows"},
     {"learner.keep_checkpoints", T::kInt, "3", "newest checkpoints kept on disk", "[1,100000]"},
 
     // --- setter learner (paper section 3.3 and appendix A defaults).

@@ -4,6 +4,8 @@ localhost, each test in its own experiment (partition), domain and run root.
 
   solver_system_test.py BIN_DIR CONFIG CASE      CASE: learn | restart | resume | eval_never_trains
 """
+import json
+import math
 import os
 import signal
 import sys
@@ -29,16 +31,41 @@ def stop_all_and_time(sig=signal.SIGTERM, limit=5.0):
     return H.stop_all(sig, limit)
 
 
+def check_update_trace(updates):
+    # learner.update_trace: one line per update, in order, every figure finite, frames counting
+    # unroll x batch per update, and the batch's rewards no more than its episode ends.
+    path = os.path.join(H.run, "solver_learner.updates.jsonl")
+    if not os.path.exists(path):
+        fail("learner.update_trace=true wrote no solver_learner.updates.jsonl")
+    with open(path) as fh:
+        rows = [json.loads(line) for line in fh]
+    if [r["update"] for r in rows] != list(range(1, updates + 1)):
+        fail(f"update trace has updates {rows[0]['update'] if rows else None}..{rows[-1]['update'] if rows else None} "
+             f"({len(rows)} lines), expected 1..{updates}")
+    step = rows[0]["frames"]
+    for r in rows:
+        figures = [r["grad_norm"], r["entropy"], r["value"], r["vs"], r["rho"], r["learning_rate"]] + list(r["loss"].values())
+        if not all(math.isfinite(x) for x in figures):
+            fail(f"non-finite figure in update trace line {r}")
+        if r["frames"] != r["update"] * step or not 0 <= r["reward"] <= r["episode_ends"]:
+            fail(f"inconsistent update trace line {r}")
+        if r["lag"]["min"] < 0:
+            fail(f"negative policy lag in update trace line {r}")
+    if sum(r["episode_ends"] for r in rows) == 0:
+        fail("update trace saw no episode end in any batch")
+
+
 def case_learn():
     # Eval success >= 0.9 within a fixed number of learner updates (a count, not a time).
     updates = 400
-    start("solver_learner", [], [f"learner.max_updates={updates}"])
+    start("solver_learner", [], [f"learner.max_updates={updates}", "learner.update_trace=true"])
     start("actor", ["--id", "0"])
     start("actor", ["--id", "1"])
     wait_until(lambda: procs[0].poll() is not None, 240, f"{updates} learner updates")
     if procs[0].returncode != 0:
         fail(f"solver_learner exited with {procs[0].returncode}")
     stop_all_and_time()
+    check_update_trace(updates)
     best = None
     for r in records():
         ev = r.get("episode", {}).get("eval", {})
