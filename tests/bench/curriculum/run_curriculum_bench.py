@@ -171,6 +171,14 @@ def run(cond, seed, domain):
     reached = out["frames_to_0.95"]
     out["min_success_after_0.95"] = (min(r["success"] for r in curve if r["frames"] >= reached)
                                      if reached is not None else None)
+    # Stability once learnt: how many checkpoints from the first eval >= 0.9 on fall below 0.8.
+    # With a dense --every (16k steps) this shows the solver's parameter-level oscillations,
+    # which 200k-step checkpoints sample only now and then.
+    i9 = next((i for i, r in enumerate(curve) if r["success"] >= 0.9), None)
+    post = [r["success"] for r in curve[i9:]] if i9 is not None else []
+    out["after_0.9"] = {"frames": curve[i9]["frames"] if i9 is not None else None, "checkpoints": len(post),
+                        "below_0.8": sum(v < 0.8 for v in post),
+                        "mean": round(sum(post) / len(post), 4) if post else None}
     learner_recs = [r for r in records(os.path.join(run_dir, "solver_learner.metrics.jsonl")) if "frames" in r]
     if cond.startswith("setter"):
         dens = os.path.join(run_dir, "setter_density.jsonl")
