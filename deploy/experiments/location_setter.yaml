@@ -45,7 +45,11 @@ learner:
   batch_size: 16
   learning_rate: 0.0006
   rmsprop_epsilon: 0.00001
-  entropy_cost: 0.005
+  # 0.01, not 0.005: with checkpoints every 16k steps the oracle's solver at 0.005 oscillates
+  # between ~1.0 and below 0.2 while it learns (6 and 11 checkpoints below 0.8 after first
+  # reaching 0.9, seeds 1 and 2); at 0.01, 3 and 1, and it reaches 0.95 no later
+  # (tests/bench/curriculum/README.md).
+  entropy_cost: 0.01
   lr_anneal_updates: 3125  # linearly to 0 at 1M env steps: late transient collapses otherwise
   publish_every: 2
   max_updates: 3125  # 1M env steps (unroll 20 x batch 16 per update)
