@@ -41,9 +41,11 @@ from config_query import config_values  # noqa: E402
 # setter meets low f with goals outside it instead of folding onto the room's edge. Bounded
 # judge logits keep the judge's gradient alive where it is saturated; 8 setter steps per batch
 # of new results and a coverage weight of 2 grow the flow's density on the room's cells along
-# the box's walls.
+# the box's walls. Each episode's f drawn with density 2f instead of U(0,1) (the setter's losses
+# keep f ~ U(0,1)) gives the solver fewer goals it cannot reach: the setter's solver reached 0.95
+# at 0.8M on both tuning seeds against 1.2M / 0.8M with U(0,1).
 REMEDY = ["setter.feasibility_form=blend", "setter.feasibility_weight=3", "setter.coverage_weight=2",
-          "judge.logit_bound=3", "setter.replay_ratio=8"]
+          "judge.logit_bound=3", "setter.replay_ratio=8", "actor.feasibility_power=2"]
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
