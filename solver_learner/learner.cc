@@ -164,7 +164,7 @@ void Learner::TraceUpdate(const UpdateStats& st, const rl::MinMeanMax& lag) {
   JsonObject o;
   o.Add("update", trainer_->updates())
       .Add("frames", trainer_->frames())
-      .Add("learning_rate", trainer_->learning_rate())
+      .Add("learning_rate", st.learning_rate)
       .Add("loss", JsonObject()
                        .Add("policy", st.loss.policy_loss)
                        .Add("baseline", st.loss.baseline_loss)
@@ -264,8 +264,9 @@ Status Learner::Run() {
         const dds::Trajectory& t = loans[static_cast<size_t>(b)].get();
         batch_->SetColumn(b, ViewOf(t));
         trained_goals_->Add(dds::AsSpan(t.goals), unroll_length_);
-        lag_.Add(static_cast<double>(version - t.policy_version));
-        batch_lag.Add(static_cast<double>(version - t.policy_version));
+        const double lag = static_cast<double>(version - t.policy_version);
+        lag_.Add(lag);
+        batch_lag.Add(lag);
       }
       loans.clear();  // returns the loans to the reader
       const UpdateStats st = trainer_->Update(*batch_);

@@ -52,7 +52,8 @@ UpdateStats SolverTrainer::Update(const TrajectoryBatch& batch) {
   store_.ZeroGrad();
   graph_.Backward(st.loss.total);
   st.grad_norm = nn::ClipGradNorm(store_.grads(), options_.grad_clip);
-  optimizer_.SetLearningRate(learning_rate());
+  st.learning_rate = learning_rate();
+  optimizer_.SetLearningRate(st.learning_rate);
   optimizer_.Step(store_);
   ++updates_;
   frames_ += static_cast<int64_t>(s.unroll_length) * s.batch_size;

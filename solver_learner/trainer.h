@@ -32,6 +32,7 @@ struct UpdateStats {
   ImpalaLoss loss;  // loss.total is only valid until the next update
   float total_loss = 0.f;
   float grad_norm = 0.f;  // before clipping
+  float learning_rate = 0.f;  // the step's (annealed) learning rate
 };
 
 class SolverTrainer {
