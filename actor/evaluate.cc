@@ -23,8 +23,12 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
   std::vector<uint8_t> obs(static_cast<size_t>(K) * O), start(static_cast<size_t>(K), 1), active(static_cast<size_t>(K), 0);
   std::vector<float> goals(static_cast<size_t>(K) * G), state(static_cast<size_t>(K) * S, 0.f);
   std::vector<float> logits(static_cast<size_t>(K) * A), values(static_cast<size_t>(K));
+  std::vector<float> start_goal(static_cast<size_t>(K) * G, 0.f);
+  std::vector<uint8_t> has_start(static_cast<size_t>(K), 0);
   Rng episode_rng(DeriveSeed(seed, 1)), action_rng(DeriveSeed(seed, 2));
   EvalResult r;
+  r.goal_dim = G;
+  bool every_start = true;
   int64_t started = 0;
   auto begin = [&](int k) {
     env::Env& e = *envs[static_cast<size_t>(k)];
@@ -32,6 +36,8 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
     std::span<float> g(goals.data() + static_cast<size_t>(k) * G, static_cast<size_t>(G));
     e.SampleEvalGoal(episode_rng, g);
     e.SetGoal(g);
+    has_start[static_cast<size_t>(k)] =
+        e.AchievedGoal({start_goal.data() + static_cast<size_t>(k) * G, static_cast<size_t>(G)}) ? 1 : 0;
     e.Observe({obs.data() + static_cast<size_t>(k) * O, static_cast<size_t>(O)});
     start[static_cast<size_t>(k)] = 1;
     active[static_cast<size_t>(k)] = 1;
@@ -62,6 +68,12 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
       if (s.done) {
         ++r.episodes;
         r.successes += e.success() ? 1 : 0;
+        const float* gk = goals.data() + static_cast<size_t>(k) * G;
+        r.goals.insert(r.goals.end(), gk, gk + G);
+        const float* sk = start_goal.data() + static_cast<size_t>(k) * G;
+        r.starts.insert(r.starts.end(), sk, sk + G);
+        every_start &= has_start[static_cast<size_t>(k)] != 0;
+        r.succeeded.push_back(e.success() ? 1 : 0);
         active[static_cast<size_t>(k)] = 0;
         if (started < episodes) begin(k);
       } else {
@@ -69,6 +81,7 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
       }
     }
   }
+  if (!every_start) r.starts.clear();
   return r;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "actor/policy.h"
 #include "common/base/config.h"
@@ -15,6 +16,12 @@ struct EvalResult {
   int64_t episodes = 0;
   int64_t successes = 0;
   int64_t steps = 0;
+  // Per finished episode, in finishing order: the goal (goal_dim floats), where the agent started
+  // (its achieved goal before the first step; cleared unless the env reported one for every
+  // episode) and whether it succeeded.
+  int goal_dim = 0;
+  std::vector<float> goals, starts;
+  std::vector<uint8_t> succeeded;
   double success_rate() const { return episodes ? static_cast<double>(successes) / static_cast<double>(episodes) : 0.0; }
 };
 

@@ -1,6 +1,8 @@
 // solver_eval: success rate of solver checkpoints on the env's fixed eval goal distribution.
-// Prints one JSON line per checkpoint: {"checkpoint":..,"updates":..,"frames":..,"episodes":..,"success":..}.
-//   solver_eval --config CFG [--episodes 500] [--seed 7] CKPT...
+// Prints one JSON line per checkpoint: {"checkpoint":..,"updates":..,"frames":..,"episodes":..,"success":..};
+// with --per-episode also "goal_dim", "goals" and "starts" (flat, goal_dim floats per episode;
+// starts only where the env reports a start) and "succeeded" (0/1), for maps of where it fails.
+//   solver_eval --config CFG [--episodes 500] [--seed 7] [--per-episode] CKPT...
 #include <cstdio>
 
 #include "actor/evaluate.h"
@@ -14,7 +16,9 @@ namespace {
 
 ssc::Status Run(int argc, char** argv) {
   ssc::Flags flags("solver_eval", "eval success of solver checkpoints (no DDS)");
-  flags.Value("episodes", "500", "eval episodes per checkpoint").Value("seed", "7", "eval seed").AllowPositional();
+  flags.Value("episodes", "500", "eval episodes per checkpoint").Value("seed", "7", "eval seed")
+      .Switch("per-episode", "add each episode's goal, start and success to the JSON line")
+      .AllowPositional();
   SSC_RETURN_IF_ERROR(flags.Parse(argc, argv));
   SSC_ASSIGN_OR_RETURN(ssc::Config cfg, flags.LoadConfig());
   SSC_ASSIGN_OR_RETURN(int64_t episodes, ssc::ParseInt(flags.Get("episodes")));
@@ -34,6 +38,11 @@ ssc::Status Run(int argc, char** argv) {
         .Add("frames", ckpt.counters.count("frames") ? ckpt.counters.at("frames") : int64_t{-1})
         .Add("episodes", r.episodes)
         .Add("success", r.success_rate());
+    if (flags.Has("per-episode")) {
+      auto doubles = [](const auto& v) { return std::vector<double>(v.begin(), v.end()); };
+      o.Add("goal_dim", r.goal_dim).Add("goals", doubles(r.goals)).Add("succeeded", doubles(r.succeeded));
+      if (!r.starts.empty()) o.Add("starts", doubles(r.starts));
+    }
     std::printf("%s\n", o.Str().c_str());
     std::fflush(stdout);
   }

@@ -6,7 +6,9 @@
 #include <memory>
 #include <vector>
 
+#include "actor/evaluate.h"
 #include "actor/goal_source.h"
+#include "actor/policy.h"
 #include "actor/unroll.h"
 #include "common/models/setter_net.h"
 #include "env/env.h"
@@ -167,6 +169,43 @@ TEST(GoalSourceTest, EveryConfigurableSourceIsImplemented) {
     ++n;
   }
   EXPECT_EQ(n, 4);
+}
+
+// The per-episode record solver_eval --per-episode prints: one goal, start and outcome per
+// finished episode, consistent with the totals, on the eval distribution (the room), and the
+// same episodes for the same seed.
+TEST(EvaluateSolverTest, RecordsEveryEpisodesGoalStartAndOutcome) {
+  Config cfg;
+  ASSERT_TRUE(cfg.Set("env.name", "location2d").ok());
+  ASSERT_TRUE(cfg.Set("solver.channels", "4").ok());
+  ASSERT_TRUE(cfg.Set("actor.num_envs", "4").ok());
+  auto env = env::MakeEnv("location2d", {});
+  ASSERT_TRUE(env.ok());
+  auto policy = SolverPolicy::Create(cfg, (*env)->spec(), 4, 5);
+  ASSERT_TRUE(policy.ok()) << policy.status().message();
+  auto a = EvaluateSolver(cfg, **policy, 30, 11);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  EXPECT_EQ(a->episodes, 30);
+  EXPECT_EQ(a->goal_dim, 2);
+  ASSERT_EQ(a->goals.size(), 60u);
+  ASSERT_EQ(a->starts.size(), 60u);
+  ASSERT_EQ(a->succeeded.size(), 30u);
+  int64_t successes = 0;
+  auto in_room = [](float x, float y) {
+    const int cx = static_cast<int>(std::floor(x)), cy = static_cast<int>(std::floor(y));
+    return cx >= 0 && cy >= 0 && cx < 10 && cy < 10 && !(cx >= 5 && cy >= 5);
+  };
+  for (int i = 0; i < 30; ++i) {
+    successes += a->succeeded[static_cast<size_t>(i)];
+    EXPECT_TRUE(in_room(a->goals[2 * i], a->goals[2 * i + 1])) << "episode " << i;
+    EXPECT_TRUE(in_room(a->starts[2 * i], a->starts[2 * i + 1])) << "episode " << i;
+  }
+  EXPECT_EQ(successes, a->successes);
+  auto b = EvaluateSolver(cfg, **policy, 30, 11);
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(a->goals, b->goals);
+  EXPECT_EQ(a->starts, b->starts);
+  EXPECT_EQ(a->succeeded, b->succeeded);
 }
 
 }  // namespace
