@@ -8,11 +8,13 @@
 # setter's mass onto the room's edge; the remedy measured in tests/bench/curriculum (the paper's
 # per-goal feasibility loss while the solver learns, its group form once the judge says the
 # solver reaches where it goes; a stronger coverage loss; each episode's f drawn with density 2f,
-# so fewer of the solver's goals are ones it cannot reach) keeps the whole room covered and
+# so fewer of the solver's goals are ones it cannot reach; a floor on the setter's entropy, so it
+# does not dwell on the room's corner block before the arms) keeps the whole room covered and
 # calibrated:
 #   deploy/run_local.sh deploy/experiments/location_setter.yaml --set setter.feasibility_form=blend \
 #     --set setter.feasibility_weight=3 --set setter.coverage_weight=2 --set judge.logit_bound=3 \
-#     --set setter.replay_ratio=8 --set actor.feasibility_power=2
+#     --set setter.replay_ratio=8 --set actor.feasibility_power=2 \
+#     --set setter.entropy_floor_weight=10 --set setter.entropy_floor_gap=1.2
 experiment:
   name: location_setter
   seed: 1

@@ -43,9 +43,14 @@ from config_query import config_values  # noqa: E402
 # of new results and a coverage weight of 2 grow the flow's density on the room's cells along
 # the box's walls. Each episode's f drawn with density 2f instead of U(0,1) (the setter's losses
 # keep f ~ U(0,1)) gives the solver fewer goals it cannot reach: the setter's solver reached 0.95
-# at 0.8M on both tuning seeds against 1.2M / 0.8M with U(0,1).
+# at 0.8M on both tuning seeds against 1.2M / 0.8M with U(0,1). A floor on the setter's entropy
+# at the box's uniform entropy minus 1.2 nats (4.35, about that of the uniform law on the room's
+# 75 cells) keeps it from spending the first ~0.7M steps on the room's corner block, where the
+# calibrated setter puts 75-95% of its f = 0.75 mass, while the solver's eval failures are on the
+# two arms: first 0.95 at 0.5M on both tuning seeds (100k checkpoints) against 0.6-0.7M without.
 REMEDY = ["setter.feasibility_form=blend", "setter.feasibility_weight=3", "setter.coverage_weight=2",
-          "judge.logit_bound=3", "setter.replay_ratio=8", "actor.feasibility_power=2"]
+          "judge.logit_bound=3", "setter.replay_ratio=8", "actor.feasibility_power=2",
+          "setter.entropy_floor_weight=10", "setter.entropy_floor_gap=1.2"]
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
