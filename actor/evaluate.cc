@@ -66,14 +66,15 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
       ++r.steps;
       start[static_cast<size_t>(k)] = 0;
       if (s.done) {
+        const bool won = e.success();
         ++r.episodes;
-        r.successes += e.success() ? 1 : 0;
+        r.successes += won ? 1 : 0;
         const float* gk = goals.data() + static_cast<size_t>(k) * G;
         r.goals.insert(r.goals.end(), gk, gk + G);
         const float* sk = start_goal.data() + static_cast<size_t>(k) * G;
         r.starts.insert(r.starts.end(), sk, sk + G);
         every_start &= has_start[static_cast<size_t>(k)] != 0;
-        r.succeeded.push_back(e.success() ? 1 : 0);
+        r.succeeded.push_back(won ? 1 : 0);
         active[static_cast<size_t>(k)] = 0;
         if (started < episodes) begin(k);
       } else {
