@@ -98,6 +98,11 @@ class Actor {
   // Training goals an expert could achieve, by goal source, since the last report (envs that
   // can tell): the fraction of setter goals that are valid.
   std::map<dds::GoalSource, std::pair<int64_t, int64_t>> valid_goals_;  // source -> (valid, judged)
+  // Env steps of the training episodes that ended since the last report, by goal source: on
+  // invalid goals and on all judged goals. An invalid goal always runs to the step limit, so this
+  // share of the solver's frames is larger than the share of invalid goals (a calibrated setter
+  // asks for goals the solver fails on).
+  std::map<dds::GoalSource, std::pair<int64_t, int64_t>> invalid_frames_;  // source -> (invalid, judged)
   process::SuccessBySource tally_total_;  // whole run
 };
 
@@ -200,6 +205,11 @@ Status Actor::FinishEpisode(Slot& s) {
   tally_.Add(ep.source, ep.episode_return, success);
   tally_total_.Add(ep.source, ep.episode_return, success);
   ++episodes_;
+  if (ep.goal_valid) {
+    auto& [invalid, judged] = invalid_frames_[ep.source];
+    invalid += *ep.goal_valid ? 0 : s.env->steps();
+    judged += s.env->steps();
+  }
   if (!s.eval) goal_source_->OnEpisodeEnd({ep.goal, ep.feasibility, success, has_achieved, ep.achieved});
 
   dds::EpisodeResult m{};
@@ -263,20 +273,28 @@ void Actor::Report(bool final) {
       .Add("inference_fraction", inference_s_ / elapsed)
       .Add("publish_fraction", publish_s_ / elapsed);
   tally_.AddTo(m);
-  JsonObject valid_json;
-  std::string valid_text;
-  for (const auto& [source, counts] : valid_goals_) {
-    const double f = static_cast<double>(counts.first) / static_cast<double>(std::max<int64_t>(1, counts.second));
-    valid_json.Add(dds::GoalSourceName(source), f);
-    valid_text += fmt::format(" {}={:.2f}", dds::GoalSourceName(source), f);
-  }
-  m.Add("valid_goal_fraction", valid_json);
+  // Per goal source: first / second of each count pair, as JSON and as progress text.
+  const auto fractions = [](const std::map<dds::GoalSource, std::pair<int64_t, int64_t>>& counts,
+                            std::string& text) {
+    JsonObject json;
+    for (const auto& [source, c] : counts) {
+      const double f = static_cast<double>(c.first) / static_cast<double>(std::max<int64_t>(1, c.second));
+      json.Add(dds::GoalSourceName(source), f);
+      text += fmt::format(" {}={:.2f}", dds::GoalSourceName(source), f);
+    }
+    return json;
+  };
+  std::string valid_text, invalid_frames_text;
+  m.Add("valid_goal_fraction", fractions(valid_goals_, valid_text));
+  m.Add("invalid_goal_frame_fraction", fractions(invalid_frames_, invalid_frames_text));
   if (final) m.Add("final", true).Add("episode_total", tally_total_.tally().Json());
-  log::Info("frames {} ({:.0f}/s) episodes {} version {} setter {} success{}{}{}", frames_, fps, episodes_,
+  log::Info("frames {} ({:.0f}/s) episodes {} version {} setter {} success{}{}{}{}", frames_, fps, episodes_,
             solver_params_->version(), goal_source_->version(), tally_.ProgressText(),
             valid_text.empty() ? "" : " valid goals" + valid_text,
+            invalid_frames_text.empty() ? "" : " frames on invalid goals" + invalid_frames_text,
             traj_drops_ ? fmt::format(" dropped {}", traj_drops_) : "");
   valid_goals_.clear();
+  invalid_frames_.clear();
   rt_->Report(std::move(m));
   tally_.Reset();
 }

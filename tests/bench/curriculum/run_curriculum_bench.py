@@ -187,6 +187,22 @@ def run(cond, seed, domain):
                         "below_0.8": sum(v < 0.8 for v in post),
                         "mean": round(sum(post) / len(post), 4) if post else None}
     learner_recs = [r for r in records(os.path.join(run_dir, "solver_learner.metrics.jsonl")) if "frames" in r]
+    # The share of the actors' training frames spent on goals no expert could reach, per
+    # checkpoint window (solver env steps at the window's end): such an episode always runs to
+    # the step limit, so a setter asking for goals the solver fails on pays for it in frames.
+    windows = {}
+    for path in glob.glob(os.path.join(run_dir, "actor_*.metrics.jsonl")):
+        prev = 0
+        for r in records(path):
+            if "frames" not in r:
+                continue
+            step, prev = r["frames"] - prev, r["frames"]
+            share = sum(r.get("invalid_goal_frame_fraction", {}).values())
+            if step > 0 and r.get("invalid_goal_frame_fraction"):
+                w = windows.setdefault(frames_at(r["t"], learner_recs) // args.every, [0.0, 0])
+                w[0] += step * share
+                w[1] += step
+    out["invalid_goal_frame_share"] = [[(b + 1) * args.every, round(a / n, 3)] for b, (a, n) in sorted(windows.items())]
     if cond.startswith("setter"):
         dens = os.path.join(run_dir, "setter_density.jsonl")
         st = subprocess.run([os.path.join(args.bin, "plot_curriculum"), "--config", args.config] + flat +

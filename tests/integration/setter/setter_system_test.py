@@ -6,7 +6,8 @@ setter_learner and real actors over DDS on localhost, each test in its own exper
   setter_system_test.py BIN_DIR CONFIG CASE      CASE: alchemy | goal_sources | setter_restart
 
 alchemy and setter_restart take the alchemy test config (setter conditioned on resize4);
-goal_sources takes trivial_smoke.yaml and sets a tiny setter itself.
+goal_sources takes trivial_smoke.yaml and sets a tiny setter itself; its last leg runs
+location_oracle.yaml from the same directory with uniform goals.
 """
 import glob
 import math
@@ -176,9 +177,34 @@ def case_goal_sources():
                 fail(f"setter learner: received {srec[-1].get('received')}, invalid {srec[-1].get('invalid')}")
         elif any(v != -1 for v in sv):
             fail(f"goal source {source} reported a setter version: {sorted(set(sv))}")
+        # The corridor's goal box lies inside its valid range: every source's goals are valid,
+        # and no training frame is spent on an invalid goal.
+        shares = [r["invalid_goal_frame_fraction"][source] for r in arec
+                  if source in r.get("invalid_goal_frame_fraction", {})]
+        if not shares or any(x != 0 for x in shares):
+            fail(f"goal source {source}: frames on invalid goals {shares}, expected reports of 0")
         check_nothing_rejected(watched)
         n = sum(r.get("episode", {}).get(source, {}).get("episodes", 0) for r in lrec)
         summary.append(f"{source}: {n} episodes")
+    # Uniform goals on the 2D room: 75 of the box's 256 cells are valid. An invalid goal runs to
+    # the step limit, so most of the actor's frames, but not all, go to invalid goals.
+    set_experiment(f"{BASE_NAME}_room")
+    procs.clear()
+    H.config = os.path.join(os.path.dirname(os.path.abspath(CONFIG)), "location_oracle.yaml")
+    start("solver_learner", [], ["actor.goal_source=uniform", "learner.max_updates=30"])
+    start("actor", ["--id", "0"], ["actor.goal_source=uniform", "metrics.report_interval_s=0.5"])
+    learner = procs[0]
+    wait_until(lambda: learner.poll() is not None, 240, "30 solver updates on uniform room goals")
+    wait_until(lambda: any("uniform" in r.get("invalid_goal_frame_fraction", {}) for r in records("actor_0")), 60,
+               "an actor report of frames on invalid goals")
+    stop_all()
+    arec = [r for r in records("actor_0") if "uniform" in r.get("invalid_goal_frame_fraction", {})]
+    valid = sum(r["valid_goal_fraction"]["uniform"] for r in arec) / len(arec)
+    share = sum(r["invalid_goal_frame_fraction"]["uniform"] for r in arec) / len(arec)
+    if not valid < 0.5 <= share < 1:
+        fail(f"uniform room goals: valid fraction {valid:.3f}, frames on invalid goals {share:.3f}; "
+             "expected a minority valid and a majority, not all, of the frames on invalid goals")
+    summary.append(f"room: valid goals {valid:.2f}, frames on invalid goals {share:.2f}")
     print("; ".join(summary))
 
 
