@@ -309,5 +309,20 @@ if "setter_remedy" in C:
     targets["remedy_calibration_ordered"] = all(s["calibration_ordered"] for s in rem)
     targets["remedy_calibration_within_0.15"] = all(s["calibration_within_0.15"] for s in rem)
 result["targets"] = targets
+# Reach over every seed of a merge: the targets above ask it of each seed, which on two seeds is
+# near a coin flip when two sources reach 0.95 at about the same step; the count and the mean
+# over more seeds tell a tie from a lag. A run that never reached counts as not reaching.
+summary = {}
+for cond in C:
+    r = reach(cond)
+    got = [v for v in r.values() if v is not None]
+    summary[cond] = {"seeds": sorted(r), "reached": f"{len(got)}/{len(r)}",
+                     "mean_frames_to_0.95": round(sum(got) / len(got)) if got else None}
+    if cond != "oracle" and "oracle" in C:
+        oracle = reach("oracle")
+        shared = [k for k in r if oracle.get(k) is not None]
+        summary[cond]["no_later_than_oracle"] = (
+            f"{sum(r[k] is not None and r[k] <= oracle[k] for k in shared)}/{len(shared)}")
+result["reach_summary"] = summary
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
