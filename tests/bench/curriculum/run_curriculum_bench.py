@@ -324,5 +324,12 @@ for cond in C:
         summary[cond]["no_later_than_oracle"] = (
             f"{sum(r[k] is not None and r[k] <= oracle[k] for k in shared)}/{len(shared)}")
 result["reach_summary"] = summary
+if "setter_remedy" in C:
+    # The remedy's per-seed targets, counted: which seeds a merged "false" comes from.
+    rem = C["setter_remedy"]
+    result["remedy_seeds_meeting"] = {
+        "stays_0.95_to_end": f"{sum((s['min_success_after_0.95'] or 0) >= 0.95 for s in rem)}/{len(rem)}",
+        "covers_0.9_of_room_after_0.95": f"{sum(bool(a) and all(map(covers, a)) for a in (since(s, s['frames_to_0.95']) for s in rem))}/{len(rem)}",
+        "calibration_ordered_and_within_0.15": f"{sum(s['calibration_ordered'] and s['calibration_within_0.15'] for s in rem)}/{len(rem)}"}
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
