@@ -11,8 +11,10 @@ solver_eval on the env's fixed eval distribution (>= 500 episodes, the same for 
 checkpoint): the whole curve is reported. For the setter conditions it also reports, over
 training, the setter's mass on the room and the number of room cells holding more than 0.2% of
 its mass (plot_curriculum --stats on the density snapshots), and the feasibility calibration
-table (mean solver success of setter goals per f bucket) after --calib-after env steps.
-Prints one JSON line. Targets: the setter reaches 0.95 eval no later than the oracle; with the
+table (mean solver success of setter goals per f bucket) after --calib-after env steps; for
+every condition, the share of the actors' training frames spent on invalid goals per checkpoint
+window. Prints one JSON line; --merge FILE... joins earlier lines (by condition and seed) and
+adds the reach over all their seeds and, for the remedy, the seeds meeting each target. Targets: the setter reaches 0.95 eval no later than the oracle; with the
 remedy it stays >= 0.95 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and
 0.75 once the solver has first reached 0.95;
 calibration is ordered and each bucket within 0.15 of its f after --calib-after steps.
