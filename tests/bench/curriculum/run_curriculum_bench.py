@@ -14,8 +14,8 @@ its mass (plot_curriculum --stats on the density snapshots), and the feasibility
 table (mean solver success of setter goals per f bucket) after --calib-after env steps; for
 every condition, the share of the actors' training frames spent on invalid goals per checkpoint
 window. Prints one JSON line; --merge FILE... joins earlier lines (by condition and seed) and
-adds the reach over all their seeds and, for the remedy, the seeds meeting each target. Targets: the setter reaches 0.95 eval no later than the oracle; with the
-remedy it stays >= 0.95 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and
+adds the reach over all their seeds and, for the remedy, the seeds meeting each target.
+Targets: the setter reaches 0.95 eval no later than the oracle; with the remedy it stays >= 0.95 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and
 0.75 once the solver has first reached 0.95;
 calibration is ordered and each bucket within 0.15 of its f after --calib-after steps.
 
@@ -199,10 +199,10 @@ def run(cond, seed, domain):
             if "frames" not in r:
                 continue
             step, prev = r["frames"] - prev, r["frames"]
-            share = sum(r.get("invalid_goal_frame_fraction", {}).values())
-            if step > 0 and r.get("invalid_goal_frame_fraction"):
+            by_source = r.get("invalid_goal_frame_fraction")
+            if step > 0 and by_source:
                 w = windows.setdefault(frames_at(r["t"], learner_recs) // args.every, [0.0, 0])
-                w[0] += step * share
+                w[0] += step * sum(by_source.values())
                 w[1] += step
     out["invalid_goal_frame_share"] = [[(b + 1) * args.every, round(a / n, 3)] for b, (a, n) in sorted(windows.items())]
     if cond.startswith("setter"):
@@ -270,17 +270,27 @@ def reach(cond):
     return {s["seed"]: s["frames_to_0.95"] for s in C.get(cond, [])}
 
 
+def no_later_than_oracle(cond):
+    """Per seed of cond: reached 0.95 no later than the oracle (None: the oracle did not reach)."""
+    oracle = reach("oracle")
+    return {seed: (None if oracle.get(seed) is None else s is not None and s <= oracle[seed])
+            for seed, s in reach(cond).items()}
+
+
+def count(flags):
+    return f"{sum(flags)}/{len(flags)}"
+
+
 targets = {}
 if "oracle" in C:
     for cond in ("setter_paper", "setter_remedy"):
         if cond in C:
-            oracle = reach("oracle")
             targets[f"{cond}_reaches_0.95_no_later_than_oracle"] = all(
-                s is not None and oracle.get(seed) is not None and s <= oracle[seed] for seed, s in reach(cond).items())
+                v is True for v in no_later_than_oracle(cond).values())
 if "setter_remedy" in C:
     rem = C["setter_remedy"]
-    targets["remedy_stays_0.95_to_end"] = all(s["min_success_after_0.95"] is not None and
-                                              s["min_success_after_0.95"] >= 0.95 for s in rem)
+    stays = [(s["min_success_after_0.95"] or 0) >= 0.95 for s in rem]
+    targets["remedy_stays_0.95_to_end"] = all(stays)
     # Coverage is asked of the curriculum after mastery (the solver's first eval >= 0.95): before
     # that, calibration itself keeps the f = 0.75 goals on the part of the room the solver can
     # already reach. The minimum from --calib-after on is reported too.
@@ -298,8 +308,8 @@ if "setter_remedy" in C:
         s["min_covered_cells_after_0.95"] = min_cells(after)
         s["min_covered_cells_after_calib"] = min_cells(since(s, args.calib_after))
         s["snapshots_covering_0.9_after_0.95"] = f"{sum(map(covers, after))}/{len(after)}"
-    targets["remedy_covers_0.9_of_room_at_f>=0.5_after_0.95"] = all(
-        bool(after) and all(map(covers, after)) for after in (since(s, s["frames_to_0.95"]) for s in rem))
+    covered = [bool(after) and all(map(covers, after)) for after in (since(s, s["frames_to_0.95"]) for s in rem)]
+    targets["remedy_covers_0.9_of_room_at_f>=0.5_after_0.95"] = all(covered)
     for s in C.get("setter_paper", []) + rem:
         cal = s["calibration"]
         keys = sorted(cal)
@@ -310,28 +320,22 @@ if "setter_remedy" in C:
         s["calibration_within_0.15"] = full and all(abs(r - c) <= 0.15 for r, c in zip(rates, centres))
     targets["remedy_calibration_ordered"] = all(s["calibration_ordered"] for s in rem)
     targets["remedy_calibration_within_0.15"] = all(s["calibration_within_0.15"] for s in rem)
+    # The same per-seed targets, counted: which seeds a merged "false" comes from.
+    result["remedy_seeds_meeting"] = {
+        "stays_0.95_to_end": count(stays), "covers_0.9_of_room_after_0.95": count(covered),
+        "calibration_ordered_and_within_0.15": count([s["calibration_ordered"] and s["calibration_within_0.15"]
+                                                      for s in rem])}
 result["targets"] = targets
 # Reach over every seed of a merge: the targets above ask it of each seed, which on two seeds is
 # near a coin flip when two sources reach 0.95 at about the same step; the count and the mean
 # over more seeds tell a tie from a lag. A run that never reached counts as not reaching.
 summary = {}
 for cond in C:
-    r = reach(cond)
-    got = [v for v in r.values() if v is not None]
-    summary[cond] = {"seeds": sorted(r), "reached": f"{len(got)}/{len(r)}",
+    got = [v for v in reach(cond).values() if v is not None]
+    summary[cond] = {"seeds": sorted(reach(cond)), "reached": f"{len(got)}/{len(reach(cond))}",
                      "mean_frames_to_0.95": round(sum(got) / len(got)) if got else None}
     if cond != "oracle" and "oracle" in C:
-        oracle = reach("oracle")
-        shared = [k for k in r if oracle.get(k) is not None]
-        summary[cond]["no_later_than_oracle"] = (
-            f"{sum(r[k] is not None and r[k] <= oracle[k] for k in shared)}/{len(shared)}")
+        summary[cond]["no_later_than_oracle"] = count([v for v in no_later_than_oracle(cond).values() if v is not None])
 result["reach_summary"] = summary
-if "setter_remedy" in C:
-    # The remedy's per-seed targets, counted: which seeds a merged "false" comes from.
-    rem = C["setter_remedy"]
-    result["remedy_seeds_meeting"] = {
-        "stays_0.95_to_end": f"{sum((s['min_success_after_0.95'] or 0) >= 0.95 for s in rem)}/{len(rem)}",
-        "covers_0.9_of_room_after_0.95": f"{sum(bool(a) and all(map(covers, a)) for a in (since(s, s['frames_to_0.95']) for s in rem))}/{len(rem)}",
-        "calibration_ordered_and_within_0.15": f"{sum(s['calibration_ordered'] and s['calibration_within_0.15'] for s in rem)}/{len(rem)}"}
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
