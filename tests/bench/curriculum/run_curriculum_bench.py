@@ -15,9 +15,10 @@ table (mean solver success of setter goals per f bucket) after --calib-after env
 every condition, the share of the actors' training frames spent on invalid goals per checkpoint
 window. Prints one JSON line; --merge FILE... joins earlier lines (by condition and seed) and
 adds the reach over all their seeds and, for the remedy, the seeds meeting each target.
-Targets: the setter reaches 0.95 eval no later than the oracle; with the remedy it stays >= 0.95 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and
-0.75 once the solver has first reached 0.95;
-calibration is ordered and each bucket within 0.15 of its f after --calib-after steps.
+Targets: the setter reaches 0.95 eval no later than the oracle; with the remedy it stays >= 0.95
+to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and 0.75 once the solver has
+first reached 0.95; calibration is ordered and each bucket within 0.15 of its f after
+--calib-after steps.
 
   tests/bench/curriculum/run_curriculum_bench.py [--bin build/release/bin] [--seeds 3,4]
       [--frames 3000000] [--conditions setter_paper,setter_remedy,uniform,oracle] [--actors 2]
