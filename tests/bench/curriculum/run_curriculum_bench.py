@@ -14,7 +14,8 @@ its mass (plot_curriculum --stats on the density snapshots), and the feasibility
 table (mean solver success of setter goals per f bucket) after --calib-after env steps; for
 every condition, the share of the actors' training frames spent on invalid goals per checkpoint
 window. Prints one JSON line; --merge FILE... joins earlier lines (by condition and seed) and
-adds the reach over all their seeds and, for the remedy, the seeds meeting each target.
+adds the reach over all their seeds (with the paired lag behind the oracle: mean, 95% interval,
+sign-flip p) and, for the remedy, the seeds meeting each target.
 Targets: the setter reaches 0.95 eval no later than the oracle; with the remedy it stays >= 0.95
 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and 0.75 once the solver has
 first reached 0.95; calibration is ordered and each bucket within 0.15 of its f after
@@ -330,6 +331,35 @@ result["targets"] = targets
 # Reach over every seed of a merge: the targets above ask it of each seed, which on two seeds is
 # near a coin flip when two sources reach 0.95 at about the same step; the count and the mean
 # over more seeds tell a tie from a lag. A run that never reached counts as not reaching.
+# Two-sided 0.975 quantiles of Student's t for 1..30 degrees of freedom.
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042]
+
+
+def paired_lag(cond):
+    """First-0.95 step of cond minus the oracle's, per seed where both reached: the mean, its 95%
+    t interval, and the exact two-sided sign-flip permutation p of a zero mean lag (every one of
+    the 2^n sign patterns; the seeds are paired, so their own difficulty cancels)."""
+    oracle, mine = reach("oracle"), reach(cond)
+    lags = {seed: mine[seed] - oracle[seed] for seed in sorted(mine)
+            if mine[seed] is not None and oracle.get(seed) is not None}
+    d = list(lags.values())
+    n = len(d)
+    out = {"per_seed": lags, "earlier_tied_later": [sum(x < 0 for x in d), sum(x == 0 for x in d), sum(x > 0 for x in d)]}
+    if n < 2:
+        return out
+    mean = sum(d) / n
+    sd = (sum((x - mean) ** 2 for x in d) / (n - 1)) ** 0.5
+    half = (T975[n - 2] if n - 1 <= len(T975) else 1.96) * sd / n ** 0.5
+    if n <= 20:
+        extreme = sum(abs(sum(x if (mask >> i) & 1 else -x for i, x in enumerate(d))) >= abs(sum(d)) - 1e-9
+                      for mask in range(2 ** n))
+        out["sign_flip_p"] = round(extreme / 2 ** n, 3)
+    out.update(mean=round(mean), ci95=[round(mean - half), round(mean + half)])
+    return out
+
+
 summary = {}
 for cond in C:
     got = [v for v in reach(cond).values() if v is not None]
@@ -337,6 +367,7 @@ for cond in C:
                      "mean_frames_to_0.95": round(sum(got) / len(got)) if got else None}
     if cond != "oracle" and "oracle" in C:
         summary[cond]["no_later_than_oracle"] = count([v for v in no_later_than_oracle(cond).values() if v is not None])
+        summary[cond]["lag_behind_oracle"] = paired_lag(cond)
 result["reach_summary"] = summary
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
