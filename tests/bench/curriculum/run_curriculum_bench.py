@@ -14,8 +14,9 @@ its mass (plot_curriculum --stats on the density snapshots), and the feasibility
 table (mean solver success of setter goals per f bucket) after --calib-after env steps; for
 every condition, the share of the actors' training frames spent on invalid goals per checkpoint
 window. Prints one JSON line; --merge FILE... joins earlier lines (by condition and seed) and
-adds the reach over all their seeds (with the paired lag behind the oracle: mean, 95% interval,
-sign-flip p) and, for the remedy, the seeds meeting each target.
+adds the reach over all their seeds (paired with the oracle per seed: the lag of the first eval
+>= 0.95 and the difference of the mean eval to --early steps, each with its mean, 95% interval
+and sign-flip p) and, for the remedy, the seeds meeting each target.
 Targets: the setter reaches 0.95 eval no later than the oracle; with the remedy it stays >= 0.95
 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and 0.75 once the solver has
 first reached 0.95; calibration is ordered and each bucket within 0.15 of its f after
@@ -65,6 +66,8 @@ ap.add_argument("--every", type=int, default=200_000, help="solver checkpoint ev
 ap.add_argument("--episodes", type=int, default=500)
 ap.add_argument("--actors", type=int, default=2)
 ap.add_argument("--calib-after", type=int, default=500_000)
+ap.add_argument("--early", type=int, default=1_000_000,
+                help="reach summary: mean eval over the checkpoints to this many env steps")
 ap.add_argument("--conditions", default="setter_paper,setter_remedy,uniform,oracle")
 ap.add_argument("--remedy", default=",".join(REMEDY), help="config overrides of setter_remedy, comma-separated")
 ap.add_argument("--set", action="append", default=[], help="extra override for every run, key=value")
@@ -337,16 +340,18 @@ T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2
         2.052, 2.048, 2.045, 2.042]
 
 
-def paired_lag(cond):
-    """First-0.95 step of cond minus the oracle's, per seed where both reached: the mean, its 95%
-    t interval, and the exact two-sided sign-flip permutation p of a zero mean lag (every one of
-    the 2^n sign patterns; the seeds are paired, so their own difficulty cancels)."""
-    oracle, mine = reach("oracle"), reach(cond)
-    lags = {seed: mine[seed] - oracle[seed] for seed in sorted(mine)
-            if mine[seed] is not None and oracle.get(seed) is not None}
-    d = list(lags.values())
+def paired(mine, oracle, digits):
+    """mine[seed] - oracle[seed] over the seeds both have: per seed, the mean, its 95% t interval
+    and the exact two-sided sign-flip permutation p of a zero mean (every one of the 2^n sign
+    patterns; the seeds are paired, so each seed's own difficulty cancels)."""
+    def rnd(x):
+        return round(x, digits) if digits else round(x)
+
+    diffs = {seed: rnd(mine[seed] - oracle[seed]) for seed in sorted(mine)
+             if mine[seed] is not None and oracle.get(seed) is not None}
+    d = list(diffs.values())
     n = len(d)
-    out = {"per_seed": lags, "earlier_tied_later": [sum(x < 0 for x in d), sum(x == 0 for x in d), sum(x > 0 for x in d)]}
+    out = {"per_seed": diffs, "below_tied_above": [sum(x < 0 for x in d), sum(x == 0 for x in d), sum(x > 0 for x in d)]}
     if n < 2:
         return out
     mean = sum(d) / n
@@ -356,18 +361,30 @@ def paired_lag(cond):
         extreme = sum(abs(sum(x if (mask >> i) & 1 else -x for i, x in enumerate(d))) >= abs(sum(d)) - 1e-9
                       for mask in range(2 ** n))
         out["sign_flip_p"] = round(extreme / 2 ** n, 3)
-    out.update(mean=round(mean), ci95=[round(mean - half), round(mean + half)])
+    out.update(mean=rnd(mean), ci95=[rnd(mean - half), rnd(mean + half)])
     return out
+
+
+def early_mean_eval(cond):
+    """Per seed: the mean eval success over the checkpoints to --early env steps, the area under
+    the curve while the solver learns; unlike the first step at 0.95 it does not hinge on one
+    checkpoint's side of the line."""
+    return {s["seed"]: round(sum(v for f, v in s["curve"] if f <= args.early) /
+                             max(1, sum(1 for f, _ in s["curve"] if f <= args.early)), 4)
+            for s in C.get(cond, [])}
 
 
 summary = {}
 for cond in C:
     got = [v for v in reach(cond).values() if v is not None]
+    early = early_mean_eval(cond)
     summary[cond] = {"seeds": sorted(reach(cond)), "reached": f"{len(got)}/{len(reach(cond))}",
-                     "mean_frames_to_0.95": round(sum(got) / len(got)) if got else None}
+                     "mean_frames_to_0.95": round(sum(got) / len(got)) if got else None,
+                     f"mean_eval_to_{args.early}": round(sum(early.values()) / len(early), 4) if early else None}
     if cond != "oracle" and "oracle" in C:
         summary[cond]["no_later_than_oracle"] = count([v for v in no_later_than_oracle(cond).values() if v is not None])
-        summary[cond]["lag_behind_oracle"] = paired_lag(cond)
+        summary[cond]["lag_behind_oracle"] = paired(reach(cond), reach("oracle"), 0)
+        summary[cond][f"mean_eval_to_{args.early}_minus_oracle"] = paired(early, early_mean_eval("oracle"), 4)
 result["reach_summary"] = summary
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
