@@ -80,6 +80,7 @@ constexpr ConfigKey kSchema[] = {
     {"setter.hidden", T::kInt, "32", "hidden width of every coupling's highway networks (paper: 32 / 128 / 512)", "[1,65536]"},
     {"setter.highway_layers", T::kInt, "3", "highway layers in every coupling's scale and shift networks", "[0,64]"},
     {"setter.feature_scale", T::kFloat, "0.1", "constant multiplying the conditioning features before the setter sees them", "[0,inf)"},
+    {"setter.squash_scale", T::kFloat, "1", "c in the setter's squashing onto the goal box, y = (2/pi) atan(c x): larger c lets the flow reach the box's walls with smaller x (1: the outer eighth of the half-range along each wall needs |x| > 5)", "(0,inf)"},
     {"setter.edge_margin", T::kFloat, "0.01", "the setter's inverse clamps goals to this fraction of the half-range inside the goal box, so goals on a bound keep a finite log-density", "(0,0.5)"},
     {"setter.conditioning_channels", T::kIntList, "16,32,32", "resnet conditioning: channels per ResNet section", "[1,1024]"},
     {"setter.conditioning_blocks", T::kInt, "2", "resnet conditioning: residual blocks per section", "[0,64]"},

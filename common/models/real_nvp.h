@@ -2,7 +2,7 @@
 // authors' released building blocks). Maps a latent z ~ N(0, I_d) and a desired feasibility
 // f (plus optional observation features) to a bounded goal g, with exact log-densities.
 //
-//   z --[block 1 .. block K: affine couplings]--> x --(2/pi) atan--> y in (-1,1) --affine--> g in (low, high)
+//   z --[block 1 .. block K: affine couplings]--> x --(2/pi) atan(c x)--> y in (-1,1) --affine--> g in (low, high)
 //
 // Each block holds up to three affine couplings: over halves left->right (the right half
 // is transformed, conditioned on the left), right->left, and an interlaced split (odd
@@ -14,7 +14,12 @@
 // on the conditioning (still invertible, exact log-det).
 //
 // log p(g | f) = log N(z; 0, I) - sum over couplings of sum log s
-//                - sum_d [log(2/pi) - log(1 + x_d^2)] - sum_d log((high_d - low_d) / 2).
+//                - sum_d [log(2c/pi) - log(1 + c^2 x_d^2)] - sum_d log((high_d - low_d) / 2).
+//
+// The squash scale c (setter.squash_scale, 1 by default) sets how far out x must go to reach
+// the box's walls: the outer eighth of the half-range (the row of cells along each wall of a
+// 16-cell box) needs |x| > tan(7 pi / 16) / c, 5.03 at c = 1, where an initial flow
+// (x ~ N(0, 1)) puts 5e-7 of its mass, against 1.2% at c = 2 and 12.5% for the uniform law.
 //
 // Goals on the box's bounds: Invert clamps y = (g - mid) / half_range into
 // [-(1 - edge_margin), 1 - edge_margin] before the tan. Achieved goals often lie exactly on a
@@ -45,9 +50,11 @@ struct RealNvpConfig {
   int highway_layers = 3;            // highway blocks between the in and out layers (paper: 3)
   float min_scale = 0.01f;           // s >= min_scale keeps every coupling invertible
   float edge_margin = 0.01f;         // Invert clamps |y| to 1 - edge_margin (in (0, 0.5))
+  float squash_scale = 1.f;          // c in y = (2/pi) atan(c x), > 0
 
-  // setter.blocks, setter.hidden, setter.highway_layers, setter.feature_scale and
-  // setter.edge_margin from the config; the rest from the env's goal space.
+  // setter.blocks, setter.hidden, setter.highway_layers, setter.feature_scale,
+  // setter.edge_margin and setter.squash_scale from the config; the rest from the env's goal
+  // space.
   static Result<RealNvpConfig> FromConfig(const Config& config, std::vector<float> low, std::vector<float> high,
                                           int feature_dim);
   Status Validate() const;

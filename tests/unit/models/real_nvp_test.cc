@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 #include "common/models/extra_ops.h"
 #include "tests/unit/models/grad_check.h"
@@ -16,8 +17,9 @@ using testing::ExpectGradientsMatch;
 using testing::RandomVector;
 using testing::WeightedSum;
 
-RealNvpConfig FlowConfig(int d, int feature_dim = 0, int hidden = 16) {
+RealNvpConfig FlowConfig(int d, int feature_dim = 0, int hidden = 16, float squash_scale = 1.f) {
   RealNvpConfig c;
+  c.squash_scale = squash_scale;
   c.goal_dim = d;
   for (int i = 0; i < d; ++i) {
     c.low.push_back(-1.f - 0.5f * static_cast<float>(i));
@@ -55,6 +57,12 @@ TEST(RealNvpConfigTest, ValidatesBoundsAndDimension) {
   ASSERT_TRUE(fc.ok()) << fc.status().message();
   EXPECT_EQ(fc->hidden, 128);
   EXPECT_EQ(fc->blocks, 3);
+  EXPECT_EQ(fc->squash_scale, 1.f);
+  for (float bad : {0.f, -1.f, std::numeric_limits<float>::infinity()}) {
+    RealNvpConfig s = FlowConfig(2);
+    s.squash_scale = bad;
+    EXPECT_FALSE(s.Validate().ok()) << bad;
+  }
 }
 
 TEST(RealNvpTest, CouplingCountPerDimension) {
@@ -69,9 +77,9 @@ class RealNvpDimTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(RealNvpDimTest, InverseUndoesGenerate) {
   const int d = GetParam();
-  for (int features : {0, 3}) {
+  for (auto [features, squash] : {std::pair{0, 1.f}, {3, 1.f}, {3, 2.f}}) {
     nn::ParamStore store;
-    RealNvp flow(FlowConfig(d, features), store);
+    RealNvp flow(FlowConfig(d, features, 16, squash), store);
     // Jitter 0.15: far from the identity yet well conditioned in float32 (at 0.3 and d = 8
     // some random flows amplify round-off past 1e-5).
     Randomize(store, 10 + d, 0.15);
@@ -89,7 +97,7 @@ TEST_P(RealNvpDimTest, InverseUndoesGenerate) {
       const float lo = flow.config().low[static_cast<size_t>(i % d)], hi = flow.config().high[static_cast<size_t>(i % d)];
       EXPECT_GT(fwd.value.data()[i], lo);
       EXPECT_LT(fwd.value.data()[i], hi);
-      EXPECT_NEAR(inv.value.data()[i], z.data()[i], 1e-5) << "d " << d << " features " << features << " i " << i;
+      EXPECT_NEAR(inv.value.data()[i], z.data()[i], 1e-5) << "d " << d << " features " << features << " c " << squash << " i " << i;
     }
     for (int i = 0; i < n; ++i) EXPECT_NEAR(inv.log_prob.data()[i], fwd.log_prob.data()[i], 1e-3) << i;
   }
@@ -98,46 +106,48 @@ TEST_P(RealNvpDimTest, InverseUndoesGenerate) {
 // log p(g | f) = log N(z) - log |det dS/dz|, with the Jacobian from central differences.
 TEST_P(RealNvpDimTest, LogProbMatchesNumericalJacobian) {
   const int d = GetParam();
-  nn::ParamStore store;
-  RealNvp flow(FlowConfig(d, 2), store);
-  Randomize(store, 20 + d, 0.15);
-  Rng rng(100 + d);
-  nn::Graph g;
-  nn::NoGradGuard no_grad(g);
-  for (int trial = 0; trial < 4; ++trial) {
-    const std::vector<float> z0 = Normals(static_cast<size_t>(d), rng);
-    const std::vector<float> f = {static_cast<float>(rng.Uniform(0.05, 0.95))};
-    const std::vector<float> feat = RandomVector(2, rng);
-    auto goal_of = [&](const std::vector<float>& z) {
-      g.Reset();
-      const auto out = flow.Generate(g, g.Constant({1, d}, z), g.Constant({1, 1}, f), g.Constant({1, 2}, feat));
-      return std::pair{Eigen::VectorXd(Eigen::Map<const Eigen::VectorXf>(out.value.data(), d).cast<double>()),
-                       static_cast<double>(out.log_prob.item())};
-    };
-    const double log_prob = goal_of(z0).second;
-    Eigen::MatrixXd jac(d, d);
-    const float h = 3e-3f;
-    for (int j = 0; j < d; ++j) {
-      std::vector<float> zp = z0, zm = z0;
-      zp[static_cast<size_t>(j)] += h;
-      zm[static_cast<size_t>(j)] -= h;
-      const double step = static_cast<double>(zp[static_cast<size_t>(j)]) - zm[static_cast<size_t>(j)];
-      jac.col(j) = (goal_of(zp).first - goal_of(zm).first) / step;
+  for (float squash : {1.f, 2.f}) {
+    nn::ParamStore store;
+    RealNvp flow(FlowConfig(d, 2, 16, squash), store);
+    Randomize(store, 20 + d, 0.15);
+    Rng rng(100 + d);
+    nn::Graph g;
+    nn::NoGradGuard no_grad(g);
+    for (int trial = 0; trial < 4; ++trial) {
+      const std::vector<float> z0 = Normals(static_cast<size_t>(d), rng);
+      const std::vector<float> f = {static_cast<float>(rng.Uniform(0.05, 0.95))};
+      const std::vector<float> feat = RandomVector(2, rng);
+      auto goal_of = [&](const std::vector<float>& z) {
+        g.Reset();
+        const auto out = flow.Generate(g, g.Constant({1, d}, z), g.Constant({1, 1}, f), g.Constant({1, 2}, feat));
+        return std::pair{Eigen::VectorXd(Eigen::Map<const Eigen::VectorXf>(out.value.data(), d).cast<double>()),
+                         static_cast<double>(out.log_prob.item())};
+      };
+      const double log_prob = goal_of(z0).second;
+      Eigen::MatrixXd jac(d, d);
+      const float h = 3e-3f;
+      for (int j = 0; j < d; ++j) {
+        std::vector<float> zp = z0, zm = z0;
+        zp[static_cast<size_t>(j)] += h;
+        zm[static_cast<size_t>(j)] -= h;
+        const double step = static_cast<double>(zp[static_cast<size_t>(j)]) - zm[static_cast<size_t>(j)];
+        jac.col(j) = (goal_of(zp).first - goal_of(zm).first) / step;
+      }
+      double base = -0.5 * d * std::log(2 * M_PI);
+      for (float v : z0) base -= 0.5 * static_cast<double>(v) * v;
+      const double log_det = std::log(std::abs(jac.determinant()));
+      EXPECT_NEAR(log_prob, base - log_det, 5e-3) << "d " << d << " c " << squash << " trial " << trial;
     }
-    double base = -0.5 * d * std::log(2 * M_PI);
-    for (float v : z0) base -= 0.5 * static_cast<double>(v) * v;
-    const double log_det = std::log(std::abs(jac.determinant()));
-    EXPECT_NEAR(log_prob, base - log_det, 5e-3) << "d " << d << " trial " << trial;
   }
 }
 
 // Gradients of Generate and Invert at every goal dimension with one highway layer per
 // coupling network, and at the paper's three layers for d <= 4 (at d = 8 with three layers
 // float round-off of the loss reaches 3e-4 on single coordinates, above the check's 2e-4).
-void CheckFlowGradients(int d, int highway_layers) {
+void CheckFlowGradients(int d, int highway_layers, float squash_scale = 1.f) {
   const int features = 2, n = 3;
   nn::ParamStore store;
-  RealNvpConfig config = FlowConfig(d, features, /*hidden=*/6);
+  RealNvpConfig config = FlowConfig(d, features, /*hidden=*/6, squash_scale);
   config.highway_layers = highway_layers;
   RealNvp flow(config, store);
   Randomize(store, 30 + d, 0.2);
@@ -191,6 +201,7 @@ TEST_P(RealNvpDimTest, GradientsMatchFiniteDifferences) {
   const int d = GetParam();
   CheckFlowGradients(d, 1);
   if (d <= 4) CheckFlowGradients(d, 3);
+  CheckFlowGradients(d, 1, /*squash_scale=*/2.f);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, RealNvpDimTest, ::testing::Values(1, 2, 4, 8));
@@ -237,6 +248,35 @@ TEST(RealNvpTest, DensityIntegratesToOne2D) {
   RealNvp flow(FlowConfig(2), store);
   Randomize(store, 42, 0.3);
   EXPECT_NEAR(IntegrateDensity(flow, 200), 1.0, 0.01);
+}
+
+// A squash scale c > 1 moves mass toward the walls and keeps the density normalised: an initial
+// flow (near the identity, x ~ N(0, 1)) at c = 2 puts ~1.2% of its samples in the outer eighth
+// of each coordinate's half-range, at c = 1 none in 4000 (the Gaussian tail beyond 5.03 is 5e-7).
+TEST(RealNvpTest, SquashScaleMovesMassTowardTheWallsAndStaysNormalised) {
+  for (float squash : {2.f, 0.5f}) {
+    nn::ParamStore store;
+    RealNvp flow(FlowConfig(2, 0, 16, squash), store);
+    Randomize(store, 43, 0.3);
+    EXPECT_NEAR(IntegrateDensity(flow, 200), 1.0, 0.01) << "c " << squash;
+  }
+  auto wall_share = [](float squash) {
+    nn::ParamStore store;
+    RealNvp flow(FlowConfig(1, 0, 16, squash), store);
+    store.Initialize(44);
+    Rng rng(45);
+    const int n = 4000;
+    nn::Graph g;
+    nn::NoGradGuard no_grad(g);
+    const auto out = flow.Generate(g, g.Constant({n, 1}, Normals(n, rng)), g.Constant({n, 1}, RandomVector(n, rng, 0.02, 0.98)));
+    const float lo = flow.config().low[0], hi = flow.config().high[0], mid = 0.5f * (lo + hi), half = 0.5f * (hi - lo);
+    int wall = 0;
+    for (int i = 0; i < n; ++i) wall += std::abs(out.value.data()[i] - mid) > 0.875f * half;
+    return static_cast<double>(wall) / n;
+  };
+  EXPECT_EQ(wall_share(1.f), 0.0);
+  EXPECT_GT(wall_share(2.f), 0.004);
+  EXPECT_LT(wall_share(2.f), 0.03);
 }
 
 TEST(ExtraOpsTest, TanGradient) {
