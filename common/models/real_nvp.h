@@ -25,7 +25,7 @@
 // [-(1 - edge_margin), 1 - edge_margin] before the tan. Achieved goals often lie exactly on a
 // bound and the validity noise pushes them outward; with a clamp at 1e-6 of the half-range
 // one such goal had x = tan(pi/2 (1 - 1e-6)) ~ 6.4e5 and -log p ~ 2e11 at initialisation.
-// With edge_margin = 0.01, |x| <= 63.7 and an initial flow gives -log p ~ 2e3 per clamped
+// With edge_margin = 0.01, |x| <= 63.7 / c and an initial flow gives -log p ~ 2e3 per clamped
 // coordinate (measured in tests/unit/setter). Generate is unchanged (onto the whole box);
 // Generate and Invert are exact inverses, with exact log-densities, for every goal whose y lies
 // inside the clamp; Invert of a goal in the margin returns z and log p of its clamped point.
