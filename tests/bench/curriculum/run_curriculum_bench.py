@@ -331,9 +331,6 @@ if "setter_remedy" in C:
         "calibration_ordered_and_within_0.15": count([s["calibration_ordered"] and s["calibration_within_0.15"]
                                                       for s in rem])}
 result["targets"] = targets
-# Reach over every seed of a merge: the targets above ask it of each seed, which on two seeds is
-# near a coin flip when two sources reach 0.95 at about the same step; the count and the mean
-# over more seeds tell a tie from a lag. A run that never reached counts as not reaching.
 # Two-sided 0.975 quantiles of Student's t for 1..30 degrees of freedom.
 T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
         2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
@@ -374,6 +371,10 @@ def early_mean_eval(cond):
             for s in C.get(cond, [])}
 
 
+# Reach over every seed of a merge: the targets above ask it of each seed, which on two seeds is
+# near a coin flip when two sources reach 0.95 at about the same step; the count, the mean and
+# the differences paired by seed over more seeds tell a tie from a lag. A run that never reached
+# counts as not reaching.
 summary = {}
 for cond in C:
     got = [v for v in reach(cond).values() if v is not None]
