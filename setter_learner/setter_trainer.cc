@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "common/base/check.h"
 #include "setter_learner/setter_metrics.h"
@@ -583,8 +584,18 @@ nn::Checkpoint SetterTrainer::MakeCheckpoint() const {
   }
   ckpt.counters["setter_steps"] = steps_;
   ckpt.rng = rng_.GetState();
-  ckpt.metadata = "setter";
+  ckpt.metadata = ConstantsMetadata();
   return ckpt;
+}
+
+std::string SetterTrainer::ConstantsMetadata() const {
+  const models::RealNvpConfig& flow = flow_.config();
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "setter setter.squash_scale=%.9g setter.edge_margin=%.9g setter.feature_scale=%.9g judge.feature_scale=%.9g",
+                static_cast<double>(flow.squash_scale), static_cast<double>(flow.edge_margin),
+                static_cast<double>(flow.feature_scale), static_cast<double>(judge_.config().feature_scale));
+  return buf;
 }
 
 Status SetterTrainer::Restore(const nn::Checkpoint& ckpt) {
@@ -617,6 +628,17 @@ Status SetterTrainer::Restore(const nn::Checkpoint& ckpt) {
     if (!ckpt.counters.contains("adam_steps/" + g.name))
       return DataLoss("setter checkpoint has no 'adam_steps/" + g.name + "' counter");
   if (!ckpt.rng) return DataLoss("setter checkpoint has no RNG state");
+  // A checkpoint from before the constants were recorded says only "setter".
+  if (const std::string mine = ConstantsMetadata(); ckpt.metadata != "setter" && ckpt.metadata != mine) {
+    std::istringstream theirs_in(ckpt.metadata), mine_in(mine);
+    std::string theirs_kv, mine_kv;
+    while (mine_in >> mine_kv) {
+      if (!(theirs_in >> theirs_kv)) theirs_kv = "(nothing)";
+      if (theirs_kv != mine_kv)
+        return InvalidArgument("setter checkpoint was written with " + theirs_kv + ", this config has " + mine_kv);
+    }
+    return InvalidArgument("setter checkpoint metadata '" + ckpt.metadata + "' != '" + mine + "'");
+  }
   // Everything checked: the loads below cannot fail halfway.
   size_t offset = 0;
   for (nn::ParamStore* s : Stores()) {

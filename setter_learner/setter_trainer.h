@@ -163,13 +163,20 @@ class SetterTrainer {
   uint64_t publish_layout_hash() const { return publish_hash_; }
 
   // Everything: parameters of every store, every optimizer's state, the step counter and the
-  // trainer's RNG, so that a restored trainer's next Step equals the original's.
+  // trainer's RNG, so that a restored trainer's next Step equals the original's. The metadata
+  // records the nets' fixed constants (ConstantsMetadata).
   nn::Checkpoint MakeCheckpoint() const;
-  // Unchanged on error (layout, optimizer sizes, missing counters or RNG).
+  // Unchanged on error (layout, optimizer sizes, missing counters or RNG, or a checkpoint
+  // written under other fixed constants).
   Status Restore(const nn::Checkpoint& ckpt);
 
   int64_t steps() const { return steps_; }
   const SetterOptions& options() const { return options_; }
+  // "setter" and the config keys that scale the nets' inputs and outputs without being
+  // parameters: the layout hash does not see them, yet the same parameters under another value
+  // are another density (setter.squash_scale, setter.edge_margin) or another net (the feature
+  // scales). E.g. "setter setter.squash_scale=1 setter.edge_margin=0.01 ...".
+  std::string ConstantsMetadata() const;
   const models::SetterNetConfig& net_config() const { return net_config_; }
   const models::JudgeConfig& judge_config() const { return judge_.config(); }
   // Entropy of the uniform distribution on the goal box: sum log(high - low) (nats).

@@ -153,6 +153,24 @@ TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
   EXPECT_NE(s.message().find("layout"), std::string::npos) << s.message();
   EXPECT_EQ(c.MakeCheckpoint().params, before.params);
   EXPECT_EQ(c.steps(), 0);
+
+  // The same layout under another squash scale is another density: refused, naming the key.
+  auto other_scale = net;
+  other_scale.flow.squash_scale = 2.f;
+  SetterTrainer d(other_scale, TinyJudge(other_scale), o, 5);
+  const auto d_before = d.MakeCheckpoint();
+  const Status sd = d.Restore(*ckpt);
+  EXPECT_FALSE(sd.ok());
+  EXPECT_NE(sd.message().find("written with setter.squash_scale=1, this config has setter.squash_scale=2"),
+            std::string::npos)
+      << sd.message();
+  EXPECT_EQ(d.MakeCheckpoint().params, d_before.params);
+  // A checkpoint from before the constants were recorded still restores.
+  auto legacy = *ckpt;
+  legacy.metadata = "setter";
+  SetterTrainer e(net, TinyJudge(net), o, 6);
+  EXPECT_TRUE(e.Restore(legacy).ok());
+  EXPECT_EQ(e.steps(), 3);
 }
 
 // The group form on a conditioned setter (each group takes its first row's episode) with
