@@ -143,28 +143,23 @@ TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
   EXPECT_EQ(ca.optimizer_slots, cb.optimizer_slots);
   EXPECT_EQ(ca.counters, cb.counters);
 
-  // Another layout is refused and leaves the trainer as it was.
+  // A trainer of another layout, or of the same layout under another squash scale (another
+  // density), refuses the checkpoint with a message naming why and is left as it was.
+  auto expect_refused = [&](const models::SetterNetConfig& other, const std::string& why) {
+    SetterTrainer c(other, TinyJudge(other), o, 5);
+    const auto before = c.MakeCheckpoint();
+    const Status s = c.Restore(*ckpt);
+    EXPECT_FALSE(s.ok());
+    EXPECT_NE(s.message().find(why), std::string::npos) << s.message();
+    EXPECT_EQ(c.MakeCheckpoint().params, before.params);
+    EXPECT_EQ(c.steps(), 0);
+  };
   auto other_net = net;
   other_net.flow.hidden = 8;
-  SetterTrainer c(other_net, TinyJudge(other_net), o, 5);
-  const auto before = c.MakeCheckpoint();
-  const Status s = c.Restore(*ckpt);
-  EXPECT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("layout"), std::string::npos) << s.message();
-  EXPECT_EQ(c.MakeCheckpoint().params, before.params);
-  EXPECT_EQ(c.steps(), 0);
-
-  // The same layout under another squash scale is another density: refused, naming the key.
+  expect_refused(other_net, "layout");
   auto other_scale = net;
   other_scale.flow.squash_scale = 2.f;
-  SetterTrainer d(other_scale, TinyJudge(other_scale), o, 5);
-  const auto d_before = d.MakeCheckpoint();
-  const Status sd = d.Restore(*ckpt);
-  EXPECT_FALSE(sd.ok());
-  EXPECT_NE(sd.message().find("written with setter.squash_scale=1, this config has setter.squash_scale=2"),
-            std::string::npos)
-      << sd.message();
-  EXPECT_EQ(d.MakeCheckpoint().params, d_before.params);
+  expect_refused(other_scale, "written with setter.squash_scale=1, this config has setter.squash_scale=2");
   // A checkpoint from before the constants were recorded still restores.
   auto legacy = *ckpt;
   legacy.metadata = "setter";
