@@ -31,6 +31,7 @@ import glob
 import json
 import os
 import signal
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -352,8 +353,7 @@ def paired(mine, oracle, digits):
     if n < 2:
         return out
     mean = sum(d) / n
-    sd = (sum((x - mean) ** 2 for x in d) / (n - 1)) ** 0.5
-    half = (T975[n - 2] if n - 1 <= len(T975) else 1.96) * sd / n ** 0.5
+    half = (T975[n - 2] if n - 1 <= len(T975) else 1.96) * statistics.stdev(d) / n ** 0.5
     if n <= 20:
         extreme = sum(abs(sum(x if (mask >> i) & 1 else -x for i, x in enumerate(d))) >= abs(sum(d)) - 1e-9
                       for mask in range(2 ** n))
@@ -366,9 +366,11 @@ def early_mean_eval(cond):
     """Per seed: the mean eval success over the checkpoints to --early env steps, the area under
     the curve while the solver learns; unlike the first step at 0.95 it does not hinge on one
     checkpoint's side of the line."""
-    return {s["seed"]: round(sum(v for f, v in s["curve"] if f <= args.early) /
-                             max(1, sum(1 for f, _ in s["curve"] if f <= args.early)), 4)
-            for s in C.get(cond, [])}
+    out = {}
+    for s in C.get(cond, []):
+        early = [v for f, v in s["curve"] if f <= args.early]
+        out[s["seed"]] = round(sum(early) / len(early), 4) if early else None
+    return out
 
 
 # Reach over every seed of a merge: the targets above ask it of each seed, which on two seeds is
@@ -376,16 +378,19 @@ def early_mean_eval(cond):
 # the differences paired by seed over more seeds tell a tie from a lag. A run that never reached
 # counts as not reaching.
 summary = {}
+oracle_reach, oracle_early = reach("oracle"), early_mean_eval("oracle")
 for cond in C:
-    got = [v for v in reach(cond).values() if v is not None]
+    frames = reach(cond)
+    got = [v for v in frames.values() if v is not None]
     early = early_mean_eval(cond)
-    summary[cond] = {"seeds": sorted(reach(cond)), "reached": f"{len(got)}/{len(reach(cond))}",
+    early_got = [v for v in early.values() if v is not None]
+    summary[cond] = {"seeds": sorted(frames), "reached": f"{len(got)}/{len(frames)}",
                      "mean_frames_to_0.95": round(sum(got) / len(got)) if got else None,
-                     f"mean_eval_to_{args.early}": round(sum(early.values()) / len(early), 4) if early else None}
+                     f"mean_eval_to_{args.early}": round(sum(early_got) / len(early_got), 4) if early_got else None}
     if cond != "oracle" and "oracle" in C:
         summary[cond]["no_later_than_oracle"] = count([v for v in no_later_than_oracle(cond).values() if v is not None])
-        summary[cond]["lag_behind_oracle"] = paired(reach(cond), reach("oracle"), 0)
-        summary[cond][f"mean_eval_to_{args.early}_minus_oracle"] = paired(early, early_mean_eval("oracle"), 4)
+        summary[cond]["lag_behind_oracle"] = paired(frames, oracle_reach, 0)
+        summary[cond][f"mean_eval_to_{args.early}_minus_oracle"] = paired(early, oracle_early, 4)
 result["reach_summary"] = summary
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
