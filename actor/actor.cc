@@ -144,7 +144,7 @@ Status Actor::Init() {
   SSC_ASSIGN_OR_RETURN(auto ew, node.EpisodeResultWriter());
   episode_writer_.emplace(std::move(ew));
   SSC_ASSIGN_OR_RETURN(auto sp, process::ParamSubscriber::Create(*rt_, dds::ParamsTopic::kSolver, "solver",
-                                                                 policy_->layout_hash(), policy_->num_params()));
+                                                                 policy_->layout_hash(), policy_->num_params(), "solver"));
   solver_params_.emplace(std::move(sp));
 
   const size_t K = slots_.size();

@@ -47,7 +47,7 @@ Result<std::unique_ptr<GoalSource>> SetterGoalSource::Create(const Config& cfg, 
   auto net = std::make_unique<models::SetterNet>(net_config);
   SSC_ASSIGN_OR_RETURN(process::ParamSubscriber sub,
                        process::ParamSubscriber::Create(rt, dds::ParamsTopic::kSetter, "setter", net->layout_hash(),
-                                                        net->num_params()));
+                                                        net->num_params(), net_config.ParamsModel()));
   return std::unique_ptr<GoalSource>(
       new SetterGoalSource(std::move(net), std::make_unique<process::ParamSubscriber>(std::move(sub)), rt));
 }

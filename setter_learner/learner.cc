@@ -124,7 +124,8 @@ Status Learner::Init() {
   steps_at_start_ = trainer_->steps();
   density_path_ = rt_->run_dir().path() + "/setter_density.jsonl";
 
-  SSC_ASSIGN_OR_RETURN(auto pw, process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSetter, "setter"));
+  SSC_ASSIGN_OR_RETURN(auto pw, process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSetter,
+                                                                trainer_->net_config().ParamsModel()));
   params_.emplace(std::move(pw));
   SSC_ASSIGN_OR_RETURN(auto er, process::EpisodeResultStream::Create(
                                     *rt_, {spec.height, spec.width, spec.channels, env::kConditioningSize, spec.goal.dim}));

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "common/base/check.h"
 #include "setter_learner/setter_metrics.h"
 
@@ -589,13 +591,8 @@ nn::Checkpoint SetterTrainer::MakeCheckpoint() const {
 }
 
 std::string SetterTrainer::ConstantsMetadata() const {
-  const models::RealNvpConfig& flow = flow_.config();
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "setter setter.squash_scale=%.9g setter.edge_margin=%.9g setter.feature_scale=%.9g judge.feature_scale=%.9g",
-                static_cast<double>(flow.squash_scale), static_cast<double>(flow.edge_margin),
-                static_cast<double>(flow.feature_scale), static_cast<double>(judge_.config().feature_scale));
-  return buf;
+  return fmt::format("setter {} judge.feature_scale={:.9g}", flow_.config().ConstantsText(),
+                     static_cast<double>(judge_.config().feature_scale));
 }
 
 Status SetterTrainer::Restore(const nn::Checkpoint& ckpt) {

@@ -160,8 +160,9 @@ Result<TopicWriter<Parameters>> Node::ParametersWriter(ParamsTopic which) {
 }
 
 Result<TopicReader<Parameters>> Node::ParametersReader(ParamsTopic which, uint64_t expected_layout_hash,
-                                                       size_t expected_size) {
-  auto v = std::make_shared<ParametersValidator>(expected_layout_hash, expected_size, rejects_);
+                                                       size_t expected_size, std::string expected_model) {
+  auto v = std::make_shared<ParametersValidator>(expected_layout_hash, expected_size, rejects_,
+                                                 std::move(expected_model));
   return MakeReader<Parameters>(TopicName(which), Profile::kParameters,
                                 [v](const Parameters& p) { return v->Accept(p); });
 }

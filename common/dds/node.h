@@ -41,9 +41,9 @@ class Node {
   Result<TopicWriter<EpisodeResult>> EpisodeResultWriter();
   Result<TopicReader<EpisodeResult>> EpisodeResultReader(const EpisodeShape& shape);
   Result<TopicWriter<Parameters>> ParametersWriter(ParamsTopic which);
-  // expected_layout_hash / expected_size 0: not checked.
+  // expected_layout_hash / expected_size 0, expected_model empty: not checked.
   Result<TopicReader<Parameters>> ParametersReader(ParamsTopic which, uint64_t expected_layout_hash,
-                                                   size_t expected_size = 0);
+                                                   size_t expected_size = 0, std::string expected_model = {});
   Result<TopicWriter<StatusMessage>> StatusWriter();
   Result<TopicReader<StatusMessage>> StatusReader();
 

@@ -1,8 +1,10 @@
 #include "common/dds/validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <type_traits>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -54,6 +56,29 @@ std::string_view Ordered(std::map<std::pair<uint32_t, uint64_t>, uint64_t>& last
   }
   if (commit) last[{actor, run}] = seq;
   return {};
+}
+
+std::vector<std::string_view> Words(std::string_view s) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < s.size()) {
+    const size_t j = std::min(s.find(' ', i), s.size());
+    if (j > i) out.push_back(s.substr(i, j - i));
+    i = j + 1;
+  }
+  return out;
+}
+
+// "model 'setter' publishes setter.squash_scale=2 where this process has setter.squash_scale=1":
+// the first word of the two space-separated names that differs.
+std::string ModelDifference(std::string_view got, std::string_view want) {
+  const std::vector<std::string_view> g = Words(got), w = Words(want);
+  const std::string_view name = g.empty() ? std::string_view("") : g.front();
+  for (size_t i = 0; i < std::max(g.size(), w.size()); ++i) {
+    const std::string_view a = i < g.size() ? g[i] : "(nothing)", b = i < w.size() ? w[i] : "(nothing)";
+    if (a != b) return fmt::format("model '{}' publishes {} where this process has {}", name, a, b);
+  }
+  return fmt::format("model '{}' differs only in spacing from '{}'", got, want);
 }
 
 bool CountIfRejected(RejectCounters& counters, std::string_view topic, std::string_view reason,
@@ -209,8 +234,11 @@ bool EpisodeValidator::Accept(const EpisodeResult& e) {
 // ---------------------------------------------------------------- Parameters
 
 ParametersValidator::ParametersValidator(uint64_t expected_layout_hash, size_t expected_size,
-                                         std::shared_ptr<RejectCounters> counters)
-    : expected_hash_(expected_layout_hash), expected_size_(expected_size), counters_(std::move(counters)) {}
+                                         std::shared_ptr<RejectCounters> counters, std::string expected_model)
+    : expected_hash_(expected_layout_hash),
+      expected_size_(expected_size),
+      counters_(std::move(counters)),
+      expected_model_(std::move(expected_model)) {}
 
 std::string_view ParametersValidator::Check(const Parameters& p, std::string* detail) {
   SSC_REJECT_IF(Schema(p.schema, detail));
@@ -222,6 +250,10 @@ std::string_view ParametersValidator::Check(const Parameters& p, std::string* de
   if (p.model == nullptr) {
     SetDetail(detail, "model name is null");
     return "missing_field";
+  }
+  if (!expected_model_.empty() && expected_model_ != p.model) {
+    SetDetail(detail, ModelDifference(p.model, expected_model_));
+    return "model_mismatch";
   }
   if (expected_size_ != 0) SSC_REJECT_IF(LengthReason(p.blob._length, expected_size_, "blob", detail));
   SSC_REJECT_IF(Finite(AsSpan(p.blob), "blob", detail));

@@ -84,9 +84,11 @@ class EpisodeValidator {
 
 class ParametersValidator {
  public:
-  // expected_layout_hash 0: any layout accepted; expected_size 0: any blob size.
+  // expected_layout_hash 0: any layout accepted; expected_size 0: any blob size; expected_model
+  // empty: any model name. The model name carries what the layout hash cannot see (the
+  // setter's fixed constants, see models::SetterNetConfig::ParamsModel).
   ParametersValidator(uint64_t expected_layout_hash, size_t expected_size,
-                      std::shared_ptr<RejectCounters> counters);
+                      std::shared_ptr<RejectCounters> counters, std::string expected_model = {});
   std::string_view Check(const Parameters& p, std::string* detail = nullptr);
   bool Accept(const Parameters& p);
 
@@ -94,6 +96,7 @@ class ParametersValidator {
   uint64_t expected_hash_;
   size_t expected_size_;
   std::shared_ptr<RejectCounters> counters_;
+  std::string expected_model_;
   std::map<uint64_t, int64_t> last_version_;  // learner_run_id -> version
 };
 

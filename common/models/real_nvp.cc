@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "common/models/extra_ops.h"
 
 namespace ssc::models {
@@ -25,6 +27,12 @@ Result<RealNvpConfig> RealNvpConfig::FromConfig(const Config& config, std::vecto
   c.squash_scale = static_cast<float>(config.Float("setter.squash_scale"));
   SSC_RETURN_IF_ERROR(c.Validate().WithContext("setter flow config"));
   return c;
+}
+
+std::string RealNvpConfig::ConstantsText() const {
+  return fmt::format("setter.squash_scale={:.9g} setter.edge_margin={:.9g} setter.feature_scale={:.9g}",
+                     static_cast<double>(squash_scale), static_cast<double>(edge_margin),
+                     static_cast<double>(feature_scale));
 }
 
 Status RealNvpConfig::Validate() const {

@@ -58,6 +58,10 @@ struct RealNvpConfig {
   static Result<RealNvpConfig> FromConfig(const Config& config, std::vector<float> low, std::vector<float> high,
                                           int feature_dim);
   Status Validate() const;
+  // The keys that change the density without changing the parameter layout, so the layout
+  // hash does not see them: "setter.squash_scale=1 setter.edge_margin=0.01
+  // setter.feature_scale=0.1". Parameters trained under other values are another density.
+  std::string ConstantsText() const;
 };
 
 class RealNvp {

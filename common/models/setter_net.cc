@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include <fmt/format.h>
+
 namespace ssc::models {
 
 float SampleFeasibility(Rng& rng, double power) {
@@ -38,6 +40,14 @@ int SetterNetConfig::feature_dim() const {
 int64_t SetterNetConfig::observation_size() const {
   if (conditioning != SetterConditioningKind::kResnet) return 0;
   return static_cast<int64_t>(resnet.height) * resnet.width * resnet.in_channels;
+}
+
+std::string SetterNetConfig::ParamsModel() const {
+  std::string box;
+  for (size_t i = 0; i < flow.low.size(); ++i)
+    box += fmt::format("{}{:.9g}:{:.9g}", i == 0 ? "" : ",", static_cast<double>(flow.low[i]),
+                       static_cast<double>(flow.high[i]));
+  return "setter " + flow.ConstantsText() + " goal_box=" + box;
 }
 
 Result<SetterNetConfig> SetterNetConfig::FromConfig(const Config& config, const SetterEnvSpec& spec) {

@@ -61,6 +61,10 @@ struct SetterNetConfig {
   // (RealNvpConfig::FromConfig); goal box and conditioning shape from `spec`.
   static Result<SetterNetConfig> FromConfig(const Config& config, const SetterEnvSpec& spec);
   Status Validate() const;
+  // The model name the setter learner publishes its parameters under and an actor expects:
+  // "setter", the flow's ConstantsText() and the goal box ("goal_box=0:16,0:16"). Under
+  // another name the same blob is another density for this net, whatever its layout.
+  std::string ParamsModel() const;
 };
 
 // The conditioning features of setter and judge for a batch of episodes. Registers the

@@ -93,8 +93,8 @@ Status ParamPublisher::Publish(int64_t version, std::span<const float> blob, uin
 }
 
 Result<ParamSubscriber> ParamSubscriber::Create(Runtime& rt, dds::ParamsTopic topic, std::string what,
-                                                uint64_t layout_hash, size_t num_params) {
-  SSC_ASSIGN_OR_RETURN(auto r, rt.node().ParametersReader(topic, layout_hash, num_params));
+                                                uint64_t layout_hash, size_t num_params, std::string model) {
+  SSC_ASSIGN_OR_RETURN(auto r, rt.node().ParametersReader(topic, layout_hash, num_params, std::move(model)));
   return ParamSubscriber(std::move(r), std::move(what));
 }
 

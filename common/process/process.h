@@ -157,9 +157,10 @@ using ParamLoader = std::function<Status(std::span<const float> blob, uint64_t l
 
 class ParamSubscriber {
  public:
-  // `what` names the producer in log lines ("solver", "setter").
+  // `what` names the producer in log lines ("solver", "setter"). Snapshots of another layout,
+  // size or model name (the publisher's ParamPublisher model) are counted and dropped.
   static Result<ParamSubscriber> Create(Runtime& rt, dds::ParamsTopic topic, std::string what, uint64_t layout_hash,
-                                        size_t num_params);
+                                        size_t num_params, std::string model);
   // Applies the newest snapshot if it is newer than the one in use (or from a new learner run).
   // Waits up to wait_s for one (0: never waits). True if one was applied.
   Result<bool> Poll(double wait_s, const ParamLoader& load);

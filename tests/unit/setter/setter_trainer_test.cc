@@ -6,6 +6,8 @@
 #include <memory>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "common/models/setter_net.h"
 #include "setter_learner/setter_example.h"
 #include "setter_learner/setter_metrics.h"
@@ -166,6 +168,27 @@ TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
   SetterTrainer e(net, TinyJudge(net), o, 6);
   EXPECT_TRUE(e.Restore(legacy).ok());
   EXPECT_EQ(e.steps(), 3);
+}
+
+// What the setter learner publishes its parameters under, and what an actor's subscriber
+// expects: the flow's fixed constants and the goal box, which the layout hash does not see. The
+// checkpoint's metadata keeps its format (checkpoints written before still restore).
+TEST(SetterTrainerTest, PublishedModelNameCarriesTheConstantsAndTheGoalBox) {
+  const auto net = TinyNet({0.f, -1.f}, {2.f, 1.f});
+  EXPECT_EQ(net.ParamsModel(),
+            "setter setter.squash_scale=1 setter.edge_margin=0.00999999978 setter.feature_scale=0.100000001 "
+            "goal_box=0:2,-1:1");
+  auto other = net;
+  other.flow.squash_scale = 2.f;
+  EXPECT_NE(other.ParamsModel(), net.ParamsModel());
+  other = net;
+  other.flow.high[1] = 2.f;
+  EXPECT_NE(other.ParamsModel(), net.ParamsModel());
+
+  SetterTrainer t(net, TinyJudge(net), OnlyLosses(true, true, true), 1);
+  EXPECT_EQ(t.MakeCheckpoint().metadata,
+            "setter setter.squash_scale=1 setter.edge_margin=0.00999999978 setter.feature_scale=0.100000001 "
+            "judge.feature_scale=" + fmt::format("{:.9g}", static_cast<double>(TinyJudge(net).feature_scale)));
 }
 
 // The group form on a conditioned setter (each group takes its first row's episode) with
