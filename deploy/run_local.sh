@@ -131,7 +131,7 @@ done
 finish
 
 "$bin/plot_metrics" --out "$run_dir/learning_curve.png" --x frames --title "$name" \
-  --panel "success_eval,success_oracle,success_uniform,success_setter,success_desired;loss.total,loss.policy,loss.baseline;entropy;policy_lag.mean,policy_lag.max" \
+  --panel "success_eval,success_$goal_source;loss.total,loss.policy,loss.baseline;entropy;policy_lag.mean,policy_lag.max" \
   "$run_dir/solver_learner.metrics.jsonl" && echo "run_local: learning curve: $run_dir/learning_curve.png" \
   || echo "run_local: no learning curve (no learner metrics yet)"
 if [[ $with_setter == 1 ]]; then

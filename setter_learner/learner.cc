@@ -76,6 +76,7 @@ class Learner {
   Rng rng_;
   int batch_size_ = 0, publish_every_ = 1, density_grid_ = 32;
   int64_t max_updates_ = 0, density_every_ = 0;
+  int64_t last_density_step_ = -1;  // step of this run's newest snapshot
   double replay_ratio_ = 1.0;
   bool keep_observation_ = false;
   int64_t steps_at_start_ = 0, added_at_start_ = 0;
@@ -188,6 +189,7 @@ Status Learner::WriteDensity() {
   std::ofstream out(density_path_, std::ios::app);
   out << line.Str() << "\n";
   if (!out) return Unavailable("cannot append to '" + density_path_ + "'");
+  last_density_step_ = trainer_->steps();
   return Status::Ok();
 }
 
@@ -314,7 +316,10 @@ Status Learner::Run() {
   }
   (void)episodes_->Drain(receive);
   if (params_->published_version() != trainer_->steps()) (void)Publish();
-  if (density_every_ > 0) SSC_RETURN_IF_ERROR(WriteDensity());
+  // The final snapshot, unless this step has one already or this run took no step (a resumed
+  // run's first step would then repeat the previous run's last, which reads as a new run).
+  if (density_every_ > 0 && trainer_->steps() > std::max(last_density_step_, steps_at_start_))
+    SSC_RETURN_IF_ERROR(WriteDensity());
   Report(true);
   SSC_RETURN_IF_ERROR(ckpt_->Save(trainer_->steps(), trainer_->MakeCheckpoint(),
                                   process::Runtime::StopRequested() ? "shutdown" : "end"));

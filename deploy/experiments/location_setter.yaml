@@ -66,5 +66,5 @@ setter:
   replay_ratio: 1
   learning_rate: 0.0003
   publish_every: 5
-  density_every_updates: 200
+  density_every_updates: 100  # ~5 snapshots over this job's ~500 setter steps: the heat map's columns
   checkpoint_interval_s: 60

@@ -1,5 +1,6 @@
 # plot_metrics: PNG learning curves from metrics JSON lines (OpenCV drawing).
 add_library(ssc_plot
+  density_file.cc
   metrics_file.cc
 )
 add_library(ssc::plot ALIAS ssc_plot)
@@ -15,4 +16,4 @@ target_link_libraries(plot_metrics
 # plot_curriculum: the setter's density snapshots as heat maps with the env's valid region.
 add_executable(plot_curriculum plot_curriculum.cc)
 target_link_libraries(plot_curriculum
-  PRIVATE ssc::process ssc::env opencv_core opencv_imgproc opencv_imgcodecs ssc_warnings ssc_arch)
+  PRIVATE ssc::plot ssc::process ssc::env opencv_core opencv_imgproc opencv_imgcodecs ssc_warnings ssc_arch)

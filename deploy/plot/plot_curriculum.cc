@@ -11,7 +11,9 @@
 // oracle works.
 //
 //   plot_curriculum --config CFG runs/<name>/setter_density.jsonl --out curriculum.png
-//                   [--columns 5] [--cells 16] [--min-mass 0.002] [--stats]
+//                   [--columns 5] [--cells 16] [--min-mass 0.002] [--stats] [--all-runs]
+// Only the newest run in the file is used (the snapshots after the last point where the step
+// went back: a setter_learner started again without --resume) unless --all-runs.
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -20,64 +22,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "common/base/rng.h"
 #include "common/process/process.h"
+#include "deploy/plot/density_file.h"
 #include "env/env.h"
 
 namespace ssc::plot {
 namespace {
-
-struct Snapshot {
-  int64_t step = 0, received = 0;
-  int n = 0;
-  std::vector<double> low, high;
-  std::vector<std::string> fs;              // "f025", ...
-  std::vector<std::vector<double>> density;  // per f: n*n, row-major from (low0, low1)
-};
-
-Result<std::vector<Snapshot>> ReadSnapshots(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return NotFound("cannot read '" + path + "'");
-  std::vector<Snapshot> out;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded()) {
-      if (in.peek() == EOF) break;  // the last line, still being written
-      return InvalidArgument(path + ":" + std::to_string(lineno) + ": not a JSON object");
-    }
-    try {
-      Snapshot s;
-      s.step = j.at("step").get<int64_t>();
-      s.received = j.value("received", int64_t{0});
-      s.n = j.at("n").get<int>();
-      s.low = j.at("low").get<std::vector<double>>();
-      s.high = j.at("high").get<std::vector<double>>();
-      for (const auto& [f, values] : j.at("density").items()) {
-        s.fs.push_back(f);
-        s.density.push_back(values.get<std::vector<double>>());
-        if (s.density.back().size() != static_cast<size_t>(s.n) * static_cast<size_t>(s.n)) {
-          return InvalidArgument(path + ":" + std::to_string(lineno) + ": density '" + f + "' is not n x n");
-        }
-      }
-      if (s.low.size() != 2 || s.high.size() != 2) {
-        return InvalidArgument(path + ":" + std::to_string(lineno) + ": goal box is not 2-D");
-      }
-      out.push_back(std::move(s));
-    } catch (const nlohmann::json::exception& e) {
-      return InvalidArgument(path + ":" + std::to_string(lineno) + ": " + e.what());
-    }
-  }
-  if (out.empty()) return InvalidArgument("'" + path + "' holds no density snapshot");
-  return out;
-}
 
 // Valid cells of the cells x cells blocks of the goal box: those the env's oracle lands in.
 Result<std::vector<uint8_t>> ValidCells(const Config& cfg, int cells, const std::vector<double>& low,
@@ -101,7 +55,7 @@ Result<std::vector<uint8_t>> ValidCells(const Config& cfg, int cells, const std:
 }
 
 // Setter mass per cell of a cells x cells partition (density n x n, n a multiple of cells).
-std::vector<double> CellMass(const Snapshot& s, size_t k, int cells) {
+std::vector<double> CellMass(const DensitySnapshot& s, size_t k, int cells) {
   const double area = (s.high[0] - s.low[0]) * (s.high[1] - s.low[1]) / (static_cast<double>(s.n) * s.n);
   std::vector<double> mass(static_cast<size_t>(cells) * static_cast<size_t>(cells), 0.0);
   for (int iy = 0; iy < s.n; ++iy) {
@@ -114,7 +68,7 @@ std::vector<double> CellMass(const Snapshot& s, size_t k, int cells) {
   return mass;
 }
 
-cv::Mat HeatMap(const Snapshot& s, size_t k, int cells, const std::vector<uint8_t>& valid, int px) {
+cv::Mat HeatMap(const DensitySnapshot& s, size_t k, int cells, const std::vector<uint8_t>& valid, int px) {
   // Mass per density cell, shown on a square root scale so the spread is visible.
   double peak = 0.0;
   for (double v : s.density[k]) peak = std::max(peak, v);
@@ -151,7 +105,12 @@ cv::Mat HeatMap(const Snapshot& s, size_t k, int cells, const std::vector<uint8_
 
 Status Run(const Config& cfg, const Flags& flags) {
   if (flags.positional().size() != 1) return InvalidArgument("expected one setter_density.jsonl file (see --help)");
-  SSC_ASSIGN_OR_RETURN(std::vector<Snapshot> snaps, ReadSnapshots(flags.positional()[0]));
+  SSC_ASSIGN_OR_RETURN(std::vector<DensitySnapshot> snaps, ReadDensityFile(flags.positional()[0]));
+  if (!flags.Has("all-runs")) {
+    if (const size_t dropped = KeepNewestDensityRun(snaps); dropped > 0)
+      std::fprintf(stderr, "plot_curriculum: %zu snapshots of earlier setter_learner runs in '%s' left out (--all-runs keeps them)\n",
+                   dropped, flags.positional()[0].c_str());
+  }
   SSC_ASSIGN_OR_RETURN(int64_t cells64, ParseInt(flags.Get("cells")));
   SSC_ASSIGN_OR_RETURN(int64_t columns64, ParseInt(flags.Get("columns")));
   SSC_ASSIGN_OR_RETURN(double min_mass, ParseFloat(flags.Get("min-mass")));
@@ -165,7 +124,7 @@ Status Run(const Config& cfg, const Flags& flags) {
   const int valid_cells = static_cast<int>(std::count(valid.begin(), valid.end(), 1));
 
   if (flags.Has("stats")) {
-    for (const Snapshot& s : snaps) {
+    for (const DensitySnapshot& s : snaps) {
       nlohmann::json j = {{"step", s.step}, {"received", s.received}, {"valid_cells", valid_cells}};
       for (size_t k = 0; k < s.fs.size(); ++k) {
         const std::vector<double> mass = CellMass(s, k, cells);
@@ -198,7 +157,7 @@ Status Run(const Config& cfg, const Flags& flags) {
   const int rows = static_cast<int>(snaps[0].fs.size());
   cv::Mat canvas(kTop + rows * (kPx + kPad), kLeft + cols * (kPx + kPad), CV_8UC3, cv::Scalar(255, 255, 255));
   for (int c = 0; c < cols; ++c) {
-    const Snapshot& s = snaps[picks[static_cast<size_t>(c)]];
+    const DensitySnapshot& s = snaps[picks[static_cast<size_t>(c)]];
     cv::putText(canvas, "step " + std::to_string(s.step), {kLeft + c * (kPx + kPad) + 40, 20},
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     for (int r = 0; r < rows; ++r) {
@@ -231,6 +190,7 @@ int main(int argc, char** argv) {
          f.Value("cells", "16", "cells per side of the goal box for the outline and the statistics");
          f.Value("min-mass", "0.002", "a valid cell counts as covered above this much of the setter's mass");
          f.Switch("stats", "print per-snapshot statistics as JSON lines");
+         f.Switch("all-runs", "use every run appended to the file, not only the newest");
        }},
       ssc::plot::Run);
 }

@@ -136,7 +136,10 @@ def run(cond, seed, domain):
             # 8 x 8 density points per room cell: with 2 x 2 the point nearest a wall of the
             # box sits where the atan squashing needs |x| ~ 20, and the cells along the walls
             # read as nearly empty even when the setter's goals land there.
-            "setter.density_grid=128"] + CONDITIONS[cond] + args.set
+            "setter.density_grid=128",
+            # Every result in results/ was measured with a snapshot every 200 setter steps; the
+            # counts of covering snapshots depend on it.
+            "setter.density_every_updates=200"] + CONDITIONS[cond] + args.set
     flat = sum([["--set", kv] for kv in sets], [])
     run_dir = os.path.join(root, name)
     os.makedirs(run_dir, exist_ok=True)
