@@ -1,5 +1,5 @@
 // plot_metrics: learning curves from metrics JSON lines, drawn with OpenCV (axes, ticks,
-// labels, a legend), one panel per --panel.
+// labels, a legend in the corner that hides the least of the curves), one panel per --panel.
 //
 //   plot_metrics --out curve.png --x frames --panel "success.eval,success.oracle;loss.policy"
 //                runs/exp/solver_learner.metrics.jsonl [more.jsonl=label ...]
@@ -126,14 +126,38 @@ void DrawPanel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, c
     if (pts.size() == 1) cv::circle(roi, pts[0], 3, colour, cv::FILLED, cv::LINE_AA);
     else cv::polylines(roi, pts, false, colour, 2, cv::LINE_AA);
   }
-  // Legend, top-left inside the plot.
+  // Legend inside the plot, in the corner its box hides the least of the curves (top-left on a
+  // tie): the curves are sampled every few pixels along each segment.
   int width = 0;
   for (const Series& s : series) {
     int base = 0;
-    width = std::max(width, cv::getTextSize(s.label, font, 0.4, 1, &base).width);
+    width = std::max(width, cv::getTextSize(s.label + (s.x.empty() ? " (no data)" : ""), font, 0.4, 1, &base).width);
   }
   if (!series.empty()) {
-    const cv::Rect box(plot.x + 8, plot.y + 8, width + 40, 18 * static_cast<int>(series.size()) + 6);
+    const cv::Size size(width + 40, 18 * static_cast<int>(series.size()) + 6);
+    const cv::Rect corners[] = {
+        {plot.x + 8, plot.y + 8, size.width, size.height},
+        {plot.x + plot.width - 8 - size.width, plot.y + 8, size.width, size.height},
+        {plot.x + 8, plot.y + plot.height - 8 - size.height, size.width, size.height},
+        {plot.x + plot.width - 8 - size.width, plot.y + plot.height - 8 - size.height, size.width, size.height}};
+    int best = 0;
+    long best_hidden = std::numeric_limits<long>::max();
+    for (int c = 0; c < 4; ++c) {
+      long hidden = 0;
+      for (const Series& s : series) {
+        for (size_t i = 0; i + 1 < s.x.size(); ++i) {
+          const double ax = px(s.x[i]), ay = py(s.y[i]), bx = px(s.x[i + 1]), by = py(s.y[i + 1]);
+          const int steps = 1 + static_cast<int>(std::hypot(bx - ax, by - ay) / 4.0);
+          for (int k = 0; k <= steps; ++k) {
+            const double u = static_cast<double>(k) / steps;
+            hidden += corners[c].contains(cv::Point(static_cast<int>(ax + u * (bx - ax)), static_cast<int>(ay + u * (by - ay))));
+          }
+        }
+        if (s.x.size() == 1) hidden += corners[c].contains(cv::Point(static_cast<int>(px(s.x[0])), static_cast<int>(py(s.y[0]))));
+      }
+      if (hidden < best_hidden) best = c, best_hidden = hidden;
+    }
+    const cv::Rect box = corners[best];
     cv::rectangle(img, box, {255, 255, 255}, cv::FILLED);
     cv::rectangle(img, box, {160, 160, 160}, 1);
     for (size_t k = 0; k < series.size(); ++k) {

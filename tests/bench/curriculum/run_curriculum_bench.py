@@ -15,8 +15,10 @@ table (mean solver success of setter goals per f bucket) after --calib-after env
 every condition, the share of the actors' training frames spent on invalid goals per checkpoint
 window. Prints one JSON line; --merge FILE... joins earlier lines (by condition and seed) and
 adds the reach over all their seeds (paired with the oracle per seed: the lag of the first eval
->= 0.95 and the difference of the mean eval to --early steps, each with its mean, 95% interval
-and sign-flip p) and, for the remedy, the seeds meeting each target.
+>= 0.95, the difference of the mean eval to --early steps and the difference at every checkpoint,
+each with its mean, 95% interval and sign-flip p) and, for the remedy, the seeds meeting each
+target. --plot PNG draws every condition's curve over its seeds (mean, worst seed, difference
+from the oracle).
 Targets: the setter reaches 0.95 eval no later than the oracle; with the remedy it stays >= 0.95
 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and 0.75 once the solver has
 first reached 0.95; calibration is ordered and each bucket within 0.15 of its f after
@@ -24,12 +26,14 @@ first reached 0.95; calibration is ordered and each bucket within 0.15 of its f 
 
   tests/bench/curriculum/run_curriculum_bench.py [--bin build/release/bin] [--seeds 3,4]
       [--frames 3000000] [--conditions setter_paper,setter_remedy,uniform,oracle] [--actors 2]
+  tests/bench/curriculum/run_curriculum_bench.py --merge FILE[:COND,...] ... [--plot curves.png]
 """
 import argparse
 import bisect
 import glob
 import json
 import os
+import shutil
 import signal
 import statistics
 import subprocess
@@ -76,13 +80,16 @@ ap.add_argument("--keep", default="", help="keep run directories under this fold
 ap.add_argument("--merge", nargs="+", default=[], metavar="FILE[:COND,...]",
                 help="run nothing: merge the JSON lines of earlier runs (each file's last one, only the named "
                      "conditions if given; a later file's seed replaces an earlier one's) and judge the targets on them")
+ap.add_argument("--plot", default="", metavar="PNG",
+                help="also draw every condition's eval curve over its seeds (mean, worst seed, mean paired "
+                     "difference from the oracle) with plot_metrics from --bin")
 args = ap.parse_args()
 repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 os.chdir(repo)
 if args.episodes < 500:
     sys.exit("run_curriculum_bench: --episodes must be >= 500")
-for exe in ("solver_learner", "setter_learner", "actor", "solver_eval", "plot_curriculum"):
-    if not args.merge and not os.path.exists(os.path.join(args.bin, exe)):
+for exe in ("solver_learner", "setter_learner", "actor", "solver_eval", "plot_curriculum", "plot_metrics"):
+    if (not args.merge or (exe == "plot_metrics" and args.plot)) and not os.path.exists(os.path.join(args.bin, exe)):
         sys.exit(f"run_curriculum_bench: {os.path.join(args.bin, exe)} is missing (build the release preset)")
 
 CONDITIONS = {
@@ -341,6 +348,18 @@ T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2
         2.052, 2.048, 2.045, 2.042]
 
 
+def sign_flip_extremes(d):
+    """How many of the 2^n sign patterns of d give a sum at least as far from zero as d's own.
+    The patterns are walked in Gray-code order, so each differs from the last in one sign."""
+    target, total, signs, extreme = abs(sum(d)) - 1e-9, sum(d), [1] * len(d), 1
+    for k in range(1, 2 ** len(d)):
+        i = (k & -k).bit_length() - 1
+        total -= 2 * signs[i] * d[i]
+        signs[i] = -signs[i]
+        extreme += abs(total) >= target
+    return extreme
+
+
 def paired(mine, oracle, digits):
     """mine[seed] - oracle[seed] over the seeds both have: per seed, the mean, its 95% t interval
     and the exact two-sided sign-flip permutation p of a zero mean (every one of the 2^n sign
@@ -358,9 +377,7 @@ def paired(mine, oracle, digits):
     mean = sum(d) / n
     half = (T975[n - 2] if n - 1 <= len(T975) else 1.96) * statistics.stdev(d) / n ** 0.5
     if n <= 20:
-        extreme = sum(abs(sum(x if (mask >> i) & 1 else -x for i, x in enumerate(d))) >= abs(sum(d)) - 1e-9
-                      for mask in range(2 ** n))
-        out["sign_flip_p"] = round(extreme / 2 ** n, 3)
+        out["sign_flip_p"] = round(sign_flip_extremes(d) / 2 ** n, 3)
     out.update(mean=rnd(mean), ci95=[rnd(mean - half), rnd(mean + half)])
     return out
 
@@ -373,6 +390,21 @@ def early_mean_eval(cond):
     for s in C.get(cond, []):
         early = [v for f, v in s["curve"] if f <= args.early]
         out[s["seed"]] = round(sum(early) / len(early), 4) if early else None
+    return out
+
+
+def by_checkpoint_minus_oracle(cond):
+    """At each checkpoint every seed of cond and of the oracle has: the eval difference from the
+    oracle paired by seed (the whole curve, where the area to --early sums it up)."""
+    curves = {s["seed"]: dict(s["curve"]) for s in C[cond]}
+    oracle = {s["seed"]: dict(s["curve"]) for s in C["oracle"] if s["seed"] in curves}
+    if not oracle:
+        return {}
+    xs = sorted(set.intersection(*(set(c) for c in list(curves.values()) + list(oracle.values()))))
+    out = {}
+    for x in xs:
+        p = paired({seed: c[x] for seed, c in curves.items()}, {seed: c[x] for seed, c in oracle.items()}, 4)
+        out[str(x)] = {k: v for k, v in p.items() if k != "per_seed"}
     return out
 
 
@@ -394,6 +426,39 @@ for cond in C:
         summary[cond]["no_later_than_oracle"] = count([v for v in no_later_than_oracle(cond).values() if v is not None])
         summary[cond]["lag_behind_oracle"] = paired(frames, oracle_reach, 0)
         summary[cond][f"mean_eval_to_{args.early}_minus_oracle"] = paired(early, oracle_early, 4)
+        summary[cond]["eval_minus_oracle_by_checkpoint"] = by_checkpoint_minus_oracle(cond)
 result["reach_summary"] = summary
+
+
+def plot_curves(png):
+    """The whole eval curve of every condition, at the checkpoints every one of its seeds has:
+    the mean over seeds, the worst seed, and the mean of its per-seed difference from the
+    oracle's curve (seeds the oracle has too)."""
+    tmp = tempfile.mkdtemp(prefix="ssc_curriculum_plot_")
+    oracle = {s["seed"]: dict(s["curve"]) for s in C.get("oracle", [])}
+    files = []
+    for cond, runs in C.items():
+        curves = {s["seed"]: dict(s["curve"]) for s in runs}
+        xs = sorted(set.intersection(*(set(c) for c in curves.values())))
+        path = os.path.join(tmp, f"{cond}.jsonl")
+        with open(path, "w") as fh:
+            for x in xs:
+                vals = [c[x] for c in curves.values()]
+                rec = {"frames": x, "mean_eval": sum(vals) / len(vals), "worst_seed_eval": min(vals)}
+                diffs = [c[x] - oracle[s][x] for s, c in curves.items() if x in oracle.get(s, {})]
+                if diffs:  # the oracle's own: the zero line the others are read against
+                    rec["mean_eval_minus_oracle"] = sum(diffs) / len(diffs)
+                fh.write(json.dumps(rec) + "\n")
+        files.append(f"{path}={cond} ({len(curves)} seeds)")
+    seeds = sorted({s["seed"] for runs in C.values() for s in runs})
+    subprocess.run([os.path.join(args.bin, "plot_metrics"), "--out", png, "--x", "frames",
+                    "--title", f"curriculum bench, seeds {','.join(map(str, seeds))}",
+                    "--panel", "mean_eval;worst_seed_eval;mean_eval_minus_oracle"] + files, check=True)
+    shutil.rmtree(tmp)
+
+
+if args.plot:
+    plot_curves(args.plot)
+    result["plot"] = args.plot
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
