@@ -311,7 +311,9 @@ Status Actor::Run() {
   fps_meter_ = rl::RateMeter(start_s_);
   const int K = static_cast<int>(slots_.size()), O = spec_.obs_size(), G = spec_.goal.dim, A = spec_.num_actions;
   const int S = policy_->state_size();
-  for (Slot& s : slots_) StartEpisode(s, 0);
+  // Stopped while waiting: no episode starts, so no goal is drawn from a setter never received.
+  if (!process::Runtime::StopRequested())
+    for (Slot& s : slots_) StartEpisode(s, 0);
   for (Slot& s : slots_) s.unroll.policy_version = solver_params_->version();
 
   while (!process::Runtime::StopRequested() && (max_frames_ == 0 || frames_ < max_frames_)) {

@@ -204,6 +204,9 @@ def case_goal_sources():
     dropped = max((r.get("rejected", {}).get("model_mismatch", 0) for r in records("actor_0")), default=0)
     if dropped < 1:
         fail("actor's metrics count no model_mismatch drop")
+    final = [r for r in records("actor_0") if r.get("final")]
+    if not final or final[-1].get("valid_goal_fraction"):
+        fail(f"actor stopped while waiting for a setter drew goals anyway: {final[-1] if final else 'no final record'}")
     if versions_received("actor_0", "setter"):
         fail(f"actor applied setter parameters of another squash scale: {versions_received('actor_0', 'setter')}")
     summary.append("other squash scale: dropped")
