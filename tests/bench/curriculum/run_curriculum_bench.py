@@ -42,6 +42,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from children import stop_on_signals, track  # noqa: E402
 from config_query import config_values  # noqa: E402
 
 # The remedy chosen by measurement (tests/bench/curriculum/README.md has every run): the blend
@@ -84,6 +85,7 @@ ap.add_argument("--plot", default="", metavar="PNG",
                 help="also draw every condition's eval curve over its seeds (mean, worst seed, mean paired "
                      "difference from the oracle) with plot_metrics from --bin")
 args = ap.parse_args()
+stop_on_signals("run_curriculum_bench")
 repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 os.chdir(repo)
 if args.episodes < 500:
@@ -154,8 +156,8 @@ def run(cond, seed, domain):
 
     def spawn(exe, extra=()):
         log = open(os.path.join(run_dir, f"{exe}_{len(procs)}.stdout"), "w")
-        procs.append(subprocess.Popen([os.path.join(args.bin, exe), "--config", args.config] + flat + list(extra),
-                                      stdout=log, stderr=subprocess.STDOUT))
+        procs.append(track(subprocess.Popen([os.path.join(args.bin, exe), "--config", args.config] + flat + list(extra),
+                                            stdout=log, stderr=subprocess.STDOUT)))
         return procs[-1]
 
     t0 = time.time()

@@ -26,6 +26,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from children import stop_on_signals, track  # noqa: E402
 from config_query import config_values  # noqa: E402
 
 ap = argparse.ArgumentParser()
@@ -39,6 +40,7 @@ ap.add_argument("--setter-rounds", type=int, default=3, help="alternating with/w
 ap.add_argument("--setter-set", action="append", default=[], metavar="KEY=VALUE",
                 help="config override of the with-setter rounds only (e.g. the curriculum remedy's keys)")
 args = ap.parse_args()
+stop_on_signals("run_system_bench")
 os.chdir(os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
 root = tempfile.mkdtemp(prefix="ssc_system_bench_")
 procs = []
@@ -54,7 +56,7 @@ def sets(name, domain, extra=()):
 
 
 def spawn(cmd, log):
-    p = subprocess.Popen(cmd, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+    p = track(subprocess.Popen(cmd, stdout=open(log, "w"), stderr=subprocess.STDOUT))
     procs.append(p)
     return p
 
