@@ -151,6 +151,10 @@ def run(cond, seed, domain):
             "setter.density_every_updates=200"] + CONDITIONS[cond] + args.set
     flat = sum([["--set", kv] for kv in sets], [])
     run_dir = os.path.join(root, name)
+    # A run directory holds one run: metrics and density files are appended to and the
+    # checkpoints are globbed, so an earlier run's would be read as this one's.
+    if os.path.isdir(run_dir) and os.listdir(run_dir):
+        sys.exit(f"run_curriculum_bench: {run_dir} already holds a run; remove it or pass another --keep")
     os.makedirs(run_dir, exist_ok=True)
     procs = []
 
