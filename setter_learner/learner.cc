@@ -116,9 +116,8 @@ Status Learner::Init() {
 
   ckpt_.emplace(rt_->run_dir(), "setter", static_cast<int>(cfg_.Int("setter.keep_checkpoints")),
                 cfg_.Float("setter.checkpoint_interval_s"), /*every_updates=*/0);
-  if (flags_.resume) {
-    Result<nn::Checkpoint> ckpt = ckpt_->LoadNewest();
-    if (!ckpt.ok()) return ckpt.status().WithContext("--resume");
+  SSC_ASSIGN_OR_RETURN(std::optional<nn::Checkpoint> ckpt, ckpt_->Start(flags_.resume));
+  if (ckpt) {
     SSC_RETURN_IF_ERROR(trainer_->Restore(*ckpt).WithContext("--resume"));
     log::Info("resumed from checkpoint: step {}", trainer_->steps());
   }

@@ -128,9 +128,8 @@ Status Learner::Init() {
 
   ckpt_.emplace(rt_->run_dir(), "solver", static_cast<int>(cfg_.Int("learner.keep_checkpoints")),
                 cfg_.Float("learner.checkpoint_interval_s"), cfg_.Int("learner.checkpoint_every_updates"));
-  if (flags_.resume) {
-    Result<nn::Checkpoint> ckpt = ckpt_->LoadNewest();
-    if (!ckpt.ok()) return ckpt.status().WithContext("--resume");
+  SSC_ASSIGN_OR_RETURN(std::optional<nn::Checkpoint> ckpt, ckpt_->Start(flags_.resume));
+  if (ckpt) {
     SSC_RETURN_IF_ERROR(trainer_->Restore(*ckpt).WithContext("--resume"));
     log::Info("resumed from checkpoint: update {}, {} frames", trainer_->updates(), trainer_->frames());
   }

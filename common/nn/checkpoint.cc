@@ -303,6 +303,21 @@ std::vector<std::filesystem::path> CheckpointDir::List() const {
   return out;
 }
 
+Result<std::filesystem::path> CheckpointDir::SetAside(const std::string& label) {
+  const std::vector<std::filesystem::path> all = List();
+  if (all.empty()) return std::filesystem::path();
+  std::filesystem::path to = dir_ / ("earlier-" + label);
+  for (int k = 2; std::filesystem::exists(to); ++k) to = dir_ / ("earlier-" + label + "-" + std::to_string(k));
+  std::error_code ec;
+  std::filesystem::create_directories(to, ec);
+  if (ec) return Unavailable("cannot create " + to.string() + ": " + ec.message());
+  for (const auto& p : all) {
+    std::filesystem::rename(p, to / p.filename(), ec);
+    if (ec) return Unavailable("cannot move " + p.string() + " to " + to.string() + ": " + ec.message());
+  }
+  return to;
+}
+
 Status CheckpointDir::Save(int64_t step, const Checkpoint& ckpt) {
   SSC_CHECK_GE(step, 0);
   std::error_code ec;

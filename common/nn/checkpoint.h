@@ -61,6 +61,11 @@ class CheckpointDir {
   Result<Checkpoint> LoadNewest() const;
   // Existing checkpoint files, oldest first.
   std::vector<std::filesystem::path> List() const;
+  // A fresh run in a folder that holds an earlier run's checkpoints: moves them into the
+  // subfolder `earlier-<label>` (out of List(), LoadNewest() and the pruning, so the earlier
+  // run's higher steps neither evict the new run's checkpoints nor get resumed in their
+  // place). Returns that subfolder, or an empty path when there was nothing to move.
+  Result<std::filesystem::path> SetAside(const std::string& label);
   std::filesystem::path PathFor(int64_t step) const;
 
  private:

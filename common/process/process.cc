@@ -1,6 +1,8 @@
 #include "common/process/process.h"
 
 #include <algorithm>
+#include <ctime>
+#include <filesystem>
 
 #include "common/base/log.h"
 #include "common/base/rng.h"
@@ -53,6 +55,25 @@ Checkpointer::Checkpointer(const RunDir& run_dir, const std::string& model, int 
                            int64_t every_updates)
     : model_(model), dir_(run_dir.CheckpointDir() + "/" + model, keep), interval_(interval_s),
       every_updates_(every_updates) {}
+
+Result<std::optional<nn::Checkpoint>> Checkpointer::Start(bool resume) {
+  if (resume) {
+    Result<nn::Checkpoint> ckpt = dir_.LoadNewest();
+    if (!ckpt.ok()) return ckpt.status().WithContext("--resume");
+    return std::optional<nn::Checkpoint>(std::move(*ckpt));
+  }
+  char label[32];
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::strftime(label, sizeof label, "%Y%m%d-%H%M%S", &tm);
+  const size_t n = dir_.List().size();
+  SSC_ASSIGN_OR_RETURN(std::filesystem::path moved, dir_.SetAside(label));
+  if (!moved.empty())
+    log::Info("fresh start: an earlier run's {} checkpoints ({}) moved to {} (--resume continues a run)", model_, n,
+              moved.string());
+  return std::optional<nn::Checkpoint>();
+}
 
 Status Checkpointer::MaybeSave(int64_t step, const std::function<nn::Checkpoint()>& make) {
   const double now = MonotonicSeconds();

@@ -121,6 +121,10 @@ class Checkpointer {
   Status MaybeSave(int64_t step, const std::function<nn::Checkpoint()>& make);
   Status Save(int64_t step, const nn::Checkpoint& ckpt, const char* why);
   Result<nn::Checkpoint> LoadNewest() const { return dir_.LoadNewest(); }
+  // The start of a learner: with `resume`, the newest valid checkpoint (an error naming
+  // --resume if there is none); without, nothing, and the checkpoints of an earlier run in the
+  // folder are moved aside (nn::CheckpointDir::SetAside, logged) so this run's own are kept.
+  Result<std::optional<nn::Checkpoint>> Start(bool resume);
   const nn::CheckpointDir& dir() const { return dir_; }
 
  private:

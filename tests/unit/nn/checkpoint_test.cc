@@ -155,5 +155,33 @@ TEST_F(CheckpointTest, DirKeepsNewestAndFallsBackPastCorruptOne) {
   EXPECT_EQ(r->counters.at("version"), 20);
 }
 
+// A fresh run in the folder of an earlier, longer one: the earlier checkpoints are moved aside
+// whole, the new run's first checkpoint is not pruned for being "older", and it is the one a
+// resume finds.
+TEST_F(CheckpointTest, SetAsideKeepsAnEarlierRunOutOfTheNewOne) {
+  CheckpointDir dir(dir_ / "ckpt_aside", /*keep=*/2);
+  Result<std::filesystem::path> none = dir.SetAside("first");
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
+  for (int64_t v : {300, 400}) ASSERT_TRUE(dir.Save(v, Make(v)).ok());
+  Result<std::filesystem::path> moved = dir.SetAside("run1");
+  ASSERT_TRUE(moved.ok()) << moved.status().message();
+  EXPECT_EQ(moved->filename(), "earlier-run1");
+  EXPECT_TRUE(dir.List().empty());
+  EXPECT_TRUE(std::filesystem::exists(*moved / "ckpt-000000000400.ssc"));
+  EXPECT_TRUE(std::filesystem::exists(*moved / "ckpt-000000000300.ssc"));
+
+  ASSERT_TRUE(dir.Save(10, Make(10)).ok());
+  ASSERT_EQ(dir.List().size(), 1u);
+  Result<Checkpoint> r = dir.LoadNewest();
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->counters.at("version"), 10);
+  // The same label again does not overwrite the first set-aside run.
+  Result<std::filesystem::path> again = dir.SetAside("run1");
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->filename(), "earlier-run1-2");
+  EXPECT_TRUE(std::filesystem::exists(*moved / "ckpt-000000000400.ssc"));
+}
+
 }  // namespace
 }  // namespace ssc::nn
