@@ -64,6 +64,42 @@ const cv::Scalar kColours[] = {
     {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23},
 };
 
+// The legend's box: of the plot's four corners (8 px in), the one that hides the least of the
+// curves, sampled every 4 pixels along each segment; top-left on a tie.
+template <class Px, class Py>
+cv::Rect LegendBox(const cv::Rect& plot, cv::Size size, const std::vector<Series>& series, const Px& px, const Py& py) {
+  const int left = plot.x + 8, right = plot.x + plot.width - 8 - size.width;
+  const int top = plot.y + 8, bottom = plot.y + plot.height - 8 - size.height;
+  const cv::Rect corners[] = {{left, top, size.width, size.height},
+                              {right, top, size.width, size.height},
+                              {left, bottom, size.width, size.height},
+                              {right, bottom, size.width, size.height}};
+  const auto hidden_by = [&](const cv::Rect& box) {
+    long hidden = 0;
+    const auto at = [&](double x, double y) {
+      hidden += box.contains(cv::Point(static_cast<int>(px(x)), static_cast<int>(py(y)))) ? 1 : 0;
+    };
+    for (const Series& s : series) {
+      if (s.x.size() == 1) at(s.x[0], s.y[0]);
+      for (size_t i = 0; i + 1 < s.x.size(); ++i) {
+        const double len = std::hypot(px(s.x[i + 1]) - px(s.x[i]), py(s.y[i + 1]) - py(s.y[i]));
+        const int steps = 1 + static_cast<int>(len / 4.0);
+        for (int k = 0; k <= steps; ++k) {
+          const double u = static_cast<double>(k) / steps;
+          at(s.x[i] + u * (s.x[i + 1] - s.x[i]), s.y[i] + u * (s.y[i + 1] - s.y[i]));
+        }
+      }
+    }
+    return hidden;
+  };
+  const cv::Rect* best = &corners[0];
+  long best_hidden = hidden_by(corners[0]);
+  for (const cv::Rect& c : corners) {
+    if (const long h = hidden_by(c); h < best_hidden) best = &c, best_hidden = h;
+  }
+  return *best;
+}
+
 void DrawPanel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, const std::string& xlabel,
                const std::string& title) {
   const int font = cv::FONT_HERSHEY_SIMPLEX;
@@ -126,38 +162,14 @@ void DrawPanel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, c
     if (pts.size() == 1) cv::circle(roi, pts[0], 3, colour, cv::FILLED, cv::LINE_AA);
     else cv::polylines(roi, pts, false, colour, 2, cv::LINE_AA);
   }
-  // Legend inside the plot, in the corner its box hides the least of the curves (top-left on a
-  // tie): the curves are sampled every few pixels along each segment.
+  // Legend inside the plot, in the corner that hides the least of the curves.
   int width = 0;
   for (const Series& s : series) {
     int base = 0;
     width = std::max(width, cv::getTextSize(s.label + (s.x.empty() ? " (no data)" : ""), font, 0.4, 1, &base).width);
   }
   if (!series.empty()) {
-    const cv::Size size(width + 40, 18 * static_cast<int>(series.size()) + 6);
-    const cv::Rect corners[] = {
-        {plot.x + 8, plot.y + 8, size.width, size.height},
-        {plot.x + plot.width - 8 - size.width, plot.y + 8, size.width, size.height},
-        {plot.x + 8, plot.y + plot.height - 8 - size.height, size.width, size.height},
-        {plot.x + plot.width - 8 - size.width, plot.y + plot.height - 8 - size.height, size.width, size.height}};
-    int best = 0;
-    long best_hidden = std::numeric_limits<long>::max();
-    for (int c = 0; c < 4; ++c) {
-      long hidden = 0;
-      for (const Series& s : series) {
-        for (size_t i = 0; i + 1 < s.x.size(); ++i) {
-          const double ax = px(s.x[i]), ay = py(s.y[i]), bx = px(s.x[i + 1]), by = py(s.y[i + 1]);
-          const int steps = 1 + static_cast<int>(std::hypot(bx - ax, by - ay) / 4.0);
-          for (int k = 0; k <= steps; ++k) {
-            const double u = static_cast<double>(k) / steps;
-            hidden += corners[c].contains(cv::Point(static_cast<int>(ax + u * (bx - ax)), static_cast<int>(ay + u * (by - ay))));
-          }
-        }
-        if (s.x.size() == 1) hidden += corners[c].contains(cv::Point(static_cast<int>(px(s.x[0])), static_cast<int>(py(s.y[0]))));
-      }
-      if (hidden < best_hidden) best = c, best_hidden = hidden;
-    }
-    const cv::Rect box = corners[best];
+    const cv::Rect box = LegendBox(plot, {width + 40, 18 * static_cast<int>(series.size()) + 6}, series, px, py);
     cv::rectangle(img, box, {255, 255, 255}, cv::FILLED);
     cv::rectangle(img, box, {160, 160, 160}, 1);
     for (size_t k = 0; k < series.size(); ++k) {
