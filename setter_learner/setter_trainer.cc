@@ -4,11 +4,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "common/base/check.h"
+#include "common/base/words.h"
 #include "setter_learner/setter_metrics.h"
 
 namespace ssc::setter {
@@ -627,13 +627,9 @@ Status SetterTrainer::Restore(const nn::Checkpoint& ckpt) {
   if (!ckpt.rng) return DataLoss("setter checkpoint has no RNG state");
   // A checkpoint from before the constants were recorded says only "setter".
   if (const std::string mine = ConstantsMetadata(); ckpt.metadata != "setter" && ckpt.metadata != mine) {
-    std::istringstream theirs_in(ckpt.metadata), mine_in(mine);
-    std::string theirs_kv, mine_kv;
-    while (mine_in >> mine_kv) {
-      if (!(theirs_in >> theirs_kv)) theirs_kv = "(nothing)";
-      if (theirs_kv != mine_kv)
-        return InvalidArgument("setter checkpoint was written with " + theirs_kv + ", this config has " + mine_kv);
-    }
+    if (const auto d = FirstDifferentWord(ckpt.metadata, mine))
+      return InvalidArgument("setter checkpoint was written with " + std::string(d->first) + ", this config has " +
+                             std::string(d->second));
     return InvalidArgument("setter checkpoint metadata '" + ckpt.metadata + "' != '" + mine + "'");
   }
   // Everything checked: the loads below cannot fail halfway.

@@ -1,6 +1,5 @@
 #include "common/dds/validate.h"
 
-#include <algorithm>
 #include <cmath>
 #include <span>
 #include <type_traits>
@@ -9,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/base/log.h"
+#include "common/base/words.h"
 #include "common/dds/trajectory_sample.h"
 
 namespace ssc::dds {
@@ -58,26 +58,13 @@ std::string_view Ordered(std::map<std::pair<uint32_t, uint64_t>, uint64_t>& last
   return {};
 }
 
-std::vector<std::string_view> Words(std::string_view s) {
-  std::vector<std::string_view> out;
-  size_t i = 0;
-  while (i < s.size()) {
-    const size_t j = std::min(s.find(' ', i), s.size());
-    if (j > i) out.push_back(s.substr(i, j - i));
-    i = j + 1;
-  }
-  return out;
-}
-
 // "model 'setter' publishes setter.squash_scale=2 where this process has setter.squash_scale=1":
 // the first word of the two space-separated names that differs.
 std::string ModelDifference(std::string_view got, std::string_view want) {
-  const std::vector<std::string_view> g = Words(got), w = Words(want);
+  const std::vector<std::string_view> g = SplitWords(got);
   const std::string_view name = g.empty() ? std::string_view("") : g.front();
-  for (size_t i = 0; i < std::max(g.size(), w.size()); ++i) {
-    const std::string_view a = i < g.size() ? g[i] : "(nothing)", b = i < w.size() ? w[i] : "(nothing)";
-    if (a != b) return fmt::format("model '{}' publishes {} where this process has {}", name, a, b);
-  }
+  if (const auto d = FirstDifferentWord(got, want))
+    return fmt::format("model '{}' publishes {} where this process has {}", name, d->first, d->second);
   return fmt::format("model '{}' differs only in spacing from '{}'", got, want);
 }
 
