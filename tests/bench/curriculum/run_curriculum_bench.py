@@ -399,11 +399,16 @@ def early_mean_eval(cond):
     return out
 
 
+def curves_of(cond):
+    """{seed: {env steps: eval success}} of cond's runs."""
+    return {s["seed"]: dict(s["curve"]) for s in C.get(cond, [])}
+
+
 def by_checkpoint_minus_oracle(cond):
     """At each checkpoint every seed of cond and of the oracle has: the eval difference from the
     oracle paired by seed (the whole curve, where the area to --early sums it up)."""
-    curves = {s["seed"]: dict(s["curve"]) for s in C[cond]}
-    oracle = {s["seed"]: dict(s["curve"]) for s in C["oracle"] if s["seed"] in curves}
+    curves = curves_of(cond)
+    oracle = {seed: c for seed, c in curves_of("oracle").items() if seed in curves}
     if not oracle:
         return {}
     xs = sorted(set.intersection(*(set(c) for c in list(curves.values()) + list(oracle.values()))))
@@ -441,10 +446,10 @@ def plot_curves(png):
     the mean over seeds, the worst seed, and the mean of its per-seed difference from the
     oracle's curve (seeds the oracle has too)."""
     tmp = tempfile.mkdtemp(prefix="ssc_curriculum_plot_")
-    oracle = {s["seed"]: dict(s["curve"]) for s in C.get("oracle", [])}
+    oracle = curves_of("oracle")
     files = []
-    for cond, runs in C.items():
-        curves = {s["seed"]: dict(s["curve"]) for s in runs}
+    for cond in C:
+        curves = curves_of(cond)
         xs = sorted(set.intersection(*(set(c) for c in curves.values())))
         path = os.path.join(tmp, f"{cond}.jsonl")
         with open(path, "w") as fh:
