@@ -1,6 +1,7 @@
 # actor: the solver-actor process (a library with the loop, a thin main).
 add_library(ssc_actor
   actor.cc
+  density_cap.cc
   evaluate.cc
   goal_source.cc
   policy.cc

@@ -287,11 +287,12 @@ void Actor::Report(bool final) {
   std::string valid_text, invalid_frames_text;
   m.Add("valid_goal_fraction", fractions(valid_goals_, valid_text));
   m.Add("invalid_goal_frame_fraction", fractions(invalid_frames_, invalid_frames_text));
+  const std::string source_text = goal_source_->Report(m);
   if (final) m.Add("final", true).Add("episode_total", tally_total_.tally().Json());
-  log::Info("frames {} ({:.0f}/s) episodes {} version {} setter {} success{}{}{}{}", frames_, fps, episodes_,
+  log::Info("frames {} ({:.0f}/s) episodes {} version {} setter {} success{}{}{}{}{}", frames_, fps, episodes_,
             solver_params_->version(), goal_source_->version(), tally_.ProgressText(),
             valid_text.empty() ? "" : " valid goals" + valid_text,
-            invalid_frames_text.empty() ? "" : " frames on invalid goals" + invalid_frames_text,
+            invalid_frames_text.empty() ? "" : " frames on invalid goals" + invalid_frames_text, source_text,
             traj_drops_ ? fmt::format(" dropped {}", traj_drops_) : "");
   valid_goals_.clear();
   invalid_frames_.clear();

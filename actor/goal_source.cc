@@ -1,6 +1,9 @@
 #include "actor/goal_source.h"
 
+#include <algorithm>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "common/base/check.h"
 #include "common/models/setter_net.h"
@@ -35,8 +38,12 @@ void DesiredGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<fl
 }
 
 SetterGoalSource::SetterGoalSource(std::unique_ptr<models::SetterNet> net,
-                                   std::unique_ptr<process::ParamSubscriber> params, process::Runtime& rt)
-    : net_(std::move(net)), params_(std::move(params)), rt_(rt) {}
+                                   std::unique_ptr<process::ParamSubscriber> params, process::Runtime& rt,
+                                   double density_cap)
+    : net_(std::move(net)), params_(std::move(params)), rt_(rt),
+      z_(static_cast<size_t>(net_->config().goal_dim())) {
+  if (density_cap > 0.0) cap_.emplace(DensityCap::Options{.cap = density_cap});
+}
 SetterGoalSource::~SetterGoalSource() = default;
 
 Result<std::unique_ptr<GoalSource>> SetterGoalSource::Create(const Config& cfg, const env::EnvSpec& spec,
@@ -49,13 +56,34 @@ Result<std::unique_ptr<GoalSource>> SetterGoalSource::Create(const Config& cfg, 
                        process::ParamSubscriber::Create(rt, dds::ParamsTopic::kSetter, "setter", net->layout_hash(),
                                                         net->num_params(), net_config.ParamsModel()));
   return std::unique_ptr<GoalSource>(
-      new SetterGoalSource(std::move(net), std::make_unique<process::ParamSubscriber>(std::move(sub)), rt));
+      new SetterGoalSource(std::move(net), std::make_unique<process::ParamSubscriber>(std::move(sub)), rt,
+                           cfg.Float("actor.setter_density_cap")));
 }
 
 int64_t SetterGoalSource::version() const { return params_->version(); }
 
 void SetterGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
-  net_->Sample(ctx.feasibility, ctx.conditioning, ctx.first_observation, rng, goal);
+  if (!cap_) {
+    net_->Sample(ctx.feasibility, ctx.conditioning, ctx.first_observation, rng, goal);
+    return;
+  }
+  cap_->Sample(ctx.feasibility, rng, [&](std::span<float> g) {
+    for (float& v : z_) v = static_cast<float>(rng.Normal());
+    return net_->Generate(ctx.feasibility, z_, ctx.conditioning, ctx.first_observation, g);
+  }, goal);
+}
+
+std::string SetterGoalSource::Report(JsonObject& metrics) {
+  if (!cap_) return "";
+  const DensityCap::Counts& c = cap_->counts();
+  const double per_goal = static_cast<double>(c.proposals) / static_cast<double>(std::max<int64_t>(1, c.goals));
+  metrics.Add("density_cap", JsonObject()
+                                 .Add("goals", c.goals)
+                                 .Add("proposals_per_goal", per_goal)
+                                 .Add("exhausted", c.exhausted)
+                                 .Add("entropy_f0.5", cap_->entropy(0.5f)));
+  cap_->ResetCounts();
+  return fmt::format(" density cap {:.2f} proposals/goal", per_goal);
 }
 
 Status SetterGoalSource::WaitUntilReady(double report_s) {

@@ -11,12 +11,15 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
 #include "common/base/config.h"
 #include "common/base/rng.h"
+#include "common/base/json.h"
 #include "common/base/status.h"
+#include "actor/density_cap.h"
 #include "common/dds/messages.h"
 #include "env/env.h"
 
@@ -63,6 +66,9 @@ class GoalSource {
   virtual Status OnUnrollBoundary() { return Status::Ok(); }
   // Called when an episode whose goal this source proposed ends.
   virtual void OnEpisodeEnd(const EpisodeOutcome& outcome) {}
+  // Adds this source's figures since the previous report to the actor's metrics line and
+  // returns a short progress text ("" when it has none).
+  virtual std::string Report(JsonObject& metrics) { return ""; }
 };
 
 // Uniform over [low, high] of every goal dimension.
@@ -103,13 +109,16 @@ class SetterGoalSource final : public GoalSource {
   int64_t version() const override;
   Status WaitUntilReady(double report_s) override;
   Status OnUnrollBoundary() override;
+  std::string Report(JsonObject& metrics) override;
 
  private:
   SetterGoalSource(std::unique_ptr<models::SetterNet> net, std::unique_ptr<process::ParamSubscriber> params,
-                   process::Runtime& rt);
+                   process::Runtime& rt, double density_cap);
   std::unique_ptr<models::SetterNet> net_;
   std::unique_ptr<process::ParamSubscriber> params_;
   process::Runtime& rt_;
+  std::optional<DensityCap> cap_;
+  std::vector<float> z_;
 };
 
 // What a learned source needs beyond the env: the config and the process's runtime (its DDS

@@ -46,6 +46,7 @@ constexpr ConfigKey kSchema[] = {
     {"actor.unroll_length", T::kInt, "20", "steps per published trajectory (T)", "[1,10000]"},
     {"actor.goal_source", T::kString, "oracle", "where training goals come from: uniform (over the goal box), oracle (the env's valid goals), setter (the newest setter from setter_learner), desired (the env's desired distribution)", "uniform|oracle|setter|desired"},
     {"actor.feasibility_power", T::kFloat, "1", "each episode's desired feasibility f = u^(1/k), u ~ U(0,1), with this k: density k f^(k-1); 1 is the paper's f ~ U(0,1), larger k asks the setter for feasible goals more often (every f bucket keeps episodes)", "[1,100]"},
+    {"actor.setter_density_cap", T::kFloat, "0", "setter goals: 0 draws from the setter's density p(g|f) (the paper); c > 0 draws from min(p(g|f), c exp(-H(f))) by rejection, H(f) the actor's running estimate of the setter's entropy at f (f buckets of 0.1): the setter's peaks are cut to c times the density of a uniform law with its entropy, its tails left as they are", "[0,100]"},
     {"actor.max_frames", T::kInt, "0", "stop after this many env steps (0: run until stopped)", "[0,inf]"},
     {"actor.param_wait_report_s", T::kFloat, "5", "report 'waiting for learner' after this many seconds without parameters", "(0,3600]"},
     {"actor.eval_envs", T::kInt, "0", "extra environments per actor that run only the fixed eval goal distribution: stepped with the same policy, their unrolls are never published and their episode results (goal source eval) train nothing", "[0,4096]"},

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "actor/density_cap.h"
 #include "actor/evaluate.h"
 #include "actor/goal_source.h"
 #include "actor/policy.h"
@@ -67,6 +68,77 @@ TEST(UnrollBufferTest, NextUnrollNeverWritesTheBufferAPublishedSampleHolds) {
   u.StartNext(state);
   EXPECT_EQ(u.view().observations.data(), held);  // reused, not a third allocation
   EXPECT_EQ(u.view().observations[0], 52);        // observation T of the last unroll
+}
+
+// A standard normal proposal: H = log(2 pi e) / 2 and exp(-H) = phi(1), so with cap 1 the capped
+// law is min(phi(x), phi(1)) / Z: flat on [-1, 1], the normal's tails unchanged outside, and
+// Z = 2 phi(1) + 2 (1 - Phi(1)) = 0.8012 (1 / Z = 1.248 proposals per goal).
+TEST(DensityCapTest, CutsANormalsPeakAtTheUniformDensityOfItsEntropyAndKeepsItsTails) {
+  DensityCap cap({.cap = 1.0});
+  Rng rng(7), proposal_rng(8);
+  const double kLogNorm = -0.5 * std::log(2.0 * M_PI);
+  const DensityCap::Propose normal = [&](std::span<float> g) {
+    g[0] = static_cast<float>(proposal_rng.Normal());
+    return static_cast<float>(kLogNorm - 0.5 * g[0] * g[0]);
+  };
+  float g[1];
+  for (int i = 0; i < 2000; ++i) cap.Sample(0.55f, rng, normal, g);  // past the warm-up
+  cap.ResetCounts();
+  const double phi1 = std::exp(kLogNorm - 0.5);
+  const auto capped = [&](double x) { return std::min(std::exp(kLogNorm - 0.5 * x * x), phi1); };
+  const double z = 2.0 * phi1 + std::erfc(1.0 / std::sqrt(2.0));
+  constexpr int kBins = 8;  // over [-2, 2]
+  std::vector<int> hist(kBins, 0);
+  constexpr int kN = 200000;
+  for (int i = 0; i < kN; ++i) {
+    cap.Sample(0.55f, rng, normal, g);
+    const int b = static_cast<int>(std::floor((g[0] + 2.0) * kBins / 4.0));
+    if (b >= 0 && b < kBins) ++hist[static_cast<size_t>(b)];
+  }
+  for (int b = 0; b < kBins; ++b) {
+    double expected = 0.0;  // midpoint rule, 1000 points per bin
+    const double lo = -2.0 + 4.0 * b / kBins, w = 4.0 / kBins / 1000.0;
+    for (int k = 0; k < 1000; ++k) expected += capped(lo + (k + 0.5) * w) * w / z;
+    EXPECT_NEAR(static_cast<double>(hist[static_cast<size_t>(b)]) / kN, expected, 0.006) << "bin " << b;
+  }
+  EXPECT_NEAR(cap.entropy(0.55f), 0.5 * std::log(2.0 * M_PI * M_E), 0.1);
+  EXPECT_TRUE(std::isnan(cap.entropy(0.05f)));  // another f bucket: no proposal yet
+  EXPECT_NEAR(static_cast<double>(cap.counts().proposals) / cap.counts().goals, 1.0 / z, 0.02);
+  EXPECT_EQ(cap.counts().exhausted, 0);
+}
+
+// A flat proposal has no peak to cut: every proposal is kept, whatever its f bucket.
+TEST(DensityCapTest, LeavesAUniformProposalAsItIs) {
+  DensityCap cap({.cap = 1.0});
+  Rng rng(1), proposal_rng(2);
+  const DensityCap::Propose uniform = [&](std::span<float> g) {
+    g[0] = static_cast<float>(proposal_rng.Uniform(0.0, 16.0));
+    return static_cast<float>(-std::log(16.0));
+  };
+  float g[1];
+  for (int i = 0; i < 5000; ++i) cap.Sample(static_cast<float>(i % 10) / 10.f + 0.05f, rng, uniform, g);
+  EXPECT_EQ(cap.counts().goals, 5000);
+  EXPECT_EQ(cap.counts().proposals, 5000);
+  EXPECT_NEAR(cap.entropy(0.95f), std::log(16.0), 1e-5);
+}
+
+// A proposal that is always far above the ceiling after warm-up: each goal stops at max_tries
+// and is counted as exhausted, never looping on.
+TEST(DensityCapTest, GivesUpAfterMaxTriesAndCountsIt) {
+  DensityCap cap({.cap = 1.0, .warmup = 5, .max_tries = 4});
+  Rng rng(3);
+  int calls = 0;
+  const DensityCap::Propose spiky = [&](std::span<float> g) {
+    g[0] = 0.f;
+    // Five low-density proposals set the estimate (H = 10), then every one is 20 nats above it.
+    return ++calls <= 5 ? -10.f : 10.f;
+  };
+  float g[1];
+  for (int i = 0; i < 5; ++i) cap.Sample(0.5f, rng, spiky, g);
+  cap.ResetCounts();
+  cap.Sample(0.5f, rng, spiky, g);
+  EXPECT_EQ(cap.counts().proposals, 4);
+  EXPECT_EQ(cap.counts().exhausted, 1);
 }
 
 TEST(GoalSourceTest, UniformStaysInBoundsAndOracleIsValid) {
