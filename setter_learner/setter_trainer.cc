@@ -94,6 +94,7 @@ Result<SetterOptions> SetterOptions::FromConfig(const Config& cfg) {
   o.feasibility_group = static_cast<int>(cfg.Int("setter.feasibility_group"));
   o.blend_from = static_cast<float>(cfg.Float("setter.feasibility_blend_from"));
   o.blend_to = static_cast<float>(cfg.Float("setter.feasibility_blend_to"));
+  o.group_from_f = static_cast<float>(cfg.Float("setter.feasibility_group_from_f"));
   o.critic_hidden.clear();
   for (int64_t h : cfg.IntList("setter.critic_hidden")) o.critic_hidden.push_back(static_cast<int>(h));
   o.critic_clip = static_cast<float>(cfg.Float("setter.critic_clip"));
@@ -401,8 +402,23 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
       const Tensor logit_mean = LogSumExpLast(nn::LogSigmoid(jg)) - LogSumExpLast(nn::LogSigmoid(nn::Neg(jg)));
       std::vector<float> target(static_cast<size_t>(groups));
       for (int64_t k = 0; k < groups; ++k) target[static_cast<size_t>(k)] = logit_f[static_cast<size_t>(k * group)];
-      const Tensor group_loss = nn::Mean(nn::Square(logit_mean - graph_.Constant({groups, 1}, target)));
-      losses[kFeasibility] = a < 1.f ? goal_loss() * (1.f - a) + group_loss * a : group_loss;
+      const Tensor group_sq = nn::Square(logit_mean - graph_.Constant({groups, 1}, target));
+      if (options_.group_from_f <= 0.f) {
+        const Tensor group_loss = nn::Mean(group_sq);
+        losses[kFeasibility] = a < 1.f ? goal_loss() * (1.f - a) + group_loss * a : group_loss;
+      } else {
+        // Each group's weight on the group form: a, or 0 when its f is below group_from_f
+        // (its rows then take the goal form alone); the n mod G ungrouped rows keep 1 - a.
+        std::vector<float> wg(static_cast<size_t>(groups)), wr(static_cast<size_t>(n), 1.f - a);
+        for (int64_t k = 0; k < groups; ++k) {
+          const float w = f[static_cast<size_t>(k * group)] < options_.group_from_f ? 0.f : a;
+          wg[static_cast<size_t>(k)] = w;
+          for (int64_t i = k * group; i < (k + 1) * group; ++i) wr[static_cast<size_t>(i)] = 1.f - w;
+        }
+        const Tensor goal_sq = nn::Square(j - graph_.Constant({n, 1}, logit_f));
+        losses[kFeasibility] = nn::Mean(goal_sq * graph_.Constant({n, 1}, wr)) +
+                               nn::Mean(group_sq * graph_.Constant({groups, 1}, wg));
+      }
     }
   }
   if (options_.coverage.on) losses[kCoverage] = mean_log_prob;

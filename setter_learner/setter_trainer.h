@@ -65,6 +65,10 @@ enum class LossNormalization { kNone, kFeasibility, kAll };
 //          solver goes it can reach on demand, so the setter proposes goals of intermediate
 //          difficulty (the paper's curriculum) while the solver is learning, and meets f on
 //          average once it has mastered the region it explores.
+// `group_from_f` > 0 keeps the goal form for groups whose f is below it, whatever the form:
+// the group form lets a low f be met with goals outside the valid region (on 2D location
+// finding 40-79% of the setter's f = 0.25 mass before mastery, while the arm where the solver
+// failed got 11-18%); the goal form asks each of them to be a goal the judge rates hard.
 enum class FeasibilityForm { kGoal, kGroup, kBlend };
 
 struct SetterOptions {
@@ -79,6 +83,7 @@ struct SetterOptions {
   int feasibility_group = 8;                                   // setter.feasibility_group
   float blend_from = 0.5f;                                     // setter.feasibility_blend_from
   float blend_to = 0.8f;                                       // setter.feasibility_blend_to
+  float group_from_f = 0.f;                                    // setter.feasibility_group_from_f
   std::vector<int> critic_hidden = {64, 64, 64};   // setter.critic_hidden
   float critic_clip = 0.1f;                        // setter.critic_clip
   float label_smoothing = 0.f;                     // judge.label_smoothing

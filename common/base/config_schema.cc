@@ -99,6 +99,7 @@ constexpr ConfigKey kSchema[] = {
     {"setter.feasibility_group", T::kInt, "8", "goals per shared f (and episode) in setter.feasibility_form=group or blend", "[1,65536]"},
     {"setter.feasibility_blend_from", T::kFloat, "0.5", "feasibility_form=blend: the judge's mean success on achieved goals below which the loss is the goal form", "[0,1]"},
     {"setter.feasibility_blend_to", T::kFloat, "0.8", "feasibility_form=blend: ... above which it is the group form (linear in between)", "[0,1]"},
+    {"setter.feasibility_group_from_f", T::kFloat, "0", "feasibility_form=group or blend: groups whose f is below this keep the goal form (each goal J(S(z,f)) = logit f), so a low f is not met with goals outside the valid region; 0: every f takes the form", "[0,1]"},
     {"setter.loss_coverage", T::kBool, "true", "coverage loss log p(S(z,f) | f) on"},
     {"setter.coverage_weight", T::kFloat, "1", "weight of the coverage loss in the setter loss", "[0,inf)"},
     {"setter.loss_desirability", T::kBool, "false", "desirability on: a Wasserstein critic against the episodes' desired-goal samples, setter loss beta * E[D(S(z,f))]"},

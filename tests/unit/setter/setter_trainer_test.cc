@@ -458,6 +458,58 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
   EXPECT_LT(paper.covered, 50);
 }
 
+// A room the solver is still learning: achieved goals uniform on g0 in [0, 0.6] (the room),
+// a fixed judge J = 4 - 12 g0, so the room's far end (g0 ~ 0.42) is the frontier where
+// J = logit 0.25, and outside the room J < -3.2. The group form can meet f = 0.25 with a
+// mixture of easy room goals and goals outside the room; with setter.feasibility_group_from_f
+// = 0.5 the groups below f = 0.5 keep the goal form and their goals go to the frontier, while
+// f = 0.75 (group form either way) stays calibrated. Measured after 600 steps, share of the
+// f = 0.25 goals outside the room: 0.34 (every f grouped) against 0.009; within 0.1 of the
+// frontier: 0.32 against 0.83; mean success at f = 0.75: 0.75 and 0.77.
+TEST(SetterRemediesTest, GroupFormFromFKeepsLowFGoalsOnTheFrontierInsideTheRoom) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  struct Outcome {
+    double outside = 0, frontier = 0, success_075 = 0;
+  };
+  auto run = [&](float group_from_f) {
+    SetterOptions o = OnlyLosses(true, true, true);
+    o.feasibility_form = FeasibilityForm::kGroup;
+    o.group_from_f = group_from_f;
+    o.feasibility.weight = 3.f;
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 71);
+    testing::SetLinearJudge(t, 4.f, -12.f);
+    Rng rng(72);
+    for (int step = 0; step < 600; ++step) {
+      std::vector<SetterExample> batch;
+      for (int i = 0; i < 64; ++i) {
+        SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), true, rng);
+        e.has_achieved_goal = true;
+        e.achieved_goal = {static_cast<float>(rng.Uniform(0.0, 0.6)), rng.UniformF()};
+        batch.push_back(std::move(e));
+      }
+      t.TrainSetter(batch);
+    }
+    Outcome out;
+    const auto low = SampleSetter(t, 4000, rng, 0.25f);
+    for (size_t i = 0; i < low.f.size(); ++i) {
+      const float x = low.goals[2 * i];
+      out.outside += x > 0.6f;
+      out.frontier += std::abs(x - 5.f / 12.f) < 0.1f;
+    }
+    out.outside /= 4000.0;
+    out.frontier /= 4000.0;
+    const auto high = SampleSetter(t, 4000, rng, 0.75f);
+    for (float l : t.JudgeLogits(high.goals, {})) out.success_075 += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
+    return out;
+  };
+  const Outcome every = run(0.f), from = run(0.5f);
+  EXPECT_LT(from.outside, 0.5 * every.outside) << every.outside << " " << from.outside;
+  EXPECT_GT(from.frontier, every.frontier + 0.2) << every.frontier << " " << from.frontier;
+  EXPECT_NEAR(from.success_075, 0.75, 0.1);
+  EXPECT_NEAR(every.success_075, 0.75, 0.1);
+}
+
+
 TEST(SetterMetricsTest, AucCalibrationAndDensityGrid) {
   EXPECT_DOUBLE_EQ(*BinaryAuc(std::vector<float>{0.1f, 0.4f, 0.35f, 0.8f}, std::vector<float>{0, 0, 1, 1}), 0.75);
   EXPECT_DOUBLE_EQ(*BinaryAuc(std::vector<float>{1, 1, 1}, std::vector<float>{0, 1, 1}), 0.5);
