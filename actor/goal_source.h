@@ -15,11 +15,11 @@
 #include <span>
 #include <string>
 
-#include "common/base/config.h"
-#include "common/base/rng.h"
-#include "common/base/json.h"
-#include "common/base/status.h"
 #include "actor/density_cap.h"
+#include "common/base/config.h"
+#include "common/base/json.h"
+#include "common/base/rng.h"
+#include "common/base/status.h"
 #include "common/dds/messages.h"
 #include "env/env.h"
 

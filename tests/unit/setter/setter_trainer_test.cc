@@ -49,6 +49,7 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   EXPECT_EQ(o->entropy_floor_weight, 0.f);
   EXPECT_EQ(o->label_smoothing, 0.f);
   EXPECT_EQ(o->feasibility_form, FeasibilityForm::kGoal);
+  EXPECT_EQ(o->group_from_f, 0.f);  // every f takes the configured form
   models::SetterEnvSpec spec{{0.f, 0.f}, {1.f, 1.f}};
   auto trainer = SetterTrainer::Create(config, spec, 1);
   ASSERT_TRUE(trainer.ok()) << trainer.status().message();
