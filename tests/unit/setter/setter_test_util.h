@@ -74,6 +74,22 @@ inline std::vector<float> UniformGoal(const models::SetterNetConfig& net, Rng& r
   return g;
 }
 
+// `steps` setter steps (TrainSetter) on batches of 64 successful episodes with uniform goals
+// whose achieved goals are uniform on a room: g0 in [room_low, room_high], g1 in [0, 1).
+inline void TrainSetterOnRoom(SetterTrainer& t, const models::SetterNetConfig& net, Rng& rng, int steps,
+                              double room_low, double room_high) {
+  for (int step = 0; step < steps; ++step) {
+    std::vector<SetterExample> batch;
+    for (int i = 0; i < 64; ++i) {
+      SetterExample e = MakeExample(net, UniformGoal(net, rng), true, rng);
+      e.has_achieved_goal = true;
+      e.achieved_goal = {static_cast<float>(rng.Uniform(room_low, room_high)), rng.UniformF()};
+      batch.push_back(std::move(e));
+    }
+    t.TrainSetter(batch);
+  }
+}
+
 // n samples of the trainer's setter, f ~ U(0.01, 0.99) (or fixed f > 0), unconditioned.
 struct Samples {
   std::vector<float> goals, log_prob, f;

@@ -418,16 +418,7 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
     SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 61);
     testing::SetAbsJudge(t, 6.f, -24.f);
     Rng rng(62);
-    for (int step = 0; step < 1000; ++step) {
-      std::vector<SetterExample> batch;
-      for (int i = 0; i < 64; ++i) {
-        SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), true, rng);
-        e.has_achieved_goal = true;
-        e.achieved_goal = {static_cast<float>(rng.Uniform(0.25, 0.75)), rng.UniformF()};
-        batch.push_back(std::move(e));
-      }
-      t.TrainSetter(batch);
-    }
+    testing::TrainSetterOnRoom(t, net, rng, 1000, 0.25, 0.75);
     const std::vector<float> probe = {0.5f, 0.3f, 0.25f, 0.3f, 0.f, 0.9f};
     const auto j = t.JudgeLogits(probe, {});
     EXPECT_NEAR(j[0], 6.f, 1e-4f);
@@ -480,16 +471,7 @@ TEST(SetterRemediesTest, GroupFormFromFKeepsLowFGoalsOnTheFrontierInsideTheRoom)
     SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 71);
     testing::SetLinearJudge(t, 4.f, -12.f);
     Rng rng(72);
-    for (int step = 0; step < 600; ++step) {
-      std::vector<SetterExample> batch;
-      for (int i = 0; i < 64; ++i) {
-        SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), true, rng);
-        e.has_achieved_goal = true;
-        e.achieved_goal = {static_cast<float>(rng.Uniform(0.0, 0.6)), rng.UniformF()};
-        batch.push_back(std::move(e));
-      }
-      t.TrainSetter(batch);
-    }
+    testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
     Outcome out;
     const auto low = SampleSetter(t, 4000, rng, 0.25f);
     for (size_t i = 0; i < low.f.size(); ++i) {
