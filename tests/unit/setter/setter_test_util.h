@@ -54,6 +54,16 @@ inline SetterOptions OnlyLosses(bool validity, bool feasibility, bool coverage, 
   return o;
 }
 
+// Validity, feasibility (weight 3, against validity's pull into the room) and coverage, in
+// the given feasibility form: the room tests' setter.
+inline SetterOptions RoomOptions(FeasibilityForm form, float group_from_f = 0.f) {
+  SetterOptions o = OnlyLosses(true, true, true);
+  o.feasibility_form = form;
+  o.group_from_f = group_from_f;
+  o.feasibility.weight = 3.f;
+  return o;
+}
+
 // An example with goal g, its conditioning filled for `net` from `rng`.
 inline SetterExample MakeExample(const models::SetterNetConfig& net, std::vector<float> goal, bool success, Rng& rng) {
   SetterExample e;

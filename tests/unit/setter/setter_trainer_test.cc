@@ -412,10 +412,7 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
     int covered = 0;
   };
   auto run = [&](FeasibilityForm form) {
-    SetterOptions o = OnlyLosses(true, true, true);
-    o.feasibility_form = form;
-    o.feasibility.weight = 3.f;
-    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 61);
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), testing::RoomOptions(form), 61);
     testing::SetAbsJudge(t, 6.f, -24.f);
     Rng rng(62);
     testing::TrainSetterOnRoom(t, net, rng, 1000, 0.25, 0.75);
@@ -464,11 +461,7 @@ TEST(SetterRemediesTest, GroupFormFromFKeepsLowFGoalsOnTheFrontierInsideTheRoom)
     double outside = 0, frontier = 0, success_075 = 0;
   };
   auto run = [&](float group_from_f) {
-    SetterOptions o = OnlyLosses(true, true, true);
-    o.feasibility_form = FeasibilityForm::kGroup;
-    o.group_from_f = group_from_f;
-    o.feasibility.weight = 3.f;
-    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 71);
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), testing::RoomOptions(FeasibilityForm::kGroup, group_from_f), 71);
     testing::SetLinearJudge(t, 4.f, -12.f);
     Rng rng(72);
     testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
