@@ -8,6 +8,8 @@
 // entropy, so a flat setter is left as it is for cap >= 1 and only its peaks are cut, without
 // knowing where the room is; its low-density tails are not raised. H(f) is estimated online per
 // f bucket from the proposals' -log p (they are draws from p), as an exponential moving average.
+// For a setter conditioned on the episode, the buckets pool every episode's law, and episodes
+// whose law is peaked make more proposals, so H is then a rough, low estimate.
 #pragma once
 
 #include <cstdint>
@@ -33,10 +35,11 @@ class DensityCap {
 
   explicit DensityCap(const Options& options);
 
-  // A goal from q(. | f) into `goal`; consumes `rng` for the acceptance draws only.
+  // A goal from q(. | f) into `goal`; `rng` gives the acceptance draws (`propose` may draw
+  // from it as well).
   void Sample(float f, Rng& rng, const Propose& propose, std::span<float> goal);
 
-  // The bucket's entropy estimate (nats), NaN before its first proposal.
+  // The estimate (nats) of the bucket holding f, NaN before its first proposal.
   double entropy(float f) const;
 
   struct Counts {

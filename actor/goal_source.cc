@@ -81,7 +81,7 @@ std::string SetterGoalSource::Report(JsonObject& metrics) {
                                  .Add("goals", c.goals)
                                  .Add("proposals_per_goal", per_goal)
                                  .Add("exhausted", c.exhausted)
-                                 .Add("entropy_f0.5", cap_->entropy(0.5f)));
+                                 .Add("entropy_f0.5_0.6", cap_->entropy(0.55f)));  // running estimate
   cap_->ResetCounts();
   return fmt::format(" density cap {:.2f} proposals/goal", per_goal);
 }

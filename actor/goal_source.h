@@ -66,8 +66,8 @@ class GoalSource {
   virtual Status OnUnrollBoundary() { return Status::Ok(); }
   // Called when an episode whose goal this source proposed ends.
   virtual void OnEpisodeEnd(const EpisodeOutcome& outcome) {}
-  // Adds this source's figures since the previous report to the actor's metrics line and
-  // returns a short progress text ("" when it has none).
+  // Adds this source's figures to the actor's metrics line (counts since the previous report)
+  // and returns a short progress text ("" when it has none).
   virtual std::string Report(JsonObject& metrics) { return ""; }
 };
 

@@ -4,6 +4,7 @@ root. Every wait is for a count (updates, versions, episodes); timeouts only gua
 """
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -38,7 +39,13 @@ class Harness:
                 print(f"--- {f} (tail)", file=sys.stderr)
                 with open(os.path.join(self.run, f)) as fh:
                     print("".join(fh.readlines()[-15:]), file=sys.stderr)
+        print(f"run directories kept in {self.root}", file=sys.stderr)
         sys.exit(1)
+
+    def passed(self):
+        """Prints PASS and removes the test's run root (logs, metrics, checkpoints)."""
+        print(f"PASS [{self.case}]")
+        shutil.rmtree(self.root, ignore_errors=True)
 
     def common_sets(self, extra=()):
         s = [f"experiment.name={self.name}", f"experiment.run_root={self.root}", f"transport.domain_id={self.domain}",

@@ -473,3 +473,5 @@ if args.plot:
     result["plot"] = args.plot
 result["wall_s"] = round(time.time() - t_start, 1)
 print(json.dumps(result))
+if not args.merge and not args.keep:
+    shutil.rmtree(root, ignore_errors=True)  # the JSON line holds what was measured; --keep keeps the runs

@@ -20,6 +20,7 @@ import argparse
 import json
 import statistics
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -231,3 +232,4 @@ results["learner_alone_fps"] = round(results["learner_alone_fps"], 1)
 results["learner_exit_hangs"] = exit_hangs
 results["target"] = "ratio >= 0.9 at the best actor count"
 print(json.dumps(results))
+shutil.rmtree(root, ignore_errors=True)

@@ -180,8 +180,10 @@ def case_goal_sources():
             if any("density_cap" in r for r in arec):
                 fail("actor 0 (no density cap) reported density_cap figures")
             cap = [r["density_cap"] for r in records("actor_1") if "density_cap" in r]
-            if sum(c["goals"] for c in cap) <= 0 or any(c["goals"] and c["proposals_per_goal"] < 1 for c in cap):
-                fail(f"actor 1 (density cap 1): density_cap figures {cap}")
+            # The tiny setter is peaked (1.3-1.5 proposals per goal measured), so past the warm-up
+            # some proposals are refused.
+            if sum(c["goals"] for c in cap) <= 0 or not any(c["proposals_per_goal"] > 1 for c in cap):
+                fail(f"actor 1 (density cap 1): density_cap figures {cap}, expected some refused proposals")
             srec = records("setter_learner")
             if srec[-1].get("received", 0) <= 0 or any(r.get("invalid", 0) for r in srec):
                 fail(f"setter learner: received {srec[-1].get('received')}, invalid {srec[-1].get('invalid')}")
@@ -336,4 +338,4 @@ def case_setter_restart():
 
 
 {"alchemy": case_alchemy, "goal_sources": case_goal_sources, "setter_restart": case_setter_restart}[CASE]()
-print(f"PASS [{CASE}]")
+H.passed()

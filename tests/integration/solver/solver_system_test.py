@@ -182,4 +182,4 @@ def case_eval_never_trains():
 
 {"learn": case_learn, "restart": case_restart, "resume": case_resume,
  "eval_never_trains": case_eval_never_trains}[CASE]()
-print(f"PASS [{CASE}]")
+H.passed()

@@ -454,11 +454,12 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
 // = 0.5 the groups below f = 0.5 keep the goal form and their goals go to the frontier, while
 // f = 0.75 (group form either way) stays calibrated. Measured after 600 steps, share of the
 // f = 0.25 goals outside the room: 0.34 (every f grouped) against 0.009; within 0.1 of the
-// frontier: 0.32 against 0.83; mean success at f = 0.75: 0.75 and 0.77.
+// frontier: 0.32 against 0.83; mean success at f = 0.75: 0.75 and 0.77; f = 0.75 goals on
+// the goal form's strip: 0.21, 0.33, and 0.54 with every group in the goal form.
 TEST(SetterRemediesTest, GroupFormFromFKeepsLowFGoalsOnTheFrontierInsideTheRoom) {
   const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
   struct Outcome {
-    double outside = 0, frontier = 0, success_075 = 0;
+    double outside = 0, frontier = 0, success_075 = 0, strip_075 = 0;
   };
   auto run = [&](float group_from_f) {
     SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), testing::RoomOptions(FeasibilityForm::kGroup, group_from_f), 71);
@@ -476,13 +477,50 @@ TEST(SetterRemediesTest, GroupFormFromFKeepsLowFGoalsOnTheFrontierInsideTheRoom)
     out.frontier /= 4000.0;
     const auto high = SampleSetter(t, 4000, rng, 0.75f);
     for (float l : t.JudgeLogits(high.goals, {})) out.success_075 += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
+    // Within 0.05 of J = logit 0.75 (g0 = 0.242), where the goal form puts every f = 0.75 goal.
+    for (size_t i = 0; i < high.f.size(); ++i) out.strip_075 += std::abs(high.goals[2 * i] - 0.2418f) < 0.05f;
+    out.strip_075 /= 4000.0;
     return out;
   };
-  const Outcome every = run(0.f), from = run(0.5f);
+  const Outcome every = run(0.f), from = run(0.5f), goal = run(1.f);  // 1: every group takes the goal form
   EXPECT_LT(from.outside, 0.5 * every.outside) << every.outside << " " << from.outside;
   EXPECT_GT(from.frontier, every.frontier + 0.2) << every.frontier << " " << from.frontier;
   EXPECT_NEAR(from.success_075, 0.75, 0.1);
   EXPECT_NEAR(every.success_075, 0.75, 0.1);
+  // The groups at f = 0.75 keep the group form: fewer of their goals on the J = logit 0.75
+  // strip than when every group takes the goal form.
+  EXPECT_LT(from.strip_075, goal.strip_075 - 0.1) << every.strip_075 << " " << from.strip_075 << " " << goal.strip_075;
+}
+
+// A threshold below every f (f stays >= 1e-6) is the blend as it was, step for step, on a
+// batch whose 60 rows leave 4 outside the groups of 8 and with the blend between its forms.
+TEST(SetterRemediesTest, GroupFormFromFBelowEveryFChangesNothing) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  SetterOptions base = testing::RoomOptions(FeasibilityForm::kBlend);
+  base.batch_size = 60;
+  SetterOptions low = base;
+  low.group_from_f = 1e-7f;
+  SetterTrainer a(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), base, 81);
+  SetterTrainer b(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), low, 81);
+  testing::SetLinearJudge(a, 4.f, -12.f);
+  testing::SetLinearJudge(b, 4.f, -12.f);
+  Rng rng(82);
+  for (int step = 0; step < 5; ++step) {
+    std::vector<SetterExample> batch;
+    for (int i = 0; i < 60; ++i) {
+      SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), true, rng);
+      e.has_achieved_goal = true;
+      e.achieved_goal = {static_cast<float>(rng.Uniform(0.0, 0.45)), rng.UniformF()};
+      batch.push_back(std::move(e));
+    }
+    const SetterLossStats sa = a.TrainSetter(batch), sb = b.TrainSetter(batch);
+    ASSERT_TRUE(sa.blend.has_value() && sb.blend.has_value());
+    EXPECT_GT(*sa.blend, 0.f);
+    EXPECT_LT(*sa.blend, 1.f);
+    EXPECT_FLOAT_EQ(*sa.blend, *sb.blend);
+    EXPECT_NEAR(*sa.feasibility, *sb.feasibility, 1e-5f * std::max(1.f, std::abs(*sa.feasibility))) << "step " << step;
+    EXPECT_NEAR(sa.total, sb.total, 1e-5f * std::max(1.f, std::abs(sa.total))) << "step " << step;
+  }
 }
 
 

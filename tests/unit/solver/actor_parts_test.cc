@@ -101,7 +101,8 @@ TEST(DensityCapTest, CutsANormalsPeakAtTheUniformDensityOfItsEntropyAndKeepsItsT
     for (int k = 0; k < 1000; ++k) expected += capped(lo + (k + 0.5) * w) * w / z;
     EXPECT_NEAR(static_cast<double>(hist[static_cast<size_t>(b)]) / kN, expected, 0.006) << "bin " << b;
   }
-  EXPECT_NEAR(cap.entropy(0.55f), 0.5 * std::log(2.0 * M_PI * M_E), 0.1);
+  // The moving average's own spread is ~0.07 nats (decay 0.98, sd of x^2 / 2 0.71).
+  EXPECT_NEAR(cap.entropy(0.55f), 0.5 * std::log(2.0 * M_PI * M_E), 0.25);
   EXPECT_TRUE(std::isnan(cap.entropy(0.05f)));  // another f bucket: no proposal yet
   EXPECT_NEAR(static_cast<double>(cap.counts().proposals) / cap.counts().goals, 1.0 / z, 0.02);
   EXPECT_EQ(cap.counts().exhausted, 0);
