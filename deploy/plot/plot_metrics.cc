@@ -122,7 +122,16 @@ void DrawPanel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, c
   auto px = [&](double x) { return plot.x + (x - x0) / (x1 - x0) * plot.width; };
   auto py = [&](double y) { return plot.y + plot.height - (y - y0) / (y1 - y0) * plot.height; };
 
-  cv::putText(img, title, {plot.x, area.y + 20}, font, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+  {  // The title in the panel's width: a smaller font first, then its end elided.
+    const int room = area.x + area.width - 10 - plot.x;
+    int base = 0;
+    const int full = cv::getTextSize(title, font, 0.55, 1, &base).width;
+    const double scale = std::clamp(0.55 * room / std::max(1, full), 0.4, 0.55);
+    std::string shown = title;
+    while (shown.size() > 4 && cv::getTextSize(shown, font, scale, 1, &base).width > room)
+      shown = shown.substr(0, shown.size() - 4) + "...";
+    cv::putText(img, shown, {plot.x, area.y + 20}, font, scale, {0, 0, 0}, 1, cv::LINE_AA);
+  }
   // Grid and ticks.
   const double xs = NiceStep(x1 - x0, 6), ys = NiceStep(y1 - y0, 5);
   for (double t = std::ceil(x0 / xs) * xs; t <= x1 + 1e-9 * xs; t += xs) {
@@ -132,7 +141,9 @@ void DrawPanel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, c
     const std::string label = TickLabel(t, xs);
     int base = 0;
     const cv::Size sz = cv::getTextSize(label, font, 0.4, 1, &base);
-    cv::putText(img, label, {x - sz.width / 2, plot.y + plot.height + 20}, font, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+    // Centred under its tick, but kept inside the panel (the last one at the right edge).
+    const int left = std::min(x - sz.width / 2, area.x + area.width - 2 - sz.width);
+    cv::putText(img, label, {left, plot.y + plot.height + 20}, font, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
   }
   for (double t = std::ceil(y0 / ys) * ys; t <= y1 + 1e-9 * ys; t += ys) {
     const int y = static_cast<int>(std::lround(py(t)));
