@@ -392,7 +392,8 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   }
   if (options_.feasibility.on) {
     const Tensor j = judge_.Logit(graph_, gen.value, gen_features);
-    const auto goal_loss = [&] { return nn::Mean(nn::Square(j - graph_.Constant({n, 1}, logit_f))); };
+    const auto goal_sq = [&] { return nn::Square(j - graph_.Constant({n, 1}, logit_f)); };  // per row
+    const auto goal_loss = [&] { return nn::Mean(goal_sq()); };
     if (group == 1) {
       losses[kFeasibility] = goal_loss();
     } else {  // a > 0
@@ -415,8 +416,7 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
           wg[static_cast<size_t>(k)] = w;
           for (int64_t i = k * group; i < (k + 1) * group; ++i) wr[static_cast<size_t>(i)] = 1.f - w;
         }
-        const Tensor goal_sq = nn::Square(j - graph_.Constant({n, 1}, logit_f));
-        losses[kFeasibility] = nn::Mean(goal_sq * graph_.Constant({n, 1}, wr)) +
+        losses[kFeasibility] = nn::Mean(goal_sq() * graph_.Constant({n, 1}, wr)) +
                                nn::Mean(group_sq * graph_.Constant({groups, 1}, wg));
       }
     }
