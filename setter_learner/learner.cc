@@ -88,7 +88,8 @@ class Learner {
   process::SuccessBySource success_;
   FeasibilityCalibration calibration_, calibration_total_;
   rl::MinMeanMax judge_loss_, judge_accuracy_, judge_auc_, judge_logit_, validity_, feasibility_, coverage_,
-      desirability_, entropy_floor_, total_, entropy_, wasserstein_, setter_lag_, achieved_feasibility_, blend_;
+      desirability_, entropy_floor_, total_, entropy_, wasserstein_, setter_lag_, achieved_feasibility_, blend_,
+      validity_ess_;
   rl::RateMeter ups_meter_;
   int64_t received_ = 0, eval_skipped_ = 0, invalid_ = 0, without_setter_ = 0;
   double start_s_ = 0.0, train_s_ = 0.0;
@@ -226,6 +227,8 @@ void Learner::Report(bool final) {
   // feasibility_form=blend: the judge's mean success on achieved goals and the group form's weight.
   AddOptional(m, "achieved_feasibility", achieved_feasibility_);
   AddOptional(m, "feasibility_blend", blend_);
+  // validity_weighting=inverse_density: the effective sample size of the validity weights (fraction).
+  AddOptional(m, "validity_ess", validity_ess_);
   m.Add("setter_lag", setter_lag_.Json());
   // Feasibility calibration: mean solver success of setter goals per f bucket of width 0.25
   // ("f025_050": f in [0.25, 0.5)).
@@ -256,7 +259,7 @@ void Learner::Report(bool final) {
   calibration_.Reset();
   for (rl::MinMeanMax* s : {&judge_loss_, &judge_accuracy_, &judge_auc_, &judge_logit_, &validity_, &feasibility_,
                             &coverage_, &desirability_, &entropy_floor_, &total_, &entropy_, &wasserstein_,
-                            &setter_lag_, &achieved_feasibility_, &blend_}) {
+                            &setter_lag_, &achieved_feasibility_, &blend_, &validity_ess_}) {
     s->Reset();
   }
 }
@@ -299,6 +302,7 @@ Status Learner::Run() {
       if (st.wasserstein) wasserstein_.Add(*st.wasserstein);
       if (st.setter.achieved_feasibility) achieved_feasibility_.Add(*st.setter.achieved_feasibility);
       if (st.setter.blend) blend_.Add(*st.setter.blend);
+      if (st.setter.validity_ess) validity_ess_.Add(*st.setter.validity_ess);
       total_.Add(st.setter.total);
       entropy_.Add(st.setter.entropy);
       if (!std::isfinite(st.setter.total) || !std::isfinite(st.judge.loss)) {

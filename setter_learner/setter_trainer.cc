@@ -31,6 +31,12 @@ Result<FeasibilityForm> ParseFeasibilityForm(const std::string& s) {
   return InvalidArgument("setter.feasibility_form '" + s + "' is not one of goal, group, blend");
 }
 
+Result<ValidityWeighting> ParseValidityWeighting(const std::string& s) {
+  if (s == "achieved") return ValidityWeighting::kAchieved;
+  if (s == "inverse_density") return ValidityWeighting::kInverseDensity;
+  return InvalidArgument("setter.validity_weighting '" + s + "' is not one of achieved, inverse_density");
+}
+
 Result<LossNormalization> ParseNormalization(const std::string& s) {
   if (s == "none") return LossNormalization::kNone;
   if (s == "feasibility") return LossNormalization::kFeasibility;
@@ -82,6 +88,8 @@ Result<SetterOptions> SetterOptions::FromConfig(const Config& cfg) {
   o.replay_capacity = static_cast<int>(cfg.Int("setter.replay_capacity"));
   o.replay_ratio = cfg.Float("setter.replay_ratio");
   SSC_ASSIGN_OR_RETURN(o.validity_noise, NonNegative(cfg, "setter.validity_noise"));
+  SSC_ASSIGN_OR_RETURN(o.validity_weighting, ParseValidityWeighting(cfg.Str("setter.validity_weighting")));
+  o.validity_weight_clip = static_cast<float>(cfg.Float("setter.validity_weight_clip"));
   o.validity = {cfg.Bool("setter.loss_validity"), 0.f};
   o.feasibility = {cfg.Bool("setter.loss_feasibility"), 0.f};
   o.coverage = {cfg.Bool("setter.loss_coverage"), 0.f};
@@ -114,6 +122,8 @@ Status SetterOptions::Validate() const {
     return InvalidArgument("setter.replay_capacity must be >= 1, got " + std::to_string(replay_capacity));
   if (!(replay_ratio > 0.0)) return InvalidArgument("setter.replay_ratio must be > 0");
   if (!(validity_noise >= 0.f && validity_noise < 1.f)) return InvalidArgument("setter.validity_noise must be in [0, 1)");
+  if (!(validity_weight_clip >= 1.f) || !std::isfinite(validity_weight_clip))
+    return InvalidArgument("setter.validity_weight_clip must be a finite number >= 1, got " + std::to_string(validity_weight_clip));
   for (const LossSwitch* s : {&validity, &feasibility, &coverage, &desirability})
     if (!(s->weight >= 0.f) || !std::isfinite(s->weight)) return InvalidArgument("setter loss weights must be >= 0");
   if (feasibility_group < 1)
@@ -192,6 +202,25 @@ SetterTrainer::SetterTrainer(const models::SetterNetConfig& net, const models::J
                                  net.flow.low[static_cast<size_t>(i)]);
 }
 
+std::vector<float> InverseDensityWeights(std::span<const float> log_q, float clip) {
+  std::vector<float> w(log_q.size());
+  if (w.empty()) return w;
+  // exp(-log q - max(-log q)): the largest weight is 1 before normalising, so nothing overflows.
+  float top = -log_q[0];
+  for (float v : log_q) top = std::max(top, -v);
+  const auto normalise = [&w] {
+    double sum = 0;
+    for (float v : w) sum += v;
+    const float scale = static_cast<float>(static_cast<double>(w.size()) / sum);
+    for (float& v : w) v *= scale;
+  };
+  for (size_t i = 0; i < w.size(); ++i) w[i] = std::exp(-log_q[i] - top);
+  normalise();
+  for (float& v : w) v = std::min(v, clip);
+  normalise();
+  return w;
+}
+
 Result<std::unique_ptr<SetterTrainer>> SetterTrainer::Create(const Config& config, const models::SetterEnvSpec& spec,
                                                              uint64_t seed) {
   SSC_ASSIGN_OR_RETURN(models::SetterNetConfig net, models::SetterNetConfig::FromConfig(config, spec));
@@ -248,6 +277,7 @@ void SetterTrainer::Gather(std::span<const SetterExample> batch) {
   c.n = static_cast<int64_t>(batch.size());
   c.goals.clear();
   c.labels.clear();
+  c.feasibility.clear();
   c.desired.clear();
   c.achieved.clear();
   c.achieved_rows.clear();
@@ -256,6 +286,7 @@ void SetterTrainer::Gather(std::span<const SetterExample> batch) {
     SSC_CHECK_EQ(e.goal.size(), d);
     c.goals.insert(c.goals.end(), e.goal.begin(), e.goal.end());
     c.labels.push_back(e.success ? 1.f : 0.f);
+    c.feasibility.push_back(e.feasibility);
     if (e.has_achieved_goal) {
       SSC_CHECK_EQ(e.achieved_goal.size(), d);
       c.achieved.insert(c.achieved.end(), e.achieved_goal.begin(), e.achieved_goal.end());
@@ -376,19 +407,51 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
   st.entropy = -mean_log_prob.item();
 
   std::array<Tensor, kNumLosses> losses;
-  if (options_.validity.on && !columns_.achieved_rows.empty()) {
-    const int64_t m = static_cast<int64_t>(columns_.achieved_rows.size());
-    std::vector<float> noisy(columns_.achieved), fv(static_cast<size_t>(m));
-    for (size_t i = 0; i < noisy.size(); ++i) {
-      const size_t k = i % static_cast<size_t>(d);
-      const float range = net_config_.flow.high[k] - net_config_.flow.low[k];
-      noisy[i] += static_cast<float>(rng_.Uniform(0.0, static_cast<double>(options_.validity_noise * range)));
+  if (options_.validity.on) {
+    // The rows the validity loss fits (validity_weighting, setter_trainer.h) and their achieved goals.
+    const bool weighted = options_.validity_weighting == ValidityWeighting::kInverseDensity;
+    std::vector<int> rows;
+    std::vector<float> noisy;
+    for (size_t k = 0; k < columns_.achieved_rows.size(); ++k) {
+      const int row = columns_.achieved_rows[k];
+      if (weighted && columns_.labels[static_cast<size_t>(row)] < 0.5f) continue;
+      rows.push_back(row);
+      noisy.insert(noisy.end(), columns_.achieved.begin() + static_cast<std::ptrdiff_t>(k * static_cast<size_t>(d)),
+                   columns_.achieved.begin() + static_cast<std::ptrdiff_t>((k + 1) * static_cast<size_t>(d)));
     }
-    for (float& v : fv) v = models::SampleFeasibility(rng_);
-    const Tensor fe = features.valid() ? SelectRows(features, columns_.achieved_rows) : Tensor();
-    const auto inv = flow_.Invert(graph_, graph_.Constant({m, d}, noisy), graph_.Constant({m, 1}, fv), fe);
-    losses[kValidity] = -nn::Mean(inv.log_prob);
-    st.validity_samples = static_cast<int>(m);
+    if (!rows.empty()) {
+      const int64_t m = static_cast<int64_t>(rows.size());
+      const Tensor fe = features.valid() ? SelectRows(features, rows) : Tensor();
+      std::vector<float> weights;
+      if (weighted) {
+        std::vector<float> goals, fq;
+        for (int row : rows) {
+          goals.insert(goals.end(), columns_.goals.begin() + static_cast<std::ptrdiff_t>(row * d),
+                       columns_.goals.begin() + static_cast<std::ptrdiff_t>((row + 1) * d));
+          fq.push_back(std::clamp(columns_.feasibility[static_cast<size_t>(row)], 1e-3f, 1.f - 1e-3f));
+        }
+        std::vector<float> log_q(static_cast<size_t>(m));
+        {
+          nn::NoGradGuard no_grad(graph_);
+          const Tensor lq = flow_.Invert(graph_, graph_.Constant({m, d}, goals), graph_.Constant({m, 1}, fq), fe).log_prob;
+          std::copy(lq.data(), lq.data() + m, log_q.begin());
+        }
+        weights = InverseDensityWeights(log_q, options_.validity_weight_clip);
+        double sw = 0, sw2 = 0;
+        for (float w : weights) sw += w, sw2 += static_cast<double>(w) * w;
+        st.validity_ess = static_cast<float>(sw * sw / (static_cast<double>(m) * sw2));
+      }
+      for (size_t i = 0; i < noisy.size(); ++i) {
+        const size_t k = i % static_cast<size_t>(d);
+        const float range = net_config_.flow.high[k] - net_config_.flow.low[k];
+        noisy[i] += static_cast<float>(rng_.Uniform(0.0, static_cast<double>(options_.validity_noise * range)));
+      }
+      std::vector<float> fv(static_cast<size_t>(m));
+      for (float& v : fv) v = models::SampleFeasibility(rng_);
+      const auto inv = flow_.Invert(graph_, graph_.Constant({m, d}, noisy), graph_.Constant({m, 1}, fv), fe);
+      losses[kValidity] = weighted ? -nn::Mean(inv.log_prob * graph_.Constant({m, 1}, weights)) : -nn::Mean(inv.log_prob);
+      st.validity_samples = static_cast<int>(m);
+    }
   }
   if (options_.feasibility.on) {
     const Tensor j = judge_.Logit(graph_, gen.value, gen_features);

@@ -71,12 +71,28 @@ enum class LossNormalization { kNone, kFeasibility, kAll };
 // failed got 11-18%); the goal form asks each of them to be a goal the judge rates hard.
 enum class FeasibilityForm { kGoal, kGroup, kBlend };
 
+// What the validity loss fits.
+//   kAchieved (paper): every episode's achieved goal, whatever goal the solver was given. When
+//          the episodes' goals come from the setter itself, that is the setter's own law as far
+//          as the solver follows it: any law on the region the solver reaches is a fixed point,
+//          so validity keeps whatever share each part of that region had.
+//   kInverseDensity: the achieved goals of the successful episodes only, each weighted by
+//          1 / q(goal | f), q the current setter's density at the goal the episode was given
+//          (with its f and conditioning) and the weights normalised to mean 1 over the batch,
+//          clipped at `validity_weight_clip` and normalised again. An episode drawn from q with
+//          success probability P(g) then weighs P(g) dg: validity fits the goals the solver
+//          reaches on demand, each as often as under a uniform draw over the goal box, which
+//          on a mastered region is its uniform law (the oracle's on 2D location finding).
+enum class ValidityWeighting { kAchieved, kInverseDensity };
+
 struct SetterOptions {
   nn::AdamOptions adam{/*learning_rate=*/3e-4f};  // setter.learning_rate (every optimizer)
   int batch_size = 64;                             // setter.batch_size
   int replay_capacity = 10000;                     // setter.replay_capacity
   double replay_ratio = 1.0;                       // setter.replay_ratio (the learner loop's)
   float validity_noise = 0.02f;                    // setter.validity_noise (fraction of the range)
+  ValidityWeighting validity_weighting = ValidityWeighting::kAchieved;  // setter.validity_weighting
+  float validity_weight_clip = 10.f;                                    // setter.validity_weight_clip
   LossSwitch validity{true, 1.f}, feasibility{true, 1.f}, coverage{true, 1.f};
   LossSwitch desirability{false, 1.f};             // weight = beta_des
   FeasibilityForm feasibility_form = FeasibilityForm::kGoal;  // setter.feasibility_form
@@ -109,6 +125,9 @@ struct SetterLossStats {
   // Unweighted values of the enabled losses (nullopt: off, or no validity sample).
   std::optional<float> validity, feasibility, coverage, desirability, entropy_floor;
   int validity_samples = 0;
+  // kInverseDensity: the effective sample size of the validity weights over validity_samples,
+  // (sum w)^2 / (m sum w^2), in (0, 1] (nullopt otherwise or without a sample).
+  std::optional<float> validity_ess;
   float total = 0.f;    // the optimised sum (weights and normalisation applied)
   float entropy = 0.f;  // -mean log p(S(z,f) | f) of this step's samples (nats)
   // Blend form only: the judge's mean sigmoid J on the batch's achieved goals (nullopt without
@@ -122,6 +141,10 @@ struct SetterStepStats {
   std::optional<float> wasserstein;  // desirability on: E_setter[D] - E_desired[D] before the critic step
   SetterLossStats setter;
 };
+
+// The validity weights of kInverseDensity for log-densities log q [m]: w_i proportional to
+// 1 / q_i, normalised to mean 1, clipped at `clip` (>= 1) and normalised to mean 1 again.
+std::vector<float> InverseDensityWeights(std::span<const float> log_q, float clip);
 
 class SetterTrainer {
  public:
@@ -203,7 +226,7 @@ class SetterTrainer {
   // One batch as graph inputs.
   struct Columns {
     int64_t n = 0;
-    std::vector<float> goals, labels, floats, desired, achieved;
+    std::vector<float> goals, labels, feasibility, floats, desired, achieved;
     std::vector<uint8_t> obs;
     std::vector<int> achieved_rows;
   };

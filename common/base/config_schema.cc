@@ -92,6 +92,8 @@ constexpr ConfigKey kSchema[] = {
     {"setter.replay_ratio", T::kFloat, "1", "setter/judge steps per setter.batch_size newly received episode results", "(0,inf)"},
     {"setter.validity_noise", T::kFloat, "0.02", "validity noise xi ~ U(0, delta) per goal coordinate, delta as a fraction of that coordinate's range", "[0,1]"},
     {"setter.loss_validity", T::kBool, "true", "validity loss -log p(achieved goal + xi | f) on"},
+    {"setter.validity_weighting", T::kString, "achieved", "achieved (paper): validity fits every episode's achieved goal | inverse_density: the successful episodes' achieved goals, each weighted by 1 / q(goal | f) under the current setter (normalised to mean 1, clipped at setter.validity_weight_clip), so validity fits the goals the solver reaches as often as a uniform draw over the goal box would, not the setter's own law", "achieved|inverse_density"},
+    {"setter.validity_weight_clip", T::kFloat, "10", "validity_weighting=inverse_density: the largest weight, as a multiple of the batch's mean", "[1,inf)"},
     {"setter.validity_weight", T::kFloat, "1", "weight of the validity loss in the setter loss", "[0,inf)"},
     {"setter.loss_feasibility", T::kBool, "true", "feasibility loss (J(S(z,f)) - logit f)^2 on"},
     {"setter.feasibility_weight", T::kFloat, "1", "weight of the feasibility loss in the setter loss", "[0,inf)"},

@@ -2,7 +2,10 @@
 // a few hundred steps, fixed seeds. Step counts are measured (see each test).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "setter_learner/setter_metrics.h"
 #include "setter_learner/setter_trainer.h"
@@ -44,6 +47,89 @@ TEST(SetterLossesTest, ValidityMovesSamplesIntoTheAchievedRegion) {
     inside += x >= 0.6f && x <= 0.9f + delta && y >= 0.1f && y <= 0.4f + delta;
   }
   EXPECT_GE(inside, 0.9 * static_cast<double>(s.f.size())) << inside << " of " << s.f.size();
+}
+
+TEST(SetterLossesTest, InverseDensityWeightsAreOneOverQNormalisedAndClipped) {
+  // q = 1, 2, 4, 8: 1/q = 8:4:2:1 (times 1/8), mean 1 -> 32/15, 16/15, 8/15, 4/15.
+  const std::vector<float> log_q = {0.f, std::log(2.f), std::log(4.f), std::log(8.f)};
+  const auto w = InverseDensityWeights(log_q, 10.f);
+  ASSERT_EQ(w.size(), 4u);
+  EXPECT_NEAR(w[0], 32.f / 15.f, 1e-5f);
+  EXPECT_NEAR(w[1], 16.f / 15.f, 1e-5f);
+  EXPECT_NEAR(w[3], 4.f / 15.f, 1e-5f);
+  // Clipped at 1.5 of the mean, then normalised again: 1.5, 16/15, 8/15, 4/15 -> sum 3.367.
+  const auto c = InverseDensityWeights(log_q, 1.5f);
+  const float sum = 1.5f + 16.f / 15.f + 8.f / 15.f + 4.f / 15.f;
+  EXPECT_NEAR(c[0], 1.5f * 4.f / sum, 1e-5f);
+  EXPECT_NEAR(c[3], 4.f / 15.f * 4.f / sum, 1e-5f);
+  // Densities far apart in log space do not overflow.
+  const auto far = InverseDensityWeights(std::vector<float>{-200.f, 200.f}, 10.f);
+  EXPECT_NEAR(far[0], 2.f, 1e-5f);
+  EXPECT_NEAR(far[1], 0.f, 1e-5f);
+  EXPECT_TRUE(InverseDensityWeights({}, 10.f).empty());
+}
+
+// The loop the setter learner runs: the episodes' goals come from the setter itself, the solver
+// reaches every goal with g0 in [0.1, 0.9] (the achieved goal is the goal) and from the others
+// ends on that region's nearest edge. A setter first fit to the region's left part
+// (g0 in [0.1, 0.4]) keeps that share under the paper's validity, since any law on the reached
+// region is a fixed point; weighted by the inverse of its density, validity moves it to the
+// uniform law on the region, where g0 in [0.5, 0.9] holds half of the mass. No validity noise:
+// its one-sided xi ~ U(0, delta) would move every goal right each time it is refit. Measured
+// share of [0.5, 0.9]: 0.053 at the start; after 100 loop steps 0.062 (achieved), 0.526
+// (inverse density); after 500, 0.081 and 0.601.
+TEST(SetterLossesTest, InverseDensityValidityFitsTheReachedRegionNotTheSettersOwnLaw) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  SetterOptions paper = OnlyLosses(true, false, false);
+  paper.validity_noise = 0.f;  // no drift: the loop alone moves the law
+  // The start: the paper's validity fit to the region's left part, goals = achieved goals.
+  SetterTrainer start(net, TinyJudge(net), paper, 1);
+  Rng rng(4);
+  for (int step = 0; step < 300; ++step) {
+    std::vector<SetterExample> batch;
+    for (int i = 0; i < 64; ++i) {
+      SetterExample e = MakeExample(net, {static_cast<float>(rng.Uniform(0.1, 0.4)), rng.UniformF()}, true, rng);
+      e.has_achieved_goal = true;
+      e.achieved_goal = e.goal;
+      batch.push_back(e);
+    }
+    start.TrainSetter(batch);
+  }
+  const nn::Checkpoint fitted = start.MakeCheckpoint();
+  const auto share_right = [](SetterTrainer& t, Rng& r) {
+    const auto s = SampleSetter(t, 2000, r);
+    int right = 0;
+    for (size_t i = 0; i < s.f.size(); ++i) right += s.goals[2 * i] >= 0.5f && s.goals[2 * i] <= 0.9f;
+    return static_cast<double>(right) / static_cast<double>(s.f.size());
+  };
+  const auto loop = [&](ValidityWeighting weighting, int steps) {
+    SetterOptions o = paper;
+    o.validity_weighting = weighting;
+    SetterTrainer t(net, TinyJudge(net), o, 1);
+    SSC_CHECK(t.Restore(fitted).ok());
+    Rng r(5);
+    for (int step = 0; step < steps; ++step) {
+      const auto s = SampleSetter(t, 64, r);
+      std::vector<SetterExample> batch;
+      for (int i = 0; i < 64; ++i) {
+        const float x = s.goals[2 * static_cast<size_t>(i)], y = s.goals[2 * static_cast<size_t>(i) + 1];
+        SetterExample e = MakeExample(net, {x, y}, x >= 0.1f && x <= 0.9f, r);
+        e.feasibility = s.f[static_cast<size_t>(i)];
+        e.has_achieved_goal = true;
+        e.achieved_goal = {std::clamp(x, 0.1f, 0.9f), y};
+        batch.push_back(e);
+      }
+      t.TrainSetter(batch);
+    }
+    return share_right(t, r);
+  };
+  Rng r0(5);
+  const double before = share_right(start, r0);
+  const double achieved = loop(ValidityWeighting::kAchieved, 100), weighted = loop(ValidityWeighting::kInverseDensity, 100);
+  EXPECT_LT(before, 0.1);
+  EXPECT_LT(achieved, 0.15) << "the paper's validity keeps the setter's own share";
+  EXPECT_GT(weighted, 0.35) << "inverse-density validity moves to the uniform law on the reached region";
+  EXPECT_LT(weighted, 0.7);
 }
 
 // Coverage alone raises the setter's entropy to the uniform maximum of the box

@@ -50,6 +50,8 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   EXPECT_EQ(o->label_smoothing, 0.f);
   EXPECT_EQ(o->feasibility_form, FeasibilityForm::kGoal);
   EXPECT_EQ(o->group_from_f, 0.f);  // every f takes the configured form
+  EXPECT_EQ(o->validity_weighting, ValidityWeighting::kAchieved);  // the paper's validity
+  EXPECT_FLOAT_EQ(o->validity_weight_clip, 10.f);
   models::SetterEnvSpec spec{{0.f, 0.f}, {1.f, 1.f}};
   auto trainer = SetterTrainer::Create(config, spec, 1);
   ASSERT_TRUE(trainer.ok()) << trainer.status().message();
@@ -66,7 +68,8 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
                             {"setter.validity_weight", "-1"}, {"judge.label_smoothing", "1"},
                             {"setter.edge_margin", "0"}, {"judge.logit_bound", "-2"},
                             {"setter.feasibility_form", "mean"}, {"setter.feasibility_group", "0"},
-                            {"setter.feasibility_blend_to", "1.5"}}) {
+                            {"setter.feasibility_blend_to", "1.5"}, {"setter.validity_weighting", "uniform"},
+                            {"setter.validity_weight_clip", "0.5"}}) {
     Config bad;  // the schema refuses the value when it is set, naming the key
     const Status st = bad.Set(key, value);
     ASSERT_FALSE(st.ok()) << key;
