@@ -83,6 +83,8 @@ enum class FeasibilityForm { kGoal, kGroup, kBlend };
 //          success probability P(g) then weighs P(g) dg: validity fits the goals the solver
 //          reaches on demand, each as often as under a uniform draw over the goal box, which
 //          on a mastered region is its uniform law (the oracle's on 2D location finding).
+//          The weights use the learner's newest setter, not the version the actor drew from,
+//          and p itself where the actors cut its peaks (actor.setter_density_cap).
 enum class ValidityWeighting { kAchieved, kInverseDensity };
 
 struct SetterOptions {
