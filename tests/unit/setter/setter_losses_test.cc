@@ -69,6 +69,39 @@ TEST(SetterLossesTest, InverseDensityWeightsAreOneOverQNormalisedAndClipped) {
   EXPECT_TRUE(InverseDensityWeights({}, 10.f).empty());
 }
 
+// Under inverse_density only the successful episodes' achieved goals are validity samples, the
+// weights' effective sample size is reported, and a conditioned setter takes the same path.
+TEST(SetterLossesTest, InverseDensityValiditySkipsFailuresAndRunsConditioned) {
+  for (auto kind : {models::SetterConditioningKind::kNone, models::SetterConditioningKind::kResize4}) {
+    const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f}, kind);
+    SetterOptions o = OnlyLosses(true, false, false);
+    o.validity_weighting = ValidityWeighting::kInverseDensity;
+    SetterTrainer t(net, TinyJudge(net), o, 1);
+    Rng rng(6);
+    std::vector<SetterExample> batch;
+    int successes = 0;
+    for (int i = 0; i < 40; ++i) {
+      const bool success = i % 3 == 0;
+      SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), success, rng);
+      e.has_achieved_goal = i % 5 != 0;  // some episodes have none (alchemy: nothing picked up)
+      if (e.has_achieved_goal) e.achieved_goal = testing::UniformGoal(net, rng);
+      successes += success && e.has_achieved_goal;
+      batch.push_back(e);
+    }
+    const SetterLossStats st = t.TrainSetter(batch);
+    EXPECT_EQ(st.validity_samples, successes);
+    ASSERT_TRUE(st.validity && st.validity_ess);
+    EXPECT_TRUE(std::isfinite(*st.validity));
+    EXPECT_GT(*st.validity_ess, 0.f);
+    EXPECT_LE(*st.validity_ess, 1.f + 1e-6f);
+    // A batch without a success has no validity sample (and no loss to step on).
+    for (auto& e : batch) e.success = false;
+    const SetterLossStats none = t.TrainSetter(batch);
+    EXPECT_EQ(none.validity_samples, 0);
+    EXPECT_FALSE(none.validity.has_value());
+  }
+}
+
 // The loop the setter learner runs: the episodes' goals come from the setter itself, the solver
 // reaches every goal with g0 in [0.1, 0.9] (the achieved goal is the goal) and from the others
 // ends on that region's nearest edge. A setter first fit to the region's left part
