@@ -124,7 +124,8 @@ struct JudgeStepStats {
 };
 
 struct SetterLossStats {
-  // Unweighted values of the enabled losses (nullopt: off, or no validity sample).
+  // Values of the enabled losses before their weights (nullopt: off, or no validity sample);
+  // validity under kInverseDensity is its mean with the inverse-density weights.
   std::optional<float> validity, feasibility, coverage, desirability, entropy_floor;
   int validity_samples = 0;
   // kInverseDensity: the effective sample size of the validity weights over validity_samples,
