@@ -15,6 +15,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,11 +35,11 @@ namespace {
 double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 struct Fit {
-  double in_room = 0, min_ratio = 0, ends_ratio = 0, mean_abs_dev = 0;
+  double in_room = 0, min_ratio = std::numeric_limits<double>::infinity(), ends_ratio = 0, mean_abs_dev = 0;
 };
 
 // Mass per room cell from an n x n density grid over the box [0, size]^2 (n a multiple of size).
-Fit ReadGrid(const std::vector<float>& p, int n, int size, const std::vector<std::pair<int, int>>& cells,
+Fit ReadGrid(std::span<const float> p, int n, int size, const std::vector<std::pair<int, int>>& cells,
              const std::vector<std::pair<int, int>>& ends) {
   const int per = n / size;
   const double area = (static_cast<double>(size) / n) * (static_cast<double>(size) / n);
@@ -49,7 +51,6 @@ Fit ReadGrid(const std::vector<float>& p, int n, int size, const std::vector<std
   };
   Fit fit;
   const double uniform = 1.0 / static_cast<double>(cells.size());
-  fit.min_ratio = 1e30;
   for (const auto& [x, y] : cells) {
     const double r = cell_mass(x, y) / uniform;
     fit.in_room += r * uniform;
@@ -98,6 +99,7 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
   ssc::JsonObject curve;  // step -> the fit at that step
   double train_s = 0;
   const std::vector<float> fs = {0.5f, 0.75f};
+  constexpr const char* kFNames[] = {"f0.5", "f0.75"};  // the JSON keys of fs
   for (int64_t step = 1; step <= steps; ++step) {
     for (auto& x : batch) {
       const auto& [cx, cy] = cells[static_cast<size_t>(rng.UniformInt(static_cast<int64_t>(cells.size())))];
@@ -114,13 +116,12 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
       SSC_ASSIGN_OR_RETURN(const std::vector<float> p, trainer.DensityGrid(grid, fs, nullptr));
       ssc::JsonObject row;
       for (size_t k = 0; k < fs.size(); ++k) {
-        const std::vector<float> one(p.begin() + static_cast<std::ptrdiff_t>(k * grid * grid),
-                                     p.begin() + static_cast<std::ptrdiff_t>((k + 1) * grid * grid));
-        const Fit fit = ReadGrid(one, grid, size, cells, ends);
+        const size_t per_f = static_cast<size_t>(grid) * static_cast<size_t>(grid);
+        const Fit fit = ReadGrid(std::span<const float>(p).subspan(k * per_f, per_f), grid, size, cells, ends);
         ssc::JsonObject o;
         o.Add("in_room", fit.in_room).Add("min_cell", fit.min_ratio).Add("ends", fit.ends_ratio)
             .Add("ends_of_room_mean", fit.ends_ratio / fit.in_room).Add("mean_abs_dev", fit.mean_abs_dev);
-        row.Add(k == 0 ? "f0.5" : "f0.75", o);
+        row.Add(kFNames[k], o);
       }
       curve.Add(std::to_string(step), row);
     }

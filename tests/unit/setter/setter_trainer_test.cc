@@ -526,7 +526,6 @@ TEST(SetterRemediesTest, GroupFormFromFBelowEveryFChangesNothing) {
   }
 }
 
-
 TEST(SetterMetricsTest, AucCalibrationAndDensityGrid) {
   EXPECT_DOUBLE_EQ(*BinaryAuc(std::vector<float>{0.1f, 0.4f, 0.35f, 0.8f}, std::vector<float>{0, 0, 1, 1}), 0.75);
   EXPECT_DOUBLE_EQ(*BinaryAuc(std::vector<float>{1, 1, 1}, std::vector<float>{0, 1, 1}), 0.5);
