@@ -89,7 +89,7 @@ class Learner {
   FeasibilityCalibration calibration_, calibration_total_;
   rl::MinMeanMax judge_loss_, judge_accuracy_, judge_auc_, judge_logit_, validity_, feasibility_, coverage_,
       desirability_, entropy_floor_, total_, entropy_, wasserstein_, setter_lag_, achieved_feasibility_, blend_,
-      validity_ess_;
+      validity_ess_, support_, support_outside_;
   rl::RateMeter ups_meter_;
   int64_t received_ = 0, eval_skipped_ = 0, invalid_ = 0, without_setter_ = 0;
   double start_s_ = 0.0, train_s_ = 0.0;
@@ -219,6 +219,7 @@ void Learner::Report(bool final) {
   AddOptional(loss, "coverage", coverage_);
   AddOptional(loss, "desirability", desirability_);
   AddOptional(loss, "entropy_floor", entropy_floor_);
+  AddOptional(loss, "support", support_);
   AddOptional(loss, "total", total_);
   m.Add("setter_loss", loss);
   AddOptional(m, "setter_entropy", entropy_);
@@ -229,6 +230,9 @@ void Learner::Report(bool final) {
   AddOptional(m, "feasibility_blend", blend_);
   // validity_weighting=inverse_density: the effective sample size of the validity weights (fraction).
   AddOptional(m, "validity_ess", validity_ess_);
+  // support_weight > 0: the fraction of the setter's samples outside the region of the
+  // remembered achieved goals.
+  AddOptional(m, "support_outside", support_outside_);
   m.Add("setter_lag", setter_lag_.Json());
   // Feasibility calibration: mean solver success of setter goals per f bucket of width 0.25
   // ("f025_050": f in [0.25, 0.5)).
@@ -259,7 +263,8 @@ void Learner::Report(bool final) {
   calibration_.Reset();
   for (rl::MinMeanMax* s : {&judge_loss_, &judge_accuracy_, &judge_auc_, &judge_logit_, &validity_, &feasibility_,
                             &coverage_, &desirability_, &entropy_floor_, &total_, &entropy_, &wasserstein_,
-                            &setter_lag_, &achieved_feasibility_, &blend_, &validity_ess_}) {
+                            &setter_lag_, &achieved_feasibility_, &blend_, &validity_ess_, &support_,
+                            &support_outside_}) {
     s->Reset();
   }
 }
@@ -303,6 +308,8 @@ Status Learner::Run() {
       if (st.setter.achieved_feasibility) achieved_feasibility_.Add(*st.setter.achieved_feasibility);
       if (st.setter.blend) blend_.Add(*st.setter.blend);
       if (st.setter.validity_ess) validity_ess_.Add(*st.setter.validity_ess);
+      if (st.setter.support) support_.Add(*st.setter.support);
+      if (st.setter.support_outside) support_outside_.Add(*st.setter.support_outside);
       total_.Add(st.setter.total);
       entropy_.Add(st.setter.entropy);
       if (!std::isfinite(st.setter.total) || !std::isfinite(st.judge.loss)) {

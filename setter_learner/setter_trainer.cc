@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -111,6 +112,9 @@ Result<SetterOptions> SetterOptions::FromConfig(const Config& cfg) {
   o.loss_normalization_decay = static_cast<float>(cfg.Float("setter.loss_normalization_decay"));
   SSC_ASSIGN_OR_RETURN(o.entropy_floor_weight, NonNegative(cfg, "setter.entropy_floor_weight"));
   o.entropy_floor_gap = static_cast<float>(cfg.Float("setter.entropy_floor_gap"));
+  SSC_ASSIGN_OR_RETURN(o.support_weight, NonNegative(cfg, "setter.support_weight"));
+  o.support_radius = static_cast<float>(cfg.Float("setter.support_radius"));
+  o.support_memory = static_cast<int>(cfg.Int("setter.support_memory"));
   SSC_RETURN_IF_ERROR(o.Validate());
   return o;
 }
@@ -140,6 +144,11 @@ Status SetterOptions::Validate() const {
     return InvalidArgument("setter.loss_normalization_decay must be in [0, 1)");
   if (!(entropy_floor_weight >= 0.f)) return InvalidArgument("setter.entropy_floor_weight must be >= 0");
   if (!std::isfinite(entropy_floor_gap)) return InvalidArgument("setter.entropy_floor_gap must be finite");
+  if (!(support_weight >= 0.f) || !std::isfinite(support_weight))
+    return InvalidArgument("setter.support_weight must be a finite number >= 0");
+  if (!(support_radius > 0.f && support_radius <= 1.f))
+    return InvalidArgument("setter.support_radius must be in (0, 1], got " + std::to_string(support_radius));
+  if (support_memory < 1) return InvalidArgument("setter.support_memory must be >= 1, got " + std::to_string(support_memory));
   return Status::Ok();
 }
 
@@ -173,6 +182,12 @@ SetterTrainer::SetterTrainer(const models::SetterNetConfig& net, const models::J
   }
   loss_magnitude_ = state_store_.Add("trainer/loss_magnitude", {kNumLosses}, nn::Init::Zeros());
   blend_ = state_store_.Add("trainer/feasibility_blend", {1}, nn::Init::Zeros());
+  if (options.support_weight > 0.f) {
+    SSC_CHECK_MSG(net.conditioning == models::SetterConditioningKind::kNone,
+                  "setter.support_weight > 0 needs setter.conditioning=none");
+    support_memory_ = state_store_.Add("trainer/support_memory", {options.support_memory, net.goal_dim()}, nn::Init::Zeros());
+    support_fill_ = state_store_.Add("trainer/support_fill", {2}, nn::Init::Zeros());
+  }
   cond_store_.Initialize(DeriveSeed(seed, 1));
   flow_store_.Initialize(DeriveSeed(seed, 2));
   judge_store_.Initialize(DeriveSeed(seed, 3));
@@ -226,6 +241,9 @@ Result<std::unique_ptr<SetterTrainer>> SetterTrainer::Create(const Config& confi
   SSC_ASSIGN_OR_RETURN(models::SetterNetConfig net, models::SetterNetConfig::FromConfig(config, spec));
   SSC_ASSIGN_OR_RETURN(models::JudgeConfig judge, models::JudgeConfig::FromConfig(config, net.goal_dim(), net.feature_dim()));
   SSC_ASSIGN_OR_RETURN(SetterOptions options, SetterOptions::FromConfig(config));
+  if (options.support_weight > 0.f && net.conditioning != models::SetterConditioningKind::kNone)
+    return InvalidArgument("setter.support_weight > 0 needs setter.conditioning=none (its memory of achieved goals is "
+                           "one region for every episode), got setter.conditioning=" + config.Str("setter.conditioning"));
   return std::make_unique<SetterTrainer>(net, judge, options, seed);
 }
 
@@ -515,12 +533,67 @@ SetterLossStats SetterTrainer::TrainSetter(std::span<const SetterExample> batch)
     const Tensor term = penalty * options_.entropy_floor_weight;
     total = total.valid() ? total + term : term;
   }
+  if (options_.support_weight > 0.f) {
+    const Tensor barrier = SupportBarrier(gen.value, st);
+    if (barrier.valid()) {
+      const Tensor term = barrier * options_.support_weight;
+      total = total.valid() ? total + term : term;
+    }
+  }
   if (!total.valid()) return st;  // nothing enabled this step (e.g. validity only, no sample)
   st.total = total.item();
   graph_.Backward(total);
   setter_opt_->Step(flow_store_);
   if (setter_cond_opt_) setter_cond_opt_->Step(cond_store_);
   return st;
+}
+
+Tensor SetterTrainer::SupportBarrier(Tensor goals, SetterLossStats& st) {
+  const int d = net_config_.goal_dim();
+  const int64_t cap = options_.support_memory;
+  float* memory = state_store_.value(support_memory_);
+  float* fill = state_store_.value(support_fill_);  // {held, next}, small integers, exact in float
+  std::vector<float> low(static_cast<size_t>(d)), inv_range(static_cast<size_t>(d));
+  for (int k = 0; k < d; ++k) {
+    low[static_cast<size_t>(k)] = net_config_.flow.low[static_cast<size_t>(k)];
+    inv_range[static_cast<size_t>(k)] = 1.f / (net_config_.flow.high[static_cast<size_t>(k)] - low[static_cast<size_t>(k)]);
+  }
+  for (size_t r = 0; r < columns_.achieved_rows.size(); ++r) {
+    const int64_t slot = static_cast<int64_t>(fill[1]);
+    for (int k = 0; k < d; ++k)
+      memory[slot * d + k] = (columns_.achieved[r * static_cast<size_t>(d) + static_cast<size_t>(k)] - low[static_cast<size_t>(k)]) *
+                             inv_range[static_cast<size_t>(k)];
+    fill[1] = static_cast<float>((slot + 1) % cap);
+    fill[0] = static_cast<float>(std::min<int64_t>(static_cast<int64_t>(fill[0]) + 1, cap));
+  }
+  const int64_t held = static_cast<int64_t>(fill[0]);
+  if (held == 0) return Tensor();
+  const int64_t n = goals.dim(0);
+  const Tensor u = (goals - graph_.Constant({1, d}, low)) * graph_.Constant({1, d}, inv_range);
+  // The nearest remembered goal of each sample (no gradient through the choice).
+  std::vector<float> nearest(static_cast<size_t>(n * d));
+  const float* ud = u.data();
+  for (int64_t i = 0; i < n; ++i) {
+    float best = std::numeric_limits<float>::infinity();
+    int64_t arg = 0;
+    for (int64_t j = 0; j < held; ++j) {
+      float dist = 0.f;
+      for (int k = 0; k < d; ++k) {
+        const float diff = ud[i * d + k] - memory[j * d + k];
+        dist += diff * diff;
+      }
+      if (dist < best) best = dist, arg = j;
+    }
+    std::copy(memory + arg * d, memory + (arg + 1) * d, nearest.begin() + i * d);
+  }
+  const float inv_r2 = 1.f / (options_.support_radius * options_.support_radius);
+  const Tensor excess = nn::Relu(nn::SumLast(nn::Square(u - graph_.Constant({n, d}, nearest))) * inv_r2 - 1.f);
+  int64_t outside = 0;
+  for (int64_t i = 0; i < n; ++i) outside += excess.data()[i] > 0.f;
+  const Tensor barrier = nn::Mean(excess);
+  st.support = barrier.item();
+  st.support_outside = static_cast<float>(outside) / static_cast<float>(n);
+  return barrier;
 }
 
 SetterStepStats SetterTrainer::Step(std::span<const SetterExample> batch) {

@@ -109,6 +109,19 @@ struct SetterOptions {
   float loss_normalization_decay = 0.99f;
   float entropy_floor_weight = 0.f;                // 0: off
   float entropy_floor_gap = 1.f;                   // nats below the uniform entropy of the box
+  // A barrier on the region the solver has been (setter.support_*; weight 0: off). The paper's
+  // validity, -log p(g_achieved | f), asks the setter to cover the achieved goals but costs
+  // little for mass elsewhere, so feasibility is free to meet a low f with goals the solver
+  // could never reach. The trainer keeps the last `support_memory` achieved goals of its
+  // batches (successes and failures: the solver was there either way); each setter sample g
+  // pays relu(d(g)^2 / r^2 - 1), d its distance to the nearest remembered goal with every
+  // coordinate in units of its range and r = `support_radius`. Inside that region the term is
+  // 0, so where feasibility can be met inside (a frontier the solver has not mastered) the
+  // setter meets it there; where it cannot (a mastered region), feasibility still wins at a
+  // weight well below its own. One region for every episode: unconditioned setters only.
+  float support_weight = 0.f;
+  float support_radius = 0.05f;
+  int support_memory = 4096;
 
   // The setter.* training keys and judge.label_smoothing.
   static Result<SetterOptions> FromConfig(const Config& config);
@@ -127,6 +140,9 @@ struct SetterLossStats {
   // Values of the enabled losses before their weights (nullopt: off, or no validity sample);
   // validity under kInverseDensity is its mean with the inverse-density weights.
   std::optional<float> validity, feasibility, coverage, desirability, entropy_floor;
+  // support_weight > 0: the barrier's mean, and the fraction of this step's setter samples
+  // outside the remembered region (the barrier positive); nullopt before any achieved goal.
+  std::optional<float> support, support_outside;
   int validity_samples = 0;
   // kInverseDensity: the effective sample size of the validity weights over validity_samples,
   // (sum w)^2 / (m sum w^2), in (0, 1] (nullopt otherwise or without a sample).
@@ -234,6 +250,9 @@ class SetterTrainer {
     std::vector<int> achieved_rows;
   };
   void Gather(std::span<const SetterExample> batch);
+  // Adds the batch's achieved goals to the support memory, then returns the barrier over the
+  // generated goals [n, d] (an invalid Tensor while the memory is empty) and its stats.
+  nn::Tensor SupportBarrier(nn::Tensor goals, SetterLossStats& st);
   void GatherConditioning(std::span<const SetterExample> rows, int64_t n);
   nn::Tensor Features(int64_t n);  // from columns_.floats / obs
   std::vector<nn::ParamEntry> CombinedLayout(bool publish_only) const;
@@ -250,6 +269,9 @@ class SetterTrainer {
   int loss_magnitude_ = -1;  // index in state_store_
   int blend_ = -1;           // index in state_store_: the blend form's last weight (for a batch
                              // without achieved goals)
+  int support_memory_ = -1;  // index in state_store_ (support_weight > 0): [support_memory, d]
+                             // achieved goals in units of the range, a ring
+  int support_fill_ = -1;    // index in state_store_: {goals held, next slot}
   std::unique_ptr<nn::Adam> judge_opt_, judge_cond_opt_, setter_opt_, setter_cond_opt_, critic_opt_;
   std::vector<Group> groups_;
   uint64_t publish_hash_ = 0;

@@ -52,6 +52,9 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   EXPECT_EQ(o->group_from_f, 0.f);  // every f takes the configured form
   EXPECT_EQ(o->validity_weighting, ValidityWeighting::kAchieved);  // the paper's validity
   EXPECT_FLOAT_EQ(o->validity_weight_clip, 10.f);
+  EXPECT_EQ(o->support_weight, 0.f);  // the support barrier is off
+  EXPECT_FLOAT_EQ(o->support_radius, 0.05f);
+  EXPECT_EQ(o->support_memory, 4096);
   models::SetterEnvSpec spec{{0.f, 0.f}, {1.f, 1.f}};
   auto trainer = SetterTrainer::Create(config, spec, 1);
   ASSERT_TRUE(trainer.ok()) << trainer.status().message();
@@ -69,7 +72,8 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
                             {"setter.edge_margin", "0"}, {"judge.logit_bound", "-2"},
                             {"setter.feasibility_form", "mean"}, {"setter.feasibility_group", "0"},
                             {"setter.feasibility_blend_to", "1.5"}, {"setter.validity_weighting", "uniform"},
-                            {"setter.validity_weight_clip", "0.5"}}) {
+                            {"setter.validity_weight_clip", "0.5"}, {"setter.support_weight", "-1"},
+                            {"setter.support_radius", "0"}, {"setter.support_memory", "0"}}) {
     Config bad;  // the schema refuses the value when it is set, naming the key
     const Status st = bad.Set(key, value);
     ASSERT_FALSE(st.ok()) << key;
@@ -87,6 +91,17 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   ASSERT_TRUE(resize.Set("setter.conditioning", "resize4").ok());
   auto r = SetterTrainer::Create(resize, spec, 1);  // no conditioning size in the spec
   ASSERT_FALSE(r.ok());
+  {  // the support memory is one region for every episode: a conditioned setter is refused
+    Config support;
+    ASSERT_TRUE(support.Set("setter.conditioning", "resize4").ok());
+    ASSERT_TRUE(support.Set("setter.support_weight", "1").ok());
+    models::SetterEnvSpec cspec = spec;
+    cspec.conditioning_size = 6;
+    auto s = SetterTrainer::Create(support, cspec, 1);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.status().message().find("setter.support_weight > 0 needs setter.conditioning=none"), std::string::npos)
+        << s.status().message();
+  }
 }
 
 TEST(SetterTrainerTest, ValidateRejectsMalformedExamples) {
@@ -524,6 +539,113 @@ TEST(SetterRemediesTest, GroupFormFromFBelowEveryFChangesNothing) {
     EXPECT_NEAR(*sa.feasibility, *sb.feasibility, 1e-5f * std::max(1.f, std::abs(*sa.feasibility))) << "step " << step;
     EXPECT_NEAR(sa.total, sb.total, 1e-5f * std::max(1.f, std::abs(sa.total))) << "step " << step;
   }
+}
+
+// The support barrier on the room of the test above (achieved goals uniform on g0 < 0.6, J =
+// 4 - 12 g0, so J = logit 0.25 at g0 = 0.425, inside the room), every f in the group form. The
+// group form meets f = 0.25 with a mixture of easy room goals and goals outside the room; with
+// the barrier (weight 1, radius 0.05) those goals stay in the room, on its hard part, and both
+// f stay calibrated. Measured after 600 steps, share of the f = 0.25 goals beyond g0 = 0.65
+// (outside the barrier's radius): 0.246 against 0.044; mean judged success at f = 0.25 and
+// 0.75 with the barrier: 0.249 and 0.729 (without: 0.247 and 0.751); the step's share of samples
+// outside the region: 0.06.
+TEST(SetterRemediesTest, SupportBarrierKeepsLowFGoalsInsideTheAchievedRegion) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  struct Outcome {
+    double beyond = 0, success_025 = 0, success_075 = 0, outside_stat = -1;
+  };
+  auto run = [&](float weight) {
+    SetterOptions o = testing::RoomOptions(FeasibilityForm::kGroup);
+    o.support_weight = weight;
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 71);
+    testing::SetLinearJudge(t, 4.f, -12.f);
+    Rng rng(72);
+    testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
+    Outcome out;
+    const auto low = SampleSetter(t, 4000, rng, 0.25f);
+    for (size_t i = 0; i < low.f.size(); ++i) out.beyond += low.goals[2 * i] > 0.65f;
+    out.beyond /= 4000.0;
+    for (float l : t.JudgeLogits(low.goals, {})) out.success_025 += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
+    const auto high = SampleSetter(t, 4000, rng, 0.75f);
+    for (float l : t.JudgeLogits(high.goals, {})) out.success_075 += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
+    // One more step for its stats (the memory holds the room's goals by now).
+    std::vector<SetterExample> batch;
+    for (int i = 0; i < 64; ++i) {
+      SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), true, rng);
+      e.has_achieved_goal = true;
+      e.achieved_goal = {static_cast<float>(rng.Uniform(0.0, 0.6)), rng.UniformF()};
+      batch.push_back(std::move(e));
+    }
+    const SetterLossStats st = t.TrainSetter(batch);
+    EXPECT_EQ(st.support.has_value(), weight > 0.f);
+    if (st.support_outside) out.outside_stat = *st.support_outside;
+    fmt::print("support weight {}: beyond {:.3f} success f=0.25 {:.3f} f=0.75 {:.3f} outside {:.3f}\n", weight,
+               out.beyond, out.success_025, out.success_075, out.outside_stat);
+    return out;
+  };
+  const Outcome off = run(0.f), on = run(1.f);
+  EXPECT_GT(off.beyond, 0.2);  // the group form's mixture: the case the barrier is for
+  EXPECT_LT(on.beyond, 0.5 * off.beyond) << off.beyond << " " << on.beyond;
+  EXPECT_NEAR(on.success_025, 0.25, 0.1);
+  EXPECT_NEAR(on.success_075, 0.75, 0.1);
+  EXPECT_GE(on.outside_stat, 0.0);
+  EXPECT_LT(on.outside_stat, 0.25);
+}
+
+// Where the solver succeeds on the whole room (J = 36 - 60 g0: J >= 3 for g0 <= 0.55, <= -3
+// from 0.65 on) the only goals of success 0.25 are outside it: at weight 1 the barrier gives
+// way to feasibility, f = 0.25 stays calibrated, and its goals outside the room sit next to it.
+// Measured after 600 steps: mean judged success at f = 0.25 0.286 (without the barrier 0.378),
+// its goals beyond g0 = 0.8: none (without: 0.17).
+TEST(SetterRemediesTest, SupportBarrierGivesWayToFeasibilityInAMasteredRoom) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  auto run = [&](float weight) {
+    SetterOptions o = testing::RoomOptions(FeasibilityForm::kGroup);
+    o.support_weight = weight;
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 73);
+    testing::SetLinearJudge(t, 36.f, -60.f);
+    Rng rng(74);
+    testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
+    const auto low = SampleSetter(t, 4000, rng, 0.25f);
+    double success = 0, far = 0;
+    for (float l : t.JudgeLogits(low.goals, {})) success += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
+    for (size_t i = 0; i < low.f.size(); ++i) far += low.goals[2 * i] > 0.8f;
+    far /= 4000.0;
+    fmt::print("mastered, support weight {}: success f=0.25 {:.3f} beyond 0.8 {:.3f}\n", weight, success, far);
+    return std::pair{success, far};
+  };
+  const auto [off_success, off_far] = run(0.f);
+  const auto [on_success, on_far] = run(1.f);
+  EXPECT_NEAR(on_success, 0.25, 0.1) << "without the barrier " << off_success;
+  EXPECT_LT(on_far, 0.5 * off_far) << off_far << " " << on_far;
+}
+
+// The barrier's memory is part of the trainer's state: a restored trainer's next step equals
+// the original's, the barrier included.
+TEST(SetterRemediesTest, SupportMemoryRoundTripsThroughTheCheckpoint) {
+  const auto net = TinyNet({0.f, -1.f}, {2.f, 1.f});
+  SetterOptions o = OnlyLosses(true, true, true);
+  o.support_weight = 2.f;
+  o.support_memory = 40;  // smaller than what 3 batches bring: the ring has wrapped
+  SetterTrainer a(net, TinyJudge(net), o, 31);
+  Rng rng(32);
+  for (int i = 0; i < 3; ++i) a.Step(RandomBatch(net, 32, rng));
+  const auto bytes = nn::SerializeCheckpoint(a.MakeCheckpoint());
+  const auto next = RandomBatch(net, 32, rng);
+  const SetterStepStats sa = a.Step(next);
+  SetterTrainer b(net, TinyJudge(net), o, 99);
+  auto ckpt = nn::ParseCheckpoint(bytes);
+  ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
+  ASSERT_TRUE(b.Restore(*ckpt).ok());
+  const SetterStepStats sb = b.Step(next);
+  ASSERT_TRUE(sa.setter.support.has_value());
+  EXPECT_EQ(sa.setter.support, sb.setter.support);
+  EXPECT_EQ(sa.setter.support_outside, sb.setter.support_outside);
+  EXPECT_EQ(sa.setter.total, sb.setter.total);
+  // A fresh trainer (empty memory) gives another barrier on the same batch.
+  SetterTrainer c(net, TinyJudge(net), o, 31);
+  const SetterStepStats sc = c.Step(next);
+  EXPECT_NE(sa.setter.support, sc.setter.support);
 }
 
 TEST(SetterMetricsTest, AucCalibrationAndDensityGrid) {
