@@ -9,12 +9,15 @@
 # per-goal feasibility loss while the solver learns, its group form once the judge says the
 # solver reaches where it goes; a stronger coverage loss; each episode's f drawn with density 2f,
 # so fewer of the solver's goals are ones it cannot reach; a floor on the setter's entropy, so it
-# does not dwell on the room's corner block before the arms) keeps the whole room covered and
-# calibrated:
+# does not dwell on the room's corner block before the arms; a barrier on the region the solver
+# has been, so a low f is met inside the room while the solver still fails there) keeps the
+# room covered and calibrated on 18 of 20 seeds and, over those twenty, teaches it faster than
+# the oracle's goals (tests/bench/curriculum/README.md):
 #   deploy/run_local.sh deploy/experiments/location_setter.yaml --set setter.feasibility_form=blend \
 #     --set setter.feasibility_weight=3 --set setter.coverage_weight=2 --set judge.logit_bound=3 \
 #     --set setter.replay_ratio=8 --set actor.feasibility_power=2 \
-#     --set setter.entropy_floor_weight=10 --set setter.entropy_floor_gap=1.2
+#     --set setter.entropy_floor_weight=10 --set setter.entropy_floor_gap=1.2 \
+#     --set setter.support_weight=1 --set setter.support_radius=0.04
 experiment:
   name: location_setter
   seed: 1

@@ -59,9 +59,15 @@ from config_query import config_values  # noqa: E402
 # 75 cells) keeps it from spending the first ~0.7M steps on the room's corner block, where the
 # calibrated setter puts 75-95% of its f = 0.75 mass, while the solver's eval failures are on the
 # two arms: first 0.95 at 0.5M on both tuning seeds (100k checkpoints) against 0.6-0.7M without.
+# A barrier on the region the solver has been (radius 0.04 of the box's range, 0.64 of a cell
+# around each of the last 4096 achieved goals) keeps the low-f goals in the room while the solver
+# still fails there, instead of past its walls: over seeds 3-22 the mean eval to 1M steps is
+# 0.030 above the oracle's (95% interval [+0.002, +0.057]; without it +0.008), at a cost in
+# calibration at low f (success 0.21-0.29 in the f < 0.25 bucket, against ~0.15).
 REMEDY = ["setter.feasibility_form=blend", "setter.feasibility_weight=3", "setter.coverage_weight=2",
           "judge.logit_bound=3", "setter.replay_ratio=8", "actor.feasibility_power=2",
-          "setter.entropy_floor_weight=10", "setter.entropy_floor_gap=1.2"]
+          "setter.entropy_floor_weight=10", "setter.entropy_floor_gap=1.2",
+          "setter.support_weight=1", "setter.support_radius=0.04"]
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
