@@ -17,7 +17,7 @@ void UniformGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<fl
   for (int i = 0; i < space.dim; ++i) goal[i] = static_cast<float>(rng.Uniform(space.low[i], space.high[i]));
 }
 
-Status OracleGoalSource::CheckSupported(const env::Env& env) {
+Status OracleGoalSource::CheckSupported(const env::Env& env, const InvalidMix& mix) {
   // Probe on a copy of a fixed stream: the actor's own rng is not consumed.
   Rng probe(0);
   std::vector<float> goal(static_cast<size_t>(env.spec().goal.dim));
@@ -25,12 +25,45 @@ Status OracleGoalSource::CheckSupported(const env::Env& env) {
     return FailedPrecondition("env '" + env.spec().name +
                               "' has no oracle goals (SampleValidGoal is unsupported); use actor.goal_source=uniform");
   }
+  if (mix.share > 0.0 && !env.IsValidGoal(goal).has_value()) {
+    return FailedPrecondition("actor.oracle_invalid_share > 0 needs an env that can tell invalid goals; env '" +
+                              env.spec().name + "' cannot");
+  }
   return Status::Ok();
 }
 
 void OracleGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
   const bool ok = ctx.env.SampleValidGoal(rng, goal);
   SSC_CHECK_MSG(ok, "env '" + ctx.env.spec().name + "' stopped providing oracle goals");
+  if (!(mix_.share > 0.0) || rng.Uniform() >= mix_.share) return;
+  // Rejection sampling; after kTries proposals the valid goal stays (counted, reported).
+  constexpr int kTries = 1000;
+  const env::GoalSpace& space = ctx.env.spec().goal;
+  std::vector<float> base(goal.begin(), goal.end()), g(goal.size());
+  for (int t = 0; t < kTries; ++t) {
+    // near: a fresh valid goal each try (an interior one has no invalid goal within reach).
+    if (mix_.near > 0.0 && t > 0) ctx.env.SampleValidGoal(rng, base);
+    bool in_box = true;
+    for (int i = 0; i < space.dim; ++i) {
+      g[static_cast<size_t>(i)] = mix_.near > 0.0
+                                      ? base[static_cast<size_t>(i)] + static_cast<float>(rng.Uniform(-mix_.near, mix_.near))
+                                      : static_cast<float>(rng.Uniform(space.low[i], space.high[i]));
+      in_box = in_box && g[static_cast<size_t>(i)] >= space.low[i] && g[static_cast<size_t>(i)] < space.high[i];
+    }
+    if (in_box && ctx.env.IsValidGoal(g) == std::optional<bool>(false)) {
+      std::copy(g.begin(), g.end(), goal.begin());
+      ++invalid_drawn_;
+      return;
+    }
+  }
+  ++invalid_exhausted_;
+}
+
+std::string OracleGoalSource::Report(JsonObject& metrics) {
+  if (!(mix_.share > 0.0)) return "";
+  metrics.Add("oracle_invalid", JsonObject().Add("drawn", invalid_drawn_).Add("exhausted", invalid_exhausted_));
+  invalid_drawn_ = invalid_exhausted_ = 0;
+  return "";
 }
 
 void DesiredGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
@@ -110,8 +143,13 @@ Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env:
   }
   if (name == dds::GoalSourceName(dds::kGoalUniform)) return std::unique_ptr<GoalSource>(new UniformGoalSource());
   if (name == dds::GoalSourceName(dds::kGoalOracle)) {
-    SSC_RETURN_IF_ERROR(OracleGoalSource::CheckSupported(probe));
-    return std::unique_ptr<GoalSource>(new OracleGoalSource());
+    OracleGoalSource::InvalidMix mix;
+    if (deps.config != nullptr) {
+      mix.share = deps.config->Float("actor.oracle_invalid_share");
+      mix.near = deps.config->Float("actor.oracle_invalid_near");
+    }
+    SSC_RETURN_IF_ERROR(OracleGoalSource::CheckSupported(probe, mix));
+    return std::unique_ptr<GoalSource>(new OracleGoalSource(mix));
   }
   if (name == dds::GoalSourceName(dds::kGoalDesired)) return std::unique_ptr<GoalSource>(new DesiredGoalSource());
   // The schema's constraint on actor.goal_source lists the sources that exist.

@@ -80,12 +80,30 @@ class UniformGoalSource final : public GoalSource {
 
 // The env's oracle (SampleValidGoal). An env that cannot know its valid goals is rejected at
 // construction (CheckSupported), so Sample never silently falls back to another distribution.
+//
+// For ablations of what a setter's unreachable goals cost the solver, the oracle can replace a
+// share of its goals by goals no expert reaches (actor.oracle_invalid_share): either anywhere in
+// the invalid part of the goal box, or within a distance of the valid region (a valid goal
+// displaced by a uniform offset in [-near, near] per coordinate, actor.oracle_invalid_near):
+// what a calibrated setter's low-f goals look like once the solver reaches the whole room.
+struct OracleInvalidMix {
+  double share = 0.0;  // probability that an episode's goal is an invalid one
+  double near = 0.0;   // > 0: within this distance (goal units) of a valid goal; 0: anywhere
+};
 class OracleGoalSource final : public GoalSource {
  public:
-  // FailedPrecondition if `env` has no oracle.
-  static Status CheckSupported(const env::Env& env);
+  using InvalidMix = OracleInvalidMix;
+  explicit OracleGoalSource(InvalidMix mix = {}) : mix_(mix) {}
+  // FailedPrecondition if `env` has no oracle, or cannot tell invalid goals when `mix` asks
+  // for them.
+  static Status CheckSupported(const env::Env& env, const InvalidMix& mix = {});
   void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
   dds::GoalSource kind() const override { return dds::kGoalOracle; }
+  std::string Report(JsonObject& metrics) override;
+
+ private:
+  InvalidMix mix_;
+  int64_t invalid_drawn_ = 0, invalid_exhausted_ = 0;  // since the last report
 };
 
 // The env's desired distribution of this episode (paper section 4.3 "desired only" baseline).

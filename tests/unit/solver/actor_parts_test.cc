@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "actor/density_cap.h"
@@ -172,6 +173,48 @@ TEST(GoalSourceTest, UniformStaysInBoundsAndOracleIsValid) {
     if (!(x < 10 && y < 10 && !(x >= 5 && y >= 5))) ++outside_room;
   }
   EXPECT_EQ(outside_room, 0);
+}
+
+// actor.oracle_invalid_share / _near (ablations): that share of the oracle's goals is replaced
+// by goals no expert reaches, within `near` per coordinate of a room goal, or anywhere in the
+// invalid part of the box; the rest stay the oracle's. The source reports what it drew.
+TEST(GoalSourceTest, OracleInvalidMixDrawsUnreachableGoalsNearTheRoomOrAnywhere) {
+  auto env = env::MakeEnv("location2d", {});
+  ASSERT_TRUE(env.ok()) << env.status().message();
+  env::Env& e = **env;
+  e.Reset(3);
+  std::vector<uint8_t> first(static_cast<size_t>(e.spec().obs_size()));
+  std::vector<float> cond(env::kConditioningSize), goal(2);
+  const EpisodeContext ctx{e, 0.5f, first, cond};
+  for (const char* near : {"1", "0"}) {
+    Config cfg;
+    ASSERT_TRUE(cfg.Set("actor.oracle_invalid_share", "0.3").ok());
+    ASSERT_TRUE(cfg.Set("actor.oracle_invalid_near", near).ok());
+    auto oracle = MakeGoalSource("oracle", e, {&cfg, nullptr});
+    ASSERT_TRUE(oracle.ok()) << oracle.status().message();
+    Rng rng(5);
+    const int n = 4000;
+    int invalid = 0, far = 0;
+    for (int i = 0; i < n; ++i) {
+      (*oracle)->Sample(ctx, rng, goal);
+      if (*e.IsValidGoal(goal)) continue;
+      ++invalid;
+      // More than one cell from every room cell (the room: x, y < 10 without x, y >= 5).
+      const float x = goal[0], y = goal[1];
+      far += x >= 11.f || y >= 11.f || (x >= 6.f && y >= 6.f);
+    }
+    EXPECT_NEAR(invalid, 0.3 * n, 0.03 * n) << "near " << near;
+    if (std::string(near) == "1") {
+      EXPECT_EQ(far, 0);
+    } else {
+      EXPECT_GT(far, invalid / 2) << far << " of " << invalid;
+    }
+    JsonObject m;
+    (*oracle)->Report(m);
+    EXPECT_NE(m.Str().find("\"drawn\":" + std::to_string(invalid)), std::string::npos) << m.Str();
+  }
+  Config bad;
+  EXPECT_FALSE(bad.Set("actor.oracle_invalid_share", "1").ok());  // every goal invalid is no oracle
 }
 
 TEST(GoalSourceTest, DesiredFollowsTheEnvsDesiredDistribution) {
