@@ -143,16 +143,31 @@ TEST(DensityCapTest, GivesUpAfterMaxTriesAndCountsIt) {
   EXPECT_EQ(cap.counts().exhausted, 1);
 }
 
-TEST(GoalSourceTest, UniformStaysInBoundsAndOracleIsValid) {
+// A location2d env reset with seed 3 and the context of its first episode (f = 0.5).
+struct Location2dEpisode {
+  std::unique_ptr<env::Env> env;
+  std::vector<uint8_t> first;
+  std::vector<float> cond = std::vector<float>(env::kConditioningSize);
+  EpisodeContext Context() {
+    env->FirstObservation(first);
+    env->ConditioningObservation(cond);
+    return EpisodeContext{*env, 0.5f, first, cond};
+  }
+};
+Location2dEpisode MakeLocation2dEpisode() {
   auto env = env::MakeEnv("location2d", {});
-  ASSERT_TRUE(env.ok()) << env.status().message();
-  env::Env& e = **env;
-  e.Reset(3);
-  std::vector<uint8_t> first(static_cast<size_t>(e.spec().obs_size()));
-  std::vector<float> cond(env::kConditioningSize), goal(2);
-  e.FirstObservation(first);
-  e.ConditioningObservation(cond);
-  const EpisodeContext ctx{e, 0.5f, first, cond};
+  SSC_CHECK_MSG(env.ok(), env.status().message());
+  Location2dEpisode ep{std::move(*env), {}};
+  ep.env->Reset(3);
+  ep.first.resize(static_cast<size_t>(ep.env->spec().obs_size()));
+  return ep;
+}
+
+TEST(GoalSourceTest, UniformStaysInBoundsAndOracleIsValid) {
+  Location2dEpisode ep = MakeLocation2dEpisode();
+  env::Env& e = *ep.env;
+  std::vector<float> goal(2);
+  const EpisodeContext ctx = ep.Context();
   Rng rng(1);
   auto random = MakeGoalSource("uniform", e);
   ASSERT_TRUE(random.ok());
@@ -179,13 +194,10 @@ TEST(GoalSourceTest, UniformStaysInBoundsAndOracleIsValid) {
 // by goals no expert reaches, within `near` per coordinate of a room goal, or anywhere in the
 // invalid part of the box; the rest stay the oracle's. The source reports what it drew.
 TEST(GoalSourceTest, OracleInvalidMixDrawsUnreachableGoalsNearTheRoomOrAnywhere) {
-  auto env = env::MakeEnv("location2d", {});
-  ASSERT_TRUE(env.ok()) << env.status().message();
-  env::Env& e = **env;
-  e.Reset(3);
-  std::vector<uint8_t> first(static_cast<size_t>(e.spec().obs_size()));
-  std::vector<float> cond(env::kConditioningSize), goal(2);
-  const EpisodeContext ctx{e, 0.5f, first, cond};
+  Location2dEpisode ep = MakeLocation2dEpisode();
+  env::Env& e = *ep.env;
+  std::vector<float> goal(2);
+  const EpisodeContext ctx = ep.Context();
   for (const char* near : {"1", "0"}) {
     Config cfg;
     ASSERT_TRUE(cfg.Set("actor.oracle_invalid_share", "0.3").ok());
