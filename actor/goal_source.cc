@@ -42,7 +42,7 @@ void OracleGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<flo
   std::vector<float> base(goal.begin(), goal.end()), g(goal.size());
   for (int t = 0; t < kTries; ++t) {
     // near: a fresh valid goal each try (an interior one has no invalid goal within reach).
-    if (mix_.near > 0.0 && t > 0) ctx.env.SampleValidGoal(rng, base);
+    if (mix_.near > 0.0 && t > 0) SSC_CHECK_MSG(ctx.env.SampleValidGoal(rng, base), "env '" + ctx.env.spec().name + "' stopped providing oracle goals");
     bool in_box = true;
     for (int i = 0; i < space.dim; ++i) {
       g[static_cast<size_t>(i)] = mix_.near > 0.0

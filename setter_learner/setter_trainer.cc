@@ -148,7 +148,8 @@ Status SetterOptions::Validate() const {
     return InvalidArgument("setter.support_weight must be a finite number >= 0");
   if (!(support_radius > 0.f && support_radius <= 1.f))
     return InvalidArgument("setter.support_radius must be in (0, 1], got " + std::to_string(support_radius));
-  if (support_memory < 1) return InvalidArgument("setter.support_memory must be >= 1, got " + std::to_string(support_memory));
+  if (support_memory < 1 || support_memory > 65536)
+    return InvalidArgument("setter.support_memory must be in [1, 65536], got " + std::to_string(support_memory));
   return Status::Ok();
 }
 
@@ -756,6 +757,12 @@ Status SetterTrainer::Restore(const nn::Checkpoint& ckpt) {
       if (layout[i].name != ckpt.layout[i].name || layout[i].shape != ckpt.layout[i].shape)
         detail = " (first difference at entry " + std::to_string(i) + ": expected " + layout[i].name + " " +
                  layout[i].shape.ToString() + ", got " + ckpt.layout[i].name + " " + ckpt.layout[i].shape.ToString() + ")";
+    if (detail.empty() && layout.size() != ckpt.layout.size()) {  // one is the other plus entries at its end
+      const bool more = layout.size() > ckpt.layout.size();
+      const nn::ParamEntry& e = more ? layout[ckpt.layout.size()] : ckpt.layout[layout.size()];
+      detail = std::string(" (") + (more ? "this config has " : "the checkpoint has ") + e.name +
+               " and the other does not, e.g. setter.support_weight on in one of them)";
+    }
     return InvalidArgument("setter checkpoint layout mismatch: expected hash " + Hex(hash) + ", got " +
                            Hex(ckpt.layout_hash) + detail);
   }

@@ -114,9 +114,9 @@ constexpr ConfigKey kSchema[] = {
     {"setter.loss_normalization_decay", T::kFloat, "0.99", "decay of the running loss magnitudes used by setter.loss_normalization", "[0,1)"},
     {"setter.entropy_floor_weight", T::kFloat, "0", "weight of the penalty max(0, H_min - H)^2 on the setter's entropy estimate H (0: off)", "[0,inf)"},
     {"setter.entropy_floor_gap", T::kFloat, "1", "H_min = entropy of the uniform distribution on the goal box minus this many nats", "[0,inf)"},
-    {"setter.support_weight", T::kFloat, "0", "weight of a barrier mean relu(d^2 / r^2 - 1) on the setter's samples, d the distance to the nearest of the last setter.support_memory achieved goals (coordinates in units of the goal box's range), r = setter.support_radius: feasibility then meets a low f inside the region the solver has been where it can (0: off; unconditioned setters only)", "[0,inf)"},
+    {"setter.support_weight", T::kFloat, "0", "weight of a barrier mean relu(d^2 / r^2 - 1) on the setter's samples, d the distance to the nearest of the last setter.support_memory achieved goals (coordinates in units of the goal box's range), r = setter.support_radius: feasibility then meets a low f inside the region the solver has been where it can (0: off; unconditioned setters only; like the entropy floor, never scaled by setter.loss_normalization)", "[0,inf)"},
     {"setter.support_radius", T::kFloat, "0.05", "setter.support_weight > 0: radius of the region around each remembered achieved goal, in units of the goal box's range", "(0,1]"},
-    {"setter.support_memory", T::kInt, "4096", "setter.support_weight > 0: achieved goals remembered (the newest, from the setter learner's batches)", "[1,1048576]"},
+    {"setter.support_memory", T::kInt, "4096", "setter.support_weight > 0: achieved goals remembered (the newest, from the setter learner's batches); each setter step searches them all for every sample (4096: ~1.1 ms on bench_setter's 4.5 ms step for location finding)", "[1,65536]"},
     // The setter_learner process around the training step.
     {"setter.publish_every", T::kInt, "1", "publish setter parameters every N setter steps", "[1,inf]"},
     {"setter.max_updates", T::kInt, "0", "setter_learner stops after this many setter steps (0: run until stopped)", "[0,inf]"},

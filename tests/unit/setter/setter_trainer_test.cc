@@ -642,6 +642,13 @@ TEST(SetterRemediesTest, SupportMemoryRoundTripsThroughTheCheckpoint) {
   EXPECT_EQ(sa.setter.support, sb.setter.support);
   EXPECT_EQ(sa.setter.support_outside, sb.setter.support_outside);
   EXPECT_EQ(sa.setter.total, sb.setter.total);
+  // A trainer without the barrier refuses the checkpoint and names the entry it lacks.
+  SetterOptions off = o;
+  off.support_weight = 0.f;
+  SetterTrainer d(net, TinyJudge(net), off, 31);
+  const Status refused = d.Restore(*ckpt);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("the checkpoint has trainer/support_memory"), std::string::npos) << refused.message();
   // A fresh trainer (empty memory) gives another barrier on the same batch.
   SetterTrainer c(net, TinyJudge(net), o, 31);
   const SetterStepStats sc = c.Step(next);
