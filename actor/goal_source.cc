@@ -42,13 +42,14 @@ void OracleGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<flo
   std::vector<float> base(goal.begin(), goal.end()), g(goal.size());
   for (int t = 0; t < kTries; ++t) {
     // near: a fresh valid goal each try (an interior one has no invalid goal within reach).
-    if (mix_.near > 0.0 && t > 0) SSC_CHECK_MSG(ctx.env.SampleValidGoal(rng, base), "env '" + ctx.env.spec().name + "' stopped providing oracle goals");
+    if (mix_.near > 0.0 && t > 0) {
+      SSC_CHECK_MSG(ctx.env.SampleValidGoal(rng, base), "env '" + ctx.env.spec().name + "' stopped providing oracle goals");
+    }
     bool in_box = true;
-    for (int i = 0; i < space.dim; ++i) {
-      g[static_cast<size_t>(i)] = mix_.near > 0.0
-                                      ? base[static_cast<size_t>(i)] + static_cast<float>(rng.Uniform(-mix_.near, mix_.near))
-                                      : static_cast<float>(rng.Uniform(space.low[i], space.high[i]));
-      in_box = in_box && g[static_cast<size_t>(i)] >= space.low[i] && g[static_cast<size_t>(i)] < space.high[i];
+    for (size_t i = 0; i < g.size(); ++i) {
+      g[i] = mix_.near > 0.0 ? base[i] + static_cast<float>(rng.Uniform(-mix_.near, mix_.near))
+                             : static_cast<float>(rng.Uniform(space.low[i], space.high[i]));
+      in_box = in_box && g[i] >= space.low[i] && g[i] < space.high[i];
     }
     if (in_box && ctx.env.IsValidGoal(g) == std::optional<bool>(false)) {
       std::copy(g.begin(), g.end(), goal.begin());

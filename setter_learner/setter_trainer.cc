@@ -553,21 +553,19 @@ Tensor SetterTrainer::SupportBarrier(Tensor goals, SetterLossStats& st) {
   const int d = net_config_.goal_dim();
   const int64_t cap = options_.support_memory;
   float* memory = state_store_.value(support_memory_);
-  float* fill = state_store_.value(support_fill_);  // {held, next}, small integers, exact in float
-  std::vector<float> low(static_cast<size_t>(d)), inv_range(static_cast<size_t>(d));
-  for (int k = 0; k < d; ++k) {
-    low[static_cast<size_t>(k)] = net_config_.flow.low[static_cast<size_t>(k)];
-    inv_range[static_cast<size_t>(k)] = 1.f / (net_config_.flow.high[static_cast<size_t>(k)] - low[static_cast<size_t>(k)]);
+  float* fill = state_store_.value(support_fill_);  // {held, next}: integers <= 65536, exact in float
+  const std::vector<float>& low = net_config_.flow.low;
+  std::vector<float> inv_range(static_cast<size_t>(d));
+  for (size_t k = 0; k < inv_range.size(); ++k) inv_range[k] = 1.f / (net_config_.flow.high[k] - low[k]);
+  int64_t held = static_cast<int64_t>(fill[0]), next = static_cast<int64_t>(fill[1]);
+  const float* achieved = columns_.achieved.data();
+  for (size_t r = 0; r < columns_.achieved_rows.size(); ++r, achieved += d) {
+    for (int k = 0; k < d; ++k) memory[next * d + k] = (achieved[k] - low[static_cast<size_t>(k)]) * inv_range[static_cast<size_t>(k)];
+    next = (next + 1) % cap;
+    held = std::min(held + 1, cap);
   }
-  for (size_t r = 0; r < columns_.achieved_rows.size(); ++r) {
-    const int64_t slot = static_cast<int64_t>(fill[1]);
-    for (int k = 0; k < d; ++k)
-      memory[slot * d + k] = (columns_.achieved[r * static_cast<size_t>(d) + static_cast<size_t>(k)] - low[static_cast<size_t>(k)]) *
-                             inv_range[static_cast<size_t>(k)];
-    fill[1] = static_cast<float>((slot + 1) % cap);
-    fill[0] = static_cast<float>(std::min<int64_t>(static_cast<int64_t>(fill[0]) + 1, cap));
-  }
-  const int64_t held = static_cast<int64_t>(fill[0]);
+  fill[0] = static_cast<float>(held);
+  fill[1] = static_cast<float>(next);
   if (held == 0) return Tensor();
   const int64_t n = goals.dim(0);
   const Tensor u = (goals - graph_.Constant({1, d}, low)) * graph_.Constant({1, d}, inv_range);

@@ -86,8 +86,10 @@ inline std::vector<float> UniformGoal(const models::SetterNetConfig& net, Rng& r
 
 // `steps` setter steps (TrainSetter) on batches of 64 successful episodes with uniform goals
 // whose achieved goals are uniform on a room: g0 in [room_low, room_high], g1 in [0, 1).
-inline void TrainSetterOnRoom(SetterTrainer& t, const models::SetterNetConfig& net, Rng& rng, int steps,
-                              double room_low, double room_high) {
+// Returns the last step's stats.
+inline SetterLossStats TrainSetterOnRoom(SetterTrainer& t, const models::SetterNetConfig& net, Rng& rng, int steps,
+                                         double room_low, double room_high) {
+  SetterLossStats last;
   for (int step = 0; step < steps; ++step) {
     std::vector<SetterExample> batch;
     for (int i = 0; i < 64; ++i) {
@@ -96,8 +98,9 @@ inline void TrainSetterOnRoom(SetterTrainer& t, const models::SetterNetConfig& n
       e.achieved_goal = {static_cast<float>(rng.Uniform(room_low, room_high)), rng.UniformF()};
       batch.push_back(std::move(e));
     }
-    t.TrainSetter(batch);
+    last = t.TrainSetter(batch);
   }
+  return last;
 }
 
 // n samples of the trainer's setter, f ~ U(0.01, 0.99) (or fixed f > 0), unconditioned.

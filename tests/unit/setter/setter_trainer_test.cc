@@ -569,14 +569,7 @@ TEST(SetterRemediesTest, SupportBarrierKeepsLowFGoalsInsideTheAchievedRegion) {
     const auto high = SampleSetter(t, 4000, rng, 0.75f);
     for (float l : t.JudgeLogits(high.goals, {})) out.success_075 += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
     // One more step for its stats (the memory holds the room's goals by now).
-    std::vector<SetterExample> batch;
-    for (int i = 0; i < 64; ++i) {
-      SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), true, rng);
-      e.has_achieved_goal = true;
-      e.achieved_goal = {static_cast<float>(rng.Uniform(0.0, 0.6)), rng.UniformF()};
-      batch.push_back(std::move(e));
-    }
-    const SetterLossStats st = t.TrainSetter(batch);
+    const SetterLossStats st = testing::TrainSetterOnRoom(t, net, rng, 1, 0.0, 0.6);
     EXPECT_EQ(st.support.has_value(), weight > 0.f);
     if (st.support_outside) out.outside_stat = *st.support_outside;
     fmt::print("support weight {}: beyond {:.3f} success f=0.25 {:.3f} f=0.75 {:.3f} outside {:.3f}\n", weight,
