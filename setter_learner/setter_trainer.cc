@@ -115,6 +115,7 @@ Result<SetterOptions> SetterOptions::FromConfig(const Config& cfg) {
   SSC_ASSIGN_OR_RETURN(o.support_weight, NonNegative(cfg, "setter.support_weight"));
   o.support_radius = static_cast<float>(cfg.Float("setter.support_radius"));
   o.support_memory = static_cast<int>(cfg.Int("setter.support_memory"));
+  o.support_outer_radius = static_cast<float>(cfg.Float("setter.support_outer_radius"));
   SSC_RETURN_IF_ERROR(o.Validate());
   return o;
 }
@@ -148,6 +149,9 @@ Status SetterOptions::Validate() const {
     return InvalidArgument("setter.support_weight must be a finite number >= 0");
   if (!(support_radius > 0.f && support_radius <= 1.f))
     return InvalidArgument("setter.support_radius must be in (0, 1], got " + std::to_string(support_radius));
+  if (support_outer_radius != 0.f && !(support_outer_radius > support_radius && support_outer_radius <= 2.f))
+    return InvalidArgument("setter.support_outer_radius must be 0 (no band) or in (setter.support_radius, 2], got " +
+                           std::to_string(support_outer_radius) + " with setter.support_radius " + std::to_string(support_radius));
   if (support_memory < 1 || support_memory > 65536)
     return InvalidArgument("setter.support_memory must be in [1, 65536], got " + std::to_string(support_memory));
   return Status::Ok();
@@ -585,10 +589,16 @@ Tensor SetterTrainer::SupportBarrier(Tensor goals, SetterLossStats& st) {
     }
     std::copy(memory + arg * d, memory + (arg + 1) * d, nearest.begin() + i * d);
   }
-  const float inv_r2 = 1.f / (options_.support_radius * options_.support_radius);
-  const Tensor excess = nn::Relu(nn::SumLast(nn::Square(u - graph_.Constant({n, d}, nearest))) * inv_r2 - 1.f);
+  const float r2 = options_.support_radius * options_.support_radius;
+  Tensor q = nn::SumLast(nn::Square(u - graph_.Constant({n, d}, nearest)));
   int64_t outside = 0;
-  for (int64_t i = 0; i < n; ++i) outside += excess.data()[i] > 0.f;
+  for (int64_t i = 0; i < n; ++i) outside += q.data()[i] > r2;
+  if (options_.support_outer_radius > 0.f) {
+    // min(q, c - q) = q - 2 relu(q - c / 2) with c = r^2 + R^2: the band's tent in q.
+    const float c = r2 + options_.support_outer_radius * options_.support_outer_radius;
+    q = q - nn::Relu(q - 0.5f * c) * 2.f;
+  }
+  const Tensor excess = nn::Relu(q * (1.f / r2) - 1.f);
   const Tensor barrier = nn::Mean(excess);
   st.support = barrier.item();
   st.support_outside = static_cast<float>(outside) / static_cast<float>(n);

@@ -119,8 +119,13 @@ struct SetterOptions {
   // 0, so where feasibility can be met inside (a frontier the solver has not mastered) the
   // setter meets it there; where it cannot (a mastered region), feasibility still wins at a
   // weight well below its own. One region for every episode: unconditioned setters only.
+  // support_outer_radius R > r makes the barrier a band: in q = d^2 it is the tent
+  // relu(min(q, r^2 + R^2 - q) / r^2 - 1), rising from r, falling from sqrt((r^2 + R^2) / 2)
+  // and 0 again from R on, so a sample in the band's outer half is pushed outward and goals
+  // far past the region are free (0: the barrier grows without bound).
   float support_weight = 0.f;
   float support_radius = 0.05f;
+  float support_outer_radius = 0.f;
   int support_memory = 4096;
 
   // The setter.* training keys and judge.label_smoothing.
@@ -141,7 +146,8 @@ struct SetterLossStats {
   // validity under kInverseDensity is its mean with the inverse-density weights.
   std::optional<float> validity, feasibility, coverage, desirability, entropy_floor;
   // support_weight > 0: the barrier's mean, and the fraction of this step's setter samples
-  // outside the remembered region (the barrier positive); nullopt before any achieved goal.
+  // outside the remembered region (beyond the radius, whether or not a band charges them);
+  // nullopt before any achieved goal.
   std::optional<float> support, support_outside;
   int validity_samples = 0;
   // kInverseDensity: the effective sample size of the validity weights over validity_samples,

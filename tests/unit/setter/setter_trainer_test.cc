@@ -55,6 +55,7 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   EXPECT_EQ(o->support_weight, 0.f);  // the support barrier is off
   EXPECT_FLOAT_EQ(o->support_radius, 0.05f);
   EXPECT_EQ(o->support_memory, 4096);
+  EXPECT_EQ(o->support_outer_radius, 0.f);  // no band: the barrier grows without bound
   models::SetterEnvSpec spec{{0.f, 0.f}, {1.f, 1.f}};
   auto trainer = SetterTrainer::Create(config, spec, 1);
   ASSERT_TRUE(trainer.ok()) << trainer.status().message();
@@ -73,11 +74,20 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
                             {"setter.feasibility_form", "mean"}, {"setter.feasibility_group", "0"},
                             {"setter.feasibility_blend_to", "1.5"}, {"setter.validity_weighting", "uniform"},
                             {"setter.validity_weight_clip", "0.5"}, {"setter.support_weight", "-1"},
-                            {"setter.support_radius", "0"}, {"setter.support_memory", "0"}}) {
+                            {"setter.support_radius", "0"}, {"setter.support_memory", "0"},
+                            {"setter.support_outer_radius", "-0.1"}}) {
     Config bad;  // the schema refuses the value when it is set, naming the key
     const Status st = bad.Set(key, value);
     ASSERT_FALSE(st.ok()) << key;
     EXPECT_NE(st.message().find(key), std::string::npos) << st.message();
+  }
+  {  // the band's outer radius is in range alone; it must lie beyond the radius
+    Config bad;
+    ASSERT_TRUE(bad.Set("setter.support_radius", "0.1").ok());
+    ASSERT_TRUE(bad.Set("setter.support_outer_radius", "0.08").ok());
+    const auto b = SetterOptions::FromConfig(bad);
+    ASSERT_FALSE(b.ok());
+    EXPECT_NE(b.status().message().find("setter.support_outer_radius"), std::string::npos) << b.status().message();
   }
   {  // each blend bound is in range alone; together they must rise
     Config bad;
@@ -611,6 +621,44 @@ TEST(SetterRemediesTest, SupportBarrierGivesWayToFeasibilityInAMasteredRoom) {
   const auto [on_success, on_far] = run(1.f);
   EXPECT_NEAR(on_success, 0.25, 0.1) << "without the barrier " << off_success;
   EXPECT_LT(on_far, 0.5 * off_far) << off_far << " " << on_far;
+}
+
+// The band form on the mastered room of the test above: with support_outer_radius 0.2 the
+// barrier rises from g0 = 0.65, falls from 0.746 and is 0 from 0.8 on, so the group form's
+// low-f mixture can put its far part beyond the band rather than next to the wall. Measured
+// after 600 steps, share of the f = 0.25 goals in the band (0.65 < g0 < 0.8) and beyond it:
+// unbounded barrier 0.480 and 0.000, band 0.310 and 0.260; judged success at f = 0.25 with the
+// band 0.377 (unbounded 0.286, no barrier 0.378: the group form's own calibration here).
+TEST(SetterRemediesTest, SupportBandFreesGoalsFarPastTheRegion) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
+  struct Outcome {
+    double band = 0, beyond = 0, success = 0;
+  };
+  auto run = [&](float outer) {
+    SetterOptions o = testing::RoomOptions(FeasibilityForm::kGroup);
+    o.support_weight = 1.f;
+    o.support_outer_radius = outer;
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 73);
+    testing::SetLinearJudge(t, 36.f, -60.f);
+    Rng rng(74);
+    testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
+    const auto low = SampleSetter(t, 4000, rng, 0.25f);
+    Outcome out;
+    for (float l : t.JudgeLogits(low.goals, {})) out.success += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
+    for (size_t i = 0; i < low.f.size(); ++i) {
+      const float g0 = low.goals[2 * i];
+      out.band += (g0 > 0.65f && g0 < 0.8f) / 4000.0;
+      out.beyond += (g0 >= 0.8f) / 4000.0;
+    }
+    fmt::print("mastered, support outer radius {}: band {:.3f} beyond {:.3f} success f=0.25 {:.3f}\n", outer, out.band,
+               out.beyond, out.success);
+    return out;
+  };
+  const Outcome unbounded = run(0.f), band = run(0.2f);
+  EXPECT_LT(unbounded.beyond, 0.01);  // the unbounded barrier holds every goal near the region
+  EXPECT_GT(band.beyond, 0.15) << "beyond the band";
+  EXPECT_LT(band.band, 0.75 * unbounded.band) << unbounded.band << " " << band.band;
+  EXPECT_NEAR(band.success, 0.25, 0.15);
 }
 
 // The barrier's memory is part of the trainer's state: a restored trainer's next step equals
