@@ -17,7 +17,8 @@ window. Prints one JSON line; --merge FILE... joins earlier lines (by condition 
 adds the reach over all their seeds (paired with the oracle per seed: the lag of the first eval
 >= 0.95, the difference of the mean eval to --early steps and the difference at every checkpoint,
 each with its mean, 95% interval and sign-flip p) and, for the remedy, the seeds meeting each
-target. --plot PNG draws every condition's curve over its seeds (mean, worst seed, difference
+target and those meeting all of them (over many seeds, the chance that a two-seed line passes).
+--plot PNG draws every condition's curve over its seeds (mean, worst seed, difference
 from the oracle).
 Targets: the setter reaches 0.95 eval no later than the oracle; with the remedy it stays >= 0.95
 to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and 0.75 once the solver has
@@ -348,11 +349,19 @@ if "setter_remedy" in C:
         s["calibration_within_0.15"] = full and all(abs(r - c) <= 0.15 for r, c in zip(rates, centres))
     targets["remedy_calibration_ordered"] = all(s["calibration_ordered"] for s in rem)
     targets["remedy_calibration_within_0.15"] = all(s["calibration_within_0.15"] for s in rem)
-    # The same per-seed targets, counted: which seeds a merged "false" comes from.
-    result["remedy_seeds_meeting"] = {
-        "stays_0.95_to_end": count(stays), "covers_0.9_of_room_after_0.95": count(covered),
-        "calibration_ordered_and_within_0.15": count([s["calibration_ordered"] and s["calibration_within_0.15"]
-                                                      for s in rem])}
+    # The same per-seed targets, counted: which seeds a merged "false" comes from. Over many
+    # seeds, "every_target" is the share of seeds on which the two-seed bench's line would pass.
+    calibrated = [s["calibration_ordered"] and s["calibration_within_0.15"] for s in rem]
+    meeting = {"stays_0.95_to_end": count(stays), "covers_0.9_of_room_after_0.95": count(covered),
+               "calibration_ordered_and_within_0.15": count(calibrated)}
+    if "oracle" in C:
+        early = no_later_than_oracle("setter_remedy")
+        in_time = [early.get(s["seed"]) is True for s in rem]
+        meeting["reaches_0.95_no_later_than_oracle"] = count(in_time)
+        every = [all(v) for v in zip(in_time, stays, covered, calibrated)]
+        meeting["every_target"] = count(every)
+        meeting["seeds_meeting_every_target"] = [s["seed"] for s, ok in zip(rem, every) if ok]
+    result["remedy_seeds_meeting"] = meeting
 result["targets"] = targets
 # Two-sided 0.975 quantiles of Student's t for 1..30 degrees of freedom.
 T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,

@@ -81,21 +81,21 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
     ASSERT_FALSE(st.ok()) << key;
     EXPECT_NE(st.message().find(key), std::string::npos) << st.message();
   }
-  {  // the band's outer radius is in range alone; it must lie beyond the radius
+  // Pairs of values each in range alone that are refused together, naming the key at fault:
+  // the blend's bounds must rise, the band's outer radius must lie beyond the radius.
+  struct Pair {
+    const char *key1, *value1, *key2, *value2, *named;
+  };
+  for (const Pair& p : {Pair{"setter.feasibility_blend_from", "0.8", "setter.feasibility_blend_to", "0.7",
+                             "setter.feasibility_blend_from"},
+                        Pair{"setter.support_radius", "0.1", "setter.support_outer_radius", "0.08",
+                             "setter.support_outer_radius"}}) {
     Config bad;
-    ASSERT_TRUE(bad.Set("setter.support_radius", "0.1").ok());
-    ASSERT_TRUE(bad.Set("setter.support_outer_radius", "0.08").ok());
+    ASSERT_TRUE(bad.Set(p.key1, p.value1).ok());
+    ASSERT_TRUE(bad.Set(p.key2, p.value2).ok());
     const auto b = SetterOptions::FromConfig(bad);
-    ASSERT_FALSE(b.ok());
-    EXPECT_NE(b.status().message().find("setter.support_outer_radius"), std::string::npos) << b.status().message();
-  }
-  {  // each blend bound is in range alone; together they must rise
-    Config bad;
-    ASSERT_TRUE(bad.Set("setter.feasibility_blend_from", "0.8").ok());
-    ASSERT_TRUE(bad.Set("setter.feasibility_blend_to", "0.7").ok());
-    const auto b = SetterOptions::FromConfig(bad);
-    ASSERT_FALSE(b.ok());
-    EXPECT_NE(b.status().message().find("setter.feasibility_blend_from"), std::string::npos) << b.status().message();
+    ASSERT_FALSE(b.ok()) << p.key2;
+    EXPECT_NE(b.status().message().find(p.named), std::string::npos) << b.status().message();
   }
   Config resize;
   ASSERT_TRUE(resize.Set("setter.conditioning", "resize4").ok());

@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""The curriculum bench's --merge judges its targets seed by seed: a run is counted as meeting
+every target only when it reaches 0.95 no later than the oracle's run of its seed, stays, covers
+the room in every snapshot after reaching and is calibrated; the two-seed targets line is the
+conjunction over the merged seeds.
+
+  curriculum_merge_test.py SOURCE_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+root = sys.argv[1]
+script = os.path.join(root, "tests/bench/curriculum/run_curriculum_bench.py")
+CALIBRATED = {"f000_025": {"episodes": 100, "success": 0.15}, "f025_050": {"episodes": 100, "success": 0.4},
+              "f050_075": {"episodes": 100, "success": 0.65}, "f075_100": {"episodes": 100, "success": 0.9}}
+
+
+def curve(reach):
+    return [[f, 0.97 if f >= reach else 0.5] for f in range(200000, 1200001, 200000)]
+
+
+def remedy(seed, reach, cells):
+    room = [{"frames": f, "step": f // 500, "valid_fraction": {}, "room_cells": 75,
+             "covered_cells": {"f025": 70, "f050": c, "f075": 70}} for f, c in zip((300000, 700000, 900000), cells)]
+    return {"seed": seed, "curve": curve(reach), "frames_to_0.95": reach, "min_success_after_0.95": 0.97,
+            "room": room, "calibration": CALIBRATED}
+
+
+def oracle(seed, reach):
+    return {"seed": seed, "curve": curve(reach), "frames_to_0.95": reach, "min_success_after_0.95": 0.97}
+
+
+def line(conditions):
+    return json.dumps({"bench": "curriculum", "frames_budget": 1200000, "remedy": ["k=v"], "conditions": conditions})
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    files = {"oracle.json": {"oracle": [oracle(s, 400000) for s in (1, 2, 3)]},
+             # seed 1 meets every target; seed 2 reaches after the oracle; seed 3 reaches first
+             # but one snapshot after reaching covers 60 of the 75 cells (a thin snapshot before
+             # reaching does not count).
+             "remedy.json": {"setter_remedy": [remedy(1, 400000, (60, 70, 70)), remedy(2, 600000, (70, 70, 70)),
+                                               remedy(3, 200000, (70, 60, 70))]}}
+    paths = []
+    for name, cond in files.items():
+        paths.append(os.path.join(tmp, name))
+        with open(paths[-1], "w") as fh:
+            fh.write(line(cond) + "\n")
+    out = subprocess.run([sys.executable, script, "--merge"] + paths, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"FAIL: --merge exited {out.returncode}: {out.stderr.strip()}")
+    result = json.loads([l for l in out.stdout.splitlines() if l.startswith("{")][-1])
+
+meeting, targets = result["remedy_seeds_meeting"], result["targets"]
+expected_meeting = {"reaches_0.95_no_later_than_oracle": "2/3", "stays_0.95_to_end": "3/3",
+                    "covers_0.9_of_room_after_0.95": "2/3", "calibration_ordered_and_within_0.15": "3/3",
+                    "every_target": "1/3", "seeds_meeting_every_target": [1]}
+expected_targets = {"setter_remedy_reaches_0.95_no_later_than_oracle": False, "remedy_stays_0.95_to_end": True,
+                    "remedy_covers_0.9_of_room_at_f>=0.5_after_0.95": False, "remedy_calibration_ordered": True,
+                    "remedy_calibration_within_0.15": True}
+failures = [f"remedy_seeds_meeting[{k}] = {meeting.get(k)!r}, expected {v!r}"
+            for k, v in expected_meeting.items() if meeting.get(k) != v]
+failures += [f"targets[{k}] = {targets.get(k)!r}, expected {v!r}" for k, v in expected_targets.items()
+             if targets.get(k) != v]
+lag = result["reach_summary"]["setter_remedy"]["lag_behind_oracle"]["per_seed"]
+if lag != {"1": 0, "2": 200000, "3": -200000}:
+    failures.append(f"lag_behind_oracle per seed {lag}")
+if failures:
+    sys.exit("FAIL: " + "; ".join(failures))
+print("curriculum merge: per-seed targets and their conjunction as expected")
