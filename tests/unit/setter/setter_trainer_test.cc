@@ -595,69 +595,63 @@ TEST(SetterRemediesTest, SupportBarrierKeepsLowFGoalsInsideTheAchievedRegion) {
   EXPECT_LT(on.outside_stat, 0.25);
 }
 
-// Where the solver succeeds on the whole room (J = 36 - 60 g0: J >= 3 for g0 <= 0.55, <= -3
-// from 0.65 on) the only goals of success 0.25 are outside it: at weight 1 the barrier gives
-// way to feasibility, f = 0.25 stays calibrated, and its goals outside the room sit next to it.
-// Measured after 600 steps: mean judged success at f = 0.25 0.286 (without the barrier 0.378),
-// its goals beyond g0 = 0.8: none (without: 0.17).
-TEST(SetterRemediesTest, SupportBarrierGivesWayToFeasibilityInAMasteredRoom) {
+// The f = 0.25 goals, and their mean judged success, of a setter trained 600 steps with the
+// support barrier (weight, outer radius) on a room the solver has mastered: J = 36 - 60 g0 is
+// >= 3 for g0 <= 0.55 and <= -3 from 0.65 on, achieved goals on g0 < 0.6, every f in the group form.
+struct MasteredRoomLowF {
+  std::vector<float> g0;
+  double success = 0;
+};
+MasteredRoomLowF TrainOnMasteredRoom(float weight, float outer_radius) {
   const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  auto run = [&](float weight) {
-    SetterOptions o = testing::RoomOptions(FeasibilityForm::kGroup);
-    o.support_weight = weight;
-    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 73);
-    testing::SetLinearJudge(t, 36.f, -60.f);
-    Rng rng(74);
-    testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
-    const auto low = SampleSetter(t, 4000, rng, 0.25f);
-    double success = 0, far = 0;
-    for (float l : t.JudgeLogits(low.goals, {})) success += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
-    for (size_t i = 0; i < low.f.size(); ++i) far += low.goals[2 * i] > 0.8f;
-    far /= 4000.0;
-    fmt::print("mastered, support weight {}: success f=0.25 {:.3f} beyond 0.8 {:.3f}\n", weight, success, far);
-    return std::pair{success, far};
-  };
-  const auto [off_success, off_far] = run(0.f);
-  const auto [on_success, on_far] = run(1.f);
-  EXPECT_NEAR(on_success, 0.25, 0.1) << "without the barrier " << off_success;
+  SetterOptions o = testing::RoomOptions(FeasibilityForm::kGroup);
+  o.support_weight = weight;
+  o.support_outer_radius = outer_radius;
+  SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 73);
+  testing::SetLinearJudge(t, 36.f, -60.f);
+  Rng rng(74);
+  testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
+  const auto low = SampleSetter(t, 4000, rng, 0.25f);
+  MasteredRoomLowF out;
+  for (size_t i = 0; i < low.f.size(); ++i) out.g0.push_back(low.goals[2 * i]);
+  for (float l : t.JudgeLogits(low.goals, {})) out.success += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
+  return out;
+}
+double ShareIn(const std::vector<float>& g0, float from, float to) {
+  double n = 0;
+  for (float v : g0) n += v > from && v < to;
+  return n / static_cast<double>(g0.size());
+}
+
+// Where the solver succeeds on the whole room the only goals of success 0.25 are outside it: at
+// weight 1 the barrier gives way to feasibility, f = 0.25 stays calibrated, and its goals outside
+// the room sit next to it. Measured after 600 steps: mean judged success at f = 0.25 0.286
+// (without the barrier 0.378), its goals beyond g0 = 0.8: none (without: 0.17).
+TEST(SetterRemediesTest, SupportBarrierGivesWayToFeasibilityInAMasteredRoom) {
+  const MasteredRoomLowF off = TrainOnMasteredRoom(0.f, 0.f), on = TrainOnMasteredRoom(1.f, 0.f);
+  const double off_far = ShareIn(off.g0, 0.8f, 2.f), on_far = ShareIn(on.g0, 0.8f, 2.f);
+  fmt::print("mastered: success f=0.25 {:.3f} / {:.3f}, beyond 0.8 {:.3f} / {:.3f} (without / with the barrier)\n",
+             off.success, on.success, off_far, on_far);
+  EXPECT_NEAR(on.success, 0.25, 0.1) << "without the barrier " << off.success;
   EXPECT_LT(on_far, 0.5 * off_far) << off_far << " " << on_far;
 }
 
-// The band form on the mastered room of the test above: with support_outer_radius 0.2 the
-// barrier rises from g0 = 0.65, falls from 0.746 and is 0 from 0.8 on, so the group form's
-// low-f mixture can put its far part beyond the band rather than next to the wall. Measured
-// after 600 steps, share of the f = 0.25 goals in the band (0.65 < g0 < 0.8) and beyond it:
-// unbounded barrier 0.480 and 0.000, band 0.310 and 0.260; judged success at f = 0.25 with the
-// band 0.377 (unbounded 0.286, no barrier 0.378: the group form's own calibration here).
+// The band form on the same room: with support_outer_radius 0.2 the barrier rises from g0 =
+// 0.65, falls from 0.746 and is 0 from 0.8 on, so the group form's low-f mixture can put its far
+// part beyond the band rather than next to the wall. Measured after 600 steps, share of the
+// f = 0.25 goals in the band (0.65 < g0 < 0.8) and beyond it: unbounded barrier 0.480 and 0.000,
+// band 0.310 and 0.260; judged success at f = 0.25 with the band 0.377 (unbounded 0.286, no
+// barrier 0.378: the group form's own calibration here).
 TEST(SetterRemediesTest, SupportBandFreesGoalsFarPastTheRegion) {
-  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  struct Outcome {
-    double band = 0, beyond = 0, success = 0;
-  };
-  auto run = [&](float outer) {
-    SetterOptions o = testing::RoomOptions(FeasibilityForm::kGroup);
-    o.support_weight = 1.f;
-    o.support_outer_radius = outer;
-    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 73);
-    testing::SetLinearJudge(t, 36.f, -60.f);
-    Rng rng(74);
-    testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
-    const auto low = SampleSetter(t, 4000, rng, 0.25f);
-    Outcome out;
-    for (float l : t.JudgeLogits(low.goals, {})) out.success += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
-    for (size_t i = 0; i < low.f.size(); ++i) {
-      const float g0 = low.goals[2 * i];
-      out.band += (g0 > 0.65f && g0 < 0.8f) / 4000.0;
-      out.beyond += (g0 >= 0.8f) / 4000.0;
-    }
-    fmt::print("mastered, support outer radius {}: band {:.3f} beyond {:.3f} success f=0.25 {:.3f}\n", outer, out.band,
-               out.beyond, out.success);
-    return out;
-  };
-  const Outcome unbounded = run(0.f), band = run(0.2f);
-  EXPECT_LT(unbounded.beyond, 0.01);  // the unbounded barrier holds every goal near the region
-  EXPECT_GT(band.beyond, 0.15) << "beyond the band";
-  EXPECT_LT(band.band, 0.75 * unbounded.band) << unbounded.band << " " << band.band;
+  const MasteredRoomLowF unbounded = TrainOnMasteredRoom(1.f, 0.f), band = TrainOnMasteredRoom(1.f, 0.2f);
+  const double unbounded_in = ShareIn(unbounded.g0, 0.65f, 0.8f), band_in = ShareIn(band.g0, 0.65f, 0.8f);
+  const double unbounded_beyond = ShareIn(unbounded.g0, 0.8f, 2.f), band_beyond = ShareIn(band.g0, 0.8f, 2.f);
+  fmt::print("mastered: in the band {:.3f} / {:.3f}, beyond {:.3f} / {:.3f}, success f=0.25 {:.3f} / {:.3f} "
+             "(unbounded / band)\n", unbounded_in, band_in, unbounded_beyond, band_beyond, unbounded.success,
+             band.success);
+  EXPECT_LT(unbounded_beyond, 0.01);  // the unbounded barrier holds every goal near the region
+  EXPECT_GT(band_beyond, 0.15) << "beyond the band";
+  EXPECT_LT(band_in, 0.75 * unbounded_in) << unbounded_in << " " << band_in;
   EXPECT_NEAR(band.success, 0.25, 0.15);
 }
 
