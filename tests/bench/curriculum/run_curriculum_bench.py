@@ -27,7 +27,7 @@ first reached 0.95; calibration is ordered and each bucket within 0.15 of its f 
 
   tests/bench/curriculum/run_curriculum_bench.py [--bin build/release/bin] [--seeds 3,4]
       [--frames 3000000] [--conditions setter_paper,setter_remedy,uniform,oracle] [--actors 2]
-  tests/bench/curriculum/run_curriculum_bench.py --merge FILE[:COND,...] ... [--plot curves.png]
+  tests/bench/curriculum/run_curriculum_bench.py --merge FILE[:COND[=AS],...] ... [--plot curves.png]
 """
 import argparse
 import bisect
@@ -85,9 +85,10 @@ ap.add_argument("--conditions", default="setter_paper,setter_remedy,uniform,orac
 ap.add_argument("--remedy", default=",".join(REMEDY), help="config overrides of setter_remedy, comma-separated")
 ap.add_argument("--set", action="append", default=[], help="extra override for every run, key=value")
 ap.add_argument("--keep", default="", help="keep run directories under this folder")
-ap.add_argument("--merge", nargs="+", default=[], metavar="FILE[:COND,...]",
+ap.add_argument("--merge", nargs="+", default=[], metavar="FILE[:COND[=AS],...]",
                 help="run nothing: merge the JSON lines of earlier runs (each file's last one, only the named "
-                     "conditions if given; a later file's seed replaces an earlier one's) and judge the targets on them")
+                     "conditions if given, COND=AS to merge COND under the name AS; a later file's seed replaces an "
+                     "earlier one's) and judge the targets on them")
 ap.add_argument("--plot", default="", metavar="PNG",
                 help="also draw every condition's eval curve over its seeds (mean, worst seed, mean paired "
                      "difference from the oracle) with plot_metrics from --bin")
@@ -282,14 +283,20 @@ if args.merge:
             sys.exit(f"run_curriculum_bench: --merge {path}: no JSON line to read")
         part = json.loads(line)
         keep = only.split(",") if only else list(part["conditions"])
-        for cond in keep:
+        for item in keep:
+            # COND=AS merges the file's COND under the name AS: a second run of the oracle, say,
+            # read as a source of its own and paired with the first like any other.
+            cond, _, name = item.partition("=")
+            name = name or cond
             if cond not in part["conditions"]:
                 sys.exit(f"run_curriculum_bench: --merge {path} has no condition '{cond}'")
-            runs = {s["seed"]: s for s in result["conditions"].get(cond, [])}
+            if name in ("setter_paper", "setter_remedy") and name != cond:
+                sys.exit(f"run_curriculum_bench: --merge {spec}: only a setter condition can be merged as '{name}'")
+            runs = {s["seed"]: s for s in result["conditions"].get(name, [])}
             runs.update({s["seed"]: s for s in part["conditions"][cond]})
-            result["conditions"][cond] = [runs[k] for k in sorted(runs)]
-            result["merged"].setdefault(cond, []).append(
-                {"from": path, "seeds": [s["seed"] for s in part["conditions"][cond]],
+            result["conditions"][name] = [runs[k] for k in sorted(runs)]
+            result["merged"].setdefault(name, []).append(
+                {"from": path, "condition": cond, "seeds": [s["seed"] for s in part["conditions"][cond]],
                  "frames_budget": part["frames_budget"]} | ({"remedy": part["remedy"]} if cond == "setter_remedy" else {}))
 
 C = result["conditions"]

@@ -2,7 +2,8 @@
 """The curriculum bench's --merge judges its targets seed by seed: a run is counted as meeting
 every target only when it reaches 0.95 no later than the oracle's run of its seed, stays, covers
 the room in every snapshot after reaching and is calibrated; the two-seed targets line is the
-conjunction over the merged seeds.
+conjunction over the merged seeds. A condition merged under another name (COND=AS) is paired with
+the oracle like any other source and leaves the oracle's own runs alone.
 
   curriculum_merge_test.py SOURCE_DIR
 """
@@ -43,16 +44,22 @@ with tempfile.TemporaryDirectory() as tmp:
              # but one snapshot after reaching covers 60 of the 75 cells (a thin snapshot before
              # reaching does not count).
              "remedy.json": {"setter_remedy": [remedy(1, 400000, (60, 70, 70)), remedy(2, 600000, (70, 70, 70)),
-                                               remedy(3, 200000, (70, 60, 70))]}}
+                                               remedy(3, 200000, (70, 60, 70))]},
+             # a second run of the oracle, merged under its own name and paired with the first
+             "rerun.json": {"oracle": [oracle(1, 600000), oracle(2, 400000), oracle(3, 200000)]}}
     paths = []
     for name, cond in files.items():
         paths.append(os.path.join(tmp, name))
         with open(paths[-1], "w") as fh:
             fh.write(line(cond) + "\n")
-    out = subprocess.run([sys.executable, script, "--merge"] + paths, capture_output=True, text=True)
+    out = subprocess.run([sys.executable, script, "--merge"] + paths[:2] + [paths[2] + ":oracle=oracle_rerun"],
+                         capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(f"FAIL: --merge exited {out.returncode}: {out.stderr.strip()}")
     result = json.loads([l for l in out.stdout.splitlines() if l.startswith("{")][-1])
+    # an oracle's runs read as a setter's would lack the setter's fields: refused, naming it
+    bad = subprocess.run([sys.executable, script, "--merge", paths[2] + ":oracle=setter_remedy"],
+                         capture_output=True, text=True)
 
 meeting, targets = result["remedy_seeds_meeting"], result["targets"]
 expected_meeting = {"reaches_0.95_no_later_than_oracle": "2/3", "stays_0.95_to_end": "3/3",
@@ -68,6 +75,13 @@ failures += [f"targets[{k}] = {targets.get(k)!r}, expected {v!r}" for k, v in ex
 lag = result["reach_summary"]["setter_remedy"]["lag_behind_oracle"]["per_seed"]
 if lag != {"1": 0, "2": 200000, "3": -200000}:
     failures.append(f"lag_behind_oracle per seed {lag}")
+rerun = result["reach_summary"]["oracle_rerun"]
+if rerun["no_later_than_oracle"] != "2/3" or rerun["lag_behind_oracle"]["per_seed"] != {"1": 200000, "2": 0, "3": -200000}:
+    failures.append(f"oracle_rerun against the oracle: {rerun['no_later_than_oracle']}, {rerun['lag_behind_oracle']}")
+if result["reach_summary"]["oracle"]["mean_frames_to_0.95"] != 400000:
+    failures.append("the rerun replaced the oracle's own runs")
+if bad.returncode == 0 or "setter_remedy" not in bad.stderr:
+    failures.append(f"merging an oracle as setter_remedy: exit {bad.returncode}, {bad.stderr.strip()!r}")
 if failures:
     sys.exit("FAIL: " + "; ".join(failures))
-print("curriculum merge: per-seed targets and their conjunction as expected")
+print("curriculum merge: per-seed targets, their conjunction and a renamed rerun as expected")
