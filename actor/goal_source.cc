@@ -17,7 +17,7 @@ void UniformGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<fl
   for (int i = 0; i < space.dim; ++i) goal[i] = static_cast<float>(rng.Uniform(space.low[i], space.high[i]));
 }
 
-Status OracleGoalSource::CheckSupported(const env::Env& env, const InvalidMix& mix) {
+Status OracleGoalSource::CheckSupported(const env::Env& env, const OracleInvalidMix& mix) {
   // Probe on a copy of a fixed stream: the actor's own rng is not consumed.
   Rng probe(0);
   std::vector<float> goal(static_cast<size_t>(env.spec().goal.dim));
@@ -144,7 +144,7 @@ Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env:
   }
   if (name == dds::GoalSourceName(dds::kGoalUniform)) return std::unique_ptr<GoalSource>(new UniformGoalSource());
   if (name == dds::GoalSourceName(dds::kGoalOracle)) {
-    OracleGoalSource::InvalidMix mix;
+    OracleInvalidMix mix;
     if (deps.config != nullptr) {
       mix.share = deps.config->Float("actor.oracle_invalid_share");
       mix.near = deps.config->Float("actor.oracle_invalid_near");

@@ -92,17 +92,16 @@ struct OracleInvalidMix {
 };
 class OracleGoalSource final : public GoalSource {
  public:
-  using InvalidMix = OracleInvalidMix;
-  explicit OracleGoalSource(InvalidMix mix = {}) : mix_(mix) {}
+  explicit OracleGoalSource(OracleInvalidMix mix = {}) : mix_(mix) {}
   // FailedPrecondition if `env` has no oracle, or cannot tell invalid goals when `mix` asks
   // for them.
-  static Status CheckSupported(const env::Env& env, const InvalidMix& mix = {});
+  static Status CheckSupported(const env::Env& env, const OracleInvalidMix& mix = {});
   void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
   dds::GoalSource kind() const override { return dds::kGoalOracle; }
   std::string Report(JsonObject& metrics) override;
 
  private:
-  InvalidMix mix_;
+  OracleInvalidMix mix_;
   int64_t invalid_drawn_ = 0, invalid_exhausted_ = 0;  // since the last report
 };
 

@@ -273,6 +273,9 @@ for cond in [] if args.merge else args.conditions.split(","):
         domain += 1
         result["conditions"][cond].append(run(cond, seed, domain))
         print(f"run_curriculum_bench: {cond} seed {seed} done ({time.time() - t_start:.0f} s)", file=sys.stderr)
+# The env-step budget of each (condition, seed) run. The solver's learning rate anneals to 0 at the
+# budget, so runs of different budgets are different learners and their pairing is flagged.
+budget_of = {}
 if args.merge:
     result.update(frames_budget=None, remedy=None, merged={})
     for spec in args.merge:
@@ -295,6 +298,7 @@ if args.merge:
             runs = {s["seed"]: s for s in result["conditions"].get(name, [])}
             runs.update({s["seed"]: s for s in part["conditions"][cond]})
             result["conditions"][name] = [runs[k] for k in sorted(runs)]
+            budget_of.update({(name, s["seed"]): part["frames_budget"] for s in part["conditions"][cond]})
             result["merged"].setdefault(name, []).append(
                 {"from": path, "condition": cond, "seeds": [s["seed"] for s in part["conditions"][cond]],
                  "frames_budget": part["frames_budget"]} | ({"remedy": part["remedy"]} if cond == "setter_remedy" else {}))
@@ -456,6 +460,12 @@ for cond in C:
                      "mean_frames_to_0.95": round(sum(got) / len(got)) if got else None,
                      f"mean_eval_to_{args.early}": round(sum(early_got) / len(early_got), 4) if early_got else None}
     if cond != "oracle" and "oracle" in C:
+        unmatched = sorted(seed for seed in frames if seed in oracle_reach
+                           and budget_of.get((cond, seed), args.frames) != budget_of.get(("oracle", seed), args.frames))
+        if unmatched:
+            summary[cond]["paired_with_another_budget"] = unmatched
+            print(f"run_curriculum_bench: warning: {cond} is paired with oracle runs of another --frames budget "
+                  f"(the learning rate anneals to it) on seeds {','.join(map(str, unmatched))}", file=sys.stderr)
         summary[cond]["no_later_than_oracle"] = count([v for v in no_later_than_oracle(cond).values() if v is not None])
         summary[cond]["lag_behind_oracle"] = paired(frames, oracle_reach, 0)
         summary[cond][f"mean_eval_to_{args.early}_minus_oracle"] = paired(early, oracle_early, 4)

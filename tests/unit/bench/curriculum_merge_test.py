@@ -3,7 +3,8 @@
 every target only when it reaches 0.95 no later than the oracle's run of its seed, stays, covers
 the room in every snapshot after reaching and is calibrated; the two-seed targets line is the
 conjunction over the merged seeds. A condition merged under another name (COND=AS) is paired with
-the oracle like any other source and leaves the oracle's own runs alone.
+the oracle like any other source and leaves the oracle's own runs alone. A pair of runs of
+different --frames budgets (different learning-rate schedules) is flagged by seed.
 
   curriculum_merge_test.py SOURCE_DIR
 """
@@ -34,8 +35,8 @@ def oracle(seed, reach):
     return {"seed": seed, "curve": curve(reach), "frames_to_0.95": reach, "min_success_after_0.95": 0.97}
 
 
-def line(conditions):
-    return json.dumps({"bench": "curriculum", "frames_budget": 1200000, "remedy": ["k=v"], "conditions": conditions})
+def line(conditions, budget=1200000):
+    return json.dumps({"bench": "curriculum", "frames_budget": budget, "remedy": ["k=v"], "conditions": conditions})
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -57,6 +58,12 @@ with tempfile.TemporaryDirectory() as tmp:
     if out.returncode != 0:
         sys.exit(f"FAIL: --merge exited {out.returncode}: {out.stderr.strip()}")
     result = json.loads([l for l in out.stdout.splitlines() if l.startswith("{")][-1])
+    # the oracle's seed 2 from a run of another budget (its learning rate annealed differently):
+    # paired, and flagged by seed
+    longer = os.path.join(tmp, "oracle3M.json")
+    with open(longer, "w") as fh:
+        fh.write(line({"oracle": [oracle(2, 400000)]}, budget=3000000) + "\n")
+    mixed = subprocess.run([sys.executable, script, "--merge", paths[0], longer, paths[1]], capture_output=True, text=True)
     # an oracle's runs read as a setter's would lack the setter's fields: refused, naming it
     bad = subprocess.run([sys.executable, script, "--merge", paths[2] + ":oracle=setter_remedy"],
                          capture_output=True, text=True)
@@ -80,6 +87,14 @@ if rerun["no_later_than_oracle"] != "2/3" or rerun["lag_behind_oracle"]["per_see
     failures.append(f"oracle_rerun against the oracle: {rerun['no_later_than_oracle']}, {rerun['lag_behind_oracle']}")
 if result["reach_summary"]["oracle"]["mean_frames_to_0.95"] != 400000:
     failures.append("the rerun replaced the oracle's own runs")
+if "paired_with_another_budget" in result["reach_summary"]["setter_remedy"]:
+    failures.append("pairs of one budget flagged as of another")
+if mixed.returncode != 0:
+    failures.append(f"merge of mixed budgets exited {mixed.returncode}: {mixed.stderr.strip()}")
+else:
+    flagged = json.loads(mixed.stdout.splitlines()[-1])["reach_summary"]["setter_remedy"].get("paired_with_another_budget")
+    if flagged != [2] or "seeds 2" not in mixed.stderr:
+        failures.append(f"mixed budgets flagged on {flagged}, stderr {mixed.stderr.strip()!r}")
 if bad.returncode == 0 or "setter_remedy" not in bad.stderr:
     failures.append(f"merging an oracle as setter_remedy: exit {bad.returncode}, {bad.stderr.strip()!r}")
 if failures:
