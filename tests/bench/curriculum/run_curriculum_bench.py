@@ -62,9 +62,10 @@ from config_query import config_values  # noqa: E402
 # two arms: first 0.95 at 0.5M on both tuning seeds (100k checkpoints) against 0.6-0.7M without.
 # A barrier on the region the solver has been (radius 0.04 of the box's range, 0.64 of a cell
 # around each of the last 4096 achieved goals) keeps the low-f goals in the room while the solver
-# still fails there, instead of past its walls: over seeds 3-22 the mean eval to 1M steps is
-# 0.030 above the oracle's (95% interval [+0.002, +0.057]; without it +0.008), at a cost in
-# calibration at low f (success 0.21-0.29 in the f < 0.25 bucket, against ~0.15).
+# still fails there, instead of past its walls: paired with the oracle at one budget over seeds
+# 3-30 it reaches 0.95 no later on 23 of 28, 57k steps earlier on average (L, without it: 44k later
+# over seeds 5-22), and ties its mean eval to 1M (+0.007), at a cost in calibration at low f
+# (success 0.21-0.29 in the f < 0.25 bucket, against ~0.15).
 REMEDY = ["setter.feasibility_form=blend", "setter.feasibility_weight=3", "setter.coverage_weight=2",
           "judge.logit_bound=3", "setter.replay_ratio=8", "actor.feasibility_power=2",
           "setter.entropy_floor_weight=10", "setter.entropy_floor_gap=1.2",
