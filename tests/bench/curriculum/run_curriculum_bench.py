@@ -294,7 +294,7 @@ if args.merge:
             name = name or cond
             if cond not in part["conditions"]:
                 sys.exit(f"run_curriculum_bench: --merge {path} has no condition '{cond}'")
-            if name in ("setter_paper", "setter_remedy") and name != cond:
+            if name in ("setter_paper", "setter_remedy") and cond not in ("setter_paper", "setter_remedy"):
                 sys.exit(f"run_curriculum_bench: --merge {spec}: only a setter condition can be merged as '{name}'")
             runs = {s["seed"]: s for s in result["conditions"].get(name, [])}
             runs.update({s["seed"]: s for s in part["conditions"][cond]})
