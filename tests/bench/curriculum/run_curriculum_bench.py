@@ -63,9 +63,9 @@ from config_query import config_values  # noqa: E402
 # A barrier on the region the solver has been (radius 0.04 of the box's range, 0.64 of a cell
 # around each of the last 4096 achieved goals) keeps the low-f goals in the room while the solver
 # still fails there, instead of past its walls: paired with the oracle at one budget over seeds
-# 3-30 it reaches 0.95 no later on 23 of 28, 57k steps earlier on average (L, without it: 44k later
-# over seeds 5-22), and ties its mean eval to 1M (+0.007), at a cost in calibration at low f
-# (success 0.21-0.29 in the f < 0.25 bucket, against ~0.15).
+# 3-36 it reaches 0.95 65k steps earlier on average (95% interval [-128k, -1k]; L, without it:
+# 44k later over seeds 5-22), no later on 29 of 34, and ties its mean eval to 1M (+0.005), at a
+# cost in calibration at low f (success 0.21-0.29 in the f < 0.25 bucket, against ~0.15).
 REMEDY = ["setter.feasibility_form=blend", "setter.feasibility_weight=3", "setter.coverage_weight=2",
           "judge.logit_bound=3", "setter.replay_ratio=8", "actor.feasibility_power=2",
           "setter.entropy_floor_weight=10", "setter.entropy_floor_gap=1.2",
