@@ -103,6 +103,8 @@ for exe in ("solver_learner", "setter_learner", "actor", "solver_eval", "plot_cu
     if (not args.merge or (exe == "plot_metrics" and args.plot)) and not os.path.exists(os.path.join(args.bin, exe)):
         sys.exit(f"run_curriculum_bench: {os.path.join(args.bin, exe)} is missing (build the release preset)")
 
+# The conditions whose runs carry the setter's density snapshots and calibration table.
+SETTERS = ("setter_paper", "setter_remedy")
 CONDITIONS = {
     "setter_paper": ["actor.goal_source=setter"],
     "setter_remedy": ["actor.goal_source=setter"] + [kv for kv in args.remedy.split(",") if kv],
@@ -294,7 +296,7 @@ if args.merge:
             name = name or cond
             if cond not in part["conditions"]:
                 sys.exit(f"run_curriculum_bench: --merge {path} has no condition '{cond}'")
-            if name in ("setter_paper", "setter_remedy") and cond not in ("setter_paper", "setter_remedy"):
+            if name in SETTERS and cond not in SETTERS:
                 sys.exit(f"run_curriculum_bench: --merge {spec}: only a setter condition can be merged as '{name}'")
             runs = {s["seed"]: s for s in result["conditions"].get(name, [])}
             runs.update({s["seed"]: s for s in part["conditions"][cond]})
@@ -324,7 +326,7 @@ def count(flags):
 
 targets = {}
 if "oracle" in C:
-    for cond in ("setter_paper", "setter_remedy"):
+    for cond in SETTERS:
         if cond in C:
             targets[f"{cond}_reaches_0.95_no_later_than_oracle"] = all(
                 v is True for v in no_later_than_oracle(cond).values())
