@@ -20,6 +20,7 @@ packages=(
   libcli11-dev             # command-line flags of every process (common/base/flags.cc)
   libgif-dev               # animated GIFs of the env viewer (env/tools/gif_writer.cc)
   python3                  # plotting/bench helper scripts, the solver system test
+  python3-scipy            # Student t quantiles of the curriculum bench's 95% intervals (and its unit test)
   # Planned, not built yet: the 3D room environment of the paper (physics and off-screen
   # rendering). Installed now so a machine set up today can build it when it lands.
   libbullet-dev            # physics for the 3D room

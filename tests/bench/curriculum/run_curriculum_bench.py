@@ -1,33 +1,32 @@
 #!/usr/bin/env python3
-"""Curriculum benchmark: 2D location finding (deploy/experiments/location_setter.yaml), the
-solver trained by the real system (solver_learner + setter_learner + actors over DDS on
-localhost) under four goal sources:
-  setter_paper    the setter with the paper's losses exactly (section 3.3)
-  setter_remedy   the setter with the anti-collapse remedy (--remedy, see REMEDY below)
-  uniform         uniform goals over the goal box
-  oracle          the env's valid goals (uniform over the room)
-per seed, to --frames env steps. Every solver checkpoint (one per --every env steps) is evaluated by
-solver_eval on the env's fixed eval distribution (>= 500 episodes, the same for every
-checkpoint): the whole curve is reported. For the setter conditions it also reports, over
-training, the setter's mass on the room and the number of room cells holding more than 0.2% of
-its mass (plot_curriculum --stats on the density snapshots), and the feasibility calibration
-table (mean solver success of setter goals per f bucket) after --calib-after env steps; for
-every condition, the share of the actors' training frames spent on invalid goals per checkpoint
-window. Prints one JSON line; --merge FILE... joins earlier lines (by condition and seed) and
-adds the reach over all their seeds (paired with the oracle per seed: the lag of the first eval
->= 0.95, the difference of the mean eval to --early steps and the difference at every checkpoint,
-each with its mean, 95% interval and sign-flip p) and, for the remedy, the seeds meeting each
-target and those meeting all of them (over many seeds, the chance that a two-seed line passes).
---plot PNG draws every condition's curve over its seeds (mean, worst seed, difference
-from the oracle).
-Targets: the setter reaches 0.95 eval no later than the oracle; with the remedy it stays >= 0.95
-to the end and keeps mass on >= 90% of the room's cells at f = 0.5 and 0.75 once the solver has
-first reached 0.95; calibration is ordered and each bucket within 0.15 of its f after
---calib-after steps.
+"""Curriculum benchmark: 2D location finding, the solver trained by the real system
+(solver_learner, setter_learner when the goals come from the setter, and actors over DDS on
+localhost) under each condition of deploy/experiments/location/, one config file a condition:
+  paper     the setter with the paper's losses exactly (section 3.3)
+  remedy    the setter with the measured remedy against their collapse after mastery
+  uniform   uniform goals over the goal box
+  oracle    the env's valid goals (uniform over the room), the reference every run is paired with
+per seed, to --frames env steps (the solver's learning rate anneals to 0 there). Every solver
+checkpoint (one per --every env steps) is evaluated by solver_eval on the env's fixed eval
+distribution (>= 500 episodes, the same for every checkpoint). For the setter conditions it also
+reads, over training, the setter's mass on the room and the room cells holding more than 0.2% of
+it (plot_curriculum --stats on the density snapshots), and the solver's success on setter goals
+per f bucket after --calib-after env steps. Prints one JSON line per run (condition, seed,
+budget, run number) as it ends, then the summary of the runs made; deploy/experiments/location/
+runs.jsonl holds the runs RESULTS.md beside it reports.
+
+--merge FILE... runs nothing: it reads the run lines of the files (only --seeds if given) and
+prints their summary (paired_stats.py): each source paired with the oracle's run of the same
+seed and budget (the count reaching eval 0.95 no later, the lag of the first eval >= 0.95 and
+the difference of the mean eval to --early steps, each with its 95% interval), and per
+condition and budget what the curriculum does after mastery. --plot PNG draws every source's
+eval curve over its seeds (mean, worst seed, mean paired difference from the oracle);
+--plot-coverage PNG the setter conditions' covered room cells at f = 0.5 over training.
 
   tests/bench/curriculum/run_curriculum_bench.py [--bin build/release/bin] [--seeds 3,4]
-      [--frames 3000000] [--conditions setter_paper,setter_remedy,uniform,oracle] [--actors 2]
-  tests/bench/curriculum/run_curriculum_bench.py --merge FILE[:COND[=AS],...] ... [--plot curves.png]
+      [--frames 3000000] [--conditions paper,remedy,uniform,oracle] [--run 1] [--actors 2] >> runs.jsonl
+  tests/bench/curriculum/run_curriculum_bench.py --merge deploy/experiments/location/runs.jsonl
+      [--seeds 23-36] [--plot curves.png] [--plot-coverage coverage.png]
 """
 import argparse
 import bisect
@@ -36,90 +35,82 @@ import json
 import os
 import shutil
 import signal
-import statistics
 import subprocess
 import sys
 import tempfile
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+HERE = os.path.dirname(os.path.abspath(__file__))
+SYSTEM_PYTHON = "/usr/bin/python3"
+try:
+    import scipy  # noqa: F401
+except ImportError:
+    # Debian's python3-scipy is installed for the system python; another python3 first on PATH
+    # (a version manager's) does not see it.
+    if os.path.realpath(sys.executable) != os.path.realpath(SYSTEM_PYTHON) and os.access(SYSTEM_PYTHON, os.X_OK):
+        os.execv(SYSTEM_PYTHON, [SYSTEM_PYTHON, os.path.abspath(__file__)] + sys.argv[1:])
+    sys.exit("run_curriculum_bench: needs scipy (deploy/install_deps.sh installs python3-scipy)")
+sys.path.insert(0, os.path.join(HERE, ".."))
+sys.path.insert(0, HERE)
 from children import stop_on_signals, track  # noqa: E402
 from config_query import config_values  # noqa: E402
+import paired_stats as ps  # noqa: E402
 
-# The remedy chosen by measurement (tests/bench/curriculum/README.md has every run): the blend
-# form of the feasibility loss is the paper's per-goal form while the solver learns (goals on
-# its frontier) and moves to the group form (goals sharing f feasible f on average) as the
-# judge's mean success on achieved goals rises, so once the solver has mastered the room the
-# setter meets low f with goals outside it instead of folding onto the room's edge. Bounded
-# judge logits keep the judge's gradient alive where it is saturated; 8 setter steps per batch
-# of new results and a coverage weight of 2 grow the flow's density on the room's cells along
-# the box's walls. Each episode's f drawn with density 2f instead of U(0,1) (the setter's losses
-# keep f ~ U(0,1)) gives the solver fewer goals it cannot reach: the setter's solver reached 0.95
-# at 0.8M on both tuning seeds against 1.2M / 0.8M with U(0,1). A floor on the setter's entropy
-# at the box's uniform entropy minus 1.2 nats (4.35, about that of the uniform law on the room's
-# 75 cells) keeps it from spending the first ~0.7M steps on the room's corner block, where the
-# calibrated setter puts 75-95% of its f = 0.75 mass, while the solver's eval failures are on the
-# two arms: first 0.95 at 0.5M on both tuning seeds (100k checkpoints) against 0.6-0.7M without.
-# A barrier on the region the solver has been (radius 0.04 of the box's range, 0.64 of a cell
-# around each of the last 4096 achieved goals) keeps the low-f goals in the room while the solver
-# still fails there, instead of past its walls: paired with the oracle at one budget over seeds
-# 3-36 it reaches 0.95 65k steps earlier on average (95% interval [-128k, -1k]; L, without it:
-# 44k later over seeds 5-22), no later on 29 of 34, and ties its mean eval to 1M (+0.005), at a
-# cost in calibration at low f (success 0.21-0.29 in the f < 0.25 bucket, against ~0.15).
-REMEDY = ["setter.feasibility_form=blend", "setter.feasibility_weight=3", "setter.coverage_weight=2",
-          "judge.logit_bound=3", "setter.replay_ratio=8", "actor.feasibility_power=2",
-          "setter.entropy_floor_weight=10", "setter.entropy_floor_gap=1.2",
-          "setter.support_weight=1", "setter.support_radius=0.04"]
+LOCATION = "deploy/experiments/location"
+
+
+def seed_list(text):
+    """'3,4' or '23-36' or '3,5-7' -> [3, 4] ..."""
+    out = []
+    for part in text.split(","):
+        a, _, b = part.partition("-")
+        out += list(range(int(a), int(b or a) + 1))
+    return out
+
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
-ap.add_argument("--config", default="deploy/experiments/location_setter.yaml")
-ap.add_argument("--seeds", default="3,4")
+ap.add_argument("--conditions", default="paper,remedy,uniform,oracle",
+                help=f"config names in {LOCATION}/ (or paths to configs), comma-separated")
+ap.add_argument("--seeds", default=None, help="seeds to run (default 3,4), or with --merge those to read: 3,4 or 23-36")
 ap.add_argument("--frames", type=int, default=3_000_000)
 ap.add_argument("--every", type=int, default=200_000, help="solver checkpoint every N env steps")
+ap.add_argument("--run", type=int, default=1, help="run number of these runs: 2 for a second run of a condition, "
+                                                     "seed and budget already in a data file")
 ap.add_argument("--episodes", type=int, default=500)
 ap.add_argument("--actors", type=int, default=2)
 ap.add_argument("--calib-after", type=int, default=500_000)
 ap.add_argument("--early", type=int, default=1_000_000,
-                help="reach summary: mean eval over the checkpoints to this many env steps")
-ap.add_argument("--conditions", default="setter_paper,setter_remedy,uniform,oracle")
-ap.add_argument("--remedy", default=",".join(REMEDY), help="config overrides of setter_remedy, comma-separated")
+                help="summary: mean eval over the checkpoints to this many env steps")
 ap.add_argument("--set", action="append", default=[], help="extra override for every run, key=value")
-ap.add_argument("--keep", default="", help="keep run directories under this folder")
-ap.add_argument("--merge", nargs="+", default=[], metavar="FILE[:COND[=AS],...]",
-                help="run nothing: merge the JSON lines of earlier runs (each file's last one, only the named "
-                     "conditions if given, COND=AS to merge COND under the name AS; a later file's seed replaces an "
-                     "earlier one's) and judge the targets on them")
+ap.add_argument("--keep", default="", help="keep run directories (and the heat maps) under this folder")
+ap.add_argument("--merge", nargs="+", default=[], metavar="FILE",
+                help="run nothing: summarise the run lines of these files")
 ap.add_argument("--plot", default="", metavar="PNG",
-                help="also draw every condition's eval curve over its seeds (mean, worst seed, mean paired "
-                     "difference from the oracle) with plot_metrics from --bin")
+                help="also draw every source's eval curve over its seeds with plot_metrics from --bin")
+ap.add_argument("--plot-coverage", default="", metavar="PNG",
+                help="also draw the setter conditions' covered room cells at f = 0.5 over training")
 args = ap.parse_args()
 stop_on_signals("run_curriculum_bench")
-repo = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+repo = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 os.chdir(repo)
 if args.episodes < 500:
     sys.exit("run_curriculum_bench: --episodes must be >= 500")
-for exe in ("solver_learner", "setter_learner", "actor", "solver_eval", "plot_curriculum", "plot_metrics"):
-    if (not args.merge or (exe == "plot_metrics" and args.plot)) and not os.path.exists(os.path.join(args.bin, exe)):
+seeds = seed_list(args.seeds) if args.seeds else None
+needed = ["plot_metrics"] if args.plot or args.plot_coverage else []
+if not args.merge:
+    needed += ["solver_learner", "setter_learner", "actor", "solver_eval", "plot_curriculum"]
+for exe in needed:
+    if not os.path.exists(os.path.join(args.bin, exe)):
         sys.exit(f"run_curriculum_bench: {os.path.join(args.bin, exe)} is missing (build the release preset)")
 
-# The conditions whose runs carry the setter's density snapshots and calibration table.
-SETTERS = ("setter_paper", "setter_remedy")
-CONDITIONS = {
-    "setter_paper": ["actor.goal_source=setter"],
-    "setter_remedy": ["actor.goal_source=setter"] + [kv for kv in args.remedy.split(",") if kv],
-    "uniform": ["actor.goal_source=uniform"],
-    "oracle": ["actor.goal_source=oracle"],
-}
 
-
-if not args.merge:
-    unroll, batch = [int(v) for v in config_values(args.bin, args.config, ["actor.unroll_length", "learner.batch_size"],
-                                                    args.set, "run_curriculum_bench")]
-    updates = -(-args.frames // (unroll * batch))
-    every_updates = max(1, args.every // (unroll * batch))
-    root = args.keep or tempfile.mkdtemp(prefix="ssc_curriculum_bench_")
-    os.makedirs(root, exist_ok=True)
+def condition_config(name):
+    path = name if name.endswith(".yaml") else os.path.join(LOCATION, f"{name}.yaml")
+    if not os.path.exists(path):
+        known = sorted(f[:-5] for f in os.listdir(LOCATION) if f.endswith(".yaml"))
+        sys.exit(f"run_curriculum_bench: no config {path} (known conditions: {', '.join(known)})")
+    return os.path.splitext(os.path.basename(path))[0], path
 
 
 def records(path):
@@ -146,8 +137,14 @@ def frames_at(t, learner):
     return int(a["frames"] + w * (b["frames"] - a["frames"]))
 
 
-def run(cond, seed, domain):
-    name = f"curriculum_{cond}_seed{seed}"
+def run(cond, config, seed, domain, root):
+    unroll, batch, goal_source = config_values(
+        args.bin, config, ["actor.unroll_length", "learner.batch_size", "actor.goal_source"], args.set,
+        "run_curriculum_bench")
+    updates = -(-args.frames // (int(unroll) * int(batch)))
+    every_updates = max(1, args.every // (int(unroll) * int(batch)))
+    setter = goal_source == "setter"
+    name = f"curriculum_{cond}_seed{seed}_run{args.run}"
     sets = [f"experiment.name={name}", f"experiment.run_root={root}", f"experiment.seed={seed}",
             f"transport.domain_id={domain}", f"learner.max_updates={updates}",
             f"learner.lr_anneal_updates={updates}", f"learner.checkpoint_every_updates={every_updates}",
@@ -157,9 +154,9 @@ def run(cond, seed, domain):
             # box sits where the atan squashing needs |x| ~ 20, and the cells along the walls
             # read as nearly empty even when the setter's goals land there.
             "setter.density_grid=128",
-            # Every result in results/ was measured with a snapshot every 200 setter steps; the
+            # Every run in runs.jsonl was measured with a snapshot every 200 setter steps; the
             # counts of covering snapshots depend on it.
-            "setter.density_every_updates=200"] + CONDITIONS[cond] + args.set
+            "setter.density_every_updates=200"] + args.set
     flat = sum([["--set", kv] for kv in sets], [])
     run_dir = os.path.join(root, name)
     # A run directory holds one run: metrics and density files are appended to and the
@@ -171,13 +168,13 @@ def run(cond, seed, domain):
 
     def spawn(exe, extra=()):
         log = open(os.path.join(run_dir, f"{exe}_{len(procs)}.stdout"), "w")
-        procs.append(track(subprocess.Popen([os.path.join(args.bin, exe), "--config", args.config] + flat + list(extra),
+        procs.append(track(subprocess.Popen([os.path.join(args.bin, exe), "--config", config] + flat + list(extra),
                                             stdout=log, stderr=subprocess.STDOUT)))
         return procs[-1]
 
     t0 = time.time()
     learner = spawn("solver_learner")
-    if cond.startswith("setter"):
+    if setter:
         spawn("setter_learner")
     for i in range(args.actors):
         spawn("actor", ["--id", str(i)])
@@ -202,56 +199,31 @@ def run(cond, seed, domain):
         sys.exit(f"run_curriculum_bench: solver_learner exited with {learner.returncode} in {run_dir}")
 
     ckpts = sorted(glob.glob(os.path.join(run_dir, "checkpoints", "solver", "ckpt-*.ssc")))
-    ev = subprocess.run([os.path.join(args.bin, "solver_eval"), "--config", args.config, "--episodes",
+    ev = subprocess.run([os.path.join(args.bin, "solver_eval"), "--config", config, "--episodes",
                          str(args.episodes)] + flat + ["--set", "actor.num_envs=100"] + ckpts,
                         check=True, capture_output=True, text=True)
     curve = sorted((json.loads(l) for l in ev.stdout.splitlines() if l.startswith("{")), key=lambda r: r["frames"])
-    first = lambda thr: next((r["frames"] for r in curve if r["success"] >= thr), None)
-    out = {"seed": seed, "train_s": round(train_s, 1),
-           "curve": [[r["frames"], round(r["success"], 4)] for r in curve],
-           "frames_to_0.95": first(0.95)}
-    reached = out["frames_to_0.95"]
-    out["min_success_after_0.95"] = (min(r["success"] for r in curve if r["frames"] >= reached)
-                                     if reached is not None else None)
-    # Stability once learnt: how many checkpoints from the first eval >= 0.9 on fall below 0.8.
-    # With a dense --every (16k steps) this shows the solver's parameter-level oscillations,
-    # which 200k-step checkpoints sample only now and then.
-    i9 = next((i for i, r in enumerate(curve) if r["success"] >= 0.9), None)
-    post = [r["success"] for r in curve[i9:]] if i9 is not None else []
-    out["after_0.9"] = {"frames": curve[i9]["frames"] if i9 is not None else None, "checkpoints": len(post),
-                        "below_0.8": sum(v < 0.8 for v in post),
-                        "mean": round(sum(post) / len(post), 4) if post else None}
-    learner_recs = [r for r in records(os.path.join(run_dir, "solver_learner.metrics.jsonl")) if "frames" in r]
-    # The share of the actors' training frames spent on goals no expert could reach, per
-    # checkpoint window (solver env steps at the window's end): such an episode always runs to
-    # the step limit, so a setter asking for goals the solver fails on pays for it in frames.
-    windows = {}
-    for path in glob.glob(os.path.join(run_dir, "actor_*.metrics.jsonl")):
-        prev = 0
-        for r in records(path):
-            if "frames" not in r:
-                continue
-            step, prev = r["frames"] - prev, r["frames"]
-            by_source = r.get("invalid_goal_frame_fraction")
-            if step > 0 and by_source:
-                w = windows.setdefault(frames_at(r["t"], learner_recs) // args.every, [0.0, 0])
-                w[0] += step * sum(by_source.values())
-                w[1] += step
-    out["invalid_goal_frame_share"] = [[(b + 1) * args.every, round(a / n, 3)] for b, (a, n) in sorted(windows.items())]
-    if cond.startswith("setter"):
+    reached = next((r["frames"] for r in curve if r["success"] >= 0.95), None)
+    out = {"bench": "curriculum", "condition": cond, "config": config, "seed": seed, "budget": args.frames,
+           "run": args.run, "every": args.every, "eval_episodes": args.episodes, "actors": args.actors,
+           "set": args.set, "train_s": round(train_s, 1),
+           "curve": [[r["frames"], round(r["success"], 4)] for r in curve], "frames_to_0.95": reached,
+           "min_success_after_0.95": (min(r["success"] for r in curve if r["frames"] >= reached)
+                                      if reached is not None else None)}
+    if setter:
+        learner_recs = [r for r in records(os.path.join(run_dir, "solver_learner.metrics.jsonl")) if "frames" in r]
         dens = os.path.join(run_dir, "setter_density.jsonl")
-        st = subprocess.run([os.path.join(args.bin, "plot_curriculum"), "--config", args.config] + flat +
+        st = subprocess.run([os.path.join(args.bin, "plot_curriculum"), "--config", config] + flat +
                             [dens, "--stats", "--out", os.path.join(run_dir, "curriculum.png")],
                             check=True, capture_output=True, text=True)
         snaps = [json.loads(l) for l in st.stdout.splitlines() if l.startswith("{")]
-        setter_recs = records(os.path.join(run_dir, "setter_learner.metrics.jsonl"))
-        out["room"] = [{"frames": frames_at(s["t"], learner_recs) if "t" in s else None, "step": s["step"],
+        out["room"] = [{"frames": frames_at(y["t"], learner_recs) if "t" in y else None, "step": s["step"],
                         "valid_fraction": {k: round(v, 4) for k, v in s["valid_fraction"].items()},
                         "covered_cells": s["covered_cells"], "room_cells": s["valid_cells"]}
-                       for s in (dict(x, t=y.get("t")) for x, y in zip(snaps, records(dens)))]
+                       for s, y in zip(snaps, records(dens))]
         # Calibration after calib_after env steps: episodes and successes summed per f bucket.
         sums = {}
-        for r in setter_recs:
+        for r in records(os.path.join(run_dir, "setter_learner.metrics.jsonl")):
             if "calibration" not in r or frames_at(r["t"], learner_recs) < args.calib_after:
                 continue
             for b, v in r["calibration"].items():
@@ -259,254 +231,105 @@ def run(cond, seed, domain):
                     e, s = sums.get(b, (0, 0.0))
                     sums[b] = (e + v["episodes"], s + v["success"] * v["episodes"])
         out["calibration"] = {b: {"episodes": e, "success": round(s / e, 4)} for b, (e, s) in sorted(sums.items())}
-        out["heat_map"] = os.path.join(run_dir, "curriculum.png")
+        if args.keep:
+            out["heat_map"] = os.path.join(run_dir, "curriculum.png")
     return out
 
 
-result = {"bench": "curriculum", "env": "location2d", "config": args.config, "frames_budget": args.frames,
-          "eval_episodes": args.episodes, "actors": args.actors, "remedy": args.remedy.split(","),
-          "conditions": {}}
-t_start = time.time()
-domain = 80
-for cond in [] if args.merge else args.conditions.split(","):
-    if cond not in CONDITIONS:
-        sys.exit(f"run_curriculum_bench: unknown condition '{cond}' (known: {', '.join(CONDITIONS)})")
-    result["conditions"][cond] = []
-    for seed in [int(s) for s in args.seeds.split(",")]:
-        domain += 1
-        result["conditions"][cond].append(run(cond, seed, domain))
-        print(f"run_curriculum_bench: {cond} seed {seed} done ({time.time() - t_start:.0f} s)", file=sys.stderr)
-# The env-step budget of each (condition, seed) run. The solver's learning rate anneals to 0 at the
-# budget, so runs of different budgets are different learners and their pairing is flagged.
-budget_of = {}
-if args.merge:
-    result.update(frames_budget=None, remedy=None, merged={})
-    for spec in args.merge:
-        path, _, only = spec.partition(":")
-        try:
-            line = [l for l in open(path) if l.startswith("{")][-1]
-        except (OSError, IndexError):
-            sys.exit(f"run_curriculum_bench: --merge {path}: no JSON line to read")
-        part = json.loads(line)
-        keep = only.split(",") if only else list(part["conditions"])
-        for item in keep:
-            # COND=AS merges the file's COND under the name AS: a second run of the oracle, say,
-            # read as a source of its own and paired with the first like any other.
-            cond, _, name = item.partition("=")
-            name = name or cond
-            if cond not in part["conditions"]:
-                sys.exit(f"run_curriculum_bench: --merge {path} has no condition '{cond}'")
-            if name in SETTERS and cond not in SETTERS:
-                sys.exit(f"run_curriculum_bench: --merge {spec}: only a setter condition can be merged as '{name}'")
-            runs = {s["seed"]: s for s in result["conditions"].get(name, [])}
-            runs.update({s["seed"]: s for s in part["conditions"][cond]})
-            result["conditions"][name] = [runs[k] for k in sorted(runs)]
-            budget_of.update({(name, s["seed"]): part["frames_budget"] for s in part["conditions"][cond]})
-            result["merged"].setdefault(name, []).append(
-                {"from": path, "condition": cond, "seeds": [s["seed"] for s in part["conditions"][cond]],
-                 "frames_budget": part["frames_budget"]} | ({"remedy": part["remedy"]} if cond == "setter_remedy" else {}))
-
-C = result["conditions"]
-
-
-def reach(cond):
-    return {s["seed"]: s["frames_to_0.95"] for s in C.get(cond, [])}
-
-
-def no_later_than_oracle(cond):
-    """Per seed of cond: reached 0.95 no later than the oracle (None: the oracle did not reach)."""
-    oracle = reach("oracle")
-    return {seed: (None if oracle.get(seed) is None else s is not None and s <= oracle[seed])
-            for seed, s in reach(cond).items()}
-
-
-def count(flags):
-    return f"{sum(flags)}/{len(flags)}"
-
-
-targets = {}
-if "oracle" in C:
-    for cond in SETTERS:
-        if cond in C:
-            targets[f"{cond}_reaches_0.95_no_later_than_oracle"] = all(
-                v is True for v in no_later_than_oracle(cond).values())
-if "setter_remedy" in C:
-    rem = C["setter_remedy"]
-    stays = [(s["min_success_after_0.95"] or 0) >= 0.95 for s in rem]
-    targets["remedy_stays_0.95_to_end"] = all(stays)
-    # Coverage is asked of the curriculum after mastery (the solver's first eval >= 0.95): before
-    # that, calibration itself keeps the f = 0.75 goals on the part of the room the solver can
-    # already reach. The minimum from --calib-after on is reported too.
-    def since(s, frames):
-        return [r for r in s["room"] if r["frames"] and frames is not None and r["frames"] >= frames]
-
-    def min_cells(snaps):
-        return {f: min((r["covered_cells"][f] for r in snaps), default=None) for f in ("f050", "f075")}
-
-    def covers(r):
-        return all(r["covered_cells"][f] >= 0.9 * r["room_cells"] for f in ("f050", "f075"))
-
-    for s in C.get("setter_paper", []) + rem:
-        after = since(s, s["frames_to_0.95"])
-        s["min_covered_cells_after_0.95"] = min_cells(after)
-        s["min_covered_cells_after_calib"] = min_cells(since(s, args.calib_after))
-        s["snapshots_covering_0.9_after_0.95"] = f"{sum(map(covers, after))}/{len(after)}"
-    covered = [bool(after) and all(map(covers, after)) for after in (since(s, s["frames_to_0.95"]) for s in rem)]
-    targets["remedy_covers_0.9_of_room_at_f>=0.5_after_0.95"] = all(covered)
-    for s in C.get("setter_paper", []) + rem:
-        cal = s["calibration"]
-        keys = sorted(cal)
-        rates = [cal[k]["success"] for k in keys]
-        centres = [0.125 + 0.25 * i for i in range(len(keys))]
-        full = len(rates) == 4  # a bucket without episodes after --calib-after is not calibrated
-        s["calibration_ordered"] = full and all(a < b for a, b in zip(rates, rates[1:]))
-        s["calibration_within_0.15"] = full and all(abs(r - c) <= 0.15 for r, c in zip(rates, centres))
-    targets["remedy_calibration_ordered"] = all(s["calibration_ordered"] for s in rem)
-    targets["remedy_calibration_within_0.15"] = all(s["calibration_within_0.15"] for s in rem)
-    # The same per-seed targets, counted: which seeds a merged "false" comes from. Over many
-    # seeds, "every_target" is the share of seeds on which the two-seed bench's line would pass.
-    calibrated = [s["calibration_ordered"] and s["calibration_within_0.15"] for s in rem]
-    meeting = {"stays_0.95_to_end": count(stays), "covers_0.9_of_room_after_0.95": count(covered),
-               "calibration_ordered_and_within_0.15": count(calibrated)}
-    if "oracle" in C:
-        early = no_later_than_oracle("setter_remedy")
-        in_time = [early.get(s["seed"]) is True for s in rem]
-        meeting["reaches_0.95_no_later_than_oracle"] = count(in_time)
-        every = [all(v) for v in zip(in_time, stays, covered, calibrated)]
-        meeting["every_target"] = count(every)
-        meeting["seeds_meeting_every_target"] = [s["seed"] for s, ok in zip(rem, every) if ok]
-    result["remedy_seeds_meeting"] = meeting
-result["targets"] = targets
-# Two-sided 0.975 quantiles of Student's t for 1..30 degrees of freedom.
-T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
-        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
-        2.052, 2.048, 2.045, 2.042]
-
-
-def sign_flip_extremes(d):
-    """How many of the 2^n sign patterns of d give a sum at least as far from zero as d's own.
-    The patterns are walked in Gray-code order, so each differs from the last in one sign."""
-    target, total, signs, extreme = abs(sum(d)) - 1e-9, sum(d), [1] * len(d), 1
-    for k in range(1, 2 ** len(d)):
-        i = (k & -k).bit_length() - 1
-        total -= 2 * signs[i] * d[i]
-        signs[i] = -signs[i]
-        extreme += abs(total) >= target
-    return extreme
-
-
-def paired(mine, oracle, digits):
-    """mine[seed] - oracle[seed] over the seeds both have: per seed, the mean, its 95% t interval
-    and the exact two-sided sign-flip permutation p of a zero mean (every one of the 2^n sign
-    patterns; the seeds are paired, so each seed's own difficulty cancels)."""
-    def rnd(x):
-        return round(x, digits) if digits else round(x)
-
-    diffs = {seed: rnd(mine[seed] - oracle[seed]) for seed in sorted(mine)
-             if mine[seed] is not None and oracle.get(seed) is not None}
-    d = list(diffs.values())
-    n = len(d)
-    out = {"per_seed": diffs, "below_tied_above": [sum(x < 0 for x in d), sum(x == 0 for x in d), sum(x > 0 for x in d)]}
-    if n < 2:
-        return out
-    mean = sum(d) / n
-    half = (T975[n - 2] if n - 1 <= len(T975) else 1.96) * statistics.stdev(d) / n ** 0.5
-    if n <= 20:
-        out["sign_flip_p"] = round(sign_flip_extremes(d) / 2 ** n, 3)
-    out.update(mean=rnd(mean), ci95=[rnd(mean - half), rnd(mean + half)])
-    return out
-
-
-def early_mean_eval(cond):
-    """Per seed: the mean eval success over the checkpoints to --early env steps, the area under
-    the curve while the solver learns; unlike the first step at 0.95 it does not hinge on one
-    checkpoint's side of the line."""
+def smallest_budget_per_seed(runs):
+    """{seed: run}: per seed the run of the smallest budget, so a source's mean curve counts each
+    seed once."""
     out = {}
-    for s in C.get(cond, []):
-        early = [v for f, v in s["curve"] if f <= args.early]
-        out[s["seed"]] = round(sum(early) / len(early), 4) if early else None
+    for r in sorted(runs, key=lambda r: -r["budget"]):
+        out[r["seed"]] = r
     return out
 
 
-def curves_of(cond):
-    """{seed: {env steps: eval success}} of cond's runs."""
-    return {s["seed"]: dict(s["curve"]) for s in C.get(cond, [])}
+def draw(png, files, panels, title):
+    subprocess.run([os.path.join(args.bin, "plot_metrics"), "--out", png, "--x", "frames", "--title", title,
+                    "--panel", panels] + files, check=True)
 
 
-def by_checkpoint_minus_oracle(cond):
-    """At each checkpoint every seed of cond and of the oracle has: the eval difference from the
-    oracle paired by seed (the whole curve, where the area to --early sums it up)."""
-    curves = curves_of(cond)
-    oracle = {seed: c for seed, c in curves_of("oracle").items() if seed in curves}
-    if not oracle:
-        return {}
-    xs = sorted(set.intersection(*(set(c) for c in list(curves.values()) + list(oracle.values()))))
-    out = {}
-    for x in xs:
-        p = paired({seed: c[x] for seed, c in curves.items()}, {seed: c[x] for seed, c in oracle.items()}, 4)
-        out[str(x)] = {k: v for k, v in p.items() if k != "per_seed"}
-    return out
-
-
-# Reach over every seed of a merge: the targets above ask it of each seed, which on two seeds is
-# near a coin flip when two sources reach 0.95 at about the same step; the count, the mean and
-# the differences paired by seed over more seeds tell a tie from a lag. A run that never reached
-# counts as not reaching.
-summary = {}
-oracle_reach, oracle_early = reach("oracle"), early_mean_eval("oracle")
-for cond in C:
-    frames = reach(cond)
-    got = [v for v in frames.values() if v is not None]
-    early = early_mean_eval(cond)
-    early_got = [v for v in early.values() if v is not None]
-    summary[cond] = {"seeds": sorted(frames), "reached": f"{len(got)}/{len(frames)}",
-                     "mean_frames_to_0.95": round(sum(got) / len(got)) if got else None,
-                     f"mean_eval_to_{args.early}": round(sum(early_got) / len(early_got), 4) if early_got else None}
-    if cond != "oracle" and "oracle" in C:
-        unmatched = sorted(seed for seed in frames if seed in oracle_reach
-                           and budget_of.get((cond, seed), args.frames) != budget_of.get(("oracle", seed), args.frames))
-        if unmatched:
-            summary[cond]["paired_with_another_budget"] = unmatched
-            print(f"run_curriculum_bench: warning: {cond} is paired with oracle runs of another --frames budget "
-                  f"(the learning rate anneals to it) on seeds {','.join(map(str, unmatched))}", file=sys.stderr)
-        summary[cond]["no_later_than_oracle"] = count([v for v in no_later_than_oracle(cond).values() if v is not None])
-        summary[cond]["lag_behind_oracle"] = paired(frames, oracle_reach, 0)
-        summary[cond][f"mean_eval_to_{args.early}_minus_oracle"] = paired(early, oracle_early, 4)
-        summary[cond]["eval_minus_oracle_by_checkpoint"] = by_checkpoint_minus_oracle(cond)
-result["reach_summary"] = summary
-
-
-def plot_curves(png):
-    """The whole eval curve of every condition, at the checkpoints every one of its seeds has:
-    the mean over seeds, the worst seed, and the mean of its per-seed difference from the
-    oracle's curve (seeds the oracle has too)."""
+def plot_curves(runs, png):
+    """Every source's eval curve at the checkpoints all its seeds have: the mean over seeds, the
+    worst seed, and the mean of its per-seed difference from the oracle's run of that seed and
+    budget (the oracle's own line is the zero the others are read against)."""
     tmp = tempfile.mkdtemp(prefix="ssc_curriculum_plot_")
-    oracle = curves_of("oracle")
+    oracle = {(r["seed"], r["budget"]): dict(r["curve"]) for r in runs if ps.source(r) == ps.ORACLE}
     files = []
-    for cond in C:
-        curves = curves_of(cond)
+    for name in sorted({ps.source(r) for r in runs}, key=lambda n: (n != ps.ORACLE, n)):
+        chosen = smallest_budget_per_seed([r for r in runs if ps.source(r) == name])
+        curves = {seed: dict(r["curve"]) for seed, r in chosen.items()}
         xs = sorted(set.intersection(*(set(c) for c in curves.values())))
-        path = os.path.join(tmp, f"{cond}.jsonl")
+        path = os.path.join(tmp, f"{name}.jsonl")
         with open(path, "w") as fh:
             for x in xs:
                 vals = [c[x] for c in curves.values()]
                 rec = {"frames": x, "mean_eval": sum(vals) / len(vals), "worst_seed_eval": min(vals)}
-                diffs = [c[x] - oracle[s][x] for s, c in curves.items() if x in oracle.get(s, {})]
-                if diffs:  # the oracle's own: the zero line the others are read against
+                diffs = [c[x] - oracle[(s, chosen[s]["budget"])][x] for s, c in curves.items()
+                         if x in oracle.get((s, chosen[s]["budget"]), {})]
+                if diffs:
                     rec["mean_eval_minus_oracle"] = sum(diffs) / len(diffs)
                 fh.write(json.dumps(rec) + "\n")
-        files.append(f"{path}={cond} ({len(curves)} seeds)")
-    seeds = sorted({s["seed"] for runs in C.values() for s in runs})
-    subprocess.run([os.path.join(args.bin, "plot_metrics"), "--out", png, "--x", "frames",
-                    "--title", f"curriculum bench, seeds {','.join(map(str, seeds))}",
-                    "--panel", "mean_eval;worst_seed_eval;mean_eval_minus_oracle"] + files, check=True)
+        budgets = "/".join(f"{b / 1e6:g}M" for b in sorted({r["budget"] for r in chosen.values()}))
+        files.append(f"{path}={name} ({len(curves)} seeds, {budgets})")
+    draw(png, files, "mean_eval;worst_seed_eval;mean_eval_minus_oracle", "curriculum bench, eval success")
     shutil.rmtree(tmp)
 
 
+def plot_coverage(runs, png, bin_frames=100_000):
+    """The setter conditions' room cells holding > 0.2% of the setter's mass at f = 0.5 over
+    training, per condition and budget: the mean over runs and the run with the fewest, each
+    run's snapshots averaged within bins of bin_frames env steps."""
+    tmp = tempfile.mkdtemp(prefix="ssc_curriculum_plot_")
+    files = []
+    for cond, budget in sorted({(r["condition"], r["budget"]) for r in runs if "room" in r}):
+        rs = [r for r in runs if r["condition"] == cond and r["budget"] == budget]
+        per_run = []
+        for r in rs:
+            bins = {}
+            for s in r["room"]:
+                if s["frames"] is not None:
+                    bins.setdefault(round(s["frames"] / bin_frames) * bin_frames, []).append(s["covered_cells"]["f050"])
+            per_run.append({b: sum(v) / len(v) for b, v in bins.items()})
+        xs = sorted(set.intersection(*(set(b) for b in per_run)))
+        path = os.path.join(tmp, f"{cond}_{budget}.jsonl")
+        with open(path, "w") as fh:
+            for x in xs:
+                vals = [b[x] for b in per_run]
+                fh.write(json.dumps({"frames": x, "mean_covered_cells_f050": sum(vals) / len(vals),
+                                     "fewest_covered_cells_f050": min(vals)}) + "\n")
+        files.append(f"{path}={cond} ({len(rs)} runs, {budget / 1e6:g}M)")
+    draw(png, files, "mean_covered_cells_f050;fewest_covered_cells_f050",
+         "curriculum bench, room cells (of 75) with setter mass at f = 0.5")
+    shutil.rmtree(tmp)
+
+
+t_start = time.time()
+if args.merge:
+    runs = ps.read_runs(args.merge, seeds)
+    if not runs:
+        sys.exit(f"run_curriculum_bench: no run lines in {' '.join(args.merge)}")
+else:
+    root = args.keep or tempfile.mkdtemp(prefix="ssc_curriculum_bench_")
+    os.makedirs(root, exist_ok=True)
+    runs, domain = [], 80
+    for cond, config in (condition_config(c) for c in args.conditions.split(",")):
+        for seed in seeds or [3, 4]:
+            domain += 1
+            runs.append(run(cond, config, seed, domain, root))
+            print(json.dumps(runs[-1]), flush=True)
+            print(f"run_curriculum_bench: {cond} seed {seed} done ({time.time() - t_start:.0f} s)", file=sys.stderr)
+summary = {"bench": "curriculum", "summary_of": args.merge or "the runs above", "seeds": args.seeds,
+           "runs": len(runs), "early": args.early, "by_condition_and_budget": ps.by_budget(runs, args.early),
+           "against_oracle": ps.against_oracle(runs, args.early)}
 if args.plot:
-    plot_curves(args.plot)
-    result["plot"] = args.plot
-result["wall_s"] = round(time.time() - t_start, 1)
-print(json.dumps(result))
+    plot_curves(runs, args.plot)
+    summary["plot"] = args.plot
+if args.plot_coverage:
+    plot_coverage(runs, args.plot_coverage)
+    summary["plot_coverage"] = args.plot_coverage
+summary["wall_s"] = round(time.time() - t_start, 1)
+print(json.dumps(summary))
 if not args.merge and not args.keep:
-    shutil.rmtree(root, ignore_errors=True)  # the JSON line holds what was measured; --keep keeps the runs
+    shutil.rmtree(root, ignore_errors=True)  # the JSON lines hold what was measured; --keep keeps the runs

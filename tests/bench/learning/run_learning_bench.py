@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Learning benchmark: the solver on 2D location finding with oracle goals (the small solver
-of deploy/experiments/location_oracle.yaml), trained by the real system (1 solver_learner +
+of deploy/experiments/location/oracle.yaml), trained by the real system (1 solver_learner +
 actors over DDS, deploy/run_local.sh) with a checkpoint every --every updates; every checkpoint
 is then evaluated by solver_eval on the env's fixed eval distribution (>= 500 episodes, the
 same episodes for every checkpoint). Prints one JSON line: per seed the curve (env steps,
@@ -23,7 +23,7 @@ from config_query import config_values  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
-ap.add_argument("--config", default="deploy/experiments/location_oracle.yaml")
+ap.add_argument("--config", default="deploy/experiments/location/oracle.yaml")
 ap.add_argument("--seeds", default="1,2")
 ap.add_argument("--frames", type=int, default=1_000_000)
 ap.add_argument("--every", type=int, default=400)

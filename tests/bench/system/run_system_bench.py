@@ -13,7 +13,7 @@ the throughput if the learner's and one actor's per-frame CPU costs (measured al
 each) were split perfectly over the cores, capped by the single-threaded learner,
 min(L, A_max, cores / (1/L + 1/A_1)), and ratio_vs_shared_core_bound.
 
-  tests/bench/system/run_system_bench.py [--bin build/release/bin] [--config deploy/experiments/location_oracle.yaml]
+  tests/bench/system/run_system_bench.py [--bin build/release/bin] [--config deploy/experiments/location/oracle.yaml]
       [--updates 300] [--actor-frames 400000] [--counts 1,2,4,8]
 """
 import argparse
@@ -32,7 +32,7 @@ from config_query import config_values  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
-ap.add_argument("--config", default="deploy/experiments/location_oracle.yaml")
+ap.add_argument("--config", default="deploy/experiments/location/oracle.yaml")
 ap.add_argument("--updates", type=int, default=300, help="learner updates per measured phase")
 ap.add_argument("--actor-frames", type=int, default=400000, help="frames per actor in the actors-alone phase")
 ap.add_argument("--counts", default="1,2,4,8")

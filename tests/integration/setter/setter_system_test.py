@@ -7,7 +7,7 @@ setter_learner and real actors over DDS on localhost, each test in its own exper
 
 alchemy and setter_restart take the alchemy test config (setter conditioned on resize4);
 goal_sources takes trivial_smoke.yaml and sets a tiny setter itself; its last leg runs
-location_oracle.yaml from the same directory with uniform goals.
+location/oracle.yaml from the same directory with uniform goals.
 """
 import glob
 import math
@@ -226,7 +226,7 @@ def case_goal_sources():
     # the step limit, so most of the actor's frames, but not all, go to invalid goals.
     set_experiment(f"{BASE_NAME}_room")
     procs.clear()
-    H.config = os.path.join(os.path.dirname(os.path.abspath(CONFIG)), "location_oracle.yaml")
+    H.config = os.path.join(os.path.dirname(os.path.abspath(CONFIG)), "location", "oracle.yaml")
     start("solver_learner", [], ["actor.goal_source=uniform", "learner.max_updates=30"])
     start("actor", ["--id", "0"], ["actor.goal_source=uniform", "metrics.report_interval_s=0.5"])
     learner = procs[0]

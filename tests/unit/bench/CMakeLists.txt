@@ -1,2 +1,5 @@
-add_test(NAME curriculum_bench_merge COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/curriculum_merge_test.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(curriculum_bench_merge PROPERTIES LABELS unit)
+# The curriculum bench's statistics (tests/bench/curriculum/paired_stats.py), run with the system
+# python: Debian's python3-scipy lives in its dist-packages, not in another python3 on PATH.
+add_test(NAME curriculum_paired_stats
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bench/curriculum/paired_stats_test.py)
+set_tests_properties(curriculum_paired_stats PROPERTIES LABELS unit)
