@@ -2,9 +2,11 @@
 # job: the setter-solver curriculum of paper.yaml with the measured remedy against the paper's
 # losses' collapse after mastery (remedy S of the curriculum bench). Every setter key it relies
 # on is written out below, defaults included, so the condition does not move with a default.
-# Paired with oracle.yaml seed by seed at one budget over seeds 3-36, its solver first reaches
-# eval 0.95 65k env steps earlier (95% interval [-128k, -1k]) and ties the oracle's mean eval to
-# 1M; the paper's losses fold from ~70 to 13-29 of the room's 75 cells by 3M, this keeps >= 70.
+# The paper's losses fold the setter's mass onto the room's edge once the solver has mastered
+# it (room cells holding mass at f = 0.5: 69-75 of 75 at their peak, 13-23 by 3M env steps on
+# seeds 3-14); with this the six 3M runs (seeds 3, 4) hold 74-75. Paired with oracle.yaml by seed at one
+# budget (seeds 3-36) its solver reaches eval 0.95 no later on 30 of 34 seeds, 71k env steps
+# earlier on average (95% interval [-132k, -9k]), and ties the oracle's mean eval to 1M.
 #   deploy/run_local.sh deploy/experiments/location/remedy.yaml
 experiment:
   name: location_remedy

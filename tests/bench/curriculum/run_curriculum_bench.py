@@ -277,29 +277,36 @@ def plot_curves(runs, png):
     shutil.rmtree(tmp)
 
 
-def plot_coverage(runs, png, bin_frames=100_000):
+def interpolate(points, x):
+    """Linear interpolation of sorted (x, y) points at x (inside their range)."""
+    i = bisect.bisect_left([p[0] for p in points], x)
+    if points[i][0] == x or i == 0:
+        return points[i][1]
+    (xa, ya), (xb, yb) = points[i - 1], points[i]
+    return ya + (yb - ya) * (x - xa) / (xb - xa)
+
+
+def plot_coverage(runs, png, step=100_000):
     """The setter conditions' room cells holding > 0.2% of the setter's mass at f = 0.5 over
     training, per condition and budget: the mean over runs and the run with the fewest, each
-    run's snapshots averaged within bins of bin_frames env steps."""
+    run's snapshots (taken at its own env steps) interpolated onto a grid of `step` env steps
+    over the span every run covers."""
     tmp = tempfile.mkdtemp(prefix="ssc_curriculum_plot_")
     files = []
     for cond, budget in sorted({(r["condition"], r["budget"]) for r in runs if "room" in r}):
         rs = [r for r in runs if r["condition"] == cond and r["budget"] == budget]
-        per_run = []
-        for r in rs:
-            bins = {}
-            for s in r["room"]:
-                if s["frames"] is not None:
-                    bins.setdefault(round(s["frames"] / bin_frames) * bin_frames, []).append(s["covered_cells"]["f050"])
-            per_run.append({b: sum(v) / len(v) for b, v in bins.items()})
-        xs = sorted(set.intersection(*(set(b) for b in per_run)))
+        series = [sorted({s["frames"]: s["covered_cells"]["f050"] for s in r["room"] if s["frames"] is not None}.items())
+                  for r in rs]
+        series = [p for p in series if p]
+        lo = -(-max(p[0][0] for p in series) // step) * step
+        hi = min(p[-1][0] for p in series)
         path = os.path.join(tmp, f"{cond}_{budget}.jsonl")
         with open(path, "w") as fh:
-            for x in xs:
-                vals = [b[x] for b in per_run]
+            for x in range(lo, hi + 1, step):
+                vals = [interpolate(p, x) for p in series]
                 fh.write(json.dumps({"frames": x, "mean_covered_cells_f050": sum(vals) / len(vals),
                                      "fewest_covered_cells_f050": min(vals)}) + "\n")
-        files.append(f"{path}={cond} ({len(rs)} runs, {budget / 1e6:g}M)")
+        files.append(f"{path}={cond} ({len(series)} runs, {budget / 1e6:g}M)")
     draw(png, files, "mean_covered_cells_f050;fewest_covered_cells_f050",
          "curriculum bench, room cells (of 75) with setter mass at f = 0.5")
     shutil.rmtree(tmp)
