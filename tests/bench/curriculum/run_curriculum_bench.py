@@ -26,7 +26,7 @@ eval curve over its seeds (mean, worst seed, mean paired difference from the ora
   tests/bench/curriculum/run_curriculum_bench.py [--bin build/release/bin] [--seeds 3,4]
       [--frames 3000000] [--conditions paper,remedy,uniform,oracle] [--run 1] [--actors 2] >> runs.jsonl
   tests/bench/curriculum/run_curriculum_bench.py --merge deploy/experiments/location/runs.jsonl
-      [--seeds 23-36] [--plot curves.png] [--plot-coverage coverage.png]
+      [--seeds 23-36] [--plot curves.png [--plot-sources oracle,remedy]] [--plot-coverage coverage.png]
 """
 import argparse
 import bisect
@@ -88,6 +88,8 @@ ap.add_argument("--merge", nargs="+", default=[], metavar="FILE",
                 help="run nothing: summarise the run lines of these files")
 ap.add_argument("--plot", default="", metavar="PNG",
                 help="also draw every source's eval curve over its seeds with plot_metrics from --bin")
+ap.add_argument("--plot-sources", default="", metavar="NAME,...",
+                help="--plot: only these sources (condition, or condition_runN for a rerun); default every one")
 ap.add_argument("--plot-coverage", default="", metavar="PNG",
                 help="also draw the setter conditions' covered room cells at f = 0.5 over training")
 args = ap.parse_args()
@@ -257,7 +259,13 @@ def plot_curves(runs, png):
     tmp = tempfile.mkdtemp(prefix="ssc_curriculum_plot_")
     oracle = {(r["seed"], r["budget"]): dict(r["curve"]) for r in runs if ps.source(r) == ps.ORACLE}
     files = []
-    for name in sorted({ps.source(r) for r in runs}, key=lambda n: (n != ps.ORACLE, n)):
+    names = {ps.source(r) for r in runs}
+    if args.plot_sources:
+        unknown = set(args.plot_sources.split(",")) - names
+        if unknown:
+            sys.exit(f"run_curriculum_bench: --plot-sources: no runs of {', '.join(sorted(unknown))}")
+        names = set(args.plot_sources.split(","))
+    for name in sorted(names, key=lambda n: (n != ps.ORACLE, n)):
         chosen = smallest_budget_per_seed([r for r in runs if ps.source(r) == name])
         curves = {seed: dict(r["curve"]) for seed, r in chosen.items()}
         xs = sorted(set.intersection(*(set(c) for c in curves.values())))
