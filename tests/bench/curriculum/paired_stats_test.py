@@ -8,6 +8,7 @@ own; a run without an oracle run of its budget is not paired).
 """
 import json
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -79,6 +80,17 @@ with tempfile.TemporaryDirectory() as tmp:
         failures.append("a repeated (condition, seed, budget, run) was accepted")
     except SystemExit as e:
         expect("repeat message names the run", "seed 1, budget 1200000, run 1" in str(e), True)
+
+    # The bench's --merge over the same file (and --seeds): the summary line it prints.
+    merged = subprocess.run([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                             "run_curriculum_bench.py"), "--merge", path, "--seeds", "1-2"],
+                            capture_output=True, text=True)
+    if merged.returncode != 0:
+        failures.append(f"--merge exited {merged.returncode}: {merged.stderr.strip()}")
+    else:
+        summary = json.loads(merged.stdout.splitlines()[-1])
+        expect("--merge --seeds 1-2 reads", summary["runs"], 10)
+        expect("--merge: remedy on seeds 1-2", summary["against_oracle"]["remedy"]["no_later_than_oracle"], "2/3")
 
 got = ps.against_oracle(read, 1000000)
 expect("sources", sorted(got), ["oracle_run2", "paper", "remedy"])
