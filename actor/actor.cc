@@ -347,7 +347,7 @@ Status Actor::Run() {
         const env::StepResult r = s.env->Step(action);
         ++frames_;
         s.episode.episode_return += r.reward;
-        s.unroll.RecordStep(action, r.reward, r.done ? 0.0f : 1.0f, lg);
+        s.unroll.RecordStep(action, r.reward, r.done ? 0.0f : 1.0f, r.truncated, lg);
         if (r.done) {
           SSC_RETURN_IF_ERROR(FinishEpisode(s));
           StartEpisode(s, t + 1);

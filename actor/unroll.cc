@@ -16,6 +16,7 @@ UnrollBuffer::UnrollBuffer(const TrajectoryShape& s)
       actions_(s.steps()),
       rewards_(s.steps()),
       discounts_(s.steps()),
+      truncated_(s.truncated_size()),
       logits_(s.logits_size()),
       episode_start_(s.episode_start_size()),
       initial_state_(s.initial_state_size()) {
@@ -41,12 +42,15 @@ void UnrollBuffer::SetEpisodeStart(int t, bool start) {
   episode_start_[static_cast<size_t>(t)] = start ? 1 : 0;
 }
 
-void UnrollBuffer::RecordStep(int action, float reward, float discount, std::span<const float> logits) {
+void UnrollBuffer::RecordStep(int action, float reward, float discount, bool truncated,
+                              std::span<const float> logits) {
   SSC_CHECK_LT(t_, shape_.unroll_length);
   SSC_CHECK_EQ(static_cast<int>(logits.size()), shape_.num_actions);
+  SSC_CHECK(!truncated || discount == 0.0f);
   actions_[static_cast<size_t>(t_)] = action;
   rewards_[static_cast<size_t>(t_)] = reward;
   discounts_[static_cast<size_t>(t_)] = discount;
+  truncated_[static_cast<size_t>(t_)] = truncated ? 1 : 0;
   std::copy(logits.begin(), logits.end(), logits_.begin() + static_cast<std::ptrdiff_t>(t_) * shape_.num_actions);
   ++t_;
 }
@@ -78,6 +82,7 @@ TrajectoryView UnrollBuffer::view() const {
           .behaviour_logits = logits_,
           .goals = goals_,
           .episode_start = episode_start_,
+          .truncated = truncated_,
           .initial_state = initial_state_};
 }
 

@@ -28,8 +28,9 @@ class UnrollBuffer {
   std::span<const uint8_t> episode_start() const { return episode_start_; }
 
   // Records step t = steps(): the action taken at observation t, its reward, the discount
-  // (0 if the episode ended at this step, else 1) and the behaviour logits.
-  void RecordStep(int action, float reward, float discount, std::span<const float> logits);
+  // (0 if the episode ended at this step, else 1), whether the end was the step limit cutting
+  // the episode (env::StepResult::truncated; discount 0 too) and the behaviour logits.
+  void RecordStep(int action, float reward, float discount, bool truncated, std::span<const float> logits);
 
   // After publishing a full unroll: time T becomes time 0 of the next one, and
   // `state` (the LSTM state before observation T) its initial state. If the published sample
@@ -56,6 +57,7 @@ class UnrollBuffer {
   std::vector<int32_t> actions_;       // T
   std::vector<float> rewards_;         // T
   std::vector<float> discounts_;       // T
+  std::vector<uint8_t> truncated_;     // T
   std::vector<float> logits_;          // T * A
   std::vector<uint8_t> episode_start_; // T+1
   std::vector<float> initial_state_;   // S

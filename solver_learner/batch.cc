@@ -15,6 +15,7 @@ TrajectoryBatch::TrajectoryBatch(const BatchShape& s) : shape(s) {
   actions.resize(B * s.steps());
   rewards.resize(B * s.steps());
   discounts.resize(B * s.steps());
+  truncated.resize(B * s.truncated_size());
   behaviour_logits.resize(B * s.logits_size());
   initial_state.resize(B * s.initial_state_size());
   policy_versions.resize(B);
@@ -38,6 +39,7 @@ void TrajectoryBatch::SetColumn(int b, const TrajectoryView& tv) {
     actions[row] = tv.actions[t];
     rewards[row] = tv.rewards[t];
     discounts[row] = tv.discounts[t];
+    truncated[row] = tv.truncated[t] ? 1 : 0;
     std::copy_n(tv.behaviour_logits.begin() + t * A, A, behaviour_logits.begin() + row * A);
   }
   std::copy(tv.initial_state.begin(), tv.initial_state.end(), initial_state.begin() + ub * S);

@@ -23,6 +23,7 @@ struct TrajectoryBatch {
   std::vector<int32_t> actions;           // [T, B]
   std::vector<float> rewards;             // [T, B]
   std::vector<float> discounts;           // [T, B]
+  std::vector<uint8_t> truncated;         // [T, B]: 1 where the step limit cut the episode
   std::vector<float> behaviour_logits;    // [T, B, A]
   std::vector<float> initial_state;       // [B, S]
   std::vector<int64_t> policy_versions;   // [B]

@@ -43,7 +43,7 @@ ImpalaTargets ComputeImpalaTargets(nn::Tensor logits, nn::Tensor values, const T
   SSC_CHECK_EQ(values.size(), static_cast<int64_t>(T + 1) * B);
   const float* lp = logits.data();
   const float* vp = values.data();
-  rl::ArrayTB log_rhos(T, B), discounts(T, B), rewards(T, B), v(T, B);
+  rl::ArrayTB log_rhos(T, B), discounts(T, B), rewards(T, B), v(T, B), cut = rl::ArrayTB::Zero(T, B);
   Eigen::ArrayXf bootstrap(B);
   for (int t = 0; t < T; ++t) {
     for (int b = 0; b < B; ++b) {
@@ -55,10 +55,18 @@ ImpalaTargets ComputeImpalaTargets(nn::Tensor logits, nn::Tensor values, const T
       discounts(t, b) = options.discount * batch.discounts[row];
       rewards(t, b) = batch.rewards[row];
       v(t, b) = vp[row];
+      if (batch.truncated[row] && options.bootstrap_time_limit) {
+        // Observation t+1 is the next episode's first: the unroll does not carry the cut
+        // episode's state after its last action (that would be a frame per cut, 768 of the
+        // ~17.4 kB of a location2d unroll, and one more LSTM step per cut here). V(x_t), the
+        // value of the last observation the policy acted on, is the estimate at hand.
+        cut(t, b) = options.discount * vp[row];
+        discounts(t, b) = 0.0f;  // the actor sends 0 too (validated): the trace stops at the cut
+      }
     }
   }
   for (int b = 0; b < B; ++b) bootstrap(b) = vp[static_cast<size_t>(T) * B + b];
-  rl::VTraceReturns r = rl::VTrace(log_rhos, discounts, rewards, v, bootstrap, options.clip);
+  rl::VTraceReturns r = rl::VTrace(log_rhos, discounts, rewards, v, bootstrap, options.clip, &cut);
   return {std::move(r.vs), std::move(r.pg_advantages), std::move(log_rhos)};
 }
 

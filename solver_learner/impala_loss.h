@@ -17,6 +17,12 @@ struct ImpalaLossOptions {
   float baseline_cost = 0.5f;
   float entropy_cost = 0.01f;
   rl::VTraceClip clip;          // rho_bar, c_bar, pg_rho_bar (1 by default)
+  // An episode cut by its step limit (TrajectoryBatch::truncated) did not reach a terminal
+  // state: its last step's target bootstraps with discount * V(x_t) instead of stopping at
+  // the reward (the paper's rooms cut episodes at a fixed length, section 3 / appendix B; a
+  // cut taken as terminal teaches the value function a terminal state it cannot observe).
+  // The trace still stops at the cut. false: the cut is terminal, as a success is.
+  bool bootstrap_time_limit = true;
 };
 
 // V-trace targets of one batch under the learner's current outputs.

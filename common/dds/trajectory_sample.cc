@@ -38,6 +38,7 @@ Trajectory TrajectorySample(const TrajectoryView& v, const TrajectoryHeader& h) 
   Borrow(m.behaviour_logits, v.behaviour_logits);
   Borrow(m.goals, v.goals);
   BorrowBools(m.episode_start, v.episode_start);
+  BorrowBools(m.truncated, v.truncated);
   Borrow(m.initial_state, v.initial_state);
   m.schema = kSchemaVersion;
   return m;
@@ -56,6 +57,7 @@ TrajectoryShape ShapeOf(const Trajectory& t) {
 TrajectoryView ViewOf(const Trajectory& t) {
   static_assert(sizeof(bool) == sizeof(uint8_t));
   const auto flags = AsSpan(t.episode_start);
+  const auto cuts = AsSpan(t.truncated);
   return {.shape = ShapeOf(t),
           .policy_version = t.policy_version,
           .observations = AsSpan(t.observations),
@@ -65,6 +67,7 @@ TrajectoryView ViewOf(const Trajectory& t) {
           .behaviour_logits = AsSpan(t.behaviour_logits),
           .goals = AsSpan(t.goals),
           .episode_start = {reinterpret_cast<const uint8_t*>(flags.data()), flags.size()},
+          .truncated = {reinterpret_cast<const uint8_t*>(cuts.data()), cuts.size()},
           .initial_state = AsSpan(t.initial_state)};
 }
 

@@ -62,6 +62,7 @@ Status VisitTrajectoryFields(T& t, F&& f) {
   SSC_RETURN_IF_ERROR(f(t.behaviour_logits, "behaviour_logits"));
   SSC_RETURN_IF_ERROR(f(t.goals, "goals"));
   SSC_RETURN_IF_ERROR(f(t.episode_start, "episode_start"));
+  SSC_RETURN_IF_ERROR(f(t.truncated, "truncated"));
   SSC_RETURN_IF_ERROR(f(t.initial_state, "initial_state"));
   return f(t.schema, "schema");
 }

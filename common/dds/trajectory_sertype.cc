@@ -452,10 +452,10 @@ ddsi_serdata* NewGatheredTrajectory(const ddsi_sertype* type, const Trajectory& 
 
 size_t TrajectoryTailroom(const TrajectoryShape& shape) {
   const TrajectoryShape& s = shape;
-  // 7 sequences (length word + elements, each up to 7 bytes of alignment) and the schema word.
-  const size_t elements =
-      4 * (3 * s.steps() + s.logits_size() + s.goals_size() + s.initial_state_size()) + s.episode_start_size();
-  return elements + 7 * (4 + 7) + 4 + 7 + kPad;
+  // 8 sequences (length word + elements, each up to 7 bytes of alignment) and the schema word.
+  const size_t elements = 4 * (3 * s.steps() + s.logits_size() + s.goals_size() + s.initial_state_size()) +
+                          s.episode_start_size() + s.truncated_size();
+  return elements + 8 * (4 + 7) + 4 + 7 + kPad;
 }
 
 bool IsGatheredTrajectory(const ddsi_serdata* d) {

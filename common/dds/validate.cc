@@ -153,6 +153,15 @@ std::string_view TrajectoryValidator::Check(const Trajectory& t, std::string* de
       return "bad_discount";
     }
   }
+  // The learner bootstraps a cut step and relies on its discount and the next episode start
+  // to stop the trace there.
+  for (size_t t = 0; t < v.truncated.size(); ++t) {
+    if (v.truncated[t] && (v.discounts[t] != 0.f || !v.episode_start[t + 1])) {
+      SetDetail(detail, fmt::format("step {} truncated with discount {} and episode_start[{}] = {}", t,
+                                    v.discounts[t], t + 1, v.episode_start[t + 1]));
+      return "bad_truncation";
+    }
+  }
   for (int32_t a : v.actions) {
     if (a < 0 || a >= s.num_actions) {
       SetDetail(detail, fmt::format("action {} outside [0, {})", a, s.num_actions));

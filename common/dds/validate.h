@@ -10,6 +10,8 @@
 //   oversized        a sequence is longer than the shape allows
 //   non_finite       NaN or Inf in a float field
 //   bad_discount     a discount outside [0, 1]
+//   bad_truncation   a step cut by the step limit whose discount is not 0 or whose next
+//                    observation does not start an episode
 //   bad_action       an action outside [0, A)
 //   bad_value        another out-of-range scalar (feasibility, goal_source, ...)
 //   old_sequence     sequence not strictly increasing for this (actor_id, run_id)

@@ -2,8 +2,8 @@
 // Trajectory topic carries (common/dds/trajectory_sample.h) and the learner stacks into a batch
 // (solver_learner/batch.h). IMPALA-style (paper Sec. 3, Appendix): T+1 observations and goals
 // (observation T bootstraps V-trace and is observation 0 of the next unroll), T actions,
-// rewards, discounts and behaviour logits, T+1 episode-start flags and the LSTM state at the
-// unroll's start.
+// rewards, discounts, time-limit flags and behaviour logits, T+1 episode-start flags and the
+// LSTM state at the unroll's start.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +27,7 @@ struct TrajectoryShape {
   size_t logits_size() const { return steps() * size_t(num_actions); }
   size_t goals_size() const { return (steps() + 1) * size_t(goal_dim); }
   size_t episode_start_size() const { return steps() + 1; }
+  size_t truncated_size() const { return steps(); }
   size_t initial_state_size() const { return size_t(state_size); }
 
   friend bool operator==(const TrajectoryShape&, const TrajectoryShape&) = default;
@@ -44,6 +45,10 @@ struct TrajectoryView {
   std::span<const float> behaviour_logits;  // T*A
   std::span<const float> goals;             // (T+1)*G: the goal in force at each observation
   std::span<const uint8_t> episode_start;   // T+1: 1 where observation t starts an episode
+  // T: 1 where the episode was cut by its step limit at step t (discount 0 there too, and
+  // observation t+1 starts the next episode): the learner bootstraps such a step instead of
+  // treating it as terminal (solver_learner/impala_loss.h).
+  std::span<const uint8_t> truncated;
   std::span<const float> initial_state;     // S
 };
 
@@ -62,6 +67,7 @@ std::string_view VisitTrajectorySpans(F&& f) {
          (r = f(&V::behaviour_logits, "behaviour_logits", &S::logits_size)).empty() &&
          (r = f(&V::goals, "goals", &S::goals_size)).empty() &&
          (r = f(&V::episode_start, "episode_start", &S::episode_start_size)).empty() &&
+         (r = f(&V::truncated, "truncated", &S::truncated_size)).empty() &&
          (r = f(&V::initial_state, "initial_state", &S::initial_state_size)).empty());
   return r;
 }

@@ -52,6 +52,7 @@ SyntheticTrajectory::SyntheticTrajectory(const TrajectoryShape& s, uint32_t acto
   behaviour_logits.resize(s.logits_size());
   goals.resize(s.goals_size());
   episode_start.resize(s.episode_start_size());
+  truncated.resize(s.truncated_size());
   initial_state.resize(s.initial_state_size());
 }
 
@@ -70,6 +71,7 @@ const Trajectory& SyntheticTrajectory::Make(uint64_t run_id, uint64_t seq, uint1
     actions[t] = s.num_actions > 0 ? int32_t((seq + t) % uint64_t(s.num_actions)) : 0;
     rewards[t] = float((seq + t) % 7 == 0);
     discounts[t] = (seq + t) % 11 == 0 ? 0.f : 1.f;
+    truncated[t] = (seq + t) % 22 == 0 ? 1 : 0;  // every other episode end is a step limit
     for (int a = 0; a < s.num_actions; ++a) behaviour_logits[t * s.num_actions + a] = Unit(seq, t * 64 + a) - 0.5f;
   }
   for (size_t i = 0; i < goals.size(); ++i) goals[i] = Unit(seq + 1, i);
@@ -90,6 +92,7 @@ TrajectoryView SyntheticTrajectory::view() const {
           .behaviour_logits = behaviour_logits,
           .goals = goals,
           .episode_start = episode_start,
+          .truncated = truncated,
           .initial_state = initial_state};
 }
 

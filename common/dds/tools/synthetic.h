@@ -26,7 +26,7 @@ struct SyntheticTrajectory {
   BufferPool::Buffer observations;  // of the last Make; the bytes are at pool.Payload(observations)
   std::vector<int32_t> actions;
   std::vector<float> rewards, discounts, behaviour_logits, goals, initial_state;
-  std::vector<uint8_t> episode_start;
+  std::vector<uint8_t> episode_start, truncated;
   int64_t policy_version = -1;
   Trajectory msg{};
 

@@ -59,7 +59,7 @@ ssc::Result<std::vector<UnrollBuffer>> MakeTrajectories(const ssc::Config& cfg, 
       if (t == s.unroll_length) break;  // the bootstrap frame is the next unroll's first
       const int a = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(s.num_actions)));
       const ssc::env::StepResult r = env->Step(a);
-      u.RecordStep(a, r.reward, r.done ? 0.f : 1.f, logits);
+      u.RecordStep(a, r.reward, r.done ? 0.f : 1.f, r.truncated, logits);
       start = r.done;
       if (r.done) new_episode();
     }

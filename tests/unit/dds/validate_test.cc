@@ -84,6 +84,27 @@ TEST_F(TrajectoryValidatorTest, RejectsDiscountOutOfRangeAndBadAction) {
   ExpectRejected(t, "bad_action");
 }
 
+TEST_F(TrajectoryValidatorTest, RejectsATruncationThatDoesNotEndTheEpisode) {
+  // Sequence 0 is cut by the step limit at step 0 (discount 0, observation 1 starts anew).
+  Trajectory t = Good(0);
+  ASSERT_EQ(synth_.truncated[0], 1);
+  EXPECT_TRUE(validator_.Accept(t));
+  t = Good(1);
+  synth_.truncated[0] = 1;
+  synth_.discounts[0] = 0.f;
+  synth_.episode_start[1] = 1;
+  EXPECT_TRUE(validator_.Accept(t));
+  t = Good(2);
+  synth_.truncated[1] = 1;  // discount 1: the trace would run into the next episode
+  ASSERT_EQ(synth_.discounts[1], 1.f);
+  ExpectRejected(t, "bad_truncation");
+  t = Good(3);
+  synth_.truncated[1] = 1;
+  synth_.discounts[1] = 0.f;  // but observation 2 still continues the episode
+  ASSERT_EQ(synth_.episode_start[2], 0);
+  ExpectRejected(t, "bad_truncation");
+}
+
 TEST_F(TrajectoryValidatorTest, SequenceStrictlyIncreasingPerWriterRun) {
   EXPECT_TRUE(validator_.Accept(Good(3)));
   ExpectRejected(Good(3), "old_sequence");

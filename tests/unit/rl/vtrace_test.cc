@@ -162,6 +162,27 @@ TEST(VTraceTest, ZeroDiscountAtEpisodeEndCutsBootstrap) {
   EXPECT_NE(a.vs(2, 0), b.vs(2, 0));
 }
 
+TEST(VTraceTest, CutBootstrapEntersTheTargetWhileTheTraceStops) {
+  // An episode cut by its time limit at t=0 (discount 0 there, b_0 = 0.9 * V(x_0) = 0.36), a new
+  // episode at t=1. rho_0 = 0.5, rho_1 = 2 -> 1.
+  const ArrayTB log_rhos = Col({std::log(0.5f), std::log(2.0f)});
+  const ArrayTB discounts = Col({0.0f, 0.9f}), rewards = Col({0.0f, 1.0f}), cut = Col({0.36f, 0.0f});
+  const auto a = VTrace(log_rhos, discounts, rewards, Col({0.4f, 0.7f}), Vec({0.2f}), {}, &cut);
+  // v_0 = V(x_0) + rho_0 (0 + 0.36 - 0.4) = 0.38; A_0 = 0.5 * (0.36 - 0.4) = -0.02.
+  EXPECT_NEAR(a.vs(0, 0), 0.38f, 1e-6);
+  EXPECT_NEAR(a.pg_advantages(0, 0), -0.02f, 1e-6);
+  // v_1 = 0.7 + (1 + 0.9 * 0.2 - 0.7) = 1.18: the new episode does not see the cut.
+  EXPECT_NEAR(a.vs(1, 0), 1.18f, 1e-6);
+  // As a terminal step (no b_0) the target would be V + rho (0 - V) = 0.2.
+  const auto terminal = VTrace(log_rhos, discounts, rewards, Col({0.4f, 0.7f}), Vec({0.2f}));
+  EXPECT_NEAR(terminal.vs(0, 0), 0.2f, 1e-6);
+  EXPECT_NEAR(a.vs(0, 0) - terminal.vs(0, 0), 0.5f * 0.36f, 1e-6);  // rho_0 b_0
+  // Nothing of the next episode flows back across the cut.
+  const auto other = VTrace(log_rhos, discounts, rewards, Col({0.4f, -3.0f}), Vec({50.0f}), {}, &cut);
+  EXPECT_FLOAT_EQ(other.vs(0, 0), a.vs(0, 0));
+  EXPECT_FLOAT_EQ(other.pg_advantages(0, 0), a.pg_advantages(0, 0));
+}
+
 TEST(VTraceTest, BatchColumnsAreIndependent) {
   Rng rng(11);
   const int T = 4, B = 3;

@@ -29,7 +29,7 @@ TEST(UnrollBufferTest, LastObservationStartsTheNextUnroll) {
     for (auto& b : u.ObsSlot(t)) b = static_cast<uint8_t>(10 * t);
     u.GoalSlot(t)[0] = static_cast<float>(t);
     u.SetEpisodeStart(t, t == 2);
-    if (t < 2) u.RecordStep(t, t == 1 ? 1.f : 0.f, t == 1 ? 0.f : 1.f, logits);
+    if (t < 2) u.RecordStep(t, t == 1 ? 1.f : 0.f, t == 1 ? 0.f : 1.f, /*truncated=*/false, logits);
   }
   ASSERT_TRUE(u.full());
   EXPECT_EQ(u.view().discounts[1], 0.f);
@@ -53,7 +53,7 @@ TEST(UnrollBufferTest, NextUnrollNeverWritesTheBufferAPublishedSampleHolds) {
   auto fill = [&](uint8_t base) {
     for (int t = 0; t <= 2; ++t) {
       for (auto& b : u.ObsSlot(t)) b = static_cast<uint8_t>(base + t);
-      if (t < 2) u.RecordStep(0, 0.f, 1.f, logits);
+      if (t < 2) u.RecordStep(0, 0.f, 1.f, /*truncated=*/false, logits);
     }
   };
   fill(10);

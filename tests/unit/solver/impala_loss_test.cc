@@ -162,6 +162,76 @@ TEST(ImpalaLossTest, OnPolicyLogRhosAreZero) {
   EXPECT_LT(tg.log_rhos.abs().maxCoeff(), 1e-5f);
 }
 
+// Column 0: an episode cut by its step limit at t=1 (reward 0); column 1: a success at t=1
+// (reward 1). Both start a new episode at observation 2. All logits 0 and equal to the
+// behaviour's: on-policy, rho = c = 1, so v_t = r_t + gamma v_{t+1} within an episode.
+struct EpisodeEnds {
+  static constexpr int kT = 3, kB = 2, kA = 2;
+  static constexpr float kGamma = 0.9f;
+  TrajectoryBatch batch{BatchShape{TrajectoryShape{.unroll_length = kT, .height = 1, .width = 1, .channels = 1,
+                                                   .num_actions = kA, .goal_dim = 1},
+                                   kB}};
+  // V(x_t) of rows t*B + b, t = 0..T (row T*B + b bootstraps column b).
+  std::vector<float> values = {0.3f, 0.2f, 0.5f, 0.4f, 0.8f, 0.7f, 0.6f, 0.1f};
+  std::vector<float> logits = std::vector<float>((kT + 1) * kB * kA, 0.0f);
+  EpisodeEnds() {
+    for (int t = 0; t < kT; ++t) {
+      for (int b = 0; b < kB; ++b) batch.discounts[static_cast<size_t>(t * kB + b)] = t == 1 ? 0.0f : 1.0f;
+    }
+    for (int b = 0; b < kB; ++b) batch.episode_start[static_cast<size_t>(2 * kB + b)] = 1;
+    batch.rewards[1 * kB + 1] = 1.0f;
+    batch.truncated[1 * kB + 0] = 1;
+  }
+  ImpalaTargets Targets(bool bootstrap_time_limit) const {
+    nn::Graph g;
+    ImpalaLossOptions o;
+    o.discount = kGamma;
+    o.bootstrap_time_limit = bootstrap_time_limit;
+    return ComputeImpalaTargets(g.Constant({(kT + 1) * kB, kA}, logits), g.Constant({(kT + 1) * kB, 1}, values),
+                                batch, o);
+  }
+};
+
+TEST(ImpalaLossTest, TimeLimitCutBootstrapsFromTheLastValueWhereASuccessEndsAtItsReward) {
+  EpisodeEnds e;
+  const ImpalaTargets on = e.Targets(/*bootstrap_time_limit=*/true);
+  const ImpalaTargets off = e.Targets(/*bootstrap_time_limit=*/false);
+  // The cut step: gamma * V(x_1) = 0.9 * 0.5 instead of the terminal target r = 0.
+  EXPECT_NEAR(on.vs(1, 0), 0.45f, 1e-6);
+  EXPECT_NEAR(off.vs(1, 0), 0.0f, 1e-6);
+  EXPECT_NEAR(on.vs(1, 0) - off.vs(1, 0), EpisodeEnds::kGamma * e.values[1 * 2 + 0], 1e-6);
+  // ...and the step before it sees the bootstrap through the trace: 0 + 0.9 * 0.45.
+  EXPECT_NEAR(on.vs(0, 0), 0.405f, 1e-6);
+  EXPECT_NEAR(off.vs(0, 0), 0.0f, 1e-6);
+  // A_1 = gamma V(x_1) - V(x_1) = -0.05 (terminal: -0.5).
+  EXPECT_NEAR(on.pg_advantages(1, 0), -0.05f, 1e-6);
+  EXPECT_NEAR(off.pg_advantages(1, 0), -0.5f, 1e-6);
+  // The success still ends at its reward, with or without the bootstrap: v_1 = 1, v_0 = 0.9.
+  for (const ImpalaTargets* tg : {&on, &off}) {
+    EXPECT_NEAR(tg->vs(1, 1), 1.0f, 1e-6);
+    EXPECT_NEAR(tg->vs(0, 1), 0.9f, 1e-6);
+  }
+  // The new episode after the cut is untouched: v_2 = gamma V(x_3) = 0.54.
+  EXPECT_NEAR(on.vs(2, 0), 0.54f, 1e-6);
+  EXPECT_FLOAT_EQ(on.vs(2, 0), off.vs(2, 0));
+}
+
+TEST(ImpalaLossTest, TimeLimitCutStopsTheTraceFromTheNextEpisode) {
+  EpisodeEnds e;
+  const ImpalaTargets before = e.Targets(true);
+  // The next episode changes entirely: its values, its bootstrap and its importance weights.
+  e.values[2 * 2 + 0] = -4.0f;
+  e.values[3 * 2 + 0] = 9.0f;
+  e.batch.behaviour_logits[(2 * 2 + 0) * 2 + e.batch.actions[2 * 2 + 0]] = 2.0f;  // rho = c = pi/mu < 1
+  const ImpalaTargets after = e.Targets(true);
+  EXPECT_LT(after.log_rhos(2, 0), 0.0f);
+  EXPECT_NE(after.vs(2, 0), before.vs(2, 0));
+  for (int t = 0; t < 2; ++t) {
+    EXPECT_FLOAT_EQ(after.vs(t, 0), before.vs(t, 0)) << t;
+    EXPECT_FLOAT_EQ(after.pg_advantages(t, 0), before.pg_advantages(t, 0)) << t;
+  }
+}
+
 TEST(BatchTest, StacksTimeMajorAndKeepsInitialState) {
   const TrajectoryShape shape{.unroll_length = 2, .height = 1, .width = 2, .channels = 1,
                               .num_actions = 2, .goal_dim = 1, .state_size = 2};
@@ -173,7 +243,7 @@ TEST(BatchTest, StacksTimeMajorAndKeepsInitialState) {
     std::vector<int32_t> actions = {b, 1 - b % 2};
     std::vector<float> rewards = {0.f, float(b)}, discounts = {1.f, 0.f};
     std::vector<float> logits = {1, 2, 3, 4}, goals = {float(b), float(b) + .5f, float(b) + .75f};
-    std::vector<uint8_t> starts = {1, 0, uint8_t(b == 2)};
+    std::vector<uint8_t> starts = {1, 0, uint8_t(b == 2)}, truncated = {0, uint8_t(b == 2)};
     std::vector<float> state = {float(b), -float(b)};
     batch.SetColumn(b, {.shape = shape,
                         .policy_version = 7 + b,
@@ -184,6 +254,7 @@ TEST(BatchTest, StacksTimeMajorAndKeepsInitialState) {
                         .behaviour_logits = logits,
                         .goals = goals,
                         .episode_start = starts,
+                        .truncated = truncated,
                         .initial_state = state});
   }
   // Observation (t=2, b=1), first byte: row 2*3+1, 2 bytes per frame.
@@ -191,6 +262,8 @@ TEST(BatchTest, StacksTimeMajorAndKeepsInitialState) {
   EXPECT_EQ(batch.goals[1 * 3 + 2], 2.5f);
   EXPECT_EQ(batch.episode_start[2 * 3 + 2], 1);
   EXPECT_EQ(batch.episode_start[2 * 3 + 1], 0);
+  EXPECT_EQ(batch.truncated[1 * 3 + 2], 1);
+  EXPECT_EQ(batch.truncated[1 * 3 + 1], 0);
   EXPECT_EQ(batch.rewards[1 * 3 + 2], 2.f);
   EXPECT_EQ(batch.actions[0 * 3 + 2], 2);
   EXPECT_EQ(batch.initial_state[2 * 2 + 1], -2.f);

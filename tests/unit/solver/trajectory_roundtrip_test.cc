@@ -41,8 +41,9 @@ void Record(actor::UnrollBuffer& u, Rng& rng) {
     if (t == T) break;
     for (float& l : logits) l = static_cast<float>(rng.Uniform(-2.0, 2.0));
     const bool done = rng.Uniform() < 0.3;
+    const bool cut = done && rng.Uniform() < 0.5;
     u.RecordStep(static_cast<int>(rng.UniformInt(static_cast<uint64_t>(kShape.num_actions))),
-                 static_cast<float>(rng.Uniform()), done ? 0.f : 1.f, logits);
+                 static_cast<float>(rng.Uniform()), done ? 0.f : 1.f, cut, logits);
   }
 }
 
@@ -62,6 +63,7 @@ void ExpectEqual(const TrajectoryView& got, const TrajectoryView& want) {
   EXPECT_TRUE(Same(got.behaviour_logits, want.behaviour_logits));
   EXPECT_TRUE(Same(got.goals, want.goals));
   EXPECT_TRUE(Same(got.episode_start, want.episode_start));
+  EXPECT_TRUE(Same(got.truncated, want.truncated));
   EXPECT_TRUE(Same(got.initial_state, want.initial_state));
 }
 
@@ -134,6 +136,7 @@ TEST_F(TrajectoryRoundTrip, UnrollSentAndReadInPlaceEqualsTheRecordingAndItsBatc
     EXPECT_EQ(batch.actions[row], sent.actions[t]) << t;
     EXPECT_EQ(batch.rewards[row], sent.rewards[t]) << t;
     EXPECT_EQ(batch.discounts[row], sent.discounts[t]) << t;
+    EXPECT_EQ(batch.truncated[row], sent.truncated[t]) << t;
     EXPECT_TRUE(Same(std::span<const float>(batch.behaviour_logits).subspan(row * A, A),
                      sent.behaviour_logits.subspan(t * A, A))) << t;
   }
@@ -149,17 +152,18 @@ struct Owned {
         discounts(v.discounts.begin(), v.discounts.end()),
         behaviour_logits(v.behaviour_logits.begin(), v.behaviour_logits.end()), goals(v.goals.begin(), v.goals.end()),
         episode_start(v.episode_start.begin(), v.episode_start.end()),
+        truncated(v.truncated.begin(), v.truncated.end()),
         initial_state(v.initial_state.begin(), v.initial_state.end()) {}
   TrajectoryView view() const {
-    return {shape, policy_version, observations, actions, rewards, discounts, behaviour_logits, goals, episode_start,
-            initial_state};
+    return {shape,           policy_version, observations, actions,   rewards,      discounts,
+            behaviour_logits, goals,         episode_start, truncated, initial_state};
   }
   TrajectoryShape shape;
   int64_t policy_version;
   std::vector<uint8_t> observations;
   std::vector<int32_t> actions;
   std::vector<float> rewards, discounts, behaviour_logits, goals;
-  std::vector<uint8_t> episode_start;
+  std::vector<uint8_t> episode_start, truncated;
   std::vector<float> initial_state;
 };
 
@@ -180,6 +184,7 @@ TEST_F(TrajectoryRoundTrip, FirstDifferenceNamesEveryField) {
   EXPECT_EQ(changed([](Owned& o) { o.behaviour_logits.back() += 1.f; }), "behaviour_logits");
   EXPECT_EQ(changed([](Owned& o) { o.goals.back() += 1.f; }), "goals");
   EXPECT_EQ(changed([](Owned& o) { o.episode_start.back() ^= 1; }), "episode_start");
+  EXPECT_EQ(changed([](Owned& o) { o.truncated.back() ^= 1; }), "truncated");
   EXPECT_EQ(changed([](Owned& o) { o.initial_state.back() += 1.f; }), "initial_state");
   EXPECT_EQ(changed([](Owned& o) { o.rewards.pop_back(); }), "rewards");  // a length differs
   // ...which LengthMismatch names too.
