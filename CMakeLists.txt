@@ -52,7 +52,7 @@ add_subdirectory(env)
 add_subdirectory(actor)
 add_subdirectory(solver_learner)
 add_subdirectory(setter_learner)
-add_subdirectory(deploy/plot)
+add_subdirectory(deploy/tools)
 
 if(SSC_BUILD_TESTS)
   enable_testing()

@@ -13,5 +13,3 @@ add_library(ssc::dds ALIAS ssc_dds)
 target_link_libraries(ssc_dds
   PUBLIC ssc::base ssc::trajectory ssc::idl CycloneDDS::ddsc
   PRIVATE ssc_warnings ssc_arch)
-
-add_subdirectory(tools)

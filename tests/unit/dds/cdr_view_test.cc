@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "common/dds/cdr_view.h"
-#include "common/dds/tools/synthetic.h"
+#include "deploy/tools/synthetic.h"
 #include "tests/unit/dds/generated_bytes.h"
 
 namespace ssc::dds {

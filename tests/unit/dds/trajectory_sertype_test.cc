@@ -15,7 +15,7 @@
 #include <tuple>
 #include <vector>
 
-#include "common/dds/tools/synthetic.h"
+#include "deploy/tools/synthetic.h"
 #include "common/dds/trajectory_sertype.h"
 #include "tests/unit/dds/generated_bytes.h"
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "common/dds/tools/synthetic.h"
+#include "deploy/tools/synthetic.h"
 #include "common/dds/validate.h"
 
 namespace ssc::dds {

@@ -25,9 +25,10 @@
 #include <string>
 #include <vector>
 
+#include "common/base/config.h"
+#include "common/base/flags.h"
 #include "common/base/rng.h"
-#include "common/process/process.h"
-#include "deploy/plot/density_file.h"
+#include "deploy/tools/density_file.h"
 #include "env/env.h"
 
 namespace ssc::plot {
@@ -180,17 +181,18 @@ Status Run(const Config& cfg, const Flags& flags) {
 }  // namespace ssc::plot
 
 int main(int argc, char** argv) {
-  return ssc::process::Main(
-      argc, argv,
-      {"plot_curriculum", "heat maps of the setter's density over training, with the valid region outlined",
-       [](ssc::Flags& f) {
-         f.AllowPositional();
-         f.Value("out", "", "PNG to write (empty: none)");
-         f.Value("columns", "5", "snapshots shown, evenly spaced over training");
-         f.Value("cells", "16", "cells per side of the goal box for the outline and the statistics");
-         f.Value("min-mass", "0.002", "a valid cell counts as covered above this much of the setter's mass");
-         f.Switch("stats", "print per-snapshot statistics as JSON lines");
-         f.Switch("all-runs", "use every run appended to the file, not only the newest");
-       }},
-      ssc::plot::Run);
+  // The config only names the env whose valid region is outlined: read with common/base's
+  // flags and config, not the process runtime (a plot tool never starts DDS).
+  ssc::Flags f("plot_curriculum", "heat maps of the setter's density over training, with the valid region outlined");
+  f.AllowPositional();
+  f.Value("out", "", "PNG to write (empty: none)");
+  f.Value("columns", "5", "snapshots shown, evenly spaced over training");
+  f.Value("cells", "16", "cells per side of the goal box for the outline and the statistics");
+  f.Value("min-mass", "0.002", "a valid cell counts as covered above this much of the setter's mass");
+  f.Switch("stats", "print per-snapshot statistics as JSON lines");
+  f.Switch("all-runs", "use every run appended to the file, not only the newest");
+  if (ssc::Status s = f.Parse(argc, argv); !s.ok()) return ssc::ExitWithError("plot_curriculum", s);
+  ssc::Result<ssc::Config> cfg = f.LoadConfig();
+  if (!cfg.ok()) return ssc::ExitWithError("plot_curriculum", cfg.status());
+  return ssc::ExitWithError("plot_curriculum", ssc::plot::Run(*cfg, f));
 }

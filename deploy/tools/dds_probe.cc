@@ -22,7 +22,7 @@
 #include "common/base/run_dir.h"
 #include "common/base/shutdown.h"
 #include "common/dds/dds.h"
-#include "common/dds/tools/synthetic.h"
+#include "deploy/tools/synthetic.h"
 
 namespace ssc::dds {
 namespace {

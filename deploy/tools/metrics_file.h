@@ -25,4 +25,10 @@ Result<std::vector<Record>> ReadMetricsFile(const std::string& path);
 // --resume continues them). Keeps the records from the last point where `xkey` went back.
 void KeepNewestRun(std::vector<Record>& records, const std::string& xkey);
 
+// The x axis when none is asked for: "frames" (env steps, what runs are compared by) if a
+// record of every file carries it, else "updates" (learner steps), with `note` naming the
+// files without frames ("" when every file has them).
+std::string DefaultXKey(const std::vector<std::vector<Record>>& files, const std::vector<std::string>& names,
+                        std::string* note);
+
 }  // namespace ssc::plot

@@ -1,5 +1,6 @@
-#include "deploy/plot/metrics_file.h"
+#include "deploy/tools/metrics_file.h"
 
+#include <algorithm>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -88,6 +89,19 @@ void KeepNewestRun(std::vector<Record>& records, const std::string& xkey) {
     have_prev = true;
   }
   records.erase(records.begin(), records.begin() + static_cast<std::ptrdiff_t>(start));
+}
+
+std::string DefaultXKey(const std::vector<std::vector<Record>>& files, const std::vector<std::string>& names,
+                        std::string* note) {
+  std::string without;
+  for (size_t i = 0; i < files.size(); ++i) {
+    const bool has = std::any_of(files[i].begin(), files[i].end(), [](const Record& r) { return r.count("frames") > 0; });
+    if (!has) without += (without.empty() ? "" : ", ") + (i < names.size() ? names[i] : std::to_string(i));
+  }
+  note->clear();
+  if (without.empty()) return "frames";
+  *note = "no 'frames' (env steps) in " + without + ": x is learner updates";
+  return "updates";
 }
 
 }  // namespace ssc::plot

@@ -1,4 +1,4 @@
-#include "deploy/plot/density_file.h"
+#include "deploy/tools/density_file.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,9 +1,10 @@
 // plot_metrics: learning curves from metrics JSON lines, drawn with OpenCV (axes, ticks,
 // labels, a legend in the corner that hides the least of the curves), one panel per --panel.
 //
-//   plot_metrics --out curve.png --x frames --panel "success.eval,success.oracle;loss.policy"
+//   plot_metrics --out curve.png [--x frames] --panel "success.eval,success.oracle;loss.policy"
 //                runs/exp/solver_learner.metrics.jsonl [more.jsonl=label ...]
-// Panels are separated by ';', keys within a panel by ','.
+// Panels are separated by ';', keys within a panel by ','. Without --x the x axis is env steps
+// (`frames`) when every file has them, else learner updates (said on stderr).
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -16,7 +17,7 @@
 #include <vector>
 
 #include "common/base/flags.h"
-#include "deploy/plot/metrics_file.h"
+#include "deploy/tools/metrics_file.h"
 
 namespace ssc::plot {
 namespace {
@@ -208,7 +209,7 @@ void Smooth(std::vector<double>& y, int window) {
 Status Run(int argc, char** argv) {
   Flags flags("plot_metrics", "learning curves (PNG) from metrics JSON lines");
   flags.Value("out", "", "output PNG path")
-      .Value("x", "t", "x-axis key (e.g. frames, updates, t)")
+      .Value("x", "", "x-axis key (e.g. frames, updates, t); default: frames where every file has it, else updates")
       .Value("panel", "", "comma-separated y keys of one panel; repeat --panel via commas and ';'")
       .Value("title", "", "title prefix")
       .Value("smooth", "1", "moving-average window in points")
@@ -238,16 +239,26 @@ Status Run(int argc, char** argv) {
 
   const bool all_runs = flags.Has("all-runs");
   std::vector<Source> sources;
+  std::vector<std::string> paths;
   for (const std::string& arg : flags.positional()) {
     Source src;
     const size_t eq = arg.find('=');
-    const std::string path = eq == std::string::npos ? arg : arg.substr(0, eq);
+    paths.push_back(eq == std::string::npos ? arg : arg.substr(0, eq));
     src.label = eq == std::string::npos ? "" : arg.substr(eq + 1);
-    SSC_ASSIGN_OR_RETURN(src.records, ReadMetricsFile(path));
-    if (!all_runs) KeepNewestRun(src.records, flags.Get("x"));
+    SSC_ASSIGN_OR_RETURN(src.records, ReadMetricsFile(paths.back()));
     sources.push_back(std::move(src));
   }
-  const std::string& xkey = flags.Get("x");
+  std::string xkey = flags.Get("x");
+  if (xkey.empty()) {
+    std::vector<std::vector<Record>> files;
+    for (const Source& src : sources) files.push_back(src.records);
+    std::string note;
+    xkey = DefaultXKey(files, paths, &note);
+    if (!note.empty()) std::fprintf(stderr, "plot_metrics: %s\n", note.c_str());
+  }
+  if (!all_runs) {
+    for (Source& src : sources) KeepNewestRun(src.records, xkey);
+  }
   const int panel_h = 320;
   cv::Mat img(panel_h * static_cast<int>(panels.size()), static_cast<int>(width), CV_8UC3, cv::Scalar(255, 255, 255));
   size_t points = 0;

@@ -1,4 +1,4 @@
-#include "common/dds/tools/synthetic.h"
+#include "deploy/tools/synthetic.h"
 
 #include <algorithm>
 #include <cstring>
