@@ -96,18 +96,49 @@ finish() {
   stop_all KILL
   wait 2>/dev/null || true
 }
-trap 'echo "run_local: interrupted, stopping"; finish; exit 130' INT TERM
+# Each process writes its own log, runs/<name>/<process>.log, and the same lines to stderr. Of
+# its stderr the launcher keeps only what the log does not hold (what the process printed
+# before its log opened, e.g. a config error, its exit error, a failed check or a crash report)
+# in <process>.stderr, written only when there is such a line (keep_unlogged_stderr).
+procs=()
+declare -A log_offset
+launch_prep() {  # launch_prep PROCESS: remembers where this run's lines start in its log
+  procs+=("$1")
+  log_offset[$1]=$(stat -c %s "$run_dir/$1.log" 2>/dev/null || echo 0)
+  : >"$run_dir/$1.stderr.run"
+}
+keep_unlogged_stderr() {
+  sleep 0.2  # the learners' tee writes what it still holds once their stderr closes
+  local p run slice left
+  for p in "${procs[@]}"; do
+    run=$run_dir/$p.stderr.run
+    [[ -f "$run" ]] || continue
+    slice=$run_dir/$p.stderr.log_slice
+    left=$run_dir/$p.stderr.left
+    tail -c +$((${log_offset[$p]} + 1)) "$run_dir/$p.log" >"$slice" 2>/dev/null || : >"$slice"
+    awk -v log_slice="$slice" 'FILENAME == log_slice { seen[$0] = 1; next } !($0 in seen)' "$slice" "$run" >"$left"
+    if [[ -s "$left" ]]; then
+      { echo "=== run_local $(date -u +%Y-%m-%dT%H:%M:%SZ): stderr lines not in $p.log"; cat "$left"; } >>"$run_dir/$p.stderr"
+      echo "run_local: $p printed to stderr what its log does not hold: $run_dir/$p.stderr"
+    fi
+    rm -f "$run" "$slice" "$left"
+  done
+}
+trap 'echo "run_local: interrupted, stopping"; finish; keep_unlogged_stderr; exit 130' INT TERM
 
-"$bin/solver_learner" --config "$config" "${sets[@]}" "${resume[@]}" 2> >(tee -a "$run_dir/solver_learner.stderr" >&2) &
+launch_prep solver_learner
+"$bin/solver_learner" --config "$config" "${sets[@]}" "${resume[@]}" 2> >(tee -a "$run_dir/solver_learner.stderr.run" >&2) &
 learner=$!
 pids+=("$learner")
 if [[ $with_setter == 1 ]]; then
-  "$bin/setter_learner" --config "$config" "${sets[@]}" "${resume[@]}" 2> >(tee -a "$run_dir/setter_learner.stderr" >&2) &
+  launch_prep setter_learner
+  "$bin/setter_learner" --config "$config" "${sets[@]}" "${resume[@]}" 2> >(tee -a "$run_dir/setter_learner.stderr.run" >&2) &
   pids+=($!)
 fi
 actor_pids=()
 for ((i = 0; i < actors; i++)); do
-  "$bin/actor" --config "$config" "${sets[@]}" --id "$i" 2>>"$run_dir/actor_$i.stderr" &
+  launch_prep "actor_$i"
+  "$bin/actor" --config "$config" "${sets[@]}" --id "$i" 2>>"$run_dir/actor_$i.stderr.run" &
   actor_pids+=($!)
   pids+=($!)
 done
@@ -129,6 +160,7 @@ while true; do
   sleep 1
 done
 finish
+keep_unlogged_stderr
 
 "$bin/plot_metrics" --out "$run_dir/learning_curve.png" --x frames --title "$name" \
   --panel "success_eval,success_$goal_source;loss.total,loss.policy,loss.baseline;entropy;policy_lag.mean,policy_lag.max" \
@@ -142,7 +174,8 @@ if [[ $with_setter == 1 ]]; then
   else
     echo "run_local: no curriculum heat map (setter.density_every_updates is 0 or no snapshot yet)"
   fi
-  "$bin/plot_metrics" --out "$run_dir/calibration.png" --x updates --title "$name: solver success by desired feasibility f" \
+  # x: env steps (frames) once the setter learner's lines carry them, else its updates.
+  "$bin/plot_metrics" --out "$run_dir/calibration.png" --title "$name: solver success by desired feasibility f" \
     --panel "calibration.f000_025.success,calibration.f025_050.success,calibration.f050_075.success,calibration.f075_100.success;judge.loss;judge.auc;setter_entropy,uniform_entropy" \
     "$run_dir/setter_learner.metrics.jsonl" && echo "run_local: calibration: $run_dir/calibration.png" \
     || echo "run_local: no calibration plot (no setter metrics yet)"

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <vector>
 
+#include "tests/unit/scoped_temp_dir.h"
+
 namespace ssc {
 namespace {
 
@@ -99,7 +101,8 @@ TEST(Flags, HelpPrintsUsageAndExitsZero) {
 }
 
 TEST(Flags, PrintConfigPrintsTheEffectiveConfigAndExitsZero) {
-  const std::string path = ::testing::TempDir() + "/flags_test.yaml";
+  const test_util::ScopedTempDir tmp;
+  const std::string path = tmp.File("flags_test.yaml");
   std::ofstream(path) << "experiment:\n  name: from_file\nlearner:\n  batch_size: 8\n";
   Flags f("prog", "test");
   auto [s, out] = ParseCapturing(f, {"--config", path, "--set", "learner.batch_size=3", "--print-config"});
@@ -109,7 +112,6 @@ TEST(Flags, PrintConfigPrintsTheEffectiveConfigAndExitsZero) {
   EXPECT_EQ(out, want->Dump());
   EXPECT_NE(out.find("experiment.name: from_file\n"), std::string::npos);
   EXPECT_NE(out.find("learner.batch_size: 3\n"), std::string::npos);
-  std::remove(path.c_str());
 }
 
 TEST(Flags, GetPrintsOneValuePerKey) {

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/unit/scoped_temp_dir.h"
+
 namespace ssc {
 namespace {
 
@@ -18,7 +20,8 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(MetricsWriter, ReopeningAfterAKillMidLineCutsThePartialLine) {
-  const std::string path = testing::TempDir() + "/ssc_metrics_partial.jsonl";
+  const test_util::ScopedTempDir tmp;
+  const std::string path = tmp.File("ssc_metrics_partial.jsonl");
   std::ofstream(path) << "{\"a\":1}\n{\"b\":2}\n{\"c\":";  // killed while writing the third record
   {
     auto w = MetricsWriter::Open(path);
@@ -29,11 +32,11 @@ TEST(MetricsWriter, ReopeningAfterAKillMidLineCutsThePartialLine) {
   EXPECT_EQ(text.rfind("{\"a\":1}\n{\"b\":2}\n{\"t\":", 0), 0u) << text;
   EXPECT_NE(text.find("\"d\":4}\n"), std::string::npos) << text;
   EXPECT_EQ(text.find("{\"c\":"), std::string::npos) << text;
-  std::remove(path.c_str());
 }
 
 TEST(MetricsWriter, ACompleteFileIsAppendedToUnchanged) {
-  const std::string path = testing::TempDir() + "/ssc_metrics_complete.jsonl";
+  const test_util::ScopedTempDir tmp;
+  const std::string path = tmp.File("ssc_metrics_complete.jsonl");
   std::ofstream(path) << "{\"a\":1}\n";
   {
     auto w = MetricsWriter::Open(path);
@@ -46,7 +49,6 @@ TEST(MetricsWriter, ACompleteFileIsAppendedToUnchanged) {
   std::ofstream(path) << "{\"x";
   { ASSERT_TRUE(MetricsWriter::Open(path).ok()); }
   EXPECT_EQ(Slurp(path), "");
-  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -2,12 +2,11 @@
 // large-sample settings; every bad transport value is a one-line error naming it.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <fstream>
 
 #include "common/dds/transport_config.h"
+#include "tests/unit/scoped_temp_dir.h"
 
 namespace ssc::dds {
 namespace {
@@ -20,11 +19,8 @@ Config Cfg(const std::vector<std::string>& overrides) {
 
 bool Contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
-std::string TempFile(const std::string& content) {
-  char path[] = "/tmp/ssc_hosts_XXXXXX";
-  int fd = mkstemp(path);
-  EXPECT_GE(fd, 0);
-  close(fd);
+std::string TempFile(const test_util::ScopedTempDir& dir, const std::string& content) {
+  const std::string path = dir.File("hosts");
   std::ofstream(path) << content;
   return path;
 }
@@ -62,21 +58,21 @@ TEST(TransportConfigTest, UnknownInterfaceNamed) {
 }
 
 TEST(TransportConfigTest, HostsFileGivesOnePeerPerLine) {
-  const std::string path = TempFile("# cluster\nnode-a\n\n  10.0.0.2  \nnode-c # gpu box\n");
+  const test_util::ScopedTempDir tmp;
+  const std::string path = TempFile(tmp, "# cluster\nnode-a\n\n  10.0.0.2  \nnode-c # gpu box\n");
   auto t = TransportFromConfig(Cfg({"transport.hosts_file=" + path}));
-  std::remove(path.c_str());
   ASSERT_TRUE(t.ok()) << t.status().message();
   ASSERT_EQ(t->peers, (std::vector<std::string>{"node-a", "10.0.0.2", "node-c"}));
   EXPECT_TRUE(Contains(CycloneXml(*t), "<Peers><Peer address=\"node-a\"/><Peer address=\"10.0.0.2\"/><Peer address=\"node-c\"/></Peers>"));
 }
 
 TEST(TransportConfigTest, UnreadableOrEmptyHostsFile) {
+  const test_util::ScopedTempDir tmp;
   auto t = TransportFromConfig(Cfg({"transport.hosts_file=/nonexistent/hosts.txt"}));
   ASSERT_FALSE(t.ok());
   EXPECT_TRUE(Contains(t.status().message(), "/nonexistent/hosts.txt")) << t.status().message();
-  const std::string path = TempFile("# nothing\n\n");
+  const std::string path = TempFile(tmp, "# nothing\n\n");
   t = TransportFromConfig(Cfg({"transport.hosts_file=" + path}));
-  std::remove(path.c_str());
   ASSERT_FALSE(t.ok());
   EXPECT_TRUE(Contains(t.status().message(), "lists no hosts")) << t.status().message();
 }
@@ -99,13 +95,13 @@ TEST(TransportConfigTest, RangeErrorsNameTheKey) {
 }
 
 TEST(TransportConfigTest, ApplySetsUriAndWritesCopy) {
+  const test_util::ScopedTempDir tmp;
   auto t = TransportFromConfig(Cfg({}));
   ASSERT_TRUE(t.ok());
-  const std::string path = TempFile("");
+  const std::string path = TempFile(tmp, "");
   ASSERT_TRUE(ApplyTransport(*t, path).ok());
   std::ifstream in(path);
   std::string content((std::istreambuf_iterator<char>(in)), {});
-  std::remove(path.c_str());
   EXPECT_EQ(content, CycloneXml(*t) + "\n");
   ASSERT_NE(getenv("CYCLONEDDS_URI"), nullptr);
   EXPECT_EQ(std::string(getenv("CYCLONEDDS_URI")), CycloneXml(*t));

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <vector>
 
+#include "tests/unit/scoped_temp_dir.h"
+
 namespace ssc::env {
 namespace {
 
@@ -49,7 +51,8 @@ bool LoopsForever(const GifFileType* gif) {
 }
 
 TEST(GifWriterTest, WrittenFileDecodesToTheFramesWritten) {
-  const std::string path = ::testing::TempDir() + "/gif_writer_test.gif";
+  const test_util::ScopedTempDir tmp;
+  const std::string path = tmp.File("gif_writer_test.gif");
   constexpr int kW = 5, kH = 3;
   GifWriter w;
   ASSERT_TRUE(w.Open(path, kW, kH, 12).ok());
@@ -83,11 +86,11 @@ TEST(GifWriterTest, WrittenFileDecodesToTheFramesWritten) {
   EXPECT_EQ(d.Rgb(1, 0, 0), (std::vector<uint8_t>{0, 0, 200}));
   EXPECT_EQ(d.Rgb(1, 4, 2), (std::vector<uint8_t>{0, 77, 200}));
   EXPECT_EQ(d.Rgb(2, 0, 0), (std::vector<uint8_t>{255, 0, 0}));
-  std::remove(path.c_str());
 }
 
 TEST(GifWriterTest, FrameWithMoreThan256ColoursIsQuantised) {
-  const std::string path = ::testing::TempDir() + "/gif_writer_quantised.gif";
+  const test_util::ScopedTempDir tmp;
+  const std::string path = tmp.File("gif_writer_quantised.gif");
   constexpr int kW = 32, kH = 16;  // 512 distinct colours
   std::vector<uint8_t> rgb(kW * kH * 3);
   for (int i = 0; i < kW * kH; ++i) {
@@ -108,15 +111,13 @@ TEST(GifWriterTest, FrameWithMoreThan256ColoursIsQuantised) {
   EXPECT_EQ(d.Rgb(0, 31, 7)[0], 255);
   EXPECT_EQ(d.Rgb(0, 0, 0)[0], 0);
   EXPECT_EQ(d.Rgb(0, 0, 0)[2], 255);
-  std::remove(path.c_str());
 }
 
 TEST(GifWriterTest, FileGetsTheModeOfAnyOtherFileWritten) {
+  const test_util::ScopedTempDir tmp;
   // giflib's EGifOpenFileName would create it 0600.
-  const std::string gif = ::testing::TempDir() + "/gif_writer_mode.gif";
-  const std::string other = ::testing::TempDir() + "/gif_writer_mode.txt";
-  std::remove(gif.c_str());
-  std::remove(other.c_str());
+  const std::string gif = tmp.File("gif_writer_mode.gif");
+  const std::string other = tmp.File("gif_writer_mode.txt");
   GifWriter w;
   ASSERT_TRUE(w.Open(gif, 2, 2, 10).ok());
   ASSERT_TRUE(w.Close().ok());
@@ -125,17 +126,16 @@ TEST(GifWriterTest, FileGetsTheModeOfAnyOtherFileWritten) {
   ASSERT_EQ(::stat(gif.c_str(), &gs), 0);
   ASSERT_EQ(::stat(other.c_str(), &os), 0);
   EXPECT_EQ(gs.st_mode & 0777, os.st_mode & 0777);
-  std::remove(gif.c_str());
-  std::remove(other.c_str());
 }
 
 TEST(GifWriterTest, BadPathAndSizeAreErrors) {
+  const test_util::ScopedTempDir tmp;
   GifWriter bad;
   Status s = bad.Open("/nonexistent-dir/x.gif", 4, 2, 10);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("/nonexistent-dir/x.gif"), std::string::npos);
   GifWriter zero;
-  EXPECT_FALSE(zero.Open(::testing::TempDir() + "/never.gif", 0, 2, 10).ok());
+  EXPECT_FALSE(zero.Open(tmp.File("never.gif"), 0, 2, 10).ok());
 }
 
 }  // namespace

@@ -1,15 +1,17 @@
-#include "deploy/plot/metrics_file.h"
+#include "deploy/tools/metrics_file.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
 
+#include "tests/unit/scoped_temp_dir.h"
+
 namespace ssc::plot {
 namespace {
 
-std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+std::string WriteFile(const test_util::ScopedTempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir.File(name);
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
@@ -33,33 +35,34 @@ TEST(ParseMetricsLine, BadLineIsAnErrorNamingTheColumn) {
 }
 
 TEST(ReadMetricsFile, SkipsBlankLinesAndATruncatedLastLine) {
-  const std::string path = WriteFile("metrics_truncated.jsonl", "{\"frames\":1}\n\n{\"frames\":2}\n{\"frames\":3,\"loss\":{\"to");
+  const test_util::ScopedTempDir tmp;
+  const std::string path = WriteFile(tmp, "metrics_truncated.jsonl", "{\"frames\":1}\n\n{\"frames\":2}\n{\"frames\":3,\"loss\":{\"to");
   auto r = ReadMetricsFile(path);
   ASSERT_TRUE(r.ok()) << r.status().message();
   ASSERT_EQ(r->size(), 2u);
   EXPECT_EQ((*r)[1].at("frames"), 2);
-  std::remove(path.c_str());
 }
 
 TEST(ReadMetricsFile, BadLineIsAnErrorNamingFileAndLine) {
-  const std::string path = WriteFile("metrics_bad.jsonl", "{\"frames\":1}\n{\"frames\":}\n{\"frames\":3}\n");
+  const test_util::ScopedTempDir tmp;
+  const std::string path = WriteFile(tmp, "metrics_bad.jsonl", "{\"frames\":1}\n{\"frames\":}\n{\"frames\":3}\n");
   auto r = ReadMetricsFile(path);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find(path + ":2:"), std::string::npos) << r.status().message();
-  std::remove(path.c_str());
 }
 
 TEST(ReadMetricsFile, CompleteButMalformedLastLineIsAnError) {
+  const test_util::ScopedTempDir tmp;
   // Cut short is skipped; a finished line that is wrong is not a kill mid-write.
-  const std::string path = WriteFile("metrics_bad_last.jsonl", "{\"frames\":1}\n{\"frames\":2} trailing\n");
+  const std::string path = WriteFile(tmp, "metrics_bad_last.jsonl", "{\"frames\":1}\n{\"frames\":2} trailing\n");
   auto r = ReadMetricsFile(path);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find(path + ":2:"), std::string::npos) << r.status().message();
-  std::remove(path.c_str());
 }
 
 TEST(ReadMetricsFile, MissingFileIsNotFound) {
-  auto r = ReadMetricsFile(::testing::TempDir() + "/no_such_metrics.jsonl");
+  const test_util::ScopedTempDir tmp;
+  auto r = ReadMetricsFile(tmp.File("no_such_metrics.jsonl"));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kNotFound);
 }
@@ -76,6 +79,20 @@ TEST(KeepNewestRun, KeepsAResumedRunWhoseCountersContinue) {
   std::vector<Record> r = {{{"frames", 10}}, {{"frames", 20}}, {{"frames", 20}}, {{"frames", 30}}};
   KeepNewestRun(r, "frames");
   EXPECT_EQ(r.size(), 4u);
+}
+
+TEST(DefaultXKey, EnvStepsWhereEveryFileHasThemElseUpdatesWithANote) {
+  const std::vector<Record> solver = {{{"updates", 1}, {"frames", 320}}, {{"updates", 2}, {"frames", 640}}};
+  // The setter learner's lines before they carried frames.
+  const std::vector<Record> setter = {{{"updates", 1}, {"judge.loss", 0.5}}};
+  std::string note = "stale";
+  EXPECT_EQ(DefaultXKey({solver, solver}, {"a.jsonl", "b.jsonl"}, &note), "frames");
+  EXPECT_EQ(note, "");
+  EXPECT_EQ(DefaultXKey({solver, setter}, {"solver.jsonl", "setter.jsonl"}, &note), "updates");
+  EXPECT_EQ(note, "no 'frames' (env steps) in setter.jsonl: x is learner updates");
+  // One record with frames is enough (e.g. a newer run appended to an older file).
+  const std::vector<Record> mixed = {setter[0], solver[1]};
+  EXPECT_EQ(DefaultXKey({mixed}, {"m.jsonl"}, &note), "frames");
 }
 
 }  // namespace
