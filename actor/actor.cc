@@ -18,7 +18,7 @@
 #include "common/models/setter_net.h"
 #include "common/nn/nn.h"
 #include "common/process/process.h"
-#include "common/rl/stats.h"
+#include "common/base/meters.h"
 #include "env/env.h"
 
 namespace ssc::actor {
@@ -93,7 +93,7 @@ class Actor {
   // Reporting.
   double start_s_ = 0.0;
   process::Cadence report_;
-  rl::RateMeter fps_meter_;
+  RateMeter fps_meter_;
   process::SuccessBySource tally_;        // since the last report
   // Training goals an expert could achieve, by goal source, since the last report (envs that
   // can tell): the fraction of setter goals that are valid.
@@ -309,7 +309,7 @@ Status Actor::Run() {
   }
   start_s_ = MonotonicSeconds();
   report_.Mark(start_s_);
-  fps_meter_ = rl::RateMeter(start_s_);
+  fps_meter_ = RateMeter(start_s_);
   const int K = static_cast<int>(slots_.size()), O = spec_.obs_size(), G = spec_.goal.dim, A = spec_.num_actions;
   const int S = policy_->state_size();
   // Stopped while waiting: no episode starts, so no goal is drawn from a setter never received.

@@ -9,11 +9,11 @@
 
 #include "common/base/json.h"
 #include "common/base/log.h"
+#include "common/base/meters.h"
 #include "common/base/rng.h"
 #include "common/dds/dds.h"
 #include "common/nn/nn.h"
 #include "common/process/process.h"
-#include "common/rl/stats.h"
 #include "env/env_spec.h"
 #include "setter_learner/setter_example.h"
 #include "setter_learner/setter_metrics.h"
@@ -48,7 +48,7 @@ SetterExample ExampleOf(const dds::EpisodeResult& e, bool keep_observation) {
 }
 
 // Optional value as JSON: null when absent.
-void AddOptional(JsonObject& o, std::string_view key, const rl::MinMeanMax& m) {
+void AddOptional(JsonObject& o, std::string_view key, const MinMeanMax& m) {
   if (m.count() > 0) o.Add(key, m.mean());
   else o.Add(key, std::nan(""));
 }
@@ -87,10 +87,10 @@ class Learner {
   process::Cadence report_;
   process::SuccessBySource success_;
   FeasibilityCalibration calibration_, calibration_total_;
-  rl::MinMeanMax judge_loss_, judge_accuracy_, judge_auc_, judge_logit_, validity_, feasibility_, coverage_,
+  MinMeanMax judge_loss_, judge_accuracy_, judge_auc_, judge_logit_, validity_, feasibility_, coverage_,
       desirability_, entropy_floor_, total_, entropy_, wasserstein_, setter_lag_, achieved_feasibility_, blend_,
       validity_ess_, support_, support_outside_;
-  rl::RateMeter ups_meter_;
+  RateMeter ups_meter_;
   int64_t received_ = 0, eval_skipped_ = 0, invalid_ = 0, without_setter_ = 0;
   double start_s_ = 0.0, train_s_ = 0.0;
 };
@@ -261,7 +261,7 @@ void Learner::Report(bool final) {
   rt_->Report(std::move(m));
   success_.Reset();
   calibration_.Reset();
-  for (rl::MinMeanMax* s : {&judge_loss_, &judge_accuracy_, &judge_auc_, &judge_logit_, &validity_, &feasibility_,
+  for (MinMeanMax* s : {&judge_loss_, &judge_accuracy_, &judge_auc_, &judge_logit_, &validity_, &feasibility_,
                             &coverage_, &desirability_, &entropy_floor_, &total_, &entropy_, &wasserstein_,
                             &setter_lag_, &achieved_feasibility_, &blend_, &validity_ess_, &support_,
                             &support_outside_}) {
@@ -273,7 +273,7 @@ Status Learner::Run() {
   SSC_RETURN_IF_ERROR(Publish());  // actors start with the current setter
   start_s_ = MonotonicSeconds();
   report_.Mark(start_s_);
-  ups_meter_ = rl::RateMeter(start_s_);
+  ups_meter_ = RateMeter(start_s_);
   ups_meter_.Take(trainer_->steps(), start_s_);
   added_at_start_ = replay_->total_added();
   const auto receive = [this](const dds::EpisodeResult& e) { Receive(e); };

@@ -8,10 +8,10 @@
 
 #include "common/base/json.h"
 #include "common/base/log.h"
+#include "common/base/meters.h"
 #include "common/dds/dds.h"
 #include "common/nn/nn.h"
 #include "common/process/process.h"
-#include "common/rl/stats.h"
 #include "env/env_spec.h"
 #include "solver_learner/trainer.h"
 
@@ -69,7 +69,7 @@ class Learner {
  private:
   Status Publish();
   void Report(bool final);
-  void TraceUpdate(const UpdateStats& st, const rl::MinMeanMax& lag);
+  void TraceUpdate(const UpdateStats& st, const MinMeanMax& lag);
 
   const Config& cfg_;
   LearnerFlags flags_;
@@ -92,9 +92,9 @@ class Learner {
   int64_t updates_at_start_ = 0;
   // Reporting (since the last report).
   process::Cadence report_;
-  rl::MinMeanMax lag_, loss_total_, loss_policy_, loss_baseline_, loss_entropy_, entropy_, grad_norm_, rho_;
-  rl::MinMeanMax value_, queue_wait_;
-  rl::RateMeter ups_meter_, fps_meter_;
+  MinMeanMax lag_, loss_total_, loss_policy_, loss_baseline_, loss_entropy_, entropy_, grad_norm_, rho_;
+  MinMeanMax value_, queue_wait_;
+  RateMeter ups_meter_, fps_meter_;
   double start_s_ = 0.0, train_s_ = 0.0, wait_s_ = 0.0;
 };
 
@@ -153,7 +153,7 @@ Status Learner::Publish() {
   return params_->Publish(trainer_->updates(), store.values(), store.layout_hash());
 }
 
-void Learner::TraceUpdate(const UpdateStats& st, const rl::MinMeanMax& lag) {
+void Learner::TraceUpdate(const UpdateStats& st, const MinMeanMax& lag) {
   // The batch's rewards and episode ends (discount 0) say whether a dip starts in the data or
   // in the update.
   double reward = 0.0;
@@ -217,7 +217,7 @@ void Learner::Report(bool final) {
   rt_->Report(std::move(m));
   success_.Reset();
   trained_goals_->Reset();
-  for (rl::MinMeanMax* s : {&lag_, &loss_total_, &loss_policy_, &loss_baseline_, &loss_entropy_, &entropy_,
+  for (MinMeanMax* s : {&lag_, &loss_total_, &loss_policy_, &loss_baseline_, &loss_entropy_, &entropy_,
                             &grad_norm_, &rho_, &value_, &queue_wait_}) {
     s->Reset();
   }
@@ -227,8 +227,8 @@ Status Learner::Run() {
   SSC_RETURN_IF_ERROR(Publish());  // actors start with the current parameters
   start_s_ = MonotonicSeconds();
   report_.Mark(start_s_);
-  ups_meter_ = rl::RateMeter(start_s_);
-  fps_meter_ = rl::RateMeter(start_s_);
+  ups_meter_ = RateMeter(start_s_);
+  fps_meter_ = RateMeter(start_s_);
   ups_meter_.Take(trainer_->updates(), start_s_);
   fps_meter_.Take(trainer_->frames(), start_s_);
   const auto tally = [this](const dds::EpisodeResult& e) { success_.Add(e.goal_source, e.reward, e.reward > 0.5f); };
@@ -258,7 +258,7 @@ Status Learner::Run() {
       queue_wait_.Add(t_batch - batch_start);
       wait_s_ += t_batch - batch_start;
       const int64_t version = trainer_->updates();
-      rl::MinMeanMax batch_lag;
+      MinMeanMax batch_lag;
       for (int b = 0; b < batch_size_; ++b) {
         const dds::Trajectory& t = loans[static_cast<size_t>(b)].get();
         batch_->SetColumn(b, ViewOf(t));

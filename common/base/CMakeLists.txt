@@ -4,6 +4,7 @@ add_library(ssc_base
   flags.cc
   json.cc
   log.cc
+  meters.cc
   run_dir.cc
   shutdown.cc
 )

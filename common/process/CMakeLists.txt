@@ -3,5 +3,5 @@
 add_library(ssc_process process.cc)
 add_library(ssc::process ALIAS ssc_process)
 target_link_libraries(ssc_process
-  PUBLIC ssc::base ssc::dds ssc::nn ssc::rl
+  PUBLIC ssc::base ssc::dds ssc::nn
   PRIVATE ssc_warnings ssc_arch)

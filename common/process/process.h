@@ -27,12 +27,12 @@
 #include "common/base/config.h"
 #include "common/base/flags.h"
 #include "common/base/json.h"
+#include "common/base/meters.h"
 #include "common/base/run_dir.h"
 #include "common/base/shutdown.h"
 #include "common/base/status.h"
 #include "common/dds/dds.h"
 #include "common/nn/checkpoint.h"
-#include "common/rl/stats.h"
 
 namespace ssc::process {
 
@@ -213,11 +213,11 @@ class SuccessBySource {
   void AddTo(JsonObject& m) const;
   // " oracle=0.83 eval=0.81" (or " -" when there were no episodes).
   std::string ProgressText() const;
-  const rl::EpisodeTally& tally() const { return tally_; }
+  const EpisodeTally& tally() const { return tally_; }
   void Reset() { tally_.Reset(); }
 
  private:
-  rl::EpisodeTally tally_;
+  EpisodeTally tally_;
 };
 
 // ---------------------------------------------------------------------------------------------

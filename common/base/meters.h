@@ -1,5 +1,6 @@
 // Small accumulators for the progress reports and metrics of actors and learners: rates,
-// min/mean/max (policy lag), and success counts by goal source.
+// min/mean/max (policy lag), success counts by goal source, and Meters, the named map of
+// min/mean/max a learner's report is built from.
 #pragma once
 
 #include <algorithm>
@@ -7,10 +8,13 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "common/base/json.h"
 
-namespace ssc::rl {
+namespace ssc {
 
 // min / mean / max of the values added since the last Reset.
 class MinMeanMax {
@@ -96,4 +100,53 @@ class EpisodeTally {
   std::map<std::string, Entry> entries_;
 };
 
-}  // namespace ssc::rl
+// A list of named scalars, e.g. one training step's statistics ("loss.total", 0.51).
+using NamedScalars = std::vector<std::pair<std::string, double>>;
+
+// A named map of MinMeanMax: what a learner accumulates between two reports. Names keep the
+// place of their first Declare or Add (so a record's fields come out in a stable order); a
+// dotted name nests in Json(): "judge.loss" and "judge.auc" become {"judge":{"loss":..,"auc":..}}.
+// A name may not also be a group of others ("judge" beside "judge.loss"): SSC_CHECK.
+class Meters {
+ public:
+  // How an entry shows in Json(): its mean, or MinMeanMax::Json() ({"min","mean","max"}, zeros
+  // when empty).
+  enum class Show { kMean, kMinMeanMax };
+  // The mean Json() writes for an entry without a value since the last Reset: null or 0.
+  enum class Empty { kNull, kZero };
+
+  Meters() = default;
+  explicit Meters(Empty empty) : empty_(empty) {}
+
+  // Lists `name` in Json() from now on, before its first value and after every Reset.
+  void Declare(std::string_view name, Show show = Show::kMean);
+  void Add(std::string_view name, double v) { Find(name).meter.Add(v); }
+  void Add(const NamedScalars& values) {
+    for (const auto& [name, v] : values) Add(name, v);
+  }
+  // The mean since the last Reset; 0 when there is none or the name is unknown.
+  double Mean(std::string_view name) const { return Get(name).mean(); }
+  // The accumulator of `name` (an empty one when the name is unknown).
+  const MinMeanMax& Get(std::string_view name) const;
+  // Clears every value; the names stay.
+  void Reset();
+  JsonObject Json() const;
+  // Json()'s fields added to `record` (replacing fields of the same name).
+  void AddTo(JsonObject& record) const;
+
+ private:
+  struct Entry {
+    std::string name;
+    Show show = Show::kMean;
+    MinMeanMax meter;
+  };
+  Entry& Find(std::string_view name);
+  // The fields of every entry under `prefix` ("" or "judge.") into `out`.
+  void AddGroup(std::string_view prefix, JsonObject& out) const;
+
+  Empty empty_ = Empty::kNull;
+  std::vector<Entry> entries_;                            // in order of first use
+  std::map<std::string, size_t, std::less<>> index_;  // name -> entries_ index
+};
+
+}  // namespace ssc
