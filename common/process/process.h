@@ -11,6 +11,7 @@
 //   EpisodeResultStream   -> the episode results of every actor, drained without waiting
 //   SuccessBySource       -> success rates by goal source for metrics and the progress line
 //   RunRole               -> Init, Run, then a bounded DDS teardown
+//   LearnerLoop           -> (learner_loop.h) what every learner does around its fetch and step
 //
 // A role is a class with `Status Init()` and `Status Run()` that owns a Runtime (declared first,
 // so its DDS node outlives the role's readers and writers).
@@ -53,7 +54,23 @@ int Main(int argc, char** argv, const ProgramSpec& spec, const RoleBody& body);
 // ---------------------------------------------------------------------------------------------
 // Runtime: one per process.
 
-class Runtime {
+// Where a learner's parameters and metrics go (LearnerLoop): a ParamPublisher and the Runtime
+// in a process, counters in a unit test.
+class ParamSink {
+ public:
+  virtual ~ParamSink() = default;
+  virtual Status Publish(int64_t version, std::span<const float> blob, uint64_t layout_hash) = 0;
+  virtual int64_t published_version() const = 0;  // -1 before the first
+  virtual void WaitForAcks(double timeout_s) = 0;
+};
+
+class RecordSink {
+ public:
+  virtual ~RecordSink() = default;
+  virtual void Report(JsonObject fields) = 0;
+};
+
+class Runtime : public RecordSink {
  public:
   // `role` names the process's files (runs/<name>/<role>[_<id>].log ...) and its status key;
   // `indexed` roles (actors) carry their id in the file names.
@@ -75,7 +92,7 @@ class Runtime {
 
   // One metrics record (with the DDS reject counters added) written and published as this
   // process's status heartbeat.
-  void Report(JsonObject fields);
+  void Report(JsonObject fields) override;
   // A heartbeat without a metrics record (e.g. while waiting for a peer).
   void Heartbeat(const JsonObject& fields);
 
@@ -138,13 +155,13 @@ class Checkpointer {
 // ---------------------------------------------------------------------------------------------
 // Parameters.
 
-class ParamPublisher {
+class ParamPublisher : public ParamSink {
  public:
   static Result<ParamPublisher> Create(Runtime& rt, dds::ParamsTopic topic, std::string model);
   // Publishes snapshot `version` (the learner's update count, continuing across --resume).
-  Status Publish(int64_t version, std::span<const float> blob, uint64_t layout_hash);
-  int64_t published_version() const { return published_version_; }
-  void WaitForAcks(double timeout_s) { (void)writer_.WaitForAcks(timeout_s); }
+  Status Publish(int64_t version, std::span<const float> blob, uint64_t layout_hash) override;
+  int64_t published_version() const override { return published_version_; }
+  void WaitForAcks(double timeout_s) override { (void)writer_.WaitForAcks(timeout_s); }
 
  private:
   ParamPublisher(dds::TopicWriter<dds::Parameters> w, uint64_t run_id, std::string model)
