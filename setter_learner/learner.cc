@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "common/base/json.h"
@@ -13,6 +14,7 @@
 #include "common/base/rng.h"
 #include "common/dds/dds.h"
 #include "common/nn/nn.h"
+#include "common/process/learner_loop.h"
 #include "common/process/process.h"
 #include "env/env_spec.h"
 #include "setter_learner/setter_example.h"
@@ -47,23 +49,56 @@ SetterExample ExampleOf(const dds::EpisodeResult& e, bool keep_observation) {
   return x;
 }
 
-// Optional value as JSON: null when absent.
-void AddOptional(JsonObject& o, std::string_view key, const MinMeanMax& m) {
-  if (m.count() > 0) o.Add(key, m.mean());
-  else o.Add(key, std::nan(""));
+// Today's SetterStepStats as the loop's named scalars, under the metric names of the reports
+// (an absent optional adds nothing, so its mean reports null).
+NamedScalars StepScalars(const SetterStepStats& st) {
+  NamedScalars out;
+  out.reserve(18);
+  const auto add = [&out](const char* name, std::optional<float> v) {
+    if (v) out.emplace_back(name, *v);
+  };
+  add("judge.loss", st.judge.loss);
+  add("judge.accuracy", st.judge.accuracy);
+  add("judge.auc", st.judge.auc);
+  add("judge.mean_logit", st.judge.mean_logit);
+  add("setter_loss.validity", st.setter.validity);
+  add("setter_loss.feasibility", st.setter.feasibility);
+  add("setter_loss.coverage", st.setter.coverage);
+  add("setter_loss.desirability", st.setter.desirability);
+  add("setter_loss.entropy_floor", st.setter.entropy_floor);
+  add("setter_loss.support", st.setter.support);
+  add("setter_loss.total", st.setter.total);
+  add("setter_entropy", st.setter.entropy);
+  add("wasserstein", st.wasserstein);
+  add("achieved_feasibility", st.setter.achieved_feasibility);
+  add("feasibility_blend", st.setter.blend);
+  add("validity_ess", st.setter.validity_ess);
+  add("support_outside", st.setter.support_outside);
+  return out;
 }
 
-class Learner {
+class SetterLearner : public process::Learner {
  public:
-  Learner(const Config& cfg, const LearnerFlags& flags) : cfg_(cfg), flags_(flags) {}
+  SetterLearner(const Config& cfg, const LearnerFlags& flags) : cfg_(cfg), flags_(flags) {}
   Status Init();
-  Status Run();
+  Status Run() { return process::LearnerLoop(*this, LoopOptions(), *params_, *rt_, *ckpt_).Run(); }
+
+  int64_t steps() const override { return trainer_->steps(); }
+  Result<process::Fetched> Fetch(Meters& meters) override;
+  process::StepStats Step() override;
+  process::ParamsView Params() override {
+    blob_ = trainer_->PublishBlob();
+    return {blob_, trainer_->publish_layout_hash()};
+  }
+  nn::Checkpoint MakeCheckpoint() const override;
+  std::string Report(const process::ReportInfo& info, JsonObject& record) override;
+  Status AfterStep() override;
+  Status Finish(Meters& meters) override;
 
  private:
-  void Receive(const dds::EpisodeResult& e);
-  Status Publish();
+  process::LearnerLoopOptions LoopOptions() const;
+  void Receive(const dds::EpisodeResult& e, Meters& meters);
   Status WriteDensity();
-  void Report(bool final);
 
   const Config& cfg_;
   LearnerFlags flags_;
@@ -74,31 +109,28 @@ class Learner {
   std::optional<process::ParamPublisher> params_;
   std::optional<process::EpisodeResultStream> episodes_;
   Rng rng_;
-  int batch_size_ = 0, publish_every_ = 1, density_grid_ = 32;
-  int64_t max_updates_ = 0, density_every_ = 0;
+  int batch_size_ = 0, density_grid_ = 32;
+  int64_t density_every_ = 0;
   int64_t last_density_step_ = -1;  // step of this run's newest snapshot
   double replay_ratio_ = 1.0;
   bool keep_observation_ = false;
   int64_t steps_at_start_ = 0, added_at_start_ = 0;
   std::optional<SetterExample> last_example_;  // conditions the density snapshots
   std::string density_path_;
+  std::vector<float> blob_;  // the published parameters (Params)
 
-  // Since the last report.
-  process::Cadence report_;
-  process::SuccessBySource success_;
+  process::SuccessBySource success_;  // since the last report
   FeasibilityCalibration calibration_, calibration_total_;
-  MinMeanMax judge_loss_, judge_accuracy_, judge_auc_, judge_logit_, validity_, feasibility_, coverage_,
-      desirability_, entropy_floor_, total_, entropy_, wasserstein_, setter_lag_, achieved_feasibility_, blend_,
-      validity_ess_, support_, support_outside_;
-  RateMeter ups_meter_;
+  // Env steps of the non-eval episodes received (continues across --resume), the solver's
+  // x axis ("frames") for the setter's curves.
+  int64_t frames_ = 0;
   int64_t received_ = 0, eval_skipped_ = 0, invalid_ = 0, without_setter_ = 0;
-  double start_s_ = 0.0, train_s_ = 0.0;
 };
 
-Status Learner::Init() {
-  report_ = process::Cadence(cfg_.Float("metrics.report_interval_s"));
-  publish_every_ = static_cast<int>(cfg_.Int("setter.publish_every"));
-  max_updates_ = cfg_.Int("setter.max_updates");
+// The checkpoint counter of frames_ (a checkpoint from before it had none: 0).
+constexpr char kFramesCounter[] = "received_frames";
+
+Status SetterLearner::Init() {
   density_every_ = cfg_.Int("setter.density_every_updates");
   density_grid_ = static_cast<int>(cfg_.Int("setter.density_grid"));
 
@@ -120,9 +152,11 @@ Status Learner::Init() {
   SSC_ASSIGN_OR_RETURN(std::optional<nn::Checkpoint> ckpt, ckpt_->Start(flags_.resume));
   if (ckpt) {
     SSC_RETURN_IF_ERROR(trainer_->Restore(*ckpt).WithContext("--resume"));
+    if (auto it = ckpt->counters.find(kFramesCounter); it != ckpt->counters.end()) frames_ = it->second;
     log::Info("resumed from checkpoint: step {}", trainer_->steps());
   }
   steps_at_start_ = trainer_->steps();
+  added_at_start_ = replay_->total_added();
   density_path_ = rt_->run_dir().path() + "/setter_density.jsonl";
 
   SSC_ASSIGN_OR_RETURN(auto pw, process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSetter,
@@ -137,7 +171,7 @@ Status Learner::Init() {
   return Status::Ok();
 }
 
-void Learner::Receive(const dds::EpisodeResult& e) {
+void SetterLearner::Receive(const dds::EpisodeResult& e, Meters& meters) {
   ++received_;
   success_.Add(e.goal_source, e.reward, e.reward > 0.5f);
   // Eval episodes measure the solver; they never train the judge or the setter.
@@ -145,10 +179,11 @@ void Learner::Receive(const dds::EpisodeResult& e) {
     ++eval_skipped_;
     return;
   }
+  frames_ += e.episode_length;
   if (e.goal_source == dds::kGoalSetter) {
     calibration_.Add(e.feasibility, e.reward > 0.5f);
     calibration_total_.Add(e.feasibility, e.reward > 0.5f);
-    if (e.setter_version >= 0) setter_lag_.Add(static_cast<double>(trainer_->steps() - e.setter_version));
+    if (e.setter_version >= 0) meters.Add("setter_lag", static_cast<double>(trainer_->steps() - e.setter_version));
   } else {
     ++without_setter_;
   }
@@ -161,12 +196,75 @@ void Learner::Receive(const dds::EpisodeResult& e) {
   replay_->Add(std::move(x));
 }
 
-Status Learner::Publish() {
-  const std::vector<float> blob = trainer_->PublishBlob();
-  return params_->Publish(trainer_->steps(), blob, trainer_->publish_layout_hash());
+process::LearnerLoopOptions SetterLearner::LoopOptions() const {
+  process::LearnerLoopOptions o{.role = "setter_learner",
+                                .step_noun = "step",
+                                .loss_noun = "setter or judge loss",
+                                .params_noun = "setter parameters",
+                                .max_steps = cfg_.Int("setter.max_updates"),
+                                .publish_every = cfg_.Int("setter.publish_every"),
+                                .report_interval_s = cfg_.Float("metrics.report_interval_s"),
+                                // A loss that is off, or had no sample, reports null.
+                                .meters = Meters(Meters::Empty::kNull)};
+  for (const char* name : {"judge.loss", "judge.accuracy", "judge.auc", "judge.mean_logit", "setter_loss.validity",
+                           "setter_loss.feasibility", "setter_loss.coverage", "setter_loss.desirability",
+                           "setter_loss.entropy_floor", "setter_loss.support", "setter_loss.total", "setter_entropy",
+                           "wasserstein",
+                           // feasibility_form=blend: the judge's mean success on achieved goals and
+                           // the group form's weight.
+                           "achieved_feasibility", "feasibility_blend",
+                           // validity_weighting=inverse_density: the effective sample size of the
+                           // validity weights (fraction).
+                           "validity_ess",
+                           // support_weight > 0: the fraction of the setter's samples outside the
+                           // region of the remembered achieved goals.
+                           "support_outside"}) {
+    o.meters.Declare(name);
+  }
+  o.meters.Declare("setter_lag", Meters::Show::kMinMeanMax);
+  return o;
 }
 
-Status Learner::WriteDensity() {
+Result<process::Fetched> SetterLearner::Fetch(Meters& meters) {
+  // Steps this run may take: setter.replay_ratio per batch_size results received this run.
+  const double allowed = replay_ratio_ * static_cast<double>(replay_->total_added() - added_at_start_) /
+                         static_cast<double>(batch_size_);
+  const bool can_step =
+      replay_->size() >= batch_size_ && static_cast<double>(trainer_->steps() - steps_at_start_) < allowed;
+  const auto receive = [&](const dds::EpisodeResult& e) { Receive(e, meters); };
+  Result<int64_t> got = can_step ? episodes_->Drain(receive) : episodes_->WaitAndDrain(0.5, receive);
+  if (!got.ok()) return got.status();
+  return can_step ? process::Fetched::kReady : process::Fetched::kNotYet;
+}
+
+process::StepStats SetterLearner::Step() {
+  const std::vector<SetterExample> batch = replay_->Sample(batch_size_, rng_);
+  const SetterStepStats st = trainer_->Step(batch);
+  // Finite exactly when both losses are.
+  return {.loss = static_cast<double>(st.setter.total) + static_cast<double>(st.judge.loss),
+          .scalars = StepScalars(st)};
+}
+
+nn::Checkpoint SetterLearner::MakeCheckpoint() const {
+  nn::Checkpoint ckpt = trainer_->MakeCheckpoint();
+  ckpt.counters[kFramesCounter] = frames_;
+  return ckpt;
+}
+
+Status SetterLearner::AfterStep() {
+  if (density_every_ > 0 && trainer_->steps() % density_every_ == 0) return WriteDensity();
+  return Status::Ok();
+}
+
+Status SetterLearner::Finish(Meters& meters) {
+  (void)episodes_->Drain([&](const dds::EpisodeResult& e) { Receive(e, meters); });
+  // The final snapshot, unless this step has one already or this run took no step (a resumed
+  // run's first step would then repeat the previous run's last, which reads as a new run).
+  if (density_every_ > 0 && trainer_->steps() > std::max(last_density_step_, steps_at_start_)) return WriteDensity();
+  return Status::Ok();
+}
+
+Status SetterLearner::WriteDensity() {
   if (trainer_->net_config().flow.goal_dim != 2) return Status::Ok();
   const bool conditioned = trainer_->net_config().conditioning != models::SetterConditioningKind::kNone;
   if (conditioned && !last_example_) return Status::Ok();
@@ -193,47 +291,13 @@ Status Learner::WriteDensity() {
   return Status::Ok();
 }
 
-void Learner::Report(bool final) {
-  const double now = MonotonicSeconds();
-  report_.Mark(now);
-  const double ups = ups_meter_.Take(trainer_->steps(), now);
-  JsonObject m;
-  m.Add("elapsed_s", now - start_s_)
-      .Add("updates", trainer_->steps())
-      .Add("version", params_->published_version())
-      .Add("updates_per_s", ups)
-      .Add("received", received_)
+std::string SetterLearner::Report(const process::ReportInfo& info, JsonObject& record) {
+  record.Add("received", received_)
+      .Add("frames", frames_)
       .Add("replay_size", replay_->size())
       .Add("eval_skipped", eval_skipped_)
       .Add("invalid", invalid_)
-      .Add("train_fraction", train_s_ / std::max(1e-9, now - start_s_));
-  JsonObject judge;
-  AddOptional(judge, "loss", judge_loss_);
-  AddOptional(judge, "accuracy", judge_accuracy_);
-  AddOptional(judge, "auc", judge_auc_);
-  AddOptional(judge, "mean_logit", judge_logit_);
-  m.Add("judge", judge);
-  JsonObject loss;
-  AddOptional(loss, "validity", validity_);
-  AddOptional(loss, "feasibility", feasibility_);
-  AddOptional(loss, "coverage", coverage_);
-  AddOptional(loss, "desirability", desirability_);
-  AddOptional(loss, "entropy_floor", entropy_floor_);
-  AddOptional(loss, "support", support_);
-  AddOptional(loss, "total", total_);
-  m.Add("setter_loss", loss);
-  AddOptional(m, "setter_entropy", entropy_);
-  m.Add("uniform_entropy", trainer_->uniform_entropy());
-  AddOptional(m, "wasserstein", wasserstein_);
-  // feasibility_form=blend: the judge's mean success on achieved goals and the group form's weight.
-  AddOptional(m, "achieved_feasibility", achieved_feasibility_);
-  AddOptional(m, "feasibility_blend", blend_);
-  // validity_weighting=inverse_density: the effective sample size of the validity weights (fraction).
-  AddOptional(m, "validity_ess", validity_ess_);
-  // support_weight > 0: the fraction of the setter's samples outside the region of the
-  // remembered achieved goals.
-  AddOptional(m, "support_outside", support_outside_);
-  m.Add("setter_lag", setter_lag_.Json());
+      .Add("uniform_entropy", trainer_->uniform_entropy());
   // Feasibility calibration: mean solver success of setter goals per f bucket of width 0.25
   // ("f025_050": f in [0.25, 0.5)).
   auto calibration_json = [](const FeasibilityCalibration& c) {
@@ -245,103 +309,30 @@ void Learner::Report(bool final) {
     }
     return o;
   };
-  m.Add("calibration", calibration_json(calibration_));
-  success_.AddTo(m);
-  if (final) m.Add("final", true).Add("calibration_total", calibration_json(calibration_total_));
+  record.Add("calibration", calibration_json(calibration_));
+  success_.AddTo(record);
+  if (info.final) record.Add("calibration_total", calibration_json(calibration_total_));
   std::string calib;
   for (int b = 0; b < FeasibilityCalibration::kBuckets; ++b) {
     const auto r = calibration_.success_rate(b);
     calib += r ? fmt::format(" {:.2f}", *r) : std::string(" -");
   }
-  log::Info("step {} ({:.1f}/s) replay {} judge loss {:.3f} auc {:.2f} | setter val {:.2f} feas {:.2f} cov {:.2f} "
-            "H {:.2f}/{:.2f} | calib f=.125/.375/.625/.875:{} | lag {:.1f} | success{}",
-            trainer_->steps(), ups, replay_->size(), judge_loss_.mean(), judge_auc_.mean(), validity_.mean(),
-            feasibility_.mean(), coverage_.mean(), entropy_.mean(), trainer_->uniform_entropy(), calib,
-            setter_lag_.mean(), success_.ProgressText());
-  rt_->Report(std::move(m));
+  const Meters& m = info.meters;
+  std::string line = fmt::format(
+      "step {} ({:.1f}/s) replay {} judge loss {:.3f} auc {:.2f} | setter val {:.2f} feas {:.2f} cov {:.2f} "
+      "H {:.2f}/{:.2f} | calib f=.125/.375/.625/.875:{} | lag {:.1f} | success{}",
+      info.steps, info.steps_per_s, replay_->size(), m.Mean("judge.loss"), m.Mean("judge.auc"),
+      m.Mean("setter_loss.validity"), m.Mean("setter_loss.feasibility"), m.Mean("setter_loss.coverage"),
+      m.Mean("setter_entropy"), trainer_->uniform_entropy(), calib, m.Mean("setter_lag"), success_.ProgressText());
   success_.Reset();
   calibration_.Reset();
-  for (MinMeanMax* s : {&judge_loss_, &judge_accuracy_, &judge_auc_, &judge_logit_, &validity_, &feasibility_,
-                            &coverage_, &desirability_, &entropy_floor_, &total_, &entropy_, &wasserstein_,
-                            &setter_lag_, &achieved_feasibility_, &blend_, &validity_ess_, &support_,
-                            &support_outside_}) {
-    s->Reset();
-  }
-}
-
-Status Learner::Run() {
-  SSC_RETURN_IF_ERROR(Publish());  // actors start with the current setter
-  start_s_ = MonotonicSeconds();
-  report_.Mark(start_s_);
-  ups_meter_ = RateMeter(start_s_);
-  ups_meter_.Take(trainer_->steps(), start_s_);
-  added_at_start_ = replay_->total_added();
-  const auto receive = [this](const dds::EpisodeResult& e) { Receive(e); };
-  const auto make_ckpt = [this] { return trainer_->MakeCheckpoint(); };
-  Status result = Status::Ok();
-  while (!process::Runtime::StopRequested() && (max_updates_ == 0 || trainer_->steps() < max_updates_)) {
-    // Steps this run may take: setter.replay_ratio per batch_size results received this run.
-    const double allowed = replay_ratio_ * static_cast<double>(replay_->total_added() - added_at_start_) /
-                           static_cast<double>(batch_size_);
-    const bool can_step = replay_->size() >= batch_size_ &&
-                          static_cast<double>(trainer_->steps() - steps_at_start_) < allowed;
-    Result<int64_t> got = can_step ? episodes_->Drain(receive) : episodes_->WaitAndDrain(0.5, receive);
-    if (!got.ok()) {
-      if (got.status().code() != StatusCode::kCancelled) result = got.status();
-      break;
-    }
-    if (can_step) {
-      const double t0 = MonotonicSeconds();
-      const std::vector<SetterExample> batch = replay_->Sample(batch_size_, rng_);
-      const SetterStepStats st = trainer_->Step(batch);
-      train_s_ += MonotonicSeconds() - t0;
-      judge_loss_.Add(st.judge.loss);
-      judge_accuracy_.Add(st.judge.accuracy);
-      if (st.judge.auc) judge_auc_.Add(*st.judge.auc);
-      judge_logit_.Add(st.judge.mean_logit);
-      if (st.setter.validity) validity_.Add(*st.setter.validity);
-      if (st.setter.feasibility) feasibility_.Add(*st.setter.feasibility);
-      if (st.setter.coverage) coverage_.Add(*st.setter.coverage);
-      if (st.setter.desirability) desirability_.Add(*st.setter.desirability);
-      if (st.setter.entropy_floor) entropy_floor_.Add(*st.setter.entropy_floor);
-      if (st.wasserstein) wasserstein_.Add(*st.wasserstein);
-      if (st.setter.achieved_feasibility) achieved_feasibility_.Add(*st.setter.achieved_feasibility);
-      if (st.setter.blend) blend_.Add(*st.setter.blend);
-      if (st.setter.validity_ess) validity_ess_.Add(*st.setter.validity_ess);
-      if (st.setter.support) support_.Add(*st.setter.support);
-      if (st.setter.support_outside) support_outside_.Add(*st.setter.support_outside);
-      total_.Add(st.setter.total);
-      entropy_.Add(st.setter.entropy);
-      if (!std::isfinite(st.setter.total) || !std::isfinite(st.judge.loss)) {
-        result = Internal("non-finite setter or judge loss at step " + std::to_string(trainer_->steps()));
-        break;
-      }
-      if (trainer_->steps() % publish_every_ == 0) {
-        if (Status s = Publish(); !s.ok()) log::Warn("publishing setter parameters: {}", s.message());
-      }
-      if (density_every_ > 0 && trainer_->steps() % density_every_ == 0) SSC_RETURN_IF_ERROR(WriteDensity());
-      SSC_RETURN_IF_ERROR(ckpt_->MaybeSave(trainer_->steps(), make_ckpt));
-    }
-    if (report_.Due(MonotonicSeconds())) Report(false);
-  }
-  (void)episodes_->Drain(receive);
-  if (params_->published_version() != trainer_->steps()) (void)Publish();
-  // The final snapshot, unless this step has one already or this run took no step (a resumed
-  // run's first step would then repeat the previous run's last, which reads as a new run).
-  if (density_every_ > 0 && trainer_->steps() > std::max(last_density_step_, steps_at_start_))
-    SSC_RETURN_IF_ERROR(WriteDensity());
-  Report(true);
-  SSC_RETURN_IF_ERROR(ckpt_->Save(trainer_->steps(), trainer_->MakeCheckpoint(),
-                                  process::Runtime::StopRequested() ? "shutdown" : "end"));
-  params_->WaitForAcks(1.0);
-  log::Info("setter_learner stopping at step {} ({} this run)", trainer_->steps(), trainer_->steps() - steps_at_start_);
-  return result;
+  return line;
 }
 
 }  // namespace
 
 Status RunSetterLearner(const Config& cfg, const LearnerFlags& flags) {
-  return process::RunRole(std::make_unique<Learner>(cfg, flags), "setter_learner DDS teardown");
+  return process::RunRole(std::make_unique<SetterLearner>(cfg, flags), "setter_learner DDS teardown");
 }
 
 }  // namespace ssc::setter

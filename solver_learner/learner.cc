@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "common/base/json.h"
@@ -11,6 +12,7 @@
 #include "common/base/meters.h"
 #include "common/dds/dds.h"
 #include "common/nn/nn.h"
+#include "common/process/learner_loop.h"
 #include "common/process/process.h"
 #include "env/env_spec.h"
 #include "solver_learner/trainer.h"
@@ -60,22 +62,32 @@ class GoalHistogram {
   double total_ = 0;
 };
 
-class Learner {
+class SolverLearner : public process::Learner {
  public:
-  Learner(const Config& cfg, const LearnerFlags& flags) : cfg_(cfg), flags_(flags) {}
+  SolverLearner(const Config& cfg, const LearnerFlags& flags) : cfg_(cfg), flags_(flags) {}
   Status Init();
-  Status Run();
+  Status Run() { return process::LearnerLoop(*this, LoopOptions(), *params_, *rt_, *ckpt_).Run(); }
+
+  int64_t steps() const override { return trainer_->updates(); }
+  Result<process::Fetched> Fetch(Meters& meters) override;
+  process::StepStats Step() override;
+  process::ParamsView Params() override {
+    const nn::ParamStore& store = trainer_->store();
+    return {store.values(), store.layout_hash()};
+  }
+  nn::Checkpoint MakeCheckpoint() const override { return trainer_->MakeCheckpoint(); }
+  std::string Report(const process::ReportInfo& info, JsonObject& record) override;
+  Status Finish(Meters& meters) override;
 
  private:
-  Status Publish();
-  void Report(bool final);
+  process::LearnerLoopOptions LoopOptions() const;
+  void Tally(const dds::EpisodeResult& e) { success_.Add(e.goal_source, e.reward, e.reward > 0.5f); }
   void TraceUpdate(const UpdateStats& st, const MinMeanMax& lag);
 
   const Config& cfg_;
   LearnerFlags flags_;
   std::unique_ptr<process::Runtime> rt_;  // first: its DDS node outlives the readers/writers below
-  int batch_size_ = 0, unroll_length_ = 0, publish_every_ = 1;
-  int64_t max_updates_ = 0;
+  int batch_size_ = 0, unroll_length_ = 0;
   BatchShape shape_;
   std::unique_ptr<SolverTrainer> trainer_;
   std::optional<process::Checkpointer> ckpt_;
@@ -87,24 +99,18 @@ class Learner {
   std::optional<process::ParamPublisher> params_;
   std::optional<process::EpisodeResultStream> episodes_;
   process::SuccessBySource success_;
+  std::vector<dds::Loaned<dds::Trajectory>> loans_;  // the batch being filled
 
   int64_t unknown_version_ = 0;
-  int64_t updates_at_start_ = 0;
-  // Reporting (since the last report).
-  process::Cadence report_;
-  MinMeanMax lag_, loss_total_, loss_policy_, loss_baseline_, loss_entropy_, entropy_, grad_norm_, rho_;
-  MinMeanMax value_, queue_wait_;
-  RateMeter ups_meter_, fps_meter_;
-  double start_s_ = 0.0, train_s_ = 0.0, wait_s_ = 0.0;
+  int64_t frames_at_start_ = 0;
+  std::optional<double> batch_start_;  // when the loop started waiting for the next batch
+  std::optional<RateMeter> fps_meter_;  // from the loop's start (the first report)
 };
 
-Status Learner::Init() {
+Status SolverLearner::Init() {
   // Ranges are checked by the config schema.
   batch_size_ = static_cast<int>(cfg_.Int("learner.batch_size"));
   unroll_length_ = static_cast<int>(cfg_.Int("actor.unroll_length"));
-  publish_every_ = static_cast<int>(cfg_.Int("learner.publish_every"));
-  max_updates_ = cfg_.Int("learner.max_updates");
-  report_ = process::Cadence(cfg_.Float("metrics.report_interval_s"));
 
   SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "solver_learner", 0, /*indexed=*/false));
   nn::SetNumThreads(static_cast<int>(cfg_.Int("learner.threads")));
@@ -133,7 +139,7 @@ Status Learner::Init() {
     SSC_RETURN_IF_ERROR(trainer_->Restore(*ckpt).WithContext("--resume"));
     log::Info("resumed from checkpoint: update {}, {} frames", trainer_->updates(), trainer_->frames());
   }
-  updates_at_start_ = trainer_->updates();
+  frames_at_start_ = trainer_->frames();
 
   SSC_ASSIGN_OR_RETURN(auto tr, rt_->node().TrajectoryReader(shape_));
   traj_reader_.emplace(std::move(tr));
@@ -148,12 +154,75 @@ Status Learner::Init() {
   return Status::Ok();
 }
 
-Status Learner::Publish() {
-  const nn::ParamStore& store = trainer_->store();
-  return params_->Publish(trainer_->updates(), store.values(), store.layout_hash());
+process::LearnerLoopOptions SolverLearner::LoopOptions() const {
+  process::LearnerLoopOptions o{.role = "solver_learner",
+                                .step_noun = "update",
+                                .loss_noun = "loss",
+                                .params_noun = "parameters",
+                                .max_steps = cfg_.Int("learner.max_updates"),
+                                .publish_every = cfg_.Int("learner.publish_every"),
+                                .report_interval_s = cfg_.Float("metrics.report_interval_s"),
+                                // An empty window reports 0, as the plots of earlier runs show it.
+                                .meters = Meters(Meters::Empty::kZero)};
+  o.meters.Declare("policy_lag", Meters::Show::kMinMeanMax);
+  for (const char* name : {"loss.total", "loss.policy", "loss.baseline", "loss.entropy", "entropy", "grad_norm", "rho",
+                           "value", "batch_wait_s"}) {
+    o.meters.Declare(name);
+  }
+  return o;
 }
 
-void Learner::TraceUpdate(const UpdateStats& st, const MinMeanMax& lag) {
+Result<process::Fetched> SolverLearner::Fetch(Meters& /*meters*/) {
+  if (!batch_start_) batch_start_ = MonotonicSeconds();
+  // Fill the batch; any actor, any run: each trajectory carries its own initial state.
+  const size_t before = loans_.size();
+  if (Result<int> n = traj_reader_->Take(loans_, batch_size_ - static_cast<int>(before), 1.0); !n.ok()) {
+    return n.status();
+  }
+  // Drop trajectories acted with unknown (pre-learner) parameters.
+  for (size_t i = before; i < loans_.size();) {
+    if (loans_[i]->policy_version < 0) {
+      if (unknown_version_++ == 0) log::Warn("dropping trajectories with policy_version < 0 (actors acting before parameters)");
+      loans_.erase(loans_.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+      ++i;
+    }
+  }
+  SSC_RETURN_IF_ERROR(episodes_->Drain([this](const dds::EpisodeResult& e) { Tally(e); }).status());
+  return static_cast<int>(loans_.size()) >= batch_size_ ? process::Fetched::kReady : process::Fetched::kNotYet;
+}
+
+process::StepStats SolverLearner::Step() {
+  process::StepStats out;
+  out.scalars.reserve(static_cast<size_t>(batch_size_) + 9);
+  out.scalars.emplace_back("batch_wait_s", MonotonicSeconds() - *batch_start_);
+  batch_start_.reset();
+  const int64_t version = trainer_->updates();
+  MinMeanMax batch_lag;
+  for (int b = 0; b < batch_size_; ++b) {
+    const dds::Trajectory& t = loans_[static_cast<size_t>(b)].get();
+    batch_->SetColumn(b, ViewOf(t));
+    trained_goals_->Add(dds::AsSpan(t.goals), unroll_length_);
+    const double lag = static_cast<double>(version - t.policy_version);
+    out.scalars.emplace_back("policy_lag", lag);
+    batch_lag.Add(lag);
+  }
+  loans_.clear();  // returns the loans to the reader
+  const UpdateStats st = trainer_->Update(*batch_);
+  out.loss = st.total_loss;
+  out.scalars.insert(out.scalars.end(), {{"loss.total", st.total_loss},
+                                         {"loss.policy", st.loss.policy_loss},
+                                         {"loss.baseline", st.loss.baseline_loss},
+                                         {"loss.entropy", st.loss.entropy_loss},
+                                         {"entropy", st.loss.mean_entropy},
+                                         {"grad_norm", st.grad_norm},
+                                         {"rho", st.loss.mean_rho},
+                                         {"value", st.loss.mean_value}});
+  if (update_trace_) TraceUpdate(st, batch_lag);
+  return out;
+}
+
+void SolverLearner::TraceUpdate(const UpdateStats& st, const MinMeanMax& lag) {
   // The batch's rewards and episode ends (discount 0) say whether a dip starts in the data or
   // in the update.
   double reward = 0.0;
@@ -180,137 +249,35 @@ void Learner::TraceUpdate(const UpdateStats& st, const MinMeanMax& lag) {
   update_trace_->Write(o);
 }
 
-void Learner::Report(bool final) {
-  const double now = MonotonicSeconds();
-  report_.Mark(now);
-  const double ups = ups_meter_.Take(trainer_->updates(), now);
-  const double fps = fps_meter_.Take(trainer_->frames(), now);
-  const double elapsed = std::max(1e-9, now - start_s_);
-  JsonObject m;
-  // Seconds since start at full precision ("t", unix seconds, is printed with 6 digits).
-  m.Add("elapsed_s", now - start_s_)
-      .Add("updates", trainer_->updates())
-      .Add("version", params_->published_version())
-      .Add("frames", trainer_->frames())
-      .Add("updates_per_s", ups)
+std::string SolverLearner::Report(const process::ReportInfo& info, JsonObject& record) {
+  if (!fps_meter_) fps_meter_.emplace(info.start_s).Take(frames_at_start_, info.start_s);
+  const double fps = fps_meter_->Take(trainer_->frames(), info.now);
+  record.Add("frames", trainer_->frames())
       .Add("frames_per_s", fps)
-      .Add("policy_lag", lag_.Json())
-      .Add("loss", JsonObject()
-                       .Add("total", loss_total_.mean())
-                       .Add("policy", loss_policy_.mean())
-                       .Add("baseline", loss_baseline_.mean())
-                       .Add("entropy", loss_entropy_.mean()))
-      .Add("entropy", entropy_.mean())
-      .Add("grad_norm", grad_norm_.mean())
-      .Add("rho", rho_.mean())
-      .Add("value", value_.mean())
-      .Add("batch_wait_s", queue_wait_.mean())
-      .Add("train_fraction", train_s_ / elapsed)
       .Add("episodes", episodes_->received())
       .Add("trained_goals", trained_goals_->Json())
       .Add("rejected_unknown_version", unknown_version_);
-  success_.AddTo(m);
-  if (final) m.Add("final", true);
-  log::Info("update {} ({:.1f}/s, {:.0f} frames/s) lag {:.1f} [{:.0f},{:.0f}] loss {:.3f} entropy {:.3f} success{}",
-            trainer_->updates(), ups, fps, lag_.mean(), lag_.min(), lag_.max(), loss_total_.mean(), entropy_.mean(),
-            success_.ProgressText());
-  rt_->Report(std::move(m));
+  success_.AddTo(record);
+  const MinMeanMax& lag = info.meters.Get("policy_lag");
+  std::string line = fmt::format(
+      "update {} ({:.1f}/s, {:.0f} frames/s) lag {:.1f} [{:.0f},{:.0f}] loss {:.3f} entropy {:.3f} success{}",
+      info.steps, info.steps_per_s, fps, lag.mean(), lag.min(), lag.max(), info.meters.Mean("loss.total"),
+      info.meters.Mean("entropy"), success_.ProgressText());
   success_.Reset();
   trained_goals_->Reset();
-  for (MinMeanMax* s : {&lag_, &loss_total_, &loss_policy_, &loss_baseline_, &loss_entropy_, &entropy_,
-                            &grad_norm_, &rho_, &value_, &queue_wait_}) {
-    s->Reset();
-  }
+  return line;
 }
 
-Status Learner::Run() {
-  SSC_RETURN_IF_ERROR(Publish());  // actors start with the current parameters
-  start_s_ = MonotonicSeconds();
-  report_.Mark(start_s_);
-  ups_meter_ = RateMeter(start_s_);
-  fps_meter_ = RateMeter(start_s_);
-  ups_meter_.Take(trainer_->updates(), start_s_);
-  fps_meter_.Take(trainer_->frames(), start_s_);
-  const auto tally = [this](const dds::EpisodeResult& e) { success_.Add(e.goal_source, e.reward, e.reward > 0.5f); };
-  const auto make_ckpt = [this] { return trainer_->MakeCheckpoint(); };
-  std::vector<dds::Loaned<dds::Trajectory>> loans;
-  Status result = Status::Ok();
-  double batch_start = MonotonicSeconds();
-  while (!process::Runtime::StopRequested() && (max_updates_ == 0 || trainer_->updates() < max_updates_)) {
-    // Fill the batch; any actor, any run: each trajectory carries its own initial state.
-    const int before = static_cast<int>(loans.size());
-    Result<int> n = traj_reader_->Take(loans, batch_size_ - before, 1.0);
-    if (!n.ok()) {
-      if (n.status().code() != StatusCode::kCancelled) result = n.status();
-      break;
-    }
-    // Drop trajectories acted with unknown (pre-learner) parameters.
-    for (size_t i = static_cast<size_t>(before); i < loans.size();) {
-      if (loans[i]->policy_version < 0) {
-        if (unknown_version_++ == 0) log::Warn("dropping trajectories with policy_version < 0 (actors acting before parameters)");
-        loans.erase(loans.begin() + static_cast<std::ptrdiff_t>(i));
-      } else {
-        ++i;
-      }
-    }
-    if (static_cast<int>(loans.size()) >= batch_size_) {
-      const double t_batch = MonotonicSeconds();
-      queue_wait_.Add(t_batch - batch_start);
-      wait_s_ += t_batch - batch_start;
-      const int64_t version = trainer_->updates();
-      MinMeanMax batch_lag;
-      for (int b = 0; b < batch_size_; ++b) {
-        const dds::Trajectory& t = loans[static_cast<size_t>(b)].get();
-        batch_->SetColumn(b, ViewOf(t));
-        trained_goals_->Add(dds::AsSpan(t.goals), unroll_length_);
-        const double lag = static_cast<double>(version - t.policy_version);
-        lag_.Add(lag);
-        batch_lag.Add(lag);
-      }
-      loans.clear();  // returns the loans to the reader
-      const UpdateStats st = trainer_->Update(*batch_);
-      train_s_ += MonotonicSeconds() - t_batch;
-      loss_total_.Add(st.total_loss);
-      loss_policy_.Add(st.loss.policy_loss);
-      loss_baseline_.Add(st.loss.baseline_loss);
-      loss_entropy_.Add(st.loss.entropy_loss);
-      entropy_.Add(st.loss.mean_entropy);
-      grad_norm_.Add(st.grad_norm);
-      rho_.Add(st.loss.mean_rho);
-      value_.Add(st.loss.mean_value);
-      if (update_trace_) TraceUpdate(st, batch_lag);
-      if (!std::isfinite(st.total_loss)) {
-        result = Internal("non-finite loss at update " + std::to_string(trainer_->updates()));
-        break;
-      }
-      if (trainer_->updates() % publish_every_ == 0) {
-        if (Status s = Publish(); !s.ok()) log::Warn("publishing parameters: {}", s.message());
-      }
-      SSC_RETURN_IF_ERROR(ckpt_->MaybeSave(trainer_->updates(), make_ckpt));
-      batch_start = MonotonicSeconds();
-    }
-    if (Result<int64_t> d = episodes_->Drain(tally); !d.ok() && d.status().code() != StatusCode::kCancelled) {
-      result = d.status();
-      break;
-    }
-    if (report_.Due(MonotonicSeconds())) Report(false);
-  }
-  loans.clear();
-  (void)episodes_->Drain(tally);
-  if (params_->published_version() != trainer_->updates()) (void)Publish();
-  Report(true);
-  SSC_RETURN_IF_ERROR(ckpt_->Save(trainer_->updates(), trainer_->MakeCheckpoint(),
-                                  process::Runtime::StopRequested() ? "shutdown" : "end"));
-  params_->WaitForAcks(1.0);
-  log::Info("solver_learner stopping at update {} ({} this run)", trainer_->updates(),
-            trainer_->updates() - updates_at_start_);
-  return result;
+Status SolverLearner::Finish(Meters& /*meters*/) {
+  loans_.clear();
+  (void)episodes_->Drain([this](const dds::EpisodeResult& e) { Tally(e); });
+  return Status::Ok();
 }
 
 }  // namespace
 
 Status RunSolverLearner(const Config& cfg, const LearnerFlags& flags) {
-  return process::RunRole(std::make_unique<Learner>(cfg, flags), "solver_learner DDS teardown");
+  return process::RunRole(std::make_unique<SolverLearner>(cfg, flags), "solver_learner DDS teardown");
 }
 
 }  // namespace ssc::solver
