@@ -162,7 +162,8 @@ process::LearnerLoopOptions SolverLearner::LoopOptions() const {
                                 .max_steps = cfg_.Int("learner.max_updates"),
                                 .publish_every = cfg_.Int("learner.publish_every"),
                                 .report_interval_s = cfg_.Float("metrics.report_interval_s"),
-                                // An empty window reports 0, as the plots of earlier runs show it.
+                                // A window without an update reports 0 (the setter learner: null),
+                                // as these records always have.
                                 .meters = Meters(Meters::Empty::kZero)};
   o.meters.Declare("policy_lag", Meters::Show::kMinMeanMax);
   for (const char* name : {"loss.total", "loss.policy", "loss.baseline", "loss.entropy", "entropy", "grad_norm", "rho",

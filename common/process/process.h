@@ -52,10 +52,9 @@ using RoleBody = std::function<Status(const Config& cfg, const Flags& flags)>;
 int Main(int argc, char** argv, const ProgramSpec& spec, const RoleBody& body);
 
 // ---------------------------------------------------------------------------------------------
-// Runtime: one per process.
+// Where a learner's parameters and metrics records go (learner_loop.h): a ParamPublisher and
+// the Runtime in a process, counters in a unit test.
 
-// Where a learner's parameters and metrics go (LearnerLoop): a ParamPublisher and the Runtime
-// in a process, counters in a unit test.
 class ParamSink {
  public:
   virtual ~ParamSink() = default;
@@ -69,6 +68,9 @@ class RecordSink {
   virtual ~RecordSink() = default;
   virtual void Report(JsonObject fields) = 0;
 };
+
+// ---------------------------------------------------------------------------------------------
+// Runtime: one per process.
 
 class Runtime : public RecordSink {
  public:
