@@ -1,15 +1,28 @@
 # setter_learner: the setter/judge training step (ssc::setter_train, no transport), the process
 # loop over the shared runtime (ssc::setter_learner) and a thin main.
-add_library(ssc_setter_train
+#
+# The loss terms (terms/) register themselves at static initialisation from objects nothing
+# references by symbol, so the archive is linked whole ($<LINK_LIBRARY:WHOLE_ARCHIVE,...>, as
+# env/CMakeLists.txt does for the envs): link it only through ssc::setter_train.
+add_library(ssc_setter_train_lib STATIC
   setter_example.cc
   setter_metrics.cc
   setter_trainer.cc
+  terms/term.cc
+  terms/coverage.cc
+  terms/desirability.cc
+  terms/entropy_floor.cc
+  terms/feasibility.cc
+  terms/support.cc
+  terms/validity.cc
 )
-add_library(ssc::setter_train ALIAS ssc_setter_train)
-target_include_directories(ssc_setter_train PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ssc_setter_train
+target_include_directories(ssc_setter_train_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ssc_setter_train_lib
   PUBLIC ssc::base ssc::nn ssc::models
   PRIVATE ssc_warnings ssc_arch)
+add_library(ssc_setter_train INTERFACE)
+target_link_libraries(ssc_setter_train INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ssc_setter_train_lib>")
+add_library(ssc::setter_train ALIAS ssc_setter_train)
 
 add_library(ssc_setter_learner learner.cc)
 add_library(ssc::setter_learner ALIAS ssc_setter_learner)

@@ -89,7 +89,7 @@ class Learner {
   FeasibilityCalibration calibration_, calibration_total_;
   rl::MinMeanMax judge_loss_, judge_accuracy_, judge_auc_, judge_logit_, validity_, feasibility_, coverage_,
       desirability_, entropy_floor_, total_, entropy_, wasserstein_, setter_lag_, achieved_feasibility_, blend_,
-      validity_ess_, support_, support_outside_;
+      support_, support_outside_;
   rl::RateMeter ups_meter_;
   int64_t received_ = 0, eval_skipped_ = 0, invalid_ = 0, without_setter_ = 0;
   double start_s_ = 0.0, train_s_ = 0.0;
@@ -112,7 +112,7 @@ Status Learner::Init() {
   const SetterOptions& o = trainer_->options();
   batch_size_ = o.batch_size;
   replay_ratio_ = o.replay_ratio;
-  replay_.emplace(o.replay_capacity);
+  replay_.emplace(o.replay_capacity, trainer_->batch_shape());
   keep_observation_ = trainer_->net_config().conditioning == models::SetterConditioningKind::kResnet;
 
   ckpt_.emplace(rt_->run_dir(), "setter", static_cast<int>(cfg_.Int("setter.keep_checkpoints")),
@@ -228,8 +228,6 @@ void Learner::Report(bool final) {
   // feasibility_form=blend: the judge's mean success on achieved goals and the group form's weight.
   AddOptional(m, "achieved_feasibility", achieved_feasibility_);
   AddOptional(m, "feasibility_blend", blend_);
-  // validity_weighting=inverse_density: the effective sample size of the validity weights (fraction).
-  AddOptional(m, "validity_ess", validity_ess_);
   // support_weight > 0: the fraction of the setter's samples outside the region of the
   // remembered achieved goals.
   AddOptional(m, "support_outside", support_outside_);
@@ -263,7 +261,7 @@ void Learner::Report(bool final) {
   calibration_.Reset();
   for (rl::MinMeanMax* s : {&judge_loss_, &judge_accuracy_, &judge_auc_, &judge_logit_, &validity_, &feasibility_,
                             &coverage_, &desirability_, &entropy_floor_, &total_, &entropy_, &wasserstein_,
-                            &setter_lag_, &achieved_feasibility_, &blend_, &validity_ess_, &support_,
+                            &setter_lag_, &achieved_feasibility_, &blend_, &support_,
                             &support_outside_}) {
     s->Reset();
   }
@@ -292,27 +290,20 @@ Status Learner::Run() {
     }
     if (can_step) {
       const double t0 = MonotonicSeconds();
-      const std::vector<SetterExample> batch = replay_->Sample(batch_size_, rng_);
-      const SetterStepStats st = trainer_->Step(batch);
+      const StepStats st = trainer_->Step(replay_->Sample(batch_size_, rng_));
       train_s_ += MonotonicSeconds() - t0;
-      judge_loss_.Add(st.judge.loss);
-      judge_accuracy_.Add(st.judge.accuracy);
-      if (st.judge.auc) judge_auc_.Add(*st.judge.auc);
-      judge_logit_.Add(st.judge.mean_logit);
-      if (st.setter.validity) validity_.Add(*st.setter.validity);
-      if (st.setter.feasibility) feasibility_.Add(*st.setter.feasibility);
-      if (st.setter.coverage) coverage_.Add(*st.setter.coverage);
-      if (st.setter.desirability) desirability_.Add(*st.setter.desirability);
-      if (st.setter.entropy_floor) entropy_floor_.Add(*st.setter.entropy_floor);
-      if (st.wasserstein) wasserstein_.Add(*st.wasserstein);
-      if (st.setter.achieved_feasibility) achieved_feasibility_.Add(*st.setter.achieved_feasibility);
-      if (st.setter.blend) blend_.Add(*st.setter.blend);
-      if (st.setter.validity_ess) validity_ess_.Add(*st.setter.validity_ess);
-      if (st.setter.support) support_.Add(*st.setter.support);
-      if (st.setter.support_outside) support_outside_.Add(*st.setter.support_outside);
-      total_.Add(st.setter.total);
-      entropy_.Add(st.setter.entropy);
-      if (!std::isfinite(st.setter.total) || !std::isfinite(st.judge.loss)) {
+      const std::pair<const char*, rl::MinMeanMax*> meters[] = {
+          {"judge.loss", &judge_loss_}, {"judge.accuracy", &judge_accuracy_}, {"judge.auc", &judge_auc_},
+          {"judge.mean_logit", &judge_logit_}, {"setter_loss.validity", &validity_},
+          {"setter_loss.feasibility", &feasibility_}, {"setter_loss.coverage", &coverage_},
+          {"setter_loss.desirability", &desirability_}, {"setter_loss.entropy_floor", &entropy_floor_},
+          {"setter_loss.support", &support_}, {"setter_loss.total", &total_}, {"setter_entropy", &entropy_},
+          {"wasserstein", &wasserstein_}, {"achieved_feasibility", &achieved_feasibility_},
+          {"feasibility_blend", &blend_}, {"support_outside", &support_outside_}};
+      for (const auto& [name, meter] : meters)
+        if (const auto v = st.scalars.Find(name)) meter->Add(*v);
+      const double total = st.scalars.Find("setter_loss.total").value_or(0.0);
+      if (!std::isfinite(total) || !std::isfinite(st.scalars.Find("judge.loss").value_or(0.0))) {
         result = Internal("non-finite setter or judge loss at step " + std::to_string(trainer_->steps()));
         break;
       }

@@ -24,14 +24,12 @@ Result<RealNvpConfig> RealNvpConfig::FromConfig(const Config& config, std::vecto
   c.highway_layers = static_cast<int>(config.Int("setter.highway_layers"));
   c.feature_scale = static_cast<float>(config.Float("setter.feature_scale"));
   c.edge_margin = static_cast<float>(config.Float("setter.edge_margin"));
-  c.squash_scale = static_cast<float>(config.Float("setter.squash_scale"));
   SSC_RETURN_IF_ERROR(c.Validate().WithContext("setter flow config"));
   return c;
 }
 
 std::string RealNvpConfig::ConstantsText() const {
-  return fmt::format("setter.squash_scale={:.9g} setter.edge_margin={:.9g} setter.feature_scale={:.9g}",
-                     static_cast<double>(squash_scale), static_cast<double>(edge_margin),
+  return fmt::format("setter.edge_margin={:.9g} setter.feature_scale={:.9g}", static_cast<double>(edge_margin),
                      static_cast<double>(feature_scale));
 }
 
@@ -51,8 +49,6 @@ Status RealNvpConfig::Validate() const {
   if (!(edge_margin > 0.f && edge_margin < 0.5f))
     return InvalidArgument("setter.edge_margin must be in (0, 0.5), got " + std::to_string(edge_margin));
   if (!std::isfinite(feature_scale)) return InvalidArgument("setter.feature_scale must be finite");
-  if (!(squash_scale > 0.f) || !std::isfinite(squash_scale))
-    return InvalidArgument("setter.squash_scale must be a finite number > 0, got " + std::to_string(squash_scale));
   if (!(min_scale > 0.f)) return InvalidArgument("min_scale must be > 0");
   return Status::Ok();
 }
@@ -135,11 +131,10 @@ std::pair<Tensor, Tensor> RealNvp::ScaleShift(Graph& g, const Coupling& k, Tenso
 }
 
 Tensor RealNvp::SquashLogDet(Graph& g, Tensor x) const {
-  // d/dx (2/pi) atan(c x) = (2c/pi) / (1 + c^2 x^2); the affine map to the bounds adds
+  // d/dx (2/pi) atan(x) = (2/pi) / (1 + x^2); the affine map to the bounds adds
   // log(half range).
-  const float c = config_.squash_scale;
-  const Tensor per_dim = nn::Neg(nn::Log(nn::Square(x) * (c * c) + 1.f));
-  const float constant = static_cast<float>(config_.goal_dim) * std::log(kTwoOverPi * c) + log_half_range_sum_;
+  const Tensor per_dim = nn::Neg(nn::Log(nn::Square(x) + 1.f));
+  const float constant = static_cast<float>(config_.goal_dim) * std::log(kTwoOverPi) + log_half_range_sum_;
   return nn::SumLast(per_dim) + constant;
 }
 
@@ -165,7 +160,7 @@ RealNvp::Output RealNvp::Generate(Graph& g, Tensor z, Tensor f, Tensor features)
   }
   const Tensor squash = SquashLogDet(g, x);
   log_det = log_det.valid() ? log_det + squash : squash;
-  const Tensor y = nn::Atan(x * config_.squash_scale) * kTwoOverPi;
+  const Tensor y = nn::Atan(x) * kTwoOverPi;
   const Tensor goal = y * g.Constant({config_.goal_dim}, half_range_) + g.Constant({config_.goal_dim}, mid_);
   return {goal, BaseLogDensity(z) - log_det};
 }
@@ -176,7 +171,7 @@ RealNvp::Output RealNvp::Invert(Graph& g, Tensor goal, Tensor f, Tensor features
   const Tensor cond = Conditioning(g, f, features, goal.dim(0));
   const Tensor y = nn::Clip((goal - g.Constant({config_.goal_dim}, mid_)) / g.Constant({config_.goal_dim}, half_range_),
                             -1.f + config_.edge_margin, 1.f - config_.edge_margin);
-  Tensor x = Tan(y * (1.f / kTwoOverPi)) * (1.f / config_.squash_scale);
+  Tensor x = Tan(y * (1.f / kTwoOverPi));
   Tensor log_det = SquashLogDet(g, x);
   for (auto it = couplings_.rbegin(); it != couplings_.rend(); ++it) {
     const Coupling& k = *it;

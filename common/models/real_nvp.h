@@ -2,7 +2,7 @@
 // authors' released building blocks). Maps a latent z ~ N(0, I_d) and a desired feasibility
 // f (plus optional observation features) to a bounded goal g, with exact log-densities.
 //
-//   z --[block 1 .. block K: affine couplings]--> x --(2/pi) atan(c x)--> y in (-1,1) --affine--> g in (low, high)
+//   z --[block 1 .. block K: affine couplings]--> x --(2/pi) atan(x)--> y in (-1,1) --affine--> g in (low, high)
 //
 // Each block holds up to three affine couplings: over halves left->right (the right half
 // is transformed, conditioned on the left), right->left, and an interlaced split (odd
@@ -14,18 +14,17 @@
 // on the conditioning (still invertible, exact log-det).
 //
 // log p(g | f) = log N(z; 0, I) - sum over couplings of sum log s
-//                - sum_d [log(2c/pi) - log(1 + c^2 x_d^2)] - sum_d log((high_d - low_d) / 2).
+//                - sum_d [log(2/pi) - log(1 + x_d^2)] - sum_d log((high_d - low_d) / 2).
 //
-// The squash scale c (setter.squash_scale, 1 by default) sets how far out x must go to reach
-// the box's walls: the outer eighth of the half-range (the row of cells along each wall of a
-// 16-cell box) needs |x| > tan(7 pi / 16) / c, 5.03 at c = 1, where an initial flow
-// (x ~ N(0, 1)) puts 5e-7 of its mass, against 1.2% at c = 2 and 12.5% for the uniform law.
+// The outer eighth of the half-range (the row of cells along each wall of a 16-cell box)
+// needs |x| > tan(7 pi / 16) = 5.03, where an initial flow (x ~ N(0, 1)) puts 5e-7 of its
+// mass against 12.5% for the uniform law: coverage has to grow the flow's tails.
 //
 // Goals on the box's bounds: Invert clamps y = (g - mid) / half_range into
 // [-(1 - edge_margin), 1 - edge_margin] before the tan. Achieved goals often lie exactly on a
 // bound and the validity noise pushes them outward; with a clamp at 1e-6 of the half-range
 // one such goal had x = tan(pi/2 (1 - 1e-6)) ~ 6.4e5 and -log p ~ 2e11 at initialisation.
-// With edge_margin = 0.01, |x| <= 63.7 / c and an initial flow gives -log p ~ 2e3 per clamped
+// With edge_margin = 0.01, |x| <= 63.7 and an initial flow gives -log p ~ 2e3 per clamped
 // coordinate (measured in tests/unit/setter). Generate is unchanged (onto the whole box);
 // Generate and Invert are exact inverses, with exact log-densities, for every goal whose y lies
 // inside the clamp; Invert of a goal in the margin returns z and log p of its clamped point.
@@ -50,17 +49,15 @@ struct RealNvpConfig {
   int highway_layers = 3;            // highway blocks between the in and out layers (paper: 3)
   float min_scale = 0.01f;           // s >= min_scale keeps every coupling invertible
   float edge_margin = 0.01f;         // Invert clamps |y| to 1 - edge_margin (in (0, 0.5))
-  float squash_scale = 1.f;          // c in y = (2/pi) atan(c x), > 0
 
-  // setter.blocks, setter.hidden, setter.highway_layers, setter.feature_scale,
-  // setter.edge_margin and setter.squash_scale from the config; the rest from the env's goal
-  // space.
+  // setter.blocks, setter.hidden, setter.highway_layers, setter.feature_scale and
+  // setter.edge_margin from the config; the rest from the env's goal space.
   static Result<RealNvpConfig> FromConfig(const Config& config, std::vector<float> low, std::vector<float> high,
                                           int feature_dim);
   Status Validate() const;
   // The keys that change the density without changing the parameter layout, so the layout
-  // hash does not see them: "setter.squash_scale=1 setter.edge_margin=0.01
-  // setter.feature_scale=0.1". Parameters trained under other values are another density.
+  // hash does not see them: "setter.edge_margin=0.01 setter.feature_scale=0.1".
+  // Parameters trained under other values are another density.
   std::string ConstantsText() const;
 };
 

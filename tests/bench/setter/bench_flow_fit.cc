@@ -86,9 +86,9 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
   SSC_ASSIGN_OR_RETURN(ssc::models::SetterNetConfig net, ssc::models::SetterNetConfig::FromConfig(cfg, sspec));
   SSC_ASSIGN_OR_RETURN(ssc::models::JudgeConfig judge, ssc::models::JudgeConfig::FromConfig(cfg, net.goal_dim(), net.feature_dim()));
   SSC_ASSIGN_OR_RETURN(ssc::setter::SetterOptions options, ssc::setter::SetterOptions::FromConfig(cfg));
-  options.feasibility.on = false;
-  options.desirability.on = false;
-  if (!options.validity.on) return ssc::InvalidArgument("bench_flow_fit fits by the validity loss: setter.loss_validity is off");
+  options.terms.At("feasibility").on = false;
+  options.terms.At("desirability").on = false;
+  if (!options.terms.At("validity").on) return ssc::InvalidArgument("bench_flow_fit fits by the validity loss: setter.loss_validity is off");
   ssc::setter::SetterTrainer trainer(net, judge, options, static_cast<uint64_t>(cfg.Int("experiment.seed")));
   const int grid = static_cast<int>(cfg.Int("setter.density_grid"));
   if (grid % size != 0) return ssc::InvalidArgument("setter.density_grid must be a multiple of the box size");
@@ -128,7 +128,7 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
   }
   ssc::JsonObject o;
   o.Add("bench", "flow_fit").Add("config", flags.Get("config")).Add("blocks", net.flow.blocks).Add("hidden", net.flow.hidden)
-      .Add("highway_layers", net.flow.highway_layers).Add("coverage", options.coverage.on)
+      .Add("highway_layers", net.flow.highway_layers).Add("coverage", options.terms.At("coverage").on)
       .Add("steps", steps).Add("setter_ms", 1e3 * train_s / static_cast<double>(steps)).Add("curve", curve);
   std::printf("%s\n", o.Str().c_str());
   return ssc::Status::Ok();

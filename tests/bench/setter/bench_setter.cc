@@ -1,6 +1,7 @@
-// Setter-learner step throughput: SetterTrainer::Step (judge, [critic,] setter) on synthetic
-// episodes of an experiment config's goal space, one thread, no DDS. Prints one JSON line:
-// steps/s and ms per step, and the split into the judge / critic / setter updates.
+// Setter-learner step throughput: one replay sample (the batch's columns, gathered once) and
+// SetterTrainer::Step (judge, [critic,] setter, the shared ResNet's one optimizer step) on
+// synthetic episodes of an experiment config's goal space, one thread, no DDS. Prints one JSON
+// line: steps/s and ms per step (sample included), and the sample's share.
 //   bench_setter --config deploy/experiments/location_setter.yaml [--steps 200]
 #include <chrono>
 #include <cstdio>
@@ -27,8 +28,9 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
   SSC_ASSIGN_OR_RETURN(auto trainer, ssc::setter::SetterTrainer::Create(cfg, sspec, 1));
   const int G = spec.goal.dim, B = trainer->options().batch_size;
   ssc::Rng rng(3);
-  std::vector<ssc::setter::SetterExample> batch(static_cast<size_t>(B));
-  for (auto& x : batch) {
+  ssc::setter::SetterReplay replay(trainer->options().replay_capacity, trainer->batch_shape());
+  for (int i = 0; i < 4 * B; ++i) {
+    ssc::setter::SetterExample x;
     for (int d = 0; d < G; ++d) {
       const double lo = spec.goal.low[static_cast<size_t>(d)], hi = spec.goal.high[static_cast<size_t>(d)];
       x.goal.push_back(static_cast<float>(rng.Uniform(lo, hi)));
@@ -39,31 +41,23 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
     x.has_achieved_goal = true;
     x.conditioning.assign(ssc::env::kConditioningSize, 0.5f);
     x.first_observation.assign(static_cast<size_t>(spec.obs_size()), 128);
+    replay.Add(x);
   }
-  for (int i = 0; i < 5; ++i) trainer->Step(batch);  // warm-up: graph buffers, optimizer slots
-  double judge_s = 0, critic_s = 0, setter_s = 0;
-  const bool critic = trainer->options().desirability.on;
+  for (int i = 0; i < 5; ++i) trainer->Step(replay.Sample(B, rng));  // warm-up: graph buffers, optimizer slots
+  double sample_s = 0;
   const double t0 = Now();
   for (int64_t i = 0; i < steps; ++i) {
     const double a = Now();
-    trainer->TrainJudge(batch);
-    const double b = Now();
-    if (critic) trainer->TrainCritic(batch);
-    const double c = Now();
-    trainer->TrainSetter(batch);
-    const double d = Now();
-    judge_s += b - a;
-    critic_s += c - b;
-    setter_s += d - c;
+    const ssc::setter::SetterBatch& batch = replay.Sample(B, rng);
+    sample_s += Now() - a;
+    trainer->Step(batch);
   }
   const double total = Now() - t0;
   ssc::JsonObject o;
   o.Add("bench", "setter").Add("config", flags.Get("config")).Add("goal_dim", G).Add("batch", B)
       .Add("steps", steps).Add("steps_per_s", static_cast<double>(steps) / total)
       .Add("ms_per_step", 1e3 * total / static_cast<double>(steps))
-      .Add("judge_ms", 1e3 * judge_s / static_cast<double>(steps))
-      .Add("critic_ms", 1e3 * critic_s / static_cast<double>(steps))
-      .Add("setter_ms", 1e3 * setter_s / static_cast<double>(steps));
+      .Add("sample_ms", 1e3 * sample_s / static_cast<double>(steps));
   std::printf("%s\n", o.Str().c_str());
   return ssc::Status::Ok();
 }

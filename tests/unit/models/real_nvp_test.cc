@@ -17,9 +17,8 @@ using testing::ExpectGradientsMatch;
 using testing::RandomVector;
 using testing::WeightedSum;
 
-RealNvpConfig FlowConfig(int d, int feature_dim = 0, int hidden = 16, float squash_scale = 1.f) {
+RealNvpConfig FlowConfig(int d, int feature_dim = 0, int hidden = 16) {
   RealNvpConfig c;
-  c.squash_scale = squash_scale;
   c.goal_dim = d;
   for (int i = 0; i < d; ++i) {
     c.low.push_back(-1.f - 0.5f * static_cast<float>(i));
@@ -57,12 +56,6 @@ TEST(RealNvpConfigTest, ValidatesBoundsAndDimension) {
   ASSERT_TRUE(fc.ok()) << fc.status().message();
   EXPECT_EQ(fc->hidden, 128);
   EXPECT_EQ(fc->blocks, 3);
-  EXPECT_EQ(fc->squash_scale, 1.f);
-  for (float bad : {0.f, -1.f, std::numeric_limits<float>::infinity()}) {
-    RealNvpConfig s = FlowConfig(2);
-    s.squash_scale = bad;
-    EXPECT_FALSE(s.Validate().ok()) << bad;
-  }
 }
 
 TEST(RealNvpTest, CouplingCountPerDimension) {
@@ -77,9 +70,9 @@ class RealNvpDimTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(RealNvpDimTest, InverseUndoesGenerate) {
   const int d = GetParam();
-  for (auto [features, squash] : {std::pair{0, 1.f}, {3, 1.f}, {3, 2.f}}) {
+  for (int features : {0, 3}) {
     nn::ParamStore store;
-    RealNvp flow(FlowConfig(d, features, 16, squash), store);
+    RealNvp flow(FlowConfig(d, features, 16), store);
     // Jitter 0.15: far from the identity yet well conditioned in float32 (at 0.3 and d = 8
     // some random flows amplify round-off past 1e-5).
     Randomize(store, 10 + d, 0.15);
@@ -97,7 +90,7 @@ TEST_P(RealNvpDimTest, InverseUndoesGenerate) {
       const float lo = flow.config().low[static_cast<size_t>(i % d)], hi = flow.config().high[static_cast<size_t>(i % d)];
       EXPECT_GT(fwd.value.data()[i], lo);
       EXPECT_LT(fwd.value.data()[i], hi);
-      EXPECT_NEAR(inv.value.data()[i], z.data()[i], 1e-5) << "d " << d << " features " << features << " c " << squash << " i " << i;
+      EXPECT_NEAR(inv.value.data()[i], z.data()[i], 1e-5) << "d " << d << " features " << features << " i " << i;
     }
     for (int i = 0; i < n; ++i) EXPECT_NEAR(inv.log_prob.data()[i], fwd.log_prob.data()[i], 1e-3) << i;
   }
@@ -106,9 +99,9 @@ TEST_P(RealNvpDimTest, InverseUndoesGenerate) {
 // log p(g | f) = log N(z) - log |det dS/dz|, with the Jacobian from central differences.
 TEST_P(RealNvpDimTest, LogProbMatchesNumericalJacobian) {
   const int d = GetParam();
-  for (float squash : {1.f, 2.f}) {
+  {
     nn::ParamStore store;
-    RealNvp flow(FlowConfig(d, 2, 16, squash), store);
+    RealNvp flow(FlowConfig(d, 2, 16), store);
     Randomize(store, 20 + d, 0.15);
     Rng rng(100 + d);
     nn::Graph g;
@@ -136,7 +129,7 @@ TEST_P(RealNvpDimTest, LogProbMatchesNumericalJacobian) {
       double base = -0.5 * d * std::log(2 * M_PI);
       for (float v : z0) base -= 0.5 * static_cast<double>(v) * v;
       const double log_det = std::log(std::abs(jac.determinant()));
-      EXPECT_NEAR(log_prob, base - log_det, 5e-3) << "d " << d << " c " << squash << " trial " << trial;
+      EXPECT_NEAR(log_prob, base - log_det, 5e-3) << "d " << d << " trial " << trial;
     }
   }
 }
@@ -144,10 +137,10 @@ TEST_P(RealNvpDimTest, LogProbMatchesNumericalJacobian) {
 // Gradients of Generate and Invert at every goal dimension with one highway layer per
 // coupling network, and at the paper's three layers for d <= 4 (at d = 8 with three layers
 // float round-off of the loss reaches 3e-4 on single coordinates, above the check's 2e-4).
-void CheckFlowGradients(int d, int highway_layers, float squash_scale = 1.f) {
+void CheckFlowGradients(int d, int highway_layers) {
   const int features = 2, n = 3;
   nn::ParamStore store;
-  RealNvpConfig config = FlowConfig(d, features, /*hidden=*/6, squash_scale);
+  RealNvpConfig config = FlowConfig(d, features, /*hidden=*/6);
   config.highway_layers = highway_layers;
   RealNvp flow(config, store);
   Randomize(store, 30 + d, 0.2);
@@ -201,7 +194,6 @@ TEST_P(RealNvpDimTest, GradientsMatchFiniteDifferences) {
   const int d = GetParam();
   CheckFlowGradients(d, 1);
   if (d <= 4) CheckFlowGradients(d, 3);
-  CheckFlowGradients(d, 1, /*squash_scale=*/2.f);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, RealNvpDimTest, ::testing::Values(1, 2, 4, 8));
@@ -250,33 +242,22 @@ TEST(RealNvpTest, DensityIntegratesToOne2D) {
   EXPECT_NEAR(IntegrateDensity(flow, 200), 1.0, 0.01);
 }
 
-// A squash scale c > 1 moves mass toward the walls and keeps the density normalised: an initial
-// flow (near the identity, x ~ N(0, 1)) at c = 2 puts ~1.2% of its samples in the outer eighth
-// of each coordinate's half-range, at c = 1 none in 4000 (the Gaussian tail beyond 5.03 is 5e-7).
-TEST(RealNvpTest, SquashScaleMovesMassTowardTheWallsAndStaysNormalised) {
-  for (float squash : {2.f, 0.5f}) {
-    nn::ParamStore store;
-    RealNvp flow(FlowConfig(2, 0, 16, squash), store);
-    Randomize(store, 43, 0.3);
-    EXPECT_NEAR(IntegrateDensity(flow, 200), 1.0, 0.01) << "c " << squash;
-  }
-  auto wall_share = [](float squash) {
-    nn::ParamStore store;
-    RealNvp flow(FlowConfig(1, 0, 16, squash), store);
-    store.Initialize(44);
-    Rng rng(45);
-    const int n = 4000;
-    nn::Graph g;
-    nn::NoGradGuard no_grad(g);
-    const auto out = flow.Generate(g, g.Constant({n, 1}, Normals(n, rng)), g.Constant({n, 1}, RandomVector(n, rng, 0.02, 0.98)));
-    const float lo = flow.config().low[0], hi = flow.config().high[0], mid = 0.5f * (lo + hi), half = 0.5f * (hi - lo);
-    int wall = 0;
-    for (int i = 0; i < n; ++i) wall += std::abs(out.value.data()[i] - mid) > 0.875f * half;
-    return static_cast<double>(wall) / n;
-  };
-  EXPECT_EQ(wall_share(1.f), 0.0);
-  EXPECT_GT(wall_share(2.f), 0.004);
-  EXPECT_LT(wall_share(2.f), 0.03);
+// An initial flow (near the identity, x ~ N(0, 1)) puts none of 4000 samples in the outer
+// eighth of each coordinate's half-range: (2/pi) atan(x) reaches it only for |x| > 5.03, where
+// the Gaussian tail is 5e-7 (why coverage has work to do near the walls).
+TEST(RealNvpTest, InitialFlowLeavesTheWallsEmpty) {
+  nn::ParamStore store;
+  RealNvp flow(FlowConfig(1, 0, 16), store);
+  store.Initialize(44);
+  Rng rng(45);
+  const int n = 4000;
+  nn::Graph g;
+  nn::NoGradGuard no_grad(g);
+  const auto out = flow.Generate(g, g.Constant({n, 1}, Normals(n, rng)), g.Constant({n, 1}, RandomVector(n, rng, 0.02, 0.98)));
+  const float lo = flow.config().low[0], hi = flow.config().high[0], mid = 0.5f * (lo + hi), half = 0.5f * (hi - lo);
+  int wall = 0;
+  for (int i = 0; i < n; ++i) wall += std::abs(out.value.data()[i] - mid) > 0.875f * half;
+  EXPECT_EQ(wall, 0);
 }
 
 TEST(ExtraOpsTest, TanGradient) {

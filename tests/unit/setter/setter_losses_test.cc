@@ -9,6 +9,8 @@
 
 #include "setter_learner/setter_metrics.h"
 #include "setter_learner/setter_trainer.h"
+#include "setter_learner/terms/desirability.h"
+#include "setter_learner/terms/validity.h"
 #include "tests/unit/setter/setter_test_util.h"
 
 namespace ssc::setter {
@@ -29,7 +31,7 @@ TEST(SetterLossesTest, ValidityMovesSamplesIntoTheAchievedRegion) {
   SetterOptions o = OnlyLosses(true, false, false);
   SetterTrainer t(net, TinyJudge(net), o, 1);
   Rng rng(2);
-  const float delta = o.validity_noise;
+  const float delta = o.term<ValidityOptions>().noise;
   for (int step = 0; step < 300; ++step) {
     std::vector<SetterExample> batch;
     for (int i = 0; i < 64; ++i) {
@@ -47,122 +49,6 @@ TEST(SetterLossesTest, ValidityMovesSamplesIntoTheAchievedRegion) {
     inside += x >= 0.6f && x <= 0.9f + delta && y >= 0.1f && y <= 0.4f + delta;
   }
   EXPECT_GE(inside, 0.9 * static_cast<double>(s.f.size())) << inside << " of " << s.f.size();
-}
-
-TEST(SetterLossesTest, InverseDensityWeightsAreOneOverQNormalisedAndClipped) {
-  // q = 1, 2, 4, 8: 1/q = 8:4:2:1 (times 1/8), mean 1 -> 32/15, 16/15, 8/15, 4/15.
-  const std::vector<float> log_q = {0.f, std::log(2.f), std::log(4.f), std::log(8.f)};
-  const auto w = InverseDensityWeights(log_q, 10.f);
-  ASSERT_EQ(w.size(), 4u);
-  EXPECT_NEAR(w[0], 32.f / 15.f, 1e-5f);
-  EXPECT_NEAR(w[1], 16.f / 15.f, 1e-5f);
-  EXPECT_NEAR(w[3], 4.f / 15.f, 1e-5f);
-  // Clipped at 1.5 of the mean, then normalised again: 1.5, 16/15, 8/15, 4/15 -> sum 3.367.
-  const auto c = InverseDensityWeights(log_q, 1.5f);
-  const float sum = 1.5f + 16.f / 15.f + 8.f / 15.f + 4.f / 15.f;
-  EXPECT_NEAR(c[0], 1.5f * 4.f / sum, 1e-5f);
-  EXPECT_NEAR(c[3], 4.f / 15.f * 4.f / sum, 1e-5f);
-  // Densities far apart in log space do not overflow.
-  const auto far = InverseDensityWeights(std::vector<float>{-200.f, 200.f}, 10.f);
-  EXPECT_NEAR(far[0], 2.f, 1e-5f);
-  EXPECT_NEAR(far[1], 0.f, 1e-5f);
-  EXPECT_TRUE(InverseDensityWeights({}, 10.f).empty());
-}
-
-// Under inverse_density only the successful episodes' achieved goals are validity samples, the
-// weights' effective sample size is reported, and a conditioned setter takes the same path.
-TEST(SetterLossesTest, InverseDensityValiditySkipsFailuresAndRunsConditioned) {
-  for (auto kind : {models::SetterConditioningKind::kNone, models::SetterConditioningKind::kResize4}) {
-    const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f}, kind);
-    SetterOptions o = OnlyLosses(true, false, false);
-    o.validity_weighting = ValidityWeighting::kInverseDensity;
-    SetterTrainer t(net, TinyJudge(net), o, 1);
-    Rng rng(6);
-    std::vector<SetterExample> batch;
-    int successes = 0;
-    for (int i = 0; i < 40; ++i) {
-      const bool success = i % 3 == 0;
-      SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), success, rng);
-      e.has_achieved_goal = i % 5 != 0;  // some episodes have none (alchemy: nothing picked up)
-      if (e.has_achieved_goal) e.achieved_goal = testing::UniformGoal(net, rng);
-      successes += success && e.has_achieved_goal;
-      batch.push_back(e);
-    }
-    const SetterLossStats st = t.TrainSetter(batch);
-    EXPECT_EQ(st.validity_samples, successes);
-    ASSERT_TRUE(st.validity && st.validity_ess);
-    EXPECT_TRUE(std::isfinite(*st.validity));
-    EXPECT_GT(*st.validity_ess, 0.f);
-    EXPECT_LE(*st.validity_ess, 1.f + 1e-6f);
-    // A batch without a success has no validity sample (and no loss to step on).
-    for (auto& e : batch) e.success = false;
-    const SetterLossStats none = t.TrainSetter(batch);
-    EXPECT_EQ(none.validity_samples, 0);
-    EXPECT_FALSE(none.validity.has_value());
-  }
-}
-
-// The loop the setter learner runs: the episodes' goals come from the setter itself, the solver
-// reaches every goal with g0 in [0.1, 0.9] (the achieved goal is the goal) and from the others
-// ends on that region's nearest edge. A setter first fit to the region's left part
-// (g0 in [0.1, 0.4]) keeps that share under the paper's validity, since any law on the reached
-// region is a fixed point; weighted by the inverse of its density, validity moves it to the
-// uniform law on the region, where g0 in [0.5, 0.9] holds half of the mass. No validity noise:
-// its one-sided xi ~ U(0, delta) would move every goal right each time it is refit. Measured
-// share of [0.5, 0.9]: 0.053 at the start; after 100 loop steps 0.062 (achieved), 0.526
-// (inverse density); after 500, 0.081 and 0.601.
-TEST(SetterLossesTest, InverseDensityValidityFitsTheReachedRegionNotTheSettersOwnLaw) {
-  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  SetterOptions paper = OnlyLosses(true, false, false);
-  paper.validity_noise = 0.f;  // no drift: the loop alone moves the law
-  // The start: the paper's validity fit to the region's left part, goals = achieved goals.
-  SetterTrainer start(net, TinyJudge(net), paper, 1);
-  Rng rng(4);
-  for (int step = 0; step < 300; ++step) {
-    std::vector<SetterExample> batch;
-    for (int i = 0; i < 64; ++i) {
-      SetterExample e = MakeExample(net, {static_cast<float>(rng.Uniform(0.1, 0.4)), rng.UniformF()}, true, rng);
-      e.has_achieved_goal = true;
-      e.achieved_goal = e.goal;
-      batch.push_back(e);
-    }
-    start.TrainSetter(batch);
-  }
-  const nn::Checkpoint fitted = start.MakeCheckpoint();
-  const auto share_right = [](SetterTrainer& t, Rng& r) {
-    const auto s = SampleSetter(t, 2000, r);
-    int right = 0;
-    for (size_t i = 0; i < s.f.size(); ++i) right += s.goals[2 * i] >= 0.5f && s.goals[2 * i] <= 0.9f;
-    return static_cast<double>(right) / static_cast<double>(s.f.size());
-  };
-  const auto loop = [&](ValidityWeighting weighting, int steps) {
-    SetterOptions o = paper;
-    o.validity_weighting = weighting;
-    SetterTrainer t(net, TinyJudge(net), o, 1);
-    SSC_CHECK(t.Restore(fitted).ok());
-    Rng r(5);
-    for (int step = 0; step < steps; ++step) {
-      const auto s = SampleSetter(t, 64, r);
-      std::vector<SetterExample> batch;
-      for (int i = 0; i < 64; ++i) {
-        const float x = s.goals[2 * static_cast<size_t>(i)], y = s.goals[2 * static_cast<size_t>(i) + 1];
-        SetterExample e = MakeExample(net, {x, y}, x >= 0.1f && x <= 0.9f, r);
-        e.feasibility = s.f[static_cast<size_t>(i)];
-        e.has_achieved_goal = true;
-        e.achieved_goal = {std::clamp(x, 0.1f, 0.9f), y};
-        batch.push_back(e);
-      }
-      t.TrainSetter(batch);
-    }
-    return share_right(t, r);
-  };
-  Rng r0(5);
-  const double before = share_right(start, r0);
-  const double achieved = loop(ValidityWeighting::kAchieved, 100), weighted = loop(ValidityWeighting::kInverseDensity, 100);
-  EXPECT_LT(before, 0.1);
-  EXPECT_LT(achieved, 0.15) << "the paper's validity keeps the setter's own share";
-  EXPECT_GT(weighted, 0.35) << "inverse-density validity moves to the uniform law on the reached region";
-  EXPECT_LT(weighted, 0.7);
 }
 
 // Coverage alone raises the setter's entropy to the uniform maximum of the box
@@ -218,7 +104,7 @@ TEST(SetterLossesTest, JudgeLearnsASyntheticFeasibility) {
   auto feasible = [](const std::vector<float>& g) {
     return std::hypot(g[0] - 0.3f, g[1] - 0.6f) < 0.3f;
   };
-  JudgeStepStats last;
+  NamedScalars last;
   for (int step = 0; step < 1000; ++step) {
     std::vector<SetterExample> batch;
     for (int i = 0; i < 64; ++i) {
@@ -237,8 +123,8 @@ TEST(SetterLossesTest, JudgeLearnsASyntheticFeasibility) {
   const auto auc = BinaryAuc(t.JudgeLogits(goals, {}), labels);
   ASSERT_TRUE(auc.has_value());
   EXPECT_GE(*auc, 0.9);
-  EXPECT_GT(last.accuracy, 0.8f);
-  ASSERT_TRUE(last.auc.has_value());
+  EXPECT_GT(*last.Find("judge.accuracy"), 0.8);
+  ASSERT_TRUE(last.Has("judge.auc"));
 }
 
 // Desirability (beta = 1) with coverage against desired goals ~ N((0.8, 0.75), 0.05^2). The
@@ -288,9 +174,9 @@ TEST(SetterLossesTest, DesirabilityMovesTheSetterTowardTheDesiredGoals) {
   const double w_before = critic_estimate();
   for (int step = 0; step < 300; ++step) {
     const auto st = t.Step(batch());
-    ASSERT_TRUE(st.wasserstein.has_value());
-    ASSERT_TRUE(st.setter.desirability.has_value());
-    ASSERT_FALSE(st.setter.feasibility.has_value());
+    ASSERT_TRUE(st.scalars.Has("wasserstein"));
+    ASSERT_TRUE(st.scalars.Has("setter_loss.desirability"));
+    ASSERT_FALSE(st.scalars.Has("setter_loss.feasibility"));
   }
   const double after = mean_distance();
   const double w_after = critic_estimate();
@@ -298,7 +184,7 @@ TEST(SetterLossesTest, DesirabilityMovesTheSetterTowardTheDesiredGoals) {
   EXPECT_GT(w_before, 0.0);
   EXPECT_LT(w_after, 0.5 * w_before) << w_before << " -> " << w_after;
   // Critic parameters stay clipped.
-  for (float v : t.critic_store().values()) EXPECT_LE(std::abs(v), o.critic_clip);
+  for (float v : t.critic_store().values()) EXPECT_LE(std::abs(v), o.term<DesirabilityOptions>().critic_clip);
 }
 
 // Goals exactly on every bound of the box (and outside it, as the validity noise makes
@@ -323,10 +209,10 @@ TEST(SetterLossesTest, GoalsOnTheBoundsKeepEveryLossFinite) {
     }
   for (int step = 0; step < 20; ++step) {
     const auto st = t.Step(batch);
-    for (std::optional<float> v : {std::optional<float>(st.judge.loss), st.setter.validity, st.setter.feasibility,
-                                   st.setter.coverage, st.setter.desirability, st.wasserstein,
-                                   std::optional<float>(st.setter.total), std::optional<float>(st.setter.entropy)}) {
-      ASSERT_TRUE(v.has_value());
+    for (const char* name : {"judge.loss", "setter_loss.validity", "setter_loss.feasibility", "setter_loss.coverage",
+                             "setter_loss.desirability", "wasserstein", "setter_loss.total", "setter_entropy"}) {
+      const std::optional<double> v = st.scalars.Find(name);
+      ASSERT_TRUE(v.has_value()) << name;
       ASSERT_TRUE(std::isfinite(*v)) << "step " << step;
       EXPECT_LT(std::abs(*v), 5e3f) << "step " << step;
     }

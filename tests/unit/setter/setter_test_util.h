@@ -7,6 +7,12 @@
 #include "common/base/rng.h"
 #include "common/models/setter_net.h"
 #include "setter_learner/setter_trainer.h"
+#include "setter_learner/terms/coverage.h"
+#include "setter_learner/terms/desirability.h"
+#include "setter_learner/terms/entropy_floor.h"
+#include "setter_learner/terms/feasibility.h"
+#include "setter_learner/terms/support.h"
+#include "setter_learner/terms/validity.h"
 
 namespace ssc::setter::testing {
 
@@ -47,20 +53,27 @@ inline models::JudgeConfig TinyJudge(const models::SetterNetConfig& net, int hid
 inline SetterOptions OnlyLosses(bool validity, bool feasibility, bool coverage, bool desirability = false) {
   SetterOptions o;
   o.adam.learning_rate = 3e-3f;
-  o.validity.on = validity;
-  o.feasibility.on = feasibility;
-  o.coverage.on = coverage;
-  o.desirability.on = desirability;
+  o.term<ValidityOptions>().on = validity;
+  o.term<FeasibilityOptions>().on = feasibility;
+  o.term<CoverageOptions>().on = coverage;
+  o.term<DesirabilityOptions>().on = desirability;
   return o;
 }
 
+// The blend form held at a = 1 (the group form alone) whenever the judge gives the batch's
+// achieved goals a mean success above 1e-6: how the tests of the group computation run it.
+inline void FullBlend(FeasibilityOptions& o) {
+  o.form = FeasibilityForm::kBlend;
+  o.blend_from = 0.f;
+  o.blend_to = 1e-6f;
+}
+
 // Validity, feasibility (weight 3, against validity's pull into the room) and coverage, in
-// the given feasibility form: the room tests' setter.
-inline SetterOptions RoomOptions(FeasibilityForm form, float group_from_f = 0.f) {
+// the paper's goal form or the group form (FullBlend): the room tests' setter.
+inline SetterOptions RoomOptions(bool group) {
   SetterOptions o = OnlyLosses(true, true, true);
-  o.feasibility_form = form;
-  o.group_from_f = group_from_f;
-  o.feasibility.weight = 3.f;
+  if (group) FullBlend(o.term<FeasibilityOptions>());
+  o.term<FeasibilityOptions>().weight = 3.f;
   return o;
 }
 
@@ -87,9 +100,9 @@ inline std::vector<float> UniformGoal(const models::SetterNetConfig& net, Rng& r
 // `steps` setter steps (TrainSetter) on batches of 64 successful episodes with uniform goals
 // whose achieved goals are uniform on a room: g0 in [room_low, room_high], g1 in [0, 1).
 // Returns the last step's stats.
-inline SetterLossStats TrainSetterOnRoom(SetterTrainer& t, const models::SetterNetConfig& net, Rng& rng, int steps,
-                                         double room_low, double room_high) {
-  SetterLossStats last;
+inline NamedScalars TrainSetterOnRoom(SetterTrainer& t, const models::SetterNetConfig& net, Rng& rng, int steps,
+                                      double room_low, double room_high) {
+  NamedScalars last;
   for (int step = 0; step < steps; ++step) {
     std::vector<SetterExample> batch;
     for (int i = 0; i < 64; ++i) {

@@ -12,6 +12,7 @@
 #include "setter_learner/setter_example.h"
 #include "setter_learner/setter_metrics.h"
 #include "setter_learner/setter_trainer.h"
+#include "setter_learner/terms/term.h"
 #include "tests/unit/setter/setter_test_util.h"
 
 namespace ssc::setter {
@@ -24,6 +25,12 @@ using testing::OnlyLosses;
 using testing::SampleSetter;
 using testing::TinyJudge;
 using testing::TinyNet;
+
+double Get(const NamedScalars& s, std::string_view name) {
+  const std::optional<double> v = s.Find(name);
+  SSC_CHECK_MSG(v.has_value(), "no stat " + std::string(name));
+  return *v;
+}
 
 std::vector<SetterExample> RandomBatch(const models::SetterNetConfig& net, int n, Rng& rng, bool desired = false) {
   std::vector<SetterExample> batch;
@@ -42,20 +49,18 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   auto o = SetterOptions::FromConfig(config);
   ASSERT_TRUE(o.ok()) << o.status().message();
   EXPECT_FLOAT_EQ(o->adam.learning_rate, 3e-4f);
-  EXPECT_TRUE(o->validity.on && o->feasibility.on && o->coverage.on);
-  EXPECT_FALSE(o->desirability.on);
-  EXPECT_FLOAT_EQ(o->critic_clip, 0.1f);
-  EXPECT_EQ(o->loss_normalization, LossNormalization::kNone);
-  EXPECT_EQ(o->entropy_floor_weight, 0.f);
-  EXPECT_EQ(o->label_smoothing, 0.f);
-  EXPECT_EQ(o->feasibility_form, FeasibilityForm::kGoal);
-  EXPECT_EQ(o->group_from_f, 0.f);  // every f takes the configured form
-  EXPECT_EQ(o->validity_weighting, ValidityWeighting::kAchieved);  // the paper's validity
-  EXPECT_FLOAT_EQ(o->validity_weight_clip, 10.f);
-  EXPECT_EQ(o->support_weight, 0.f);  // the support barrier is off
-  EXPECT_FLOAT_EQ(o->support_radius, 0.05f);
-  EXPECT_EQ(o->support_memory, 4096);
-  EXPECT_EQ(o->support_outer_radius, 0.f);  // no band: the barrier grows without bound
+  // Every term is registered; the paper's three losses are on, the rest off.
+  EXPECT_EQ(SetterTermNames(), (std::vector<std::string>{"coverage", "desirability", "entropy_floor", "feasibility",
+                                                          "support", "validity"}));
+  EXPECT_TRUE(o->term<ValidityOptions>().on && o->term<FeasibilityOptions>().on && o->term<CoverageOptions>().on);
+  EXPECT_FALSE(o->term<DesirabilityOptions>().on);
+  EXPECT_FLOAT_EQ(o->term<DesirabilityOptions>().critic_clip, 0.1f);
+  EXPECT_FALSE(o->term<EntropyFloorOptions>().on);
+  EXPECT_EQ(o->term<FeasibilityOptions>().form, FeasibilityForm::kGoal);
+  EXPECT_FALSE(o->term<SupportOptions>().on);  // the support barrier is off
+  EXPECT_FLOAT_EQ(o->term<SupportOptions>().radius, 0.05f);
+  EXPECT_EQ(o->term<SupportOptions>().memory, 4096);
+  EXPECT_FLOAT_EQ(o->term<ValidityOptions>().noise, 0.02f);
   models::SetterEnvSpec spec{{0.f, 0.f}, {1.f, 1.f}};
   auto trainer = SetterTrainer::Create(config, spec, 1);
   ASSERT_TRUE(trainer.ok()) << trainer.status().message();
@@ -68,49 +73,47 @@ TEST(SetterOptionsTest, DefaultsAreThePapersAndBadValuesAreErrors) {
   EXPECT_EQ((*trainer)->judge_config().layers, 3);
   EXPECT_FLOAT_EQ((*trainer)->judge_config().feature_scale, 1e-6f);
 
-  for (auto [key, value] : {std::pair{"setter.loss_normalization", "sometimes"}, {"setter.conditioning", "pixels"},
-                            {"setter.validity_weight", "-1"}, {"judge.label_smoothing", "1"},
+  for (auto [key, value] : {std::pair{"setter.conditioning", "pixels"}, {"setter.validity_weight", "-1"},
                             {"setter.edge_margin", "0"}, {"judge.logit_bound", "-2"},
-                            {"setter.feasibility_form", "mean"}, {"setter.feasibility_group", "0"},
-                            {"setter.feasibility_blend_to", "1.5"}, {"setter.validity_weighting", "uniform"},
-                            {"setter.validity_weight_clip", "0.5"}, {"setter.support_weight", "-1"},
-                            {"setter.support_radius", "0"}, {"setter.support_memory", "0"},
-                            {"setter.support_outer_radius", "-0.1"}}) {
+                            {"setter.feasibility_form", "group"}, {"setter.feasibility_group", "0"},
+                            {"setter.feasibility_blend_to", "1.5"}, {"setter.support_weight", "-1"},
+                            {"setter.support_radius", "0"}, {"setter.support_memory", "0"}}) {
     Config bad;  // the schema refuses the value when it is set, naming the key
     const Status st = bad.Set(key, value);
     ASSERT_FALSE(st.ok()) << key;
     EXPECT_NE(st.message().find(key), std::string::npos) << st.message();
   }
-  // Pairs of values each in range alone that are refused together, naming the key at fault:
-  // the blend's bounds must rise, the band's outer radius must lie beyond the radius.
-  struct Pair {
-    const char *key1, *value1, *key2, *value2, *named;
-  };
-  for (const Pair& p : {Pair{"setter.feasibility_blend_from", "0.8", "setter.feasibility_blend_to", "0.7",
-                             "setter.feasibility_blend_from"},
-                        Pair{"setter.support_radius", "0.1", "setter.support_outer_radius", "0.08",
-                             "setter.support_outer_radius"}}) {
+  // Values each in range alone that are refused together, naming the key at fault: the
+  // blend's bounds must rise.
+  {
     Config bad;
-    ASSERT_TRUE(bad.Set(p.key1, p.value1).ok());
-    ASSERT_TRUE(bad.Set(p.key2, p.value2).ok());
+    ASSERT_TRUE(bad.Set("setter.feasibility_blend_from", "0.8").ok());
+    ASSERT_TRUE(bad.Set("setter.feasibility_blend_to", "0.7").ok());
     const auto b = SetterOptions::FromConfig(bad);
-    ASSERT_FALSE(b.ok()) << p.key2;
-    EXPECT_NE(b.status().message().find(p.named), std::string::npos) << b.status().message();
+    ASSERT_FALSE(b.ok());
+    EXPECT_NE(b.status().message().find("setter.feasibility_blend_from"), std::string::npos) << b.status().message();
+  }
+  for (const auto& [key, name] : {std::pair{"setter.entropy_floor_weight", "entropy_floor"}, {"setter.support_weight", "support"}}) {
+    Config on;  // a remedy term's weight > 0 switches it on
+    ASSERT_TRUE(on.Set(key, "2").ok());
+    const auto t = SetterOptions::FromConfig(on);
+    ASSERT_TRUE(t.ok()) << t.status().message();
+    EXPECT_TRUE(t->terms.At(name).on) << name;
+    EXPECT_FLOAT_EQ(t->terms.At(name).weight, 2.f);
   }
   Config resize;
   ASSERT_TRUE(resize.Set("setter.conditioning", "resize4").ok());
   auto r = SetterTrainer::Create(resize, spec, 1);  // no conditioning size in the spec
   ASSERT_FALSE(r.ok());
-  {  // the support memory is one region for every episode: a conditioned setter is refused
+  {  // the support barrier runs conditioned (its memory carries each goal's episode)
     Config support;
     ASSERT_TRUE(support.Set("setter.conditioning", "resize4").ok());
     ASSERT_TRUE(support.Set("setter.support_weight", "1").ok());
     models::SetterEnvSpec cspec = spec;
     cspec.conditioning_size = 6;
     auto s = SetterTrainer::Create(support, cspec, 1);
-    ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.status().message().find("setter.support_weight > 0 needs setter.conditioning=none"), std::string::npos)
-        << s.status().message();
+    ASSERT_TRUE(s.ok()) << s.status().message();
+    EXPECT_EQ((*s)->term_names(), (std::vector<std::string>{"coverage", "feasibility", "support", "validity"}));
   }
 }
 
@@ -145,36 +148,39 @@ TEST(SetterTrainerTest, ValidateRejectsMalformedExamples) {
 
 // A checkpoint (through its serialised bytes) restores a trainer of another seed so that the
 // next step gives bit-identical statistics and parameters; every parameter group, optimizer
-// and the RNG are covered (resnet conditioning, desirability and loss normalisation on).
+// and the RNG are covered (resnet conditioning, desirability, the blend's state on).
 TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
   const auto net = TinyNet({0.f, -1.f}, {2.f, 1.f}, SetterConditioningKind::kResnet);
   SetterOptions o = OnlyLosses(true, true, true, true);
-  o.loss_normalization = LossNormalization::kAll;
+  o.term<FeasibilityOptions>().form = FeasibilityForm::kBlend;
   SetterTrainer a(net, TinyJudge(net), o, 21);
   Rng rng(22);
   for (int i = 0; i < 3; ++i) a.Step(RandomBatch(net, 16, rng, true));
   const auto bytes = nn::SerializeCheckpoint(a.MakeCheckpoint());
   const auto next = RandomBatch(net, 16, rng, true);
-  const SetterStepStats sa = a.Step(next);
+  const StepStats sa = a.Step(next);
 
   SetterTrainer b(net, TinyJudge(net), o, 99);
   auto ckpt = nn::ParseCheckpoint(bytes);
   ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
   ASSERT_TRUE(b.Restore(*ckpt).ok());
   EXPECT_EQ(b.steps(), 3);
-  const SetterStepStats sb = b.Step(next);
+  const StepStats sb = b.Step(next);
   EXPECT_EQ(sa.step, sb.step);
-  EXPECT_EQ(sa.judge.loss, sb.judge.loss);
-  EXPECT_EQ(sa.wasserstein, sb.wasserstein);
-  EXPECT_EQ(sa.setter.total, sb.setter.total);
-  EXPECT_EQ(sa.setter.validity, sb.setter.validity);
-  EXPECT_EQ(sa.setter.feasibility, sb.setter.feasibility);
+  ASSERT_EQ(sa.scalars.values().size(), sb.scalars.values().size());
+  for (size_t i = 0; i < sa.scalars.values().size(); ++i) {
+    EXPECT_EQ(sa.scalars.values()[i].name, sb.scalars.values()[i].name);
+    EXPECT_EQ(sa.scalars.values()[i].value, sb.scalars.values()[i].value) << sa.scalars.values()[i].name;
+  }
+  for (const char* name : {"judge.loss", "wasserstein", "setter_loss.total", "setter_loss.validity",
+                           "setter_loss.feasibility", "feasibility_blend"})
+    EXPECT_TRUE(sa.scalars.Has(name)) << name;
   const auto ca = a.MakeCheckpoint(), cb = b.MakeCheckpoint();
   EXPECT_EQ(ca.params, cb.params);
   EXPECT_EQ(ca.optimizer_slots, cb.optimizer_slots);
   EXPECT_EQ(ca.counters, cb.counters);
 
-  // A trainer of another layout, or of the same layout under another squash scale (another
+  // A trainer of another layout, or of the same layout under another edge margin (another
   // density), refuses the checkpoint with a message naming why and is left as it was.
   auto expect_refused = [&](const models::SetterNetConfig& other, const std::string& why) {
     SetterTrainer c(other, TinyJudge(other), o, 5);
@@ -188,15 +194,32 @@ TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
   auto other_net = net;
   other_net.flow.hidden = 8;
   expect_refused(other_net, "layout");
-  auto other_scale = net;
-  other_scale.flow.squash_scale = 2.f;
-  expect_refused(other_scale, "written with setter.squash_scale=1, this config has setter.squash_scale=2");
+  auto other_margin = net;
+  other_margin.flow.edge_margin = 0.02f;
+  expect_refused(other_margin, "written with setter.edge_margin=0.00999999978, this config has setter.edge_margin=0.0199999996");
   // A checkpoint from before the constants were recorded still restores.
   auto legacy = *ckpt;
   legacy.metadata = "setter";
   SetterTrainer e(net, TinyJudge(net), o, 6);
   EXPECT_TRUE(e.Restore(legacy).ok());
   EXPECT_EQ(e.steps(), 3);
+
+  // A checkpoint of the earlier layout, with one Adam per loss over the shared ResNet, is
+  // refused by name (not by a crash or a bare hash mismatch) and changes nothing.
+  auto two = *ckpt;
+  const int64_t cond_steps = two.counters.at("adam_steps/conditioning");
+  two.counters.erase("adam_steps/conditioning");
+  two.counters["adam_steps/judge_conditioning"] = cond_steps;
+  two.counters["adam_steps/setter_conditioning"] = cond_steps;
+  const size_t cond_slots = 2 * static_cast<size_t>(a.conditioning_store().num_floats());
+  two.optimizer_slots.insert(two.optimizer_slots.end(), cond_slots, 0.f);
+  SetterTrainer old(net, TinyJudge(net), o, 7);
+  const auto before_old = old.MakeCheckpoint();
+  const Status refused = old.Restore(two);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("two optimizers for the conditioning ResNet"), std::string::npos) << refused.message();
+  EXPECT_EQ(old.MakeCheckpoint().params, before_old.params);
+  EXPECT_EQ(old.steps(), 0);
 }
 
 // What the setter learner publishes its parameters under, and what an actor's subscriber
@@ -205,10 +228,9 @@ TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
 TEST(SetterTrainerTest, PublishedModelNameCarriesTheConstantsAndTheGoalBox) {
   const auto net = TinyNet({0.f, -1.f}, {2.f, 1.f});
   EXPECT_EQ(net.ParamsModel(),
-            "setter setter.squash_scale=1 setter.edge_margin=0.00999999978 setter.feature_scale=0.100000001 "
-            "goal_box=0:2,-1:1");
+            "setter setter.edge_margin=0.00999999978 setter.feature_scale=0.100000001 goal_box=0:2,-1:1");
   auto other = net;
-  other.flow.squash_scale = 2.f;
+  other.flow.edge_margin = 0.02f;
   EXPECT_NE(other.ParamsModel(), net.ParamsModel());
   other = net;
   other.flow.high[1] = 2.f;
@@ -216,44 +238,49 @@ TEST(SetterTrainerTest, PublishedModelNameCarriesTheConstantsAndTheGoalBox) {
 
   SetterTrainer t(net, TinyJudge(net), OnlyLosses(true, true, true), 1);
   EXPECT_EQ(t.MakeCheckpoint().metadata,
-            "setter setter.squash_scale=1 setter.edge_margin=0.00999999978 setter.feature_scale=0.100000001 "
+            "setter setter.edge_margin=0.00999999978 setter.feature_scale=0.100000001 "
             "judge.feature_scale=" + fmt::format("{:.9g}", static_cast<double>(TinyJudge(net).feature_scale)));
 }
 
-// The group form on a conditioned setter (each group takes its first row's episode) with
+// The group form (the blend at a = 1) on a conditioned setter (each group takes its first row's episode) with
 // batches that are a multiple of the group, ragged (13 = 3 groups of 4 + 1 row on its own)
 // and smaller than one group: every loss is finite and the parameters move.
 TEST(SetterTrainerTest, GroupFeasibilityHandlesConditioningAndRaggedBatches) {
   const auto net = TinyNet({0.f, -1.f}, {2.f, 1.f}, SetterConditioningKind::kResize4);
   SetterOptions o = OnlyLosses(true, true, true);
-  o.feasibility_form = FeasibilityForm::kGroup;
-  o.feasibility_group = 4;
+  testing::FullBlend(o.term<FeasibilityOptions>());
+  o.term<FeasibilityOptions>().group = 4;
   SetterTrainer t(net, TinyJudge(net), o, 23);
   Rng rng(24);
   for (int n : {16, 13, 3, 1}) {
     const auto values = [&] { return std::vector<float>(t.setter_store().values().begin(), t.setter_store().values().end()); };
     const std::vector<float> before = values();
-    const SetterStepStats st = t.Step(RandomBatch(net, n, rng, false));
-    ASSERT_TRUE(st.setter.feasibility.has_value()) << n;
-    EXPECT_TRUE(std::isfinite(*st.setter.feasibility)) << n;
-    EXPECT_GE(*st.setter.feasibility, 0.f) << n;
-    EXPECT_TRUE(std::isfinite(st.setter.total)) << n;
+    const StepStats st = t.Step(RandomBatch(net, n, rng, false));
+    EXPECT_EQ(Get(st.scalars, "feasibility_blend"), 1.0) << n;
+    const double feasibility = Get(st.scalars, "setter_loss.feasibility");
+    EXPECT_TRUE(std::isfinite(feasibility)) << n;
+    EXPECT_GE(feasibility, 0.0) << n;
+    EXPECT_TRUE(std::isfinite(Get(st.scalars, "setter_loss.total"))) << n;
     EXPECT_NE(values(), before) << n;
   }
 }
 
 // The blend form is exactly the paper's per-goal form while the judge says the solver rarely
 // reaches its achieved goals on demand (mean sigmoid J below blend_from), exactly the group
-// form once it says it always does (above blend_to), and in between weighs the group form by
-// the linear ramp it reports. Same seed, same batches: the parameters after 3 steps are equal.
+// form once it says it always does (above blend_to; the reference is the blend held at a = 1),
+// and in between weighs the group form by the linear ramp it reports. Same seed, same
+// batches: the parameters after 3 steps are equal.
 TEST(SetterTrainerTest, BlendFeasibilityIsTheGoalFormBeforeMasteryAndTheGroupFormAfter) {
   const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  auto make = [&](FeasibilityForm form, float judge_bias) {
+  enum Kind { kBlend, kGoal, kGroup };
+  auto make = [&](Kind kind, float judge_bias) {
     SetterOptions o = OnlyLosses(true, true, true);
-    o.feasibility_form = form;
-    o.feasibility_group = 4;
-    o.blend_from = 0.3f;
-    o.blend_to = 0.7f;
+    FeasibilityOptions& fo = o.term<FeasibilityOptions>();
+    fo.form = kind == kGoal ? FeasibilityForm::kGoal : FeasibilityForm::kBlend;
+    fo.group = 4;
+    fo.blend_from = 0.3f;
+    fo.blend_to = 0.7f;
+    if (kind == kGroup) testing::FullBlend(fo);
     auto t = std::make_unique<SetterTrainer>(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 71);
     testing::SetAbsJudge(*t, judge_bias, -4.f);  // J = bias at g0 = 0.5, lower away from it
     return t;
@@ -270,39 +297,38 @@ TEST(SetterTrainerTest, BlendFeasibilityIsTheGoalFormBeforeMasteryAndTheGroupFor
     return b;
   };
   auto params = [](SetterTrainer& t) { return std::vector<float>(t.setter_store().values().begin(), t.setter_store().values().end()); };
-  for (const auto& [bias, reference] : {std::pair{-3.f, FeasibilityForm::kGoal}, std::pair{3.f, FeasibilityForm::kGroup}}) {
+  for (const auto& [bias, reference] : {std::pair{-3.f, kGoal}, std::pair{3.f, kGroup}}) {
     SCOPED_TRACE(bias);
-    auto blend = make(FeasibilityForm::kBlend, bias), ref = make(reference, bias);
+    auto blend = make(kBlend, bias), ref = make(reference, bias);
     Rng r1(72), r2(72);
     for (int step = 0; step < 3; ++step) {
-      const SetterLossStats sb = blend->TrainSetter(batch(r1)), sr = ref->TrainSetter(batch(r2));
-      ASSERT_TRUE(sb.achieved_feasibility.has_value() && sb.blend.has_value());
-      EXPECT_NEAR(*sb.achieved_feasibility, 1.f / (1.f + std::exp(-bias)), 1e-5f);
-      EXPECT_EQ(*sb.blend, bias < 0.f ? 0.f : 1.f);
-      EXPECT_FALSE(sr.blend.has_value());
-      EXPECT_EQ(*sb.feasibility, *sr.feasibility);
+      const NamedScalars sb = blend->TrainSetter(batch(r1)), sr = ref->TrainSetter(batch(r2));
+      EXPECT_NEAR(Get(sb, "achieved_feasibility"), 1.0 / (1.0 + std::exp(-bias)), 1e-5);
+      EXPECT_EQ(Get(sb, "feasibility_blend"), bias < 0.f ? 0.0 : 1.0);
+      EXPECT_EQ(sr.Has("feasibility_blend"), reference == kGroup);
+      EXPECT_EQ(Get(sb, "setter_loss.feasibility"), Get(sr, "setter_loss.feasibility"));
     }
     EXPECT_EQ(params(*blend), params(*ref));
   }
   // A batch without achieved goals keeps the last weight, across a checkpoint too.
   {
-    auto t = make(FeasibilityForm::kBlend, 3.f);
+    auto t = make(kBlend, 3.f);
     Rng r(74);
-    ASSERT_EQ(*t->TrainSetter(batch(r)).blend, 1.f);
-    auto restored = make(FeasibilityForm::kBlend, 3.f);
+    ASSERT_EQ(Get(t->TrainSetter(batch(r)), "feasibility_blend"), 1.0);
+    auto restored = make(kBlend, 3.f);
     ASSERT_TRUE(restored->Restore(t->MakeCheckpoint()).ok());
     std::vector<SetterExample> none = batch(r);
     for (SetterExample& e : none) e.has_achieved_goal = false;
-    const SetterLossStats sn = restored->TrainSetter(none);
-    EXPECT_FALSE(sn.achieved_feasibility.has_value());
-    EXPECT_EQ(*sn.blend, 1.f);
+    const NamedScalars sn = restored->TrainSetter(none);
+    EXPECT_FALSE(sn.Has("achieved_feasibility"));
+    EXPECT_EQ(Get(sn, "feasibility_blend"), 1.0);
   }
   // sigmoid(0) = 0.5: half-way up the ramp from 0.3 to 0.7.
-  auto mid = make(FeasibilityForm::kBlend, 0.f);
+  auto mid = make(kBlend, 0.f);
   Rng r3(73);
-  const SetterLossStats sm = mid->TrainSetter(batch(r3));
-  EXPECT_NEAR(*sm.blend, 0.5f, 1e-5f);
-  EXPECT_TRUE(std::isfinite(*sm.feasibility));
+  const NamedScalars sm = mid->TrainSetter(batch(r3));
+  EXPECT_NEAR(Get(sm, "feasibility_blend"), 0.5, 1e-5);
+  EXPECT_TRUE(std::isfinite(Get(sm, "setter_loss.feasibility")));
 }
 
 // What the trainer publishes loads into the actor's SetterNet, which then generates the same
@@ -349,23 +375,19 @@ TEST(SetterTrainerTest, PublishedBlobLoadsIntoSetterNetAndGeneratesTheSameGoals)
 }
 
 // Remedy (a): bounded judge logits stay inside (-b, b) however far training on successes
-// only pushes them; label smoothing e makes that training converge to logit(1 - e/2)
-// instead of growing. Measured after 300 all-success steps: unbounded mean logit 10.3,
-// bounded (b = 3) 2.99, smoothed (e = 0.1) 2.94 (logit 0.95 = 2.94).
-TEST(SetterRemediesTest, BoundedLogitsAndLabelSmoothingLimitASaturatedJudge) {
+// only pushes them. Measured after 300 all-success steps: unbounded mean logit 10.3, bounded
+// (b = 3) 2.99.
+TEST(SetterRemediesTest, BoundedLogitsLimitASaturatedJudge) {
   const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  auto train = [&](float bound, float smoothing) {
+  auto train = [&](float bound) {
     auto judge = TinyJudge(net);
     judge.logit_bound = bound;
-    SetterOptions o = OnlyLosses(false, false, true);
-    o.label_smoothing = smoothing;
-    SetterTrainer t(net, judge, o, 41);
+    SetterTrainer t(net, judge, OnlyLosses(false, false, true), 41);
     Rng rng(42);
-    JudgeStepStats st;
     for (int step = 0; step < 300; ++step) {
       std::vector<SetterExample> batch;
       for (int i = 0; i < 64; ++i) batch.push_back(MakeExample(net, testing::UniformGoal(net, rng), true, rng));
-      st = t.TrainJudge(batch);
+      t.TrainJudge(batch);
     }
     std::vector<float> goals;
     for (int i = 0; i < 500; ++i) {
@@ -380,27 +402,24 @@ TEST(SetterRemediesTest, BoundedLogitsAndLabelSmoothingLimitASaturatedJudge) {
     for (size_t i = 0; i + 2 < v.size(); ++i) m += v[i];
     return m / static_cast<double>(v.size() - 2);
   };
-  const auto plain = train(0.f, 0.f), bounded = train(3.f, 0.f), smoothed = train(0.f, 0.1f);
+  const auto plain = train(0.f), bounded = train(3.f);
   EXPECT_GT(mean(plain), 5.0);
   for (float v : bounded) EXPECT_LE(std::abs(v), 3.f);
   EXPECT_GT(mean(bounded), 2.5);
-  EXPECT_NEAR(mean(smoothed), std::log(0.95 / 0.05), 0.3);
 }
 
-// Remedies (b) and (c) against the collapse after mastery: a saturated synthetic judge
+// The entropy floor against the collapse after mastery: a saturated synthetic judge
 // J(g) = 6 - 12 |g0 - 0.5| (+6 inside, 0 on the g0 edges). The paper's feasibility +
-// coverage fold the setter's mass onto the edges (entropy far below the uniform 0 nats);
-// normalising the feasibility loss by its running magnitude, or the entropy floor, keep it
-// near uniform. Measured after 300 steps: paper -1.85, normalised (feasibility or all: the
-// coverage loss is below 1 nat, so "all" leaves it alone) -0.51, floor (gap 0.5, weight 100)
-// -0.61.
-TEST(SetterRemediesTest, NormalisationAndEntropyFloorPreventCollapseOnASaturatedJudge) {
+// coverage fold the setter's mass onto the edges (entropy far below the uniform 0 nats); the
+// entropy floor keeps it near uniform. Measured after 300 steps: paper -1.85, floor (gap 0.5,
+// weight 100) -0.61.
+TEST(SetterRemediesTest, EntropyFloorPreventsCollapseOnASaturatedJudge) {
   const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  auto run = [&](LossNormalization norm, float floor_weight) {
+  auto run = [&](float floor_weight) {
     SetterOptions o = OnlyLosses(false, true, true);
-    o.loss_normalization = norm;
-    o.entropy_floor_weight = floor_weight;
-    o.entropy_floor_gap = 0.5f;
+    o.term<EntropyFloorOptions>().on = floor_weight > 0.f;
+    o.term<EntropyFloorOptions>().weight = floor_weight;
+    o.term<EntropyFloorOptions>().gap = 0.5f;
     SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 51);
     testing::SetAbsJudge(t, 6.f, -12.f);
     Rng rng(52);
@@ -414,17 +433,13 @@ TEST(SetterRemediesTest, NormalisationAndEntropyFloorPreventCollapseOnASaturated
     EXPECT_NEAR(j[2], 3.f, 1e-4f);
     return Entropy(SampleSetter(t, 4000, rng));
   };
-  const double paper = run(LossNormalization::kNone, 0.f);
-  const double normalised = run(LossNormalization::kFeasibility, 0.f);
-  const double floored = run(LossNormalization::kNone, 100.f);
-  const double all = run(LossNormalization::kAll, 0.f);
+  const double paper = run(0.f);
+  const double floored = run(100.f);
   EXPECT_LT(paper, -1.0);
-  EXPECT_GT(normalised, -0.75) << "paper " << paper;
-  EXPECT_GT(all, -0.75) << "paper " << paper;
   EXPECT_GT(floored, -0.5 - 0.2) << "paper " << paper;
 }
 
-// Remedy (d), the group form of the feasibility loss, on a mastered "room": a fixed judge
+// Remedy (d), the group form of the feasibility loss (the blend at a = 1), on a mastered "room": a fixed judge
 // J(g) = 6 - 24 |g0 - 0.5| (+6 on the room g0 in [0.25, 0.75], where the solver always
 // succeeds, -6 at the box's g0 edges), achieved goals uniform on the room. The paper's
 // per-goal form can meet f only where J = logit f, on two thin strips at the room's edge;
@@ -439,8 +454,8 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
     std::vector<double> mean_success;
     int covered = 0;
   };
-  auto run = [&](FeasibilityForm form) {
-    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), testing::RoomOptions(form), 61);
+  auto run = [&](bool group) {
+    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), testing::RoomOptions(group), 61);
     testing::SetAbsJudge(t, 6.f, -24.f);
     Rng rng(62);
     testing::TrainSetterOnRoom(t, net, rng, 1000, 0.25, 0.75);
@@ -467,7 +482,7 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
     }
     return out;
   };
-  const Outcome paper = run(FeasibilityForm::kGoal), group = run(FeasibilityForm::kGroup);
+  const Outcome paper = run(false), group = run(true);
   EXPECT_NEAR(group.mean_success[0], 0.25, 0.1);
   EXPECT_NEAR(group.mean_success[1], 0.5, 0.1);
   EXPECT_NEAR(group.mean_success[2], 0.75, 0.1);
@@ -475,83 +490,7 @@ TEST(SetterRemediesTest, GroupFeasibilityCoversAMasteredRoomAndStaysCalibrated) 
   EXPECT_LT(paper.covered, 50);
 }
 
-// A room the solver is still learning: achieved goals uniform on g0 in [0, 0.6] (the room),
-// a fixed judge J = 4 - 12 g0, so the room's far end (g0 ~ 0.42) is the frontier where
-// J = logit 0.25, and outside the room J < -3.2. The group form can meet f = 0.25 with a
-// mixture of easy room goals and goals outside the room; with setter.feasibility_group_from_f
-// = 0.5 the groups below f = 0.5 keep the goal form and their goals go to the frontier, while
-// f = 0.75 (group form either way) stays calibrated. Measured after 600 steps, share of the
-// f = 0.25 goals outside the room: 0.34 (every f grouped) against 0.009; within 0.1 of the
-// frontier: 0.32 against 0.83; mean success at f = 0.75: 0.75 and 0.77; f = 0.75 goals on
-// the goal form's strip: 0.21, 0.33, and 0.54 with every group in the goal form.
-TEST(SetterRemediesTest, GroupFormFromFKeepsLowFGoalsOnTheFrontierInsideTheRoom) {
-  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  struct Outcome {
-    double outside = 0, frontier = 0, success_075 = 0, strip_075 = 0;
-  };
-  auto run = [&](float group_from_f) {
-    SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), testing::RoomOptions(FeasibilityForm::kGroup, group_from_f), 71);
-    testing::SetLinearJudge(t, 4.f, -12.f);
-    Rng rng(72);
-    testing::TrainSetterOnRoom(t, net, rng, 600, 0.0, 0.6);
-    Outcome out;
-    const auto low = SampleSetter(t, 4000, rng, 0.25f);
-    for (size_t i = 0; i < low.f.size(); ++i) {
-      const float x = low.goals[2 * i];
-      out.outside += x > 0.6f;
-      out.frontier += std::abs(x - 5.f / 12.f) < 0.1f;
-    }
-    out.outside /= 4000.0;
-    out.frontier /= 4000.0;
-    const auto high = SampleSetter(t, 4000, rng, 0.75f);
-    for (float l : t.JudgeLogits(high.goals, {})) out.success_075 += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
-    // Within 0.05 of J = logit 0.75 (g0 = 0.242), where the goal form puts every f = 0.75 goal.
-    for (size_t i = 0; i < high.f.size(); ++i) out.strip_075 += std::abs(high.goals[2 * i] - 0.2418f) < 0.05f;
-    out.strip_075 /= 4000.0;
-    return out;
-  };
-  const Outcome every = run(0.f), from = run(0.5f), goal = run(1.f);  // 1: every group takes the goal form
-  EXPECT_LT(from.outside, 0.5 * every.outside) << every.outside << " " << from.outside;
-  EXPECT_GT(from.frontier, every.frontier + 0.2) << every.frontier << " " << from.frontier;
-  EXPECT_NEAR(from.success_075, 0.75, 0.1);
-  EXPECT_NEAR(every.success_075, 0.75, 0.1);
-  // The groups at f = 0.75 keep the group form: fewer of their goals on the J = logit 0.75
-  // strip than when every group takes the goal form.
-  EXPECT_LT(from.strip_075, goal.strip_075 - 0.1) << every.strip_075 << " " << from.strip_075 << " " << goal.strip_075;
-}
-
-// A threshold below every f (f stays >= 1e-6) is the blend as it was, step for step, on a
-// batch whose 60 rows leave 4 outside the groups of 8 and with the blend between its forms.
-TEST(SetterRemediesTest, GroupFormFromFBelowEveryFChangesNothing) {
-  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  SetterOptions base = testing::RoomOptions(FeasibilityForm::kBlend);
-  base.batch_size = 60;
-  SetterOptions low = base;
-  low.group_from_f = 1e-7f;
-  SetterTrainer a(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), base, 81);
-  SetterTrainer b(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), low, 81);
-  testing::SetLinearJudge(a, 4.f, -12.f);
-  testing::SetLinearJudge(b, 4.f, -12.f);
-  Rng rng(82);
-  for (int step = 0; step < 5; ++step) {
-    std::vector<SetterExample> batch;
-    for (int i = 0; i < 60; ++i) {
-      SetterExample e = MakeExample(net, testing::UniformGoal(net, rng), true, rng);
-      e.has_achieved_goal = true;
-      e.achieved_goal = {static_cast<float>(rng.Uniform(0.0, 0.45)), rng.UniformF()};
-      batch.push_back(std::move(e));
-    }
-    const SetterLossStats sa = a.TrainSetter(batch), sb = b.TrainSetter(batch);
-    ASSERT_TRUE(sa.blend.has_value() && sb.blend.has_value());
-    EXPECT_GT(*sa.blend, 0.f);
-    EXPECT_LT(*sa.blend, 1.f);
-    EXPECT_FLOAT_EQ(*sa.blend, *sb.blend);
-    EXPECT_NEAR(*sa.feasibility, *sb.feasibility, 1e-5f * std::max(1.f, std::abs(*sa.feasibility))) << "step " << step;
-    EXPECT_NEAR(sa.total, sb.total, 1e-5f * std::max(1.f, std::abs(sa.total))) << "step " << step;
-  }
-}
-
-// The support barrier on the room of the test above (achieved goals uniform on g0 < 0.6, J =
+// The support barrier on a room the solver is still learning (achieved goals uniform on g0 < 0.6, J =
 // 4 - 12 g0, so J = logit 0.25 at g0 = 0.425, inside the room), every f in the group form. The
 // group form meets f = 0.25 with a mixture of easy room goals and goals outside the room; with
 // the barrier (weight 1, radius 0.05) those goals stay in the room, on its hard part, and both
@@ -565,8 +504,9 @@ TEST(SetterRemediesTest, SupportBarrierKeepsLowFGoalsInsideTheAchievedRegion) {
     double beyond = 0, success_025 = 0, success_075 = 0, outside_stat = -1;
   };
   auto run = [&](float weight) {
-    SetterOptions o = testing::RoomOptions(FeasibilityForm::kGroup);
-    o.support_weight = weight;
+    SetterOptions o = testing::RoomOptions(/*group=*/true);
+    o.term<SupportOptions>().on = weight > 0.f;
+    o.term<SupportOptions>().weight = weight;
     SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 71);
     testing::SetLinearJudge(t, 4.f, -12.f);
     Rng rng(72);
@@ -579,9 +519,9 @@ TEST(SetterRemediesTest, SupportBarrierKeepsLowFGoalsInsideTheAchievedRegion) {
     const auto high = SampleSetter(t, 4000, rng, 0.75f);
     for (float l : t.JudgeLogits(high.goals, {})) out.success_075 += 1.0 / (1.0 + std::exp(-l)) / 4000.0;
     // One more step for its stats (the memory holds the room's goals by now).
-    const SetterLossStats st = testing::TrainSetterOnRoom(t, net, rng, 1, 0.0, 0.6);
-    EXPECT_EQ(st.support.has_value(), weight > 0.f);
-    if (st.support_outside) out.outside_stat = *st.support_outside;
+    const NamedScalars st = testing::TrainSetterOnRoom(t, net, rng, 1, 0.0, 0.6);
+    EXPECT_EQ(st.Has("setter_loss.support"), weight > 0.f);
+    if (const auto v = st.Find("support_outside")) out.outside_stat = *v;
     fmt::print("support weight {}: beyond {:.3f} success f=0.25 {:.3f} f=0.75 {:.3f} outside {:.3f}\n", weight,
                out.beyond, out.success_025, out.success_075, out.outside_stat);
     return out;
@@ -596,17 +536,17 @@ TEST(SetterRemediesTest, SupportBarrierKeepsLowFGoalsInsideTheAchievedRegion) {
 }
 
 // The f = 0.25 goals, and their mean judged success, of a setter trained 600 steps with the
-// support barrier (weight, outer radius) on a room the solver has mastered: J = 36 - 60 g0 is
+// support barrier (weight) on a room the solver has mastered: J = 36 - 60 g0 is
 // >= 3 for g0 <= 0.55 and <= -3 from 0.65 on, achieved goals on g0 < 0.6, every f in the group form.
 struct MasteredRoomLowF {
   std::vector<float> g0;
   double success = 0;
 };
-MasteredRoomLowF TrainOnMasteredRoom(float weight, float outer_radius) {
+MasteredRoomLowF TrainOnMasteredRoom(float weight) {
   const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f});
-  SetterOptions o = testing::RoomOptions(FeasibilityForm::kGroup);
-  o.support_weight = weight;
-  o.support_outer_radius = outer_radius;
+  SetterOptions o = testing::RoomOptions(/*group=*/true);
+  o.term<SupportOptions>().on = weight > 0.f;
+  o.term<SupportOptions>().weight = weight;
   SetterTrainer t(net, TinyJudge(net, /*hidden=*/4, /*layers=*/1), o, 73);
   testing::SetLinearJudge(t, 36.f, -60.f);
   Rng rng(74);
@@ -628,7 +568,7 @@ double ShareIn(const std::vector<float>& g0, float from, float to) {
 // the room sit next to it. Measured after 600 steps: mean judged success at f = 0.25 0.286
 // (without the barrier 0.378), its goals beyond g0 = 0.8: none (without: 0.17).
 TEST(SetterRemediesTest, SupportBarrierGivesWayToFeasibilityInAMasteredRoom) {
-  const MasteredRoomLowF off = TrainOnMasteredRoom(0.f, 0.f), on = TrainOnMasteredRoom(1.f, 0.f);
+  const MasteredRoomLowF off = TrainOnMasteredRoom(0.f), on = TrainOnMasteredRoom(1.f);
   const double off_far = ShareIn(off.g0, 0.8f, 2.f), on_far = ShareIn(on.g0, 0.8f, 2.f);
   fmt::print("mastered: success f=0.25 {:.3f} / {:.3f}, beyond 0.8 {:.3f} / {:.3f} (without / with the barrier)\n",
              off.success, on.success, off_far, on_far);
@@ -636,58 +576,157 @@ TEST(SetterRemediesTest, SupportBarrierGivesWayToFeasibilityInAMasteredRoom) {
   EXPECT_LT(on_far, 0.5 * off_far) << off_far << " " << on_far;
 }
 
-// The band form on the same room: with support_outer_radius 0.2 the barrier rises from g0 =
-// 0.65, falls from 0.746 and is 0 from 0.8 on, so the group form's low-f mixture can put its far
-// part beyond the band rather than next to the wall. Measured after 600 steps, share of the
-// f = 0.25 goals in the band (0.65 < g0 < 0.8) and beyond it: unbounded barrier 0.480 and 0.000,
-// band 0.310 and 0.260; judged success at f = 0.25 with the band 0.377 (unbounded 0.286, no
-// barrier 0.378: the group form's own calibration here).
-TEST(SetterRemediesTest, SupportBandFreesGoalsFarPastTheRegion) {
-  const MasteredRoomLowF unbounded = TrainOnMasteredRoom(1.f, 0.f), band = TrainOnMasteredRoom(1.f, 0.2f);
-  const double unbounded_in = ShareIn(unbounded.g0, 0.65f, 0.8f), band_in = ShareIn(band.g0, 0.65f, 0.8f);
-  const double unbounded_beyond = ShareIn(unbounded.g0, 0.8f, 2.f), band_beyond = ShareIn(band.g0, 0.8f, 2.f);
-  fmt::print("mastered: in the band {:.3f} / {:.3f}, beyond {:.3f} / {:.3f}, success f=0.25 {:.3f} / {:.3f} "
-             "(unbounded / band)\n", unbounded_in, band_in, unbounded_beyond, band_beyond, unbounded.success,
-             band.success);
-  EXPECT_LT(unbounded_beyond, 0.01);  // the unbounded barrier holds every goal near the region
-  EXPECT_GT(band_beyond, 0.15) << "beyond the band";
-  EXPECT_LT(band_in, 0.75 * unbounded_in) << unbounded_in << " " << band_in;
-  EXPECT_NEAR(band.success, 0.25, 0.15);
-}
-
 // The barrier's memory is part of the trainer's state: a restored trainer's next step equals
 // the original's, the barrier included.
 TEST(SetterRemediesTest, SupportMemoryRoundTripsThroughTheCheckpoint) {
   const auto net = TinyNet({0.f, -1.f}, {2.f, 1.f});
   SetterOptions o = OnlyLosses(true, true, true);
-  o.support_weight = 2.f;
-  o.support_memory = 40;  // smaller than what 3 batches bring: the ring has wrapped
+  o.term<SupportOptions>().on = true;
+  o.term<SupportOptions>().weight = 2.f;
+  o.term<SupportOptions>().memory = 40;  // smaller than what 3 batches bring: the ring has wrapped
   SetterTrainer a(net, TinyJudge(net), o, 31);
   Rng rng(32);
   for (int i = 0; i < 3; ++i) a.Step(RandomBatch(net, 32, rng));
   const auto bytes = nn::SerializeCheckpoint(a.MakeCheckpoint());
   const auto next = RandomBatch(net, 32, rng);
-  const SetterStepStats sa = a.Step(next);
+  const StepStats sa = a.Step(next);
   SetterTrainer b(net, TinyJudge(net), o, 99);
   auto ckpt = nn::ParseCheckpoint(bytes);
   ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
   ASSERT_TRUE(b.Restore(*ckpt).ok());
-  const SetterStepStats sb = b.Step(next);
-  ASSERT_TRUE(sa.setter.support.has_value());
-  EXPECT_EQ(sa.setter.support, sb.setter.support);
-  EXPECT_EQ(sa.setter.support_outside, sb.setter.support_outside);
-  EXPECT_EQ(sa.setter.total, sb.setter.total);
+  const StepStats sb = b.Step(next);
+  ASSERT_TRUE(sa.scalars.Has("setter_loss.support"));
+  EXPECT_EQ(sa.scalars.Find("setter_loss.support"), sb.scalars.Find("setter_loss.support"));
+  EXPECT_EQ(sa.scalars.Find("support_outside"), sb.scalars.Find("support_outside"));
+  EXPECT_EQ(sa.scalars.Find("setter_loss.total"), sb.scalars.Find("setter_loss.total"));
   // A trainer without the barrier refuses the checkpoint and names the entry it lacks.
   SetterOptions off = o;
-  off.support_weight = 0.f;
+  off.term<SupportOptions>().on = false;
   SetterTrainer d(net, TinyJudge(net), off, 31);
   const Status refused = d.Restore(*ckpt);
   EXPECT_FALSE(refused.ok());
   EXPECT_NE(refused.message().find("the checkpoint has trainer/support_memory"), std::string::npos) << refused.message();
   // A fresh trainer (empty memory) gives another barrier on the same batch.
   SetterTrainer c(net, TinyJudge(net), o, 31);
-  const SetterStepStats sc = c.Step(next);
-  EXPECT_NE(sa.setter.support, sc.setter.support);
+  const StepStats sc = c.Step(next);
+  EXPECT_NE(sa.scalars.Find("setter_loss.support"), sc.scalars.Find("setter_loss.support"));
+}
+
+// The support barrier on a conditioned setter (resize4): two kinds of episode, A (conditioning
+// all 0) whose achieved goals are uniform on g0 in [0, 0.3] and B (all 1) on g0 in [0.7, 1],
+// half of every batch each, coverage pulling each episode's goals over the whole box. The
+// barrier's memory carries each goal's episode, so it pulls A's goals into A's region and B's
+// into B's, not into the union of both. Measured after 400 steps, share of A's goals with
+// g0 < 0.35 and of B's with g0 > 0.65: 0.97 and 0.93 with the barrier (in the other's region:
+// 0.000 and 0.001), 0.37 and 0.41 without.
+TEST(SetterRemediesTest, ConditionedSupportBarrierPullsEachEpisodeToItsOwnRegion) {
+  auto net = TinyNet({0.f, 0.f}, {1.f, 1.f}, SetterConditioningKind::kResize4);
+  net.flow.feature_scale = 1.f;  // episodes 0 and 1 apart, as the flow sees them
+  const auto episode = [&](bool b) {
+    SetterExample e;
+    e.goal = {0.5f, 0.5f};
+    e.conditioning.assign(static_cast<size_t>(net.conditioning_size), b ? 1.f : 0.f);
+    return e;
+  };
+  struct Share {
+    double a_own = 0, a_other = 0, b_own = 0, b_other = 0, outside = -1;
+  };
+  auto run = [&](bool barrier) {
+    SetterOptions o = OnlyLosses(false, false, true);
+    o.term<SupportOptions>().on = barrier;
+    o.term<SupportOptions>().weight = 1.f;
+    o.term<SupportOptions>().memory = 512;
+    SetterTrainer t(net, TinyJudge(net), o, 91);
+    Rng rng(92);
+    NamedScalars last;
+    for (int step = 0; step < 400; ++step) {
+      std::vector<SetterExample> batch;
+      for (int i = 0; i < 64; ++i) {
+        const bool b = i % 2 == 1;
+        SetterExample e = episode(b);
+        e.has_achieved_goal = true;
+        e.achieved_goal = {static_cast<float>(b ? rng.Uniform(0.7, 1.0) : rng.Uniform(0.0, 0.3)), rng.UniformF()};
+        batch.push_back(std::move(e));
+      }
+      last = t.TrainSetter(batch);
+    }
+    Share s;
+    if (const auto v = last.Find("support_outside")) s.outside = *v;
+    const int n = 2000;
+    for (bool b : {false, true}) {
+      const std::vector<SetterExample> rows(n, episode(b));
+      std::vector<float> z(2 * n), f(n);
+      for (float& v : z) v = static_cast<float>(rng.Normal());
+      for (float& v : f) v = static_cast<float>(rng.Uniform(0.01, 0.99));
+      const auto goals = t.Generate(z, f, rows);
+      double low = 0, high = 0;
+      for (int i = 0; i < n; ++i) {
+        low += goals[2 * static_cast<size_t>(i)] < 0.35f;
+        high += goals[2 * static_cast<size_t>(i)] > 0.65f;
+      }
+      (b ? s.b_own : s.a_own) = (b ? high : low) / n;
+      (b ? s.b_other : s.a_other) = (b ? low : high) / n;
+    }
+    fmt::print("conditioned support {}: A own {:.3f} other {:.3f}, B own {:.3f} other {:.3f}, outside {:.3f}\n",
+               barrier, s.a_own, s.a_other, s.b_own, s.b_other, s.outside);
+    return s;
+  };
+  const Share off = run(false), on = run(true);
+  EXPECT_GT(on.a_own, 0.8);
+  EXPECT_GT(on.b_own, 0.8);
+  EXPECT_LT(on.a_other, 0.1);
+  EXPECT_LT(on.b_other, 0.1);
+  EXPECT_LT(off.a_own, 0.6);  // coverage alone spreads both over the box
+  EXPECT_LT(off.b_own, 0.6);
+  EXPECT_GE(on.outside, 0.0);
+  EXPECT_LT(on.outside, 0.3);
+}
+
+// One Adam steps the shared conditioning ResNet on the sum of the judge's and the setter's
+// gradients, so the judge's fixed down-weighting (judge.feature_scale, 1e-5 here) limits its
+// pull: a Step moves the ResNet as the setter's loss alone does, to within a small fraction.
+// The judge's loss stepped alone through Adam, which renormalises its gradient, moves it a
+// large fraction of the setter's step: what a second optimizer for the judge's share added
+// each step. Measured on the first step: |step - setter alone| / |setter alone| 8.7e-3,
+// |judge alone| / |setter alone| 0.26 (at judge.feature_scale 1e-2: 0.32 and 0.96; at 1e-6,
+// 8e-4 and 0.05, where Adam's epsilon 1e-8 meets the judge's gradient).
+TEST(SetterTrainerTest, OneOptimizerStepsTheSharedResNetOnBothLosses) {
+  const auto net = TinyNet({0.f, 0.f}, {1.f, 1.f}, SetterConditioningKind::kResnet);
+  auto judge = TinyJudge(net);
+  judge.feature_scale = 1e-5f;
+  // Validity and coverage: the setter's gradient does not depend on the judge's own update.
+  const SetterOptions o = OnlyLosses(true, false, true);
+  Rng rng(95);
+  const auto batch = RandomBatch(net, 32, rng);
+  const auto resnet_step = [&](int which) {  // 0: Step, 1: TrainSetter, 2: TrainJudge
+    SetterTrainer t(net, judge, o, 96);
+    const std::vector<float> before(t.conditioning_store().values().begin(), t.conditioning_store().values().end());
+    if (which == 0) t.Step(batch);
+    if (which == 1) t.TrainSetter(batch);
+    if (which == 2) t.TrainJudge(batch);
+    std::vector<double> delta(before.size());
+    for (size_t i = 0; i < before.size(); ++i) delta[i] = t.conditioning_store().values()[i] - before[i];
+    return delta;
+  };
+  const auto norm = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x * x;
+    return std::sqrt(s);
+  };
+  const auto both = resnet_step(0), setter = resnet_step(1), judge_alone = resnet_step(2);
+  std::vector<double> diff(both.size());
+  for (size_t i = 0; i < both.size(); ++i) diff[i] = both[i] - setter[i];
+  const double mix = norm(diff) / norm(setter), judge_share = norm(judge_alone) / norm(setter);
+  fmt::print("resnet step: |step - setter| / |setter| {:.2e}, |judge| / |setter| {:.3f}\n", mix, judge_share);
+  ASSERT_GT(norm(setter), 0.0);
+  EXPECT_LT(mix, 0.05);
+  EXPECT_GT(judge_share, 0.15);
+  // The checkpoint has one optimizer group for it.
+  SetterTrainer t(net, judge, o, 96);
+  const auto ckpt = t.MakeCheckpoint();
+  EXPECT_TRUE(ckpt.counters.contains("adam_steps/conditioning"));
+  EXPECT_FALSE(ckpt.counters.contains("adam_steps/judge_conditioning"));
+  EXPECT_FALSE(ckpt.counters.contains("adam_steps/setter_conditioning"));
 }
 
 TEST(SetterMetricsTest, AucCalibrationAndDensityGrid) {
@@ -735,19 +774,62 @@ TEST(SetterMetricsTest, AucCalibrationAndDensityGrid) {
 }
 
 TEST(SetterReplayTest, KeepsTheMostRecentAndSamplesThemUniformly) {
-  SetterReplay replay(10);
+  SetterReplay replay(10, BatchShape{/*goal_dim=*/1});
   for (int i = 0; i < 25; ++i) {
     SetterExample e;
     e.goal = {static_cast<float>(i)};
-    replay.Add(std::move(e));
+    replay.Add(e);
   }
   EXPECT_EQ(replay.size(), 10);
   EXPECT_EQ(replay.total_added(), 25);
   Rng rng(3);
   std::vector<int> counts(25, 0);
-  for (const SetterExample& e : replay.Sample(5000, rng)) ++counts[static_cast<size_t>(e.goal[0])];
+  const SetterBatch& b = replay.Sample(5000, rng);
+  ASSERT_EQ(b.n, 5000);
+  for (float g : b.goals) ++counts[static_cast<size_t>(g)];
   for (int i = 0; i < 15; ++i) EXPECT_EQ(counts[static_cast<size_t>(i)], 0) << i;
   for (int i = 15; i < 25; ++i) EXPECT_NEAR(counts[static_cast<size_t>(i)], 500, 100) << i;
+}
+
+// Every column of a sampled row is that example's: the same batch as PackBatch of the
+// examples drawn, rows without an achieved goal left out of the achieved column.
+TEST(SetterReplayTest, SampledRowsCarryEveryColumnOfTheirExample) {
+  const BatchShape shape{/*goal_dim=*/2, /*conditioning_size=*/3, /*observation_size=*/4, /*desired=*/true};
+  SetterReplay replay(5, shape);
+  std::vector<SetterExample> added;
+  for (int i = 0; i < 8; ++i) {  // wraps: the last 5 remain
+    SetterExample e;
+    const float v = static_cast<float>(i);
+    e.goal = {v, v + 0.5f};
+    e.feasibility = 0.1f * v;
+    e.success = i % 2 == 0;
+    e.has_achieved_goal = i % 3 != 0;
+    if (e.has_achieved_goal) e.achieved_goal = {v + 0.25f, v + 0.75f};
+    e.conditioning = {v, 2 * v, 3 * v};
+    e.first_observation = {static_cast<uint8_t>(i), 1, 2, 3};
+    e.desired_goal = {-v, -v};
+    replay.Add(e);
+    added.push_back(e);
+  }
+  Rng rng(4);
+  const SetterBatch& b = replay.Sample(40, rng);
+  std::vector<SetterExample> drawn;
+  for (int64_t i = 0; i < b.n; ++i) {
+    const int k = static_cast<int>(b.goals[static_cast<size_t>(2 * i)]);
+    ASSERT_GE(k, 3);
+    drawn.push_back(added[static_cast<size_t>(k)]);
+  }
+  SetterBatch expected;
+  PackBatch(drawn, shape, expected);
+  EXPECT_EQ(b.goals, expected.goals);
+  EXPECT_EQ(b.labels, expected.labels);
+  EXPECT_EQ(b.feasibility, expected.feasibility);
+  EXPECT_EQ(b.achieved_rows, expected.achieved_rows);
+  EXPECT_EQ(b.achieved, expected.achieved);
+  EXPECT_EQ(b.conditioning, expected.conditioning);
+  EXPECT_EQ(b.observations, expected.observations);
+  EXPECT_EQ(b.desired, expected.desired);
+  EXPECT_LT(b.achieved_rows.size(), 40u);
 }
 
 }  // namespace
