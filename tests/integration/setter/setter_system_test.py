@@ -198,7 +198,7 @@ def case_goal_sources():
         check_nothing_rejected(watched)
         n = sum(r.get("episode", {}).get(source, {}).get("episodes", 0) for r in lrec)
         summary.append(f"{source}: {n} episodes")
-    # An actor whose config gives the setter another squash scale (the same parameter layout,
+    # An actor whose config gives the setter another edge margin (the same parameter layout,
     # another density) drops the setter learner's snapshots, counted and named, and never
     # draws a goal from them; it still stops cleanly.
     set_experiment(f"{BASE_NAME}_mismatch")
@@ -206,11 +206,11 @@ def case_goal_sources():
     extra = ["actor.goal_source=setter", "actor.eval_envs=0"] + TINY_SETTER
     start("solver_learner", [], extra)
     start("setter_learner", [], extra)
-    start("actor", ["--id", "0"], extra + ["setter.squash_scale=2"])
-    wait_until(lambda: "model_mismatch" in read_log("actor_0"), 60, "the actor dropping the other scale's setter")
+    start("actor", ["--id", "0"], extra + ["setter.edge_margin=0.25"])
+    wait_until(lambda: "model_mismatch" in read_log("actor_0"), 60, "the actor dropping the other margin's setter")
     stop_all()
     log = read_log("actor_0")
-    want = "publishes setter.squash_scale=1 where this process has setter.squash_scale=2"
+    want = "publishes setter.edge_margin=0.00999999978 where this process has setter.edge_margin=0.25"
     if want not in log:
         fail(f"actor's drop line does not name the key: expected '{want}' in its log")
     dropped = max((r.get("rejected", {}).get("model_mismatch", 0) for r in records("actor_0")), default=0)
@@ -220,8 +220,8 @@ def case_goal_sources():
     if not final or final[-1].get("valid_goal_fraction"):
         fail(f"actor stopped while waiting for a setter drew goals anyway: {final[-1] if final else 'no final record'}")
     if versions_received("actor_0", "setter"):
-        fail(f"actor applied setter parameters of another squash scale: {versions_received('actor_0', 'setter')}")
-    summary.append("other squash scale: dropped")
+        fail(f"actor applied setter parameters of another edge margin: {versions_received('actor_0', 'setter')}")
+    summary.append("other edge margin: dropped")
     # Uniform goals on the 2D room: 75 of the box's 256 cells are valid. An invalid goal runs to
     # the step limit, so most of the actor's frames, but not all, go to invalid goals.
     set_experiment(f"{BASE_NAME}_room")
