@@ -220,6 +220,15 @@ TEST(SetterTrainerTest, CheckpointRoundTripGivesIdenticalNextStep) {
   EXPECT_NE(refused.message().find("two optimizers for the conditioning ResNet"), std::string::npos) << refused.message();
   EXPECT_EQ(old.MakeCheckpoint().params, before_old.params);
   EXPECT_EQ(old.steps(), 0);
+  // So is one holding the removed loss normalisation's running magnitudes.
+  auto magnitudes = *ckpt;
+  nn::ParamEntry entry;
+  entry.name = "trainer/loss_magnitude";
+  entry.shape = nn::Shape{4};
+  magnitudes.layout.push_back(entry);
+  const Status refused_magnitudes = old.Restore(magnitudes);
+  EXPECT_FALSE(refused_magnitudes.ok());
+  EXPECT_NE(refused_magnitudes.message().find("trainer/loss_magnitude"), std::string::npos) << refused_magnitudes.message();
 }
 
 // What the setter learner publishes its parameters under, and what an actor's subscriber
