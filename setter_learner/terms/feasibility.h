@@ -1,7 +1,7 @@
 // Feasibility: the setter's goals for f should be ones the judge rates as solved with
 // probability f. Gradients flow through the judge, which this term does not step.
 //   kGoal (paper, section 3.3): every goal, (J(S(z,f)) - logit f)^2.
-//   kBlend: (1 - a) kGoal + a kGroup. kGroup asks it of the average goal: the rows form groups
+//   kBlend: (1 - a) goal form + a group form. The group form asks it of the average goal: the rows form groups
 //          of `group` that share one f and one episode, each group's loss is
 //          (logit(mean_i sigmoid J_i) - logit f)^2, so a setter can meet f with a mixture of
 //          goals the solver always solves and goals it never does - the only way once it has
