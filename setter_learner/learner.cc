@@ -49,34 +49,6 @@ SetterExample ExampleOf(const dds::EpisodeResult& e, bool keep_observation) {
   return x;
 }
 
-// Today's SetterStepStats as the loop's named scalars, under the metric names of the reports
-// (an absent optional adds nothing, so its mean reports null).
-NamedScalars StepScalars(const SetterStepStats& st) {
-  NamedScalars out;
-  out.reserve(18);
-  const auto add = [&out](const char* name, std::optional<float> v) {
-    if (v) out.emplace_back(name, *v);
-  };
-  add("judge.loss", st.judge.loss);
-  add("judge.accuracy", st.judge.accuracy);
-  add("judge.auc", st.judge.auc);
-  add("judge.mean_logit", st.judge.mean_logit);
-  add("setter_loss.validity", st.setter.validity);
-  add("setter_loss.feasibility", st.setter.feasibility);
-  add("setter_loss.coverage", st.setter.coverage);
-  add("setter_loss.desirability", st.setter.desirability);
-  add("setter_loss.entropy_floor", st.setter.entropy_floor);
-  add("setter_loss.support", st.setter.support);
-  add("setter_loss.total", st.setter.total);
-  add("setter_entropy", st.setter.entropy);
-  add("wasserstein", st.wasserstein);
-  add("achieved_feasibility", st.setter.achieved_feasibility);
-  add("feasibility_blend", st.setter.blend);
-  add("validity_ess", st.setter.validity_ess);
-  add("support_outside", st.setter.support_outside);
-  return out;
-}
-
 class SetterLearner : public process::Learner {
  public:
   SetterLearner(const Config& cfg, const LearnerFlags& flags) : cfg_(cfg), flags_(flags) {}
@@ -144,7 +116,7 @@ Status SetterLearner::Init() {
   const SetterOptions& o = trainer_->options();
   batch_size_ = o.batch_size;
   replay_ratio_ = o.replay_ratio;
-  replay_.emplace(o.replay_capacity);
+  replay_.emplace(o.replay_capacity, trainer_->batch_shape());
   keep_observation_ = trainer_->net_config().conditioning == models::SetterConditioningKind::kResnet;
 
   ckpt_.emplace(rt_->run_dir(), "setter", static_cast<int>(cfg_.Int("setter.keep_checkpoints")),
@@ -206,19 +178,10 @@ process::LearnerLoopOptions SetterLearner::LoopOptions() const {
                                 .report_interval_s = cfg_.Float("metrics.report_interval_s"),
                                 // A loss that is off, or had no sample, reports null.
                                 .meters = Meters(Meters::Empty::kNull)};
+  // The progress line's figures are listed from the start (null until they exist); every other
+  // stat the trainer's terms report (setter_trainer.h) joins the record when it first appears.
   for (const char* name : {"judge.loss", "judge.accuracy", "judge.auc", "judge.mean_logit", "setter_loss.validity",
-                           "setter_loss.feasibility", "setter_loss.coverage", "setter_loss.desirability",
-                           "setter_loss.entropy_floor", "setter_loss.support", "setter_loss.total", "setter_entropy",
-                           "wasserstein",
-                           // feasibility_form=blend: the judge's mean success on achieved goals and
-                           // the group form's weight.
-                           "achieved_feasibility", "feasibility_blend",
-                           // validity_weighting=inverse_density: the effective sample size of the
-                           // validity weights (fraction).
-                           "validity_ess",
-                           // support_weight > 0: the fraction of the setter's samples outside the
-                           // region of the remembered achieved goals.
-                           "support_outside"}) {
+                           "setter_loss.feasibility", "setter_loss.coverage", "setter_loss.total", "setter_entropy"}) {
     o.meters.Declare(name);
   }
   o.meters.Declare("setter_lag", Meters::Show::kMinMeanMax);
@@ -238,11 +201,10 @@ Result<process::Fetched> SetterLearner::Fetch(Meters& meters) {
 }
 
 process::StepStats SetterLearner::Step() {
-  const std::vector<SetterExample> batch = replay_->Sample(batch_size_, rng_);
-  const SetterStepStats st = trainer_->Step(batch);
-  // Finite exactly when both losses are.
-  return {.loss = static_cast<double>(st.setter.total) + static_cast<double>(st.judge.loss),
-          .scalars = StepScalars(st)};
+  StepStats st = trainer_->Step(replay_->Sample(batch_size_, rng_));
+  // Finite exactly when both losses are (a step with no setter term enabled has no total).
+  const double loss = st.scalars.Find("setter_loss.total").value_or(0.0) + st.scalars.Find("judge.loss").value_or(0.0);
+  return {.loss = loss, .scalars = std::move(st.scalars)};
 }
 
 nn::Checkpoint SetterLearner::MakeCheckpoint() const {

@@ -195,8 +195,8 @@ Result<process::Fetched> SolverLearner::Fetch(Meters& /*meters*/) {
 
 process::StepStats SolverLearner::Step() {
   process::StepStats out;
-  out.scalars.reserve(static_cast<size_t>(batch_size_) + 9);
-  out.scalars.emplace_back("batch_wait_s", MonotonicSeconds() - *batch_start_);
+  out.scalars.Reserve(static_cast<size_t>(batch_size_) + 9);
+  out.scalars.Add("batch_wait_s", MonotonicSeconds() - *batch_start_);
   batch_start_.reset();
   const int64_t version = trainer_->updates();
   MinMeanMax batch_lag;
@@ -205,20 +205,20 @@ process::StepStats SolverLearner::Step() {
     batch_->SetColumn(b, ViewOf(t));
     trained_goals_->Add(dds::AsSpan(t.goals), unroll_length_);
     const double lag = static_cast<double>(version - t.policy_version);
-    out.scalars.emplace_back("policy_lag", lag);
+    out.scalars.Add("policy_lag", lag);
     batch_lag.Add(lag);
   }
   loans_.clear();  // returns the loans to the reader
   const UpdateStats st = trainer_->Update(*batch_);
   out.loss = st.total_loss;
-  out.scalars.insert(out.scalars.end(), {{"loss.total", st.total_loss},
-                                         {"loss.policy", st.loss.policy_loss},
-                                         {"loss.baseline", st.loss.baseline_loss},
-                                         {"loss.entropy", st.loss.entropy_loss},
-                                         {"entropy", st.loss.mean_entropy},
-                                         {"grad_norm", st.grad_norm},
-                                         {"rho", st.loss.mean_rho},
-                                         {"value", st.loss.mean_value}});
+  out.scalars.Append({{"loss.total", st.total_loss},
+                      {"loss.policy", st.loss.policy_loss},
+                      {"loss.baseline", st.loss.baseline_loss},
+                      {"loss.entropy", st.loss.entropy_loss},
+                      {"entropy", st.loss.mean_entropy},
+                      {"grad_norm", st.grad_norm},
+                      {"rho", st.loss.mean_rho},
+                      {"value", st.loss.mean_value}});
   if (update_trace_) TraceUpdate(st, batch_lag);
   return out;
 }

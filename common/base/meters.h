@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -100,8 +102,34 @@ class EpisodeTally {
   std::map<std::string, Entry> entries_;
 };
 
-// A list of named scalars, e.g. one training step's statistics ("loss.total", 0.51).
-using NamedScalars = std::vector<std::pair<std::string, double>>;
+// A list of named scalars, e.g. one training step's statistics ("loss.total", 0.51). A name
+// may repeat (one value per trajectory of a batch); a quantity that does not exist this step (a
+// loss switched off) is absent, not zero.
+struct NamedScalar {
+  std::string name;
+  double value = 0;
+};
+class NamedScalars {
+ public:
+  NamedScalars() = default;
+  NamedScalars(std::initializer_list<NamedScalar> values) : values_(values) {}
+  void Add(std::string name, double value) { values_.push_back({std::move(name), value}); }
+  void Append(const NamedScalars& other) { values_.insert(values_.end(), other.values_.begin(), other.values_.end()); }
+  void Reserve(size_t n) { values_.reserve(n); }
+  // The last value added under `name`, nullopt if none.
+  std::optional<double> Find(std::string_view name) const {
+    for (auto it = values_.rbegin(); it != values_.rend(); ++it)
+      if (it->name == name) return it->value;
+    return std::nullopt;
+  }
+  bool Has(std::string_view name) const { return Find(name).has_value(); }
+  const std::vector<NamedScalar>& values() const { return values_; }
+  auto begin() const { return values_.begin(); }
+  auto end() const { return values_.end(); }
+
+ private:
+  std::vector<NamedScalar> values_;
+};
 
 // A named map of MinMeanMax: what a learner accumulates between two reports. Names keep the
 // place of their first Declare or Add (so a record's fields come out in a stable order); a
@@ -122,7 +150,7 @@ class Meters {
   void Declare(std::string_view name, Show show = Show::kMean);
   void Add(std::string_view name, double v) { Find(name).meter.Add(v); }
   void Add(const NamedScalars& values) {
-    for (const auto& [name, v] : values) Add(name, v);
+    for (const NamedScalar& s : values) Add(s.name, s.value);
   }
   // The mean since the last Reset; 0 when there is none or the name is unknown.
   double Mean(std::string_view name) const { return Get(name).mean(); }
