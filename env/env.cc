@@ -140,25 +140,21 @@ void Env::SampleEvalGoal(Rng& rng, std::span<float> out) const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Registry (NamedRegistry, env_spec.h).
+// Making registered envs (the registry is env_spec.cc's).
 
-void RegisterEnv(EnvRegistration registration) {
-  SSC_CHECK_MSG(!registration.name.empty(), "env registration without a name");
-  SSC_CHECK_MSG(static_cast<bool>(registration.factory), "env '" + registration.name + "' registered without a factory");
-  const std::string name = registration.name;
-  SSC_CHECK_MSG(NamedRegistry<EnvRegistration>::Get().Add(std::move(registration)), "env '" + name + "' registered twice");
+std::vector<std::string> RegisteredEnvs() {
+  std::vector<std::string> names;
+  for (const std::string& name : RegisteredEnvSpecs())
+    if (FindEnv(name)->factory != nullptr) names.push_back(name);
+  return names;
 }
-
-const EnvRegistration* FindEnv(const std::string& name) { return NamedRegistry<EnvRegistration>::Get().Find(name); }
-
-std::vector<std::string> RegisteredEnvs() { return NamedRegistry<EnvRegistration>::Get().Names(); }
 
 Result<std::unique_ptr<Env>> MakeEnv(const std::string& name, const std::map<std::string, std::string>& params) {
   SSC_ASSIGN_OR_RETURN(EnvParams resolved, ResolveEnvParams(name, params));
   const EnvRegistration* reg = FindEnv(name);
-  if (reg == nullptr) {
-    return NotFound("env '" + name + "' has a registered spec but this program does not link its implementation " +
-                    "(can make: " + JoinNames(RegisteredEnvs()) + ")");
+  if (reg->factory == nullptr) {
+    return NotFound("env '" + name + "' is not linked into this binary (learners read specs only; can make: " +
+                    JoinNames(RegisteredEnvs()) + ")");
   }
   SSC_ASSIGN_OR_RETURN(std::unique_ptr<Env> env, reg->factory(resolved));
   SSC_CHECK(env != nullptr);

@@ -3,8 +3,8 @@
 // An environment is three things (OpenSpiel GameType / Game / State):
 //   - an EnvSpec: static facts (observation shape, actions, goal space, step limit), known from
 //     the name and params alone (env/env_spec.h, SpecOf);
-//   - registrations: name, declared parameters with defaults and a spec function (spec side),
-//     a factory and an optional scripted expert (here);
+//   - one registration: name, declared parameters with defaults, a spec function, a factory and
+//     an optional scripted expert (env_spec.h, EnvRegistration; how it is linked: below);
 //   - an Env object holding one episode's mutable state.
 // The base class Env owns step counting, truncation, the reward rule and episode bookkeeping
 // behind a non-virtual public API; an environment implements only the protected Do* hooks
@@ -18,7 +18,6 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -122,51 +121,50 @@ class Env {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Registry, instance side. An env registers twice, from its own folder: its spec in the spec
-// registry (env/env_spec.h, target ssc::env_spec) and its factory and optional expert here.
-// The two halves are keyed by the same name; MakeEnv resolves params through the spec side.
+// One registration per env.
+//
+// An env registers once, with one EnvRegistrar statement in its spec source file
+// (env/<name>/<name>_spec.cc, library ssc::env_spec) carrying its name, doc, params, spec
+// function, factory and expert (env_spec.h, EnvRegistration). Learners link only the spec
+// library, and must never link an env's implementation: a 3D env's factory pulls in Bullet
+// and OSMesa. So the spec file names the factory and the expert, defined in the env's
+// implementation file (env/<name>/<name>.cc, library ssc_env_<name>), through weak
+// declarations:
+//
+//   [[gnu::weak]] Result<std::unique_ptr<Env>> MakeLocation2dEnv(const EnvParams& params);
+//   [[gnu::weak]] Result<int> Location2dExpert(const Env& env);
+//   const EnvRegistrar kLocation2d({kName, doc, params, spec, &MakeLocation2dEnv, &Location2dExpert});
+//
+// A weak reference does not make the linker look for a definition: in a program that links
+// ssc::env (whose env libraries are whole-archived, env/CMakeLists.txt) it binds to the
+// definition, in one that links only ssc::env_spec it resolves to null, and MakeEnv says
+// "env 'x' is not linked into this binary (learners read specs only)". The alternative of two
+// registrations keyed by one name (the spec here, the factory from the implementation file)
+// let the halves drift apart (a renamed env, a factory without a spec); with this one, name,
+// spec and factory cannot disagree, and the only check left - that a program linking ssc::env
+// resolved every factory - is the conformance test's (tests/unit/env: every registered spec is
+// makeable there). Weak symbols are a GCC/Clang ELF feature; this code base builds with
+// nothing else. The spec file must declare the functions with exactly the signatures the
+// implementation file defines (in namespace ssc::env, external linkage); a mismatch leaves
+// the factory null, which that test reports.
 
-using EnvFactory = std::function<Result<std::unique_ptr<Env>>(const EnvParams&)>;
-// A scripted expert: the next action for the env's current state and goal (env/experts.h).
-using ExpertFunction = std::function<Result<int>(const Env&)>;
-
-struct EnvRegistration {
-  std::string name;
-  EnvFactory factory;     // the env's spec().name must be `name`
-  ExpertFunction expert;  // empty if the env has no scripted expert
-};
-
-// Adds an env's factory to the registry; a duplicate name is a programmer error (aborts).
-void RegisterEnv(EnvRegistration registration);
-
-// Registers at static initialisation: `const EnvRegistrar kEnv({"name", factory, expert});`
-// at namespace scope in the env's source file.
-struct EnvRegistrar {
-  explicit EnvRegistrar(EnvRegistration registration) { RegisterEnv(std::move(registration)); }
-};
-
-// Wraps an expert written for the concrete env type; the cast is checked (an env of another
-// type under the same name is a programmer error).
+// The env as its concrete type, for an expert written against it; the cast is checked (an env
+// of another type under the same name is a programmer error).
 template <typename E>
-ExpertFunction TypedExpert(Result<int> (*action)(const E&)) {
-  return [action](const Env& env) -> Result<int> {
-    const E* typed = dynamic_cast<const E*>(&env);
-    SSC_CHECK_MSG(typed != nullptr, "the expert of env '" + env.spec().name + "' got an env of another type");
-    return action(*typed);
-  };
+const E& EnvAs(const Env& env) {
+  const E* typed = dynamic_cast<const E*>(&env);
+  SSC_CHECK_MSG(typed != nullptr, "env '" + env.spec().name + "' is not of the type its registration expects");
+  return *typed;
 }
 
 // Creates a registered env. The params are resolved as SpecOf does (same errors: unknown env
 // lists the registered ones, unknown param names it, bad value names param and range). An env
-// whose spec is registered but whose implementation this program does not link is an error
-// naming it.
+// whose implementation this program does not link is a NotFound error naming it.
 Result<std::unique_ptr<Env>> MakeEnv(const std::string& name, const std::map<std::string, std::string>& params);
 // "alchemy" or "alchemy(objects=3,max_steps=50)".
 Result<std::unique_ptr<Env>> MakeEnv(std::string_view spec_string);
 
-// Sorted names of every env this program can make (a factory is registered).
+// Sorted names of every env this program can make (its factory is linked).
 std::vector<std::string> RegisteredEnvs();
-// nullptr if no factory is registered under `name`.
-const EnvRegistration* FindEnv(const std::string& name);
 
 }  // namespace ssc::env

@@ -50,29 +50,21 @@ Result<std::string> EnvParams::Str(const std::string& name) const {
 // ---------------------------------------------------------------------------------------------
 // Registry.
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-void RegisterEnvSpec(EnvSpecRegistration registration) {
-  SSC_CHECK_MSG(!registration.name.empty(), "env spec registration without a name");
+void RegisterEnv(EnvRegistration registration) {
+  SSC_CHECK_MSG(!registration.name.empty(), "env registration without a name");
   SSC_CHECK_MSG(static_cast<bool>(registration.spec),
                 "env '" + registration.name + "' registered without a spec function");
   const std::string name = registration.name;
-  SSC_CHECK_MSG(NamedRegistry<EnvSpecRegistration>::Get().Add(std::move(registration)),
-                "env '" + name + "' spec registered twice");
+  SSC_CHECK_MSG(NamedRegistry<EnvRegistration>::Get().Add(std::move(registration)),
+                "env '" + name + "' registered twice");
 }
 
-std::vector<std::string> RegisteredEnvSpecs() { return NamedRegistry<EnvSpecRegistration>::Get().Names(); }
+std::vector<std::string> RegisteredEnvSpecs() { return NamedRegistry<EnvRegistration>::Get().Names(); }
 
-const EnvSpecRegistration* FindEnvSpec(const std::string& name) {
-  return NamedRegistry<EnvSpecRegistration>::Get().Find(name);
-}
+const EnvRegistration* FindEnv(const std::string& name) { return NamedRegistry<EnvRegistration>::Get().Find(name); }
 
 Result<EnvParams> ResolveEnvParams(const std::string& name, const std::map<std::string, std::string>& params) {
-  const EnvSpecRegistration* reg = FindEnvSpec(name);
+  const EnvRegistration* reg = FindEnv(name);
   if (reg == nullptr) {
     return NotFound("unknown env '" + name + "' (registered: " + JoinNames(RegisteredEnvSpecs()) + ")");
   }
@@ -93,7 +85,7 @@ Result<EnvParams> ResolveEnvParams(const std::string& name, const std::map<std::
 
 Result<EnvSpec> SpecOf(const std::string& name, const std::map<std::string, std::string>& params) {
   SSC_ASSIGN_OR_RETURN(EnvParams resolved, ResolveEnvParams(name, params));
-  SSC_ASSIGN_OR_RETURN(EnvSpec spec, FindEnvSpec(name)->spec(resolved));
+  SSC_ASSIGN_OR_RETURN(EnvSpec spec, FindEnv(name)->spec(resolved));
   SSC_CHECK_MSG(spec.name == name, "env '" + name + "' spec function returned the name '" + spec.name + "'");
   return spec;
 }

@@ -1,12 +1,14 @@
 // The spec side of the environment registry: what a
 // process needs to know about an env without stepping it.
 //
-// Every env registers here its name, one-line doc, declared parameters and a spec function
-// EnvParams -> EnvSpec. A learner sizes its networks from SpecOf(name, params) and links only
-// this target (ssc::env_spec: ssc::base, no OpenCV, no physics, no OpenGL). The instance side
-// (Env, factories, experts) is env/env.h in ssc::env, which links this target.
+// Every env registers here, once, from its spec source file: its name, one-line doc, declared
+// parameters, a spec function EnvParams -> EnvSpec, and its factory and expert (env/env.h
+// explains how the last two stay out of programs that read specs only). A learner sizes its
+// networks from SpecOf(name, params) and links only this target (ssc::env_spec: ssc::base, no
+// OpenCV, no physics, no OpenGL). The instance side (Env, MakeEnv, experts) is env/env.h in
+// ssc::env, which links this target.
 //
-// Registration is static: each env's folder holds a registrar object (EnvSpecRegistrar) at
+// Registration is static: each env's spec source holds a registrar object (EnvRegistrar) at
 // namespace scope. The CMake target links the archive whole (env/CMakeLists.txt) so the
 // linker keeps registrars that nothing references.
 #pragma once
@@ -14,12 +16,13 @@
 #include <cstdint>
 #include <functional>
 #include <map>
-#include <mutex>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "common/base/registry.h"
 #include "common/base/status.h"
 
 namespace ssc::env {
@@ -78,63 +81,37 @@ class EnvParams {
 
 using SpecFunction = std::function<Result<EnvSpec>(const EnvParams&)>;
 
-struct EnvSpecRegistration {
+class Env;  // env/env.h, the instance side
+// Defined in an env's implementation library; plain function pointers so that a registration
+// in the spec library can name them through weak references (env/env.h, "One registration").
+using EnvFactory = Result<std::unique_ptr<Env>> (*)(const EnvParams&);  // spec().name must be `name`
+// A scripted expert: the next action for the env's current state and goal (env/experts.h).
+using ExpertFunction = Result<int> (*)(const Env&);
+
+// Everything about one env, registered once from its spec source file.
+struct EnvRegistration {
   std::string name;
   std::string doc;  // one line
   std::vector<ParamSpec> params;
-  SpecFunction spec;  // validates the values; spec.name must be `name`
+  SpecFunction spec;                // validates the values; spec.name must be `name`
+  EnvFactory factory = nullptr;     // null where the env's implementation library is not linked
+  ExpertFunction expert = nullptr;  // null: no scripted expert (or the implementation is not linked)
 };
 
-// Adds an env's spec to the registry; a duplicate name is a programmer error (aborts).
-void RegisterEnvSpec(EnvSpecRegistration registration);
+// Adds an env to the registry; a duplicate name is a programmer error (aborts).
+void RegisterEnv(EnvRegistration registration);
 
-// Name -> registration, behind a mutex; one per registration type, a function-local static so
-// registrars in other translation units may run in any order during static initialisation.
-// Shared by the spec registry here and the instance registry of env.h.
-template <class Registration>
-class NamedRegistry {
- public:
-  static NamedRegistry& Get() {
-    static NamedRegistry r;
-    return r;
-  }
-  // False (nothing added) if the name is taken.
-  bool Add(Registration registration) {
-    std::lock_guard<std::mutex> lock(mu_);
-    std::string name = registration.name;
-    return items_.emplace(std::move(name), std::move(registration)).second;
-  }
-  // nullptr if unknown. Registrations are never removed, so the pointer stays valid.
-  const Registration* Find(const std::string& name) const {
-    std::lock_guard<std::mutex> lock(mu_);
-    auto it = items_.find(name);
-    return it == items_.end() ? nullptr : &it->second;
-  }
-  std::vector<std::string> Names() const {
-    std::lock_guard<std::mutex> lock(mu_);
-    std::vector<std::string> names;
-    for (const auto& [name, reg] : items_) names.push_back(name);
-    return names;
-  }
-
- private:
-  mutable std::mutex mu_;
-  std::map<std::string, Registration> items_;
+// Registers at static initialisation: `const EnvRegistrar kEnv({kName, doc, params, spec fn,
+// factory, expert});` at namespace scope in the env's spec source file.
+struct EnvRegistrar {
+  explicit EnvRegistrar(EnvRegistration registration) { RegisterEnv(std::move(registration)); }
 };
 
-// "a, b, c" (error messages listing the registered envs or params).
-std::string JoinNames(const std::vector<std::string>& names);
-
-// Registers at static initialisation: `const EnvSpecRegistrar kSpec(MySpecRegistration());`
-// at namespace scope in the env's spec source file.
-struct EnvSpecRegistrar {
-  explicit EnvSpecRegistrar(EnvSpecRegistration registration) { RegisterEnvSpec(std::move(registration)); }
-};
-
-// Sorted names of every env whose spec is registered.
+// Sorted names of every registered env (its spec is known; env.h's RegisteredEnvs lists those
+// this program can also make).
 std::vector<std::string> RegisteredEnvSpecs();
 // nullptr if unknown.
-const EnvSpecRegistration* FindEnvSpec(const std::string& name);
+const EnvRegistration* FindEnv(const std::string& name);
 
 // Every declared param of `name`, given or defaulted. An unknown name is an error listing the
 // registered envs; an unknown param is an error naming it and listing the valid ones. Values

@@ -5,9 +5,9 @@
 namespace ssc::env {
 namespace {
 
-const ExpertFunction* FindExpert(const Env& env) {
+ExpertFunction FindExpert(const Env& env) {
   const EnvRegistration* reg = FindEnv(env.spec().name);
-  return reg != nullptr && reg->expert ? &reg->expert : nullptr;
+  return reg != nullptr ? reg->expert : nullptr;
 }
 
 }  // namespace
@@ -17,9 +17,9 @@ bool HasExpert(const Env& env) { return FindExpert(env) != nullptr; }
 Result<int> ExpertAction(const Env& env) {
   SSC_CHECK_MSG(env.has_goal(), "ExpertAction without a goal");
   SSC_CHECK_MSG(!env.episode_done(), "ExpertAction after the episode ended");
-  const ExpertFunction* expert = FindExpert(env);
+  const ExpertFunction expert = FindExpert(env);
   if (expert == nullptr) return NotFound("no scripted expert for env '" + env.spec().name + "'");
-  return (*expert)(env);
+  return expert(env);
 }
 
 }  // namespace ssc::env

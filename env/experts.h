@@ -1,6 +1,6 @@
 // Scripted experts for tests and the viewer: the next action of a shortest plan to the current
 // goal, recomputed from the current state at every call (so they are stateless). Each env
-// registers its own expert, if it has one, with its factory (EnvRegistration::expert, in the
+// names its own expert, if it has one, in its registration (EnvRegistration::expert, in the
 // env's folder); these functions look it up by the env's name.
 #pragma once
 

@@ -332,13 +332,15 @@ Result<int> AlchemyExpertAction(const AlchemyEnv& env) {
   return env.CollectFirstAction(best_mask);
 }
 
-const EnvRegistrar kAlchemyEnv({/*name=*/AlchemyConfig::kName,
-                                /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
-                                  SSC_ASSIGN_OR_RETURN(AlchemyConfig config, AlchemyConfig::FromParams(p));
-                                  return std::unique_ptr<Env>(new AlchemyEnv(config));
-                                },
-                                /*expert=*/TypedExpert(&AlchemyExpertAction)});
-
 }  // namespace
+
+// The factory and expert named by the registration in alchemy_spec.cc (weak references there:
+// env/env.h, "One registration per env").
+Result<std::unique_ptr<Env>> MakeAlchemyEnv(const EnvParams& params) {
+  SSC_ASSIGN_OR_RETURN(AlchemyConfig config, AlchemyConfig::FromParams(params));
+  return std::unique_ptr<Env>(new AlchemyEnv(config));
+}
+
+Result<int> AlchemyExpert(const Env& env) { return AlchemyExpertAction(EnvAs<AlchemyEnv>(env)); }
 
 }  // namespace ssc::env

@@ -15,9 +15,14 @@ EnvSpec AlchemyConfig::Spec() const {
                  /*goal=*/GoalSpace{4, {0, 0, 0, 0}, {1, 1, 1, 1}}, /*max_steps=*/max_steps};
 }
 
+// Defined in alchemy.cc (library ssc_env_alchemy); weak, so null in a program that reads specs
+// only (env/env.h, "One registration per env").
+[[gnu::weak]] Result<std::unique_ptr<Env>> MakeAlchemyEnv(const EnvParams& params);
+[[gnu::weak]] Result<int> AlchemyExpert(const Env& env);
+
 namespace {
 
-const EnvSpecRegistrar kAlchemySpec({
+const EnvRegistrar kAlchemy({
     /*name=*/AlchemyConfig::kName,
     /*doc=*/"grid-world alchemy (paper B.2): combine two-coloured objects by component-wise max",
     /*params=*/{{"objects", "4", "objects in the room (1..8)"},
@@ -26,7 +31,8 @@ const EnvSpecRegistrar kAlchemySpec({
     /*spec=*/[](const EnvParams& p) -> Result<EnvSpec> {
       SSC_ASSIGN_OR_RETURN(AlchemyConfig config, AlchemyConfig::FromParams(p));
       return config.Spec();
-    }});
+    },
+    /*factory=*/&MakeAlchemyEnv, /*expert=*/&AlchemyExpert});
 
 }  // namespace
 }  // namespace ssc::env

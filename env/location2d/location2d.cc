@@ -158,13 +158,15 @@ Result<int> Location2dExpertAction(const Location2dEnv& env) {
   return env.FirstActionTo(gx, gy);
 }
 
-const EnvRegistrar kLocation2dEnv({/*name=*/Location2dConfig::kName,
-                                   /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
-                                     SSC_ASSIGN_OR_RETURN(Location2dConfig config, Location2dConfig::FromParams(p));
-                                     return std::unique_ptr<Env>(new Location2dEnv(config));
-                                   },
-                                   /*expert=*/TypedExpert(&Location2dExpertAction)});
-
 }  // namespace
+
+// The factory and expert named by the registration in location2d_spec.cc (weak references there:
+// env/env.h, "One registration per env").
+Result<std::unique_ptr<Env>> MakeLocation2dEnv(const EnvParams& params) {
+  SSC_ASSIGN_OR_RETURN(Location2dConfig config, Location2dConfig::FromParams(params));
+  return std::unique_ptr<Env>(new Location2dEnv(config));
+}
+
+Result<int> Location2dExpert(const Env& env) { return Location2dExpertAction(EnvAs<Location2dEnv>(env)); }
 
 }  // namespace ssc::env

@@ -18,9 +18,14 @@ EnvSpec Location2dConfig::Spec() const {
                  /*max_steps=*/max_steps};
 }
 
+// Defined in location2d.cc (library ssc_env_location2d); weak, so null in a program that reads specs
+// only (env/env.h, "One registration per env").
+[[gnu::weak]] Result<std::unique_ptr<Env>> MakeLocation2dEnv(const EnvParams& params);
+[[gnu::weak]] Result<int> Location2dExpert(const Env& env);
+
 namespace {
 
-const EnvSpecRegistrar kLocation2dSpec({
+const EnvRegistrar kLocation2d({
     /*name=*/Location2dConfig::kName,
     /*doc=*/"2D location finding: reach the cell holding goal (x, y) in an L-shaped room",
     /*params=*/{{"size", "16", "bounding box side in cells; goals live in [0, size]^2"},
@@ -30,7 +35,8 @@ const EnvSpecRegistrar kLocation2dSpec({
     /*spec=*/[](const EnvParams& p) -> Result<EnvSpec> {
       SSC_ASSIGN_OR_RETURN(Location2dConfig config, Location2dConfig::FromParams(p));
       return config.Spec();
-    }});
+    },
+    /*factory=*/&MakeLocation2dEnv, /*expert=*/&Location2dExpert});
 
 }  // namespace
 }  // namespace ssc::env

@@ -33,11 +33,11 @@ std::string Join(std::span<const float> v) {
 
 Status ListEnvs() {
   for (const auto& name : RegisteredEnvSpecs()) {
-    const EnvSpecRegistration* spec = FindEnvSpec(name);
     const EnvRegistration* reg = FindEnv(name);
-    const char* note = reg == nullptr ? " [spec only: not linked into env_view]" : (reg->expert ? " [expert]" : "");
-    std::printf("%s: %s%s\n", name.c_str(), spec->doc.c_str(), note);
-    for (const auto& p : spec->params)
+    const char* note =
+        reg->factory == nullptr ? " [spec only: not linked into env_view]" : (reg->expert ? " [expert]" : "");
+    std::printf("%s: %s%s\n", name.c_str(), reg->doc.c_str(), note);
+    for (const auto& p : reg->params)
       std::printf("  env.params.%s (default %s): %s\n", p.name.c_str(), p.default_value.c_str(), p.doc.c_str());
   }
   return Status::Ok();

@@ -67,13 +67,15 @@ Result<int> TrivialExpertAction(const TrivialEnv& env) {
   return goal < pos ? 0 : 1;
 }
 
-const EnvRegistrar kTrivialEnv({/*name=*/TrivialConfig::kName,
-                                /*factory=*/[](const EnvParams& p) -> Result<std::unique_ptr<Env>> {
-                                  SSC_ASSIGN_OR_RETURN(TrivialConfig config, TrivialConfig::FromParams(p));
-                                  return std::unique_ptr<Env>(new TrivialEnv(config));
-                                },
-                                /*expert=*/TypedExpert(&TrivialExpertAction)});
-
 }  // namespace
+
+// The factory and expert named by the registration in trivial_spec.cc (weak references there:
+// env/env.h, "One registration per env").
+Result<std::unique_ptr<Env>> MakeTrivialEnv(const EnvParams& params) {
+  SSC_ASSIGN_OR_RETURN(TrivialConfig config, TrivialConfig::FromParams(params));
+  return std::unique_ptr<Env>(new TrivialEnv(config));
+}
+
+Result<int> TrivialExpert(const Env& env) { return TrivialExpertAction(EnvAs<TrivialEnv>(env)); }
 
 }  // namespace ssc::env

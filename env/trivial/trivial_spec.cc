@@ -13,16 +13,22 @@ EnvSpec TrivialConfig::Spec() const {
                  /*goal=*/GoalSpace{1, {0.0f}, {static_cast<float>(size - 1)}}, /*max_steps=*/max_steps};
 }
 
+// Defined in trivial.cc (library ssc_env_trivial); weak, so null in a program that reads specs
+// only (env/env.h, "One registration per env").
+[[gnu::weak]] Result<std::unique_ptr<Env>> MakeTrivialEnv(const EnvParams& params);
+[[gnu::weak]] Result<int> TrivialExpert(const Env& env);
+
 namespace {
 
-const EnvSpecRegistrar kTrivialSpec({/*name=*/TrivialConfig::kName,
-                                     /*doc=*/"smoke test: 1D corridor, goal = a cell index, 2 actions",
-                                     /*params=*/{{"size", "5", "corridor length in cells (2..64)"},
-                                                 {"max_steps", "10", "step limit"}},
-                                     /*spec=*/[](const EnvParams& p) -> Result<EnvSpec> {
-                                       SSC_ASSIGN_OR_RETURN(TrivialConfig config, TrivialConfig::FromParams(p));
-                                       return config.Spec();
-                                     }});
+const EnvRegistrar kTrivial({
+    /*name=*/TrivialConfig::kName,
+    /*doc=*/"smoke test: 1D corridor, goal = a cell index, 2 actions",
+    /*params=*/{{"size", "5", "corridor length in cells (2..64)"}, {"max_steps", "10", "step limit"}},
+    /*spec=*/[](const EnvParams& p) -> Result<EnvSpec> {
+      SSC_ASSIGN_OR_RETURN(TrivialConfig config, TrivialConfig::FromParams(p));
+      return config.Spec();
+    },
+    /*factory=*/&MakeTrivialEnv, /*expert=*/&TrivialExpert});
 
 }  // namespace
 }  // namespace ssc::env

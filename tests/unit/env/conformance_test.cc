@@ -39,13 +39,18 @@ std::string Describe(const EnvSpec& s) {
   return os.str();
 }
 
-// This binary links ssc::env, so every env with a registered spec must be makeable here (the
-// spec and the implementation registrations both survived the link) and vice versa.
-TEST(RegistryConformanceTest, EverySpecHasAnImplementationAndViceVersa) {
+// This binary links ssc::env, so every registered env must be makeable here: the weak reference
+// to its factory in its registration bound to the definition in its implementation library (a
+// declaration that does not match the definition would leave it null).
+TEST(RegistryConformanceTest, EveryRegisteredEnvHasItsImplementation) {
   const std::vector<std::string> specs = RegisteredEnvSpecs(), envs = RegisteredEnvs();
   EXPECT_EQ(specs, envs);
-  for (const char* n : {"alchemy", "location2d", "trivial"})
+  for (const char* n : {"alchemy", "location2d", "trivial"}) {
     EXPECT_NE(std::find(specs.begin(), specs.end(), n), specs.end()) << n;
+    const EnvRegistration* reg = FindEnv(n);
+    ASSERT_NE(reg, nullptr) << n;
+    EXPECT_NE(reg->expert, nullptr) << n;  // each builtin has a scripted expert
+  }
 }
 
 class ConformanceTest : public ::testing::TestWithParam<std::string> {};
@@ -69,7 +74,7 @@ std::vector<std::string> NearbyValues(const std::string& default_value) {
 // with the defaults and with each param moved off its default; where MakeEnv refuses a value,
 // SpecOf refuses it with the same error.
 TEST_P(ConformanceTest, SpecOfMatchesTheInstanceSpec) {
-  const EnvSpecRegistration* reg = FindEnvSpec(GetParam());
+  const EnvRegistration* reg = FindEnv(GetParam());
   ASSERT_NE(reg, nullptr);
   std::vector<std::map<std::string, std::string>> cases = {{}};
   for (const ParamSpec& p : reg->params)

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
@@ -75,8 +76,7 @@ Result<std::unique_ptr<Env>> MakeCounting(const EnvParams&) { return std::unique
 Result<EnvSpec> CountingSpec(const EnvParams&) { return EnvSpec{"counting", 1, 1, 1, 1, GoalSpace{1, {0}, {1}}, 3}; }
 
 TEST(RegistryTest, RuntimeRegistrationAndDuplicateCheck) {
-  RegisterEnvSpec({"counting", "test env", {}, &CountingSpec});
-  RegisterEnv({"counting", &MakeCounting, /*expert=*/nullptr});
+  RegisterEnv({"counting", "test env", {}, &CountingSpec, &MakeCounting, /*expert=*/nullptr});
   auto env = MakeEnv("counting", {});
   ASSERT_TRUE(env.ok());
   auto spec = SpecOf("counting", {});
@@ -98,23 +98,22 @@ TEST(RegistryTest, RuntimeRegistrationAndDuplicateCheck) {
   EXPECT_TRUE(r.done);
   EXPECT_TRUE(r.truncated);
   EXPECT_DEATH((*env)->Step(0), "Step after the episode ended");
-  EXPECT_DEATH(RegisterEnv({"counting", &MakeCounting, nullptr}), "registered twice");
-  EXPECT_DEATH(RegisterEnvSpec({"counting", "", {}, &CountingSpec}), "spec registered twice");
+  EXPECT_DEATH(RegisterEnv({"counting", "", {}, &CountingSpec, &MakeCounting, nullptr}),
+               "env 'counting' registered twice");
+  EXPECT_DEATH(RegisterEnv({"unspecified", "", {}, nullptr, &MakeCounting, nullptr}), "without a spec function");
 }
 
 TEST(RegistryTest, EnvWhoseSpecNameDiffersFromItsRegistrationIsAProgrammerError) {
   // In a child process, so "misnamed" stays unregistered for the other tests of this binary.
   EXPECT_DEATH(
       {
-        RegisterEnvSpec({"misnamed", "", {}, &CountingSpec});
-        RegisterEnv({"misnamed", &MakeCounting, nullptr});
+        RegisterEnv({"misnamed", "", {}, &CountingSpec, &MakeCounting, nullptr});
         (void)SpecOf("misnamed", {});
       },
       "spec function returned the name 'counting'");
   EXPECT_DEATH(
       {
-        RegisterEnvSpec({"misnamed", "", {}, &CountingSpec});
-        RegisterEnv({"misnamed", &MakeCounting, nullptr});
+        RegisterEnv({"misnamed", "", {}, &CountingSpec, &MakeCounting, nullptr});
         (void)MakeEnv("misnamed", {});
       },
       "made an env named 'counting'");
@@ -122,13 +121,17 @@ TEST(RegistryTest, EnvWhoseSpecNameDiffersFromItsRegistrationIsAProgrammerError)
 
 TEST(RegistryTest, SpecOnlyEnvCannotBeMadeButHasASpec) {
   // A process that links ssc::env_spec but not an env's implementation (a learner) knows the
-  // env's spec; MakeEnv then says the implementation is missing. Run in a child process so
-  // "spec_only" stays unregistered for the other tests of this binary.
+  // env's spec, its factory is null; MakeEnv then says the implementation is missing. Run in a
+  // child process so "spec_only" stays unregistered for the other tests of this binary.
   EXPECT_EXIT(
       {
-        RegisterEnvSpec({"spec_only", "test env", {}, [](const EnvParams&) -> Result<EnvSpec> {
-                           return EnvSpec{"spec_only", 2, 3, 1, 4, GoalSpace{1, {0}, {1}}, 5};
-                         }});
+        RegisterEnv({"spec_only", "test env", {},
+                     [](const EnvParams&) -> Result<EnvSpec> {
+                       return EnvSpec{"spec_only", 2, 3, 1, 4, GoalSpace{1, {0}, {1}}, 5};
+                     },
+                     /*factory=*/nullptr, /*expert=*/nullptr});
+        const std::vector<std::string> makeable = RegisteredEnvs();
+        if (std::find(makeable.begin(), makeable.end(), "spec_only") != makeable.end()) std::exit(2);
         auto spec = SpecOf("spec_only", {});
         auto env = MakeEnv("spec_only", {});
         std::fprintf(stderr, "spec %s width %d; make: %s\n", spec.ok() ? "ok" : "failed", spec.ok() ? spec->width : 0,
@@ -136,8 +139,7 @@ TEST(RegistryTest, SpecOnlyEnvCannotBeMadeButHasASpec) {
         std::exit(spec.ok() && !env.ok() && env.status().code() == StatusCode::kNotFound ? 0 : 1);
       },
       ::testing::ExitedWithCode(0),
-      "spec ok width 3; make: env 'spec_only' has a registered spec but this program does not link its "
-      "implementation");
+      "spec ok width 3; make: env 'spec_only' is not linked into this binary \\(learners read specs only");
 }
 
 TEST(RegistryTest, SpecOfReadsParamsWithoutAnInstance) {

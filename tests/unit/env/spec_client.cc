@@ -6,4 +6,14 @@ Result<EnvSpec> ClientSpecOf(const std::string& spec_string) { return SpecOf(std
 
 std::vector<std::string> ClientRegisteredEnvSpecs() { return RegisteredEnvSpecs(); }
 
+bool ClientHasFactory(const std::string& name) {
+  const EnvRegistration* reg = FindEnv(name);
+  return reg != nullptr && reg->factory != nullptr;
+}
+
+bool ClientHasExpert(const std::string& name) {
+  const EnvRegistration* reg = FindEnv(name);
+  return reg != nullptr && reg->expert != nullptr;
+}
+
 }  // namespace ssc::env

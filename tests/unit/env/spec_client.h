@@ -13,5 +13,8 @@ namespace ssc::env {
 
 Result<EnvSpec> ClientSpecOf(const std::string& spec_string);
 std::vector<std::string> ClientRegisteredEnvSpecs();
+// Whether env `name` is registered with a factory / an expert in this program.
+bool ClientHasFactory(const std::string& name);
+bool ClientHasExpert(const std::string& name);
 
 }  // namespace ssc::env

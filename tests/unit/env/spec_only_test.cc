@@ -19,6 +19,15 @@ TEST(SpecOnlyTest, EverySpecRegistrarSurvivesTheLink) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
 }
 
+TEST(SpecOnlyTest, FactoriesAndExpertsAreNullWithoutTheImplementations) {
+  // Each registration names its env's factory and expert through weak references: this program
+  // links none of the implementations, so it links at all only because they resolve to null.
+  for (const char* n : {"alchemy", "location2d", "trivial"}) {
+    EXPECT_FALSE(ClientHasFactory(n)) << n;
+    EXPECT_FALSE(ClientHasExpert(n)) << n;
+  }
+}
+
 TEST(SpecOnlyTest, SpecOfWorksWithoutTheEnvs) {
   auto spec = ClientSpecOf("alchemy(max_steps=30)");
   ASSERT_TRUE(spec.ok()) << spec.status().message();
