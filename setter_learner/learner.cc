@@ -105,8 +105,7 @@ Status Learner::Init() {
   SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "setter_learner", 0, /*indexed=*/false));
   nn::SetNumThreads(static_cast<int>(cfg_.Int("learner.threads")));
   SSC_ASSIGN_OR_RETURN(const env::EnvSpec spec, env::SpecOf(cfg_.Str("env.name"), cfg_.Map("env.params")));
-  const models::SetterEnvSpec setter_spec{spec.goal.low, spec.goal.high, env::kConditioningSize,
-                                          spec.height, spec.width, spec.channels};
+  const models::SetterEnvSpec setter_spec = models::SetterEnvSpec::Of(spec);
   SSC_ASSIGN_OR_RETURN(trainer_, SetterTrainer::Create(cfg_, setter_spec, rt_->Seed(0x5E77E4)));
   rng_.Seed(rt_->Seed(0x5E77E5, /*per_run=*/true));
   const SetterOptions& o = trainer_->options();

@@ -30,6 +30,7 @@
 #include "common/models/real_nvp.h"
 #include "common/models/setter_models.h"
 #include "common/nn/nn.h"
+#include "env/env_spec.h"
 
 namespace ssc::models {
 
@@ -39,11 +40,20 @@ Result<SetterConditioningKind> ParseSetterConditioning(std::string_view name);
 const char* SetterConditioningName(SetterConditioningKind kind);
 
 // What the environment tells the setter: its goal box and the shape of the per-episode
-// conditioning (the actor passes env::kConditioningSize and the observation shape).
+// conditioning.
 struct SetterEnvSpec {
   std::vector<float> goal_low, goal_high;
   int conditioning_size = 0;                            // resize4: floats per episode
   int obs_height = 0, obs_width = 0, obs_channels = 0;  // resnet: first observation, uint8 HWC
+
+  // The one place an env's spec becomes the setter's (actor, setter learner, benches): its goal
+  // box, env::kConditioningSize floats (Env::ConditioningObservation) and its observation shape.
+  // models reads env/env_spec.h only, a header of plain data over common/base; this function is
+  // inline, so ssc::models links nothing of env, and env still never sees models or nn.
+  static SetterEnvSpec Of(const env::EnvSpec& spec) {
+    return SetterEnvSpec{spec.goal.low, spec.goal.high, env::kConditioningSize, spec.height, spec.width,
+                         spec.channels};
+  }
 };
 
 struct SetterNetConfig {

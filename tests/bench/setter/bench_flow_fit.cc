@@ -81,8 +81,7 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
   const std::vector<std::pair<int, int>> ends = {{0, r - 1}, {h - 2, r - 1}, {h - 1, r - 1},
                                                  {r - 1, 0}, {r - 1, h - 2}, {r - 1, h - 1}};
 
-  const ssc::models::SetterEnvSpec sspec{spec.goal.low, spec.goal.high, ssc::env::kConditioningSize,
-                                         spec.height, spec.width, spec.channels};
+  const ssc::models::SetterEnvSpec sspec = ssc::models::SetterEnvSpec::Of(spec);
   SSC_ASSIGN_OR_RETURN(ssc::models::SetterNetConfig net, ssc::models::SetterNetConfig::FromConfig(cfg, sspec));
   SSC_ASSIGN_OR_RETURN(ssc::models::JudgeConfig judge, ssc::models::JudgeConfig::FromConfig(cfg, net.goal_dim(), net.feature_dim()));
   SSC_ASSIGN_OR_RETURN(ssc::setter::SetterOptions options, ssc::setter::SetterOptions::FromConfig(cfg));

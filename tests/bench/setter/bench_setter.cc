@@ -22,8 +22,7 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
   if (steps < 1) return ssc::InvalidArgument("--steps must be >= 1");
   ssc::nn::SetNumThreads(1);
   SSC_ASSIGN_OR_RETURN(const ssc::env::EnvSpec spec, ssc::env::SpecOf(cfg.Str("env.name"), cfg.Map("env.params")));
-  const ssc::models::SetterEnvSpec sspec{spec.goal.low, spec.goal.high, ssc::env::kConditioningSize,
-                                         spec.height, spec.width, spec.channels};
+  const ssc::models::SetterEnvSpec sspec = ssc::models::SetterEnvSpec::Of(spec);
   SSC_ASSIGN_OR_RETURN(auto trainer, ssc::setter::SetterTrainer::Create(cfg, sspec, 1));
   const int G = spec.goal.dim, B = trainer->options().batch_size;
   ssc::Rng rng(3);
