@@ -13,6 +13,7 @@
 #include "actor/unroll.h"
 #include "common/base/json.h"
 #include "common/base/log.h"
+#include "common/base/registry.h"
 #include "common/base/rng.h"
 #include "common/dds/dds.h"
 #include "common/models/setter_net.h"
@@ -115,6 +116,13 @@ Status Actor::Init() {
   max_frames_ = cfg_.Int("actor.max_frames");
   max_unacked_unrolls_ = static_cast<int>(cfg_.Int("actor.max_unacked_unrolls"));
   report_ = process::Cadence(cfg_.Float("metrics.report_interval_s"));
+  // The schema cannot list the goal sources (they register in actor/), so the name is checked
+  // here, before the process joins DDS.
+  const std::string source_name = cfg_.Str("actor.goal_source");
+  if (FindGoalSource(source_name) == nullptr) {
+    return InvalidArgument("actor.goal_source: '" + source_name + "' is not a registered goal source (registered: " +
+                           JoinNames(RegisteredGoalSources()) + ")");
+  }
 
   SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "actor", id_, /*indexed=*/true));
   const uint64_t base_seed = rt_->Seed(id_, /*per_run=*/true);
@@ -136,7 +144,7 @@ Status Actor::Init() {
                                .channels = spec_.channels, .num_actions = spec_.num_actions,
                                .goal_dim = spec_.goal.dim, .state_size = policy_->state_size()};
   slots_[0].env->Reset(0);
-  SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(cfg_.Str("actor.goal_source"), *slots_[0].env, {&cfg_, rt_.get()}));
+  SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(source_name, *slots_[0].env, {&cfg_, rt_.get()}));
 
   dds::Node& node = rt_->node();
   SSC_ASSIGN_OR_RETURN(auto tw, node.TrajectoryWriter());

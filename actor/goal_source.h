@@ -1,7 +1,8 @@
 // Where an actor's training goals come from (paper appendix A.2, "Solver-Actor loop"): for each
 // new episode the actor draws f ~ U(0,1), takes the first observation and asks its GoalSource
-// for a goal. One config key (actor.goal_source) picks the source; its name is the goal source's
-// name in the IDL enum (dds::GoalSourceName), which is also the metrics category.
+// for a goal. One config key (actor.goal_source) picks the source by its registered name
+// (below), which is the source's name in the IDL enum (dds::GoalSourceName), also the metrics
+// category.
 //
 // The interface carries what every planned source needs: the episode's env, f and first
 // observation (a conditioned setter), a hook between unrolls (applying newer setter or
@@ -10,12 +11,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
-#include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
-#include "actor/density_cap.h"
 #include "common/base/config.h"
 #include "common/base/json.h"
 #include "common/base/rng.h"
@@ -23,12 +24,8 @@
 #include "common/dds/messages.h"
 #include "env/env.h"
 
-namespace ssc::models {
-class SetterNet;
-}
 namespace ssc::process {
 class Runtime;
-class ParamSubscriber;
 }
 
 namespace ssc::actor {
@@ -71,82 +68,48 @@ class GoalSource {
   virtual std::string Report(JsonObject& metrics) { return ""; }
 };
 
-// Uniform over [low, high] of every goal dimension.
-class UniformGoalSource final : public GoalSource {
- public:
-  void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
-  dds::GoalSource kind() const override { return dds::kGoalUniform; }
-};
-
-// The env's oracle (SampleValidGoal). An env that cannot know its valid goals is rejected at
-// construction (CheckSupported), so Sample never silently falls back to another distribution.
-//
-// For ablations of what a setter's unreachable goals cost the solver, the oracle can replace a
-// share of its goals by goals no expert reaches (actor.oracle_invalid_share): either anywhere in
-// the invalid part of the goal box, or within a distance of the valid region (a valid goal
-// displaced by a uniform offset in [-near, near] per coordinate, actor.oracle_invalid_near):
-// what a calibrated setter's low-f goals look like once the solver reaches the whole room.
-struct OracleInvalidMix {
-  double share = 0.0;  // probability that an episode's goal is an invalid one
-  double near = 0.0;   // > 0: within this distance (goal units) of a valid goal; 0: anywhere
-};
-class OracleGoalSource final : public GoalSource {
- public:
-  explicit OracleGoalSource(OracleInvalidMix mix = {}) : mix_(mix) {}
-  // FailedPrecondition if `env` has no oracle, or cannot tell invalid goals when `mix` asks
-  // for them.
-  static Status CheckSupported(const env::Env& env, const OracleInvalidMix& mix = {});
-  void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
-  dds::GoalSource kind() const override { return dds::kGoalOracle; }
-  std::string Report(JsonObject& metrics) override;
-
- private:
-  OracleInvalidMix mix_;
-  int64_t invalid_drawn_ = 0, invalid_exhausted_ = 0;  // since the last report
-};
-
-// The env's desired distribution of this episode (paper section 4.3 "desired only" baseline).
-class DesiredGoalSource final : public GoalSource {
- public:
-  void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
-  dds::GoalSource kind() const override { return dds::kGoalDesired; }
-};
-
-// The newest setter from setter_learner (paper appendix A.2, "Solver-Actor loop"): a goal
-// S(z, f) for the episode's f, conditioned on its first observation when the setter is
-// (setter.conditioning); newer setter parameters are applied between unrolls. With
-// actor.wait_for_params it waits for the first snapshot, so every setter goal has a known
-// version; if the setter learner goes away it keeps using the last one it had.
-class SetterGoalSource final : public GoalSource {
- public:
-  static Result<std::unique_ptr<GoalSource>> Create(const Config& cfg, const env::EnvSpec& spec, process::Runtime& rt);
-  ~SetterGoalSource() override;
-  void Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) override;
-  dds::GoalSource kind() const override { return dds::kGoalSetter; }
-  int64_t version() const override;
-  Status WaitUntilReady(double report_s) override;
-  Status OnUnrollBoundary() override;
-  std::string Report(JsonObject& metrics) override;
-
- private:
-  SetterGoalSource(std::unique_ptr<models::SetterNet> net, std::unique_ptr<process::ParamSubscriber> params,
-                   process::Runtime& rt, double density_cap);
-  std::unique_ptr<models::SetterNet> net_;
-  std::unique_ptr<process::ParamSubscriber> params_;
-  process::Runtime& rt_;
-  std::optional<DensityCap> cap_;
-  std::vector<float> z_;
-};
-
 // What a learned source needs beyond the env: the config and the process's runtime (its DDS
-// node). Fixed distributions need neither.
+// node). Fixed distributions need neither; a source reads its own actor.* keys when a config is
+// given and uses their defaults when none is.
 struct GoalSourceDeps {
   const Config* config = nullptr;
   process::Runtime* runtime = nullptr;
 };
 
-// The source named by actor.goal_source. `probe` is an env of the run (reset), used to check
-// the source works with it.
+// ---------------------------------------------------------------------------------------------
+// Registry. Each source is one file under actor/ (uniform_goal_source.cc, ...) holding its class
+// and one registration at namespace scope:
+//   const GoalSourceRegistrar kUniform({dds::kGoalUniform, "doc", factory});
+// Its name is dds::GoalSourceName(kind), the IDL enum's name, so the episode results and metrics
+// of its episodes carry the name actor.goal_source picked. The files are whole-archived into
+// every program linking ssc::actor (actor/CMakeLists.txt), so no registrar is dropped.
+
+// Builds the source for a run. `probe` is an env of the run (reset), on which the factory checks
+// the source works with it (an env without oracle goals refuses the oracle).
+using GoalSourceFactory =
+    std::function<Result<std::unique_ptr<GoalSource>>(env::Env& probe, const GoalSourceDeps& deps)>;
+
+struct GoalSourceRegistration {
+  dds::GoalSource kind;
+  std::string doc;                               // one line
+  GoalSourceFactory factory;                     // the sources it makes have this kind()
+  std::string name = dds::GoalSourceName(kind);  // the registry's key: leave it to the default
+};
+
+// Adds a source to the registry; a duplicate name is a programmer error (aborts).
+void RegisterGoalSource(GoalSourceRegistration registration);
+
+struct GoalSourceRegistrar {
+  explicit GoalSourceRegistrar(GoalSourceRegistration registration) { RegisterGoalSource(std::move(registration)); }
+};
+
+// Sorted names of every registered goal source: the values actor.goal_source may take.
+std::vector<std::string> RegisteredGoalSources();
+// nullptr if unknown.
+const GoalSourceRegistration* FindGoalSource(const std::string& name);
+
+// The source registered under `name` (actor.goal_source). An unknown name is NotFound listing
+// the registered ones; a source that cannot run on `probe` or without `deps` says why.
 Result<std::unique_ptr<GoalSource>> MakeGoalSource(const std::string& name, env::Env& probe,
                                                    const GoalSourceDeps& deps = {});
 

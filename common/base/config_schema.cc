@@ -44,9 +44,8 @@ constexpr ConfigKey kSchema[] = {
     // --- actor.
     {"actor.num_envs", T::kInt, "8", "training environments per actor, stepped with one batched inference; their unrolls are published", "[1,4096]"},
     {"actor.unroll_length", T::kInt, "20", "steps per published trajectory (T)", "[1,10000]"},
-    {"actor.goal_source", T::kString, "oracle", "where training goals come from: uniform (over the goal box), oracle (the env's valid goals), setter (the newest setter from setter_learner), desired (the env's desired distribution)", "uniform|oracle|setter|desired"},
+    {"actor.goal_source", T::kString, "oracle", "where training goals come from, a goal source registered in actor/ (the actor checks the name): uniform (over the goal box), oracle (the env's valid goals), setter (the newest setter from setter_learner), desired (the env's desired distribution)"},
     {"actor.feasibility_power", T::kFloat, "1", "each episode's desired feasibility f = u^(1/k), u ~ U(0,1), with this k: density k f^(k-1); 1 is the paper's f ~ U(0,1), larger k asks the setter for feasible goals more often (every f bucket keeps episodes)", "[1,100]"},
-    {"actor.setter_density_cap", T::kFloat, "0", "setter goals: 0 draws from the setter's density p(g|f) (the paper); c > 0 draws from min(p(g|f), c exp(-H(f))) by rejection, H(f) the actor's running estimate of the setter's entropy at f (f buckets of 0.1): the setter's peaks are cut to c times the density of a uniform law with its entropy, its tails left as they are", "[0,100]"},
     {"actor.oracle_invalid_share", T::kFloat, "0", "goal_source=oracle, for ablations: this share of the episodes get a goal no expert reaches instead (what a setter's unreachable goals cost the solver); 0: the oracle as it is", "[0,1)"},
     {"actor.oracle_invalid_near", T::kFloat, "0", "actor.oracle_invalid_share > 0: those goals lie within this distance (goal units, per coordinate) of a valid goal, e.g. just past a wall; 0: anywhere in the invalid part of the goal box", "[0,inf)"},
     {"actor.max_frames", T::kInt, "0", "stop after this many env steps (0: run until stopped)", "[0,inf]"},

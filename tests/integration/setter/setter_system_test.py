@@ -147,10 +147,6 @@ def case_goal_sources():
         if source == "setter":
             start("setter_learner", [], extra)
         start("actor", ["--id", "0"], extra)
-        if source == "setter":
-            # A second actor cuts the setter's peaks (actor.setter_density_cap): the same
-            # goal source, drawn by rejection, with its own figures in the metrics.
-            start("actor", ["--id", "1"], extra + ["actor.setter_density_cap=1"])
         learner = procs[0]
         wait_until(lambda: learner.poll() is not None, 240, f"{updates} solver updates with goal source {source}")
         if learner.returncode != 0:
@@ -176,14 +172,6 @@ def case_goal_sources():
             watched.append("setter_learner")
             if not sv or min(sv) < 0:
                 fail(f"setter goals without a setter version: {sv}")
-            watched.append("actor_1")
-            if any("density_cap" in r for r in arec):
-                fail("actor 0 (no density cap) reported density_cap figures")
-            cap = [r["density_cap"] for r in records("actor_1") if "density_cap" in r]
-            # The tiny setter is peaked (1.3-1.5 proposals per goal measured), so past the warm-up
-            # some proposals are refused.
-            if sum(c["goals"] for c in cap) <= 0 or not any(c["proposals_per_goal"] > 1 for c in cap):
-                fail(f"actor 1 (density cap 1): density_cap figures {cap}, expected some refused proposals")
             srec = records("setter_learner")
             if srec[-1].get("received", 0) <= 0 or any(r.get("invalid", 0) for r in srec):
                 fail(f"setter learner: received {srec[-1].get('received')}, invalid {srec[-1].get('invalid')}")

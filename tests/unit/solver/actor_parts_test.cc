@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "actor/density_cap.h"
 #include "actor/evaluate.h"
 #include "actor/goal_source.h"
 #include "actor/policy.h"
 #include "actor/unroll.h"
+#include "common/base/registry.h"
 #include "common/models/setter_net.h"
 #include "env/env.h"
 
@@ -69,78 +69,6 @@ TEST(UnrollBufferTest, NextUnrollNeverWritesTheBufferAPublishedSampleHolds) {
   u.StartNext(state);
   EXPECT_EQ(u.view().observations.data(), held);  // reused, not a third allocation
   EXPECT_EQ(u.view().observations[0], 52);        // observation T of the last unroll
-}
-
-// A standard normal proposal: H = log(2 pi e) / 2 and exp(-H) = phi(1), so with cap 1 the capped
-// law is min(phi(x), phi(1)) / Z: flat on [-1, 1], the normal's tails unchanged outside, and
-// Z = 2 phi(1) + 2 (1 - Phi(1)) = 0.8012 (1 / Z = 1.248 proposals per goal).
-TEST(DensityCapTest, CutsANormalsPeakAtTheUniformDensityOfItsEntropyAndKeepsItsTails) {
-  DensityCap cap({.cap = 1.0});
-  Rng rng(7), proposal_rng(8);
-  const double kLogNorm = -0.5 * std::log(2.0 * M_PI);
-  const DensityCap::Propose normal = [&](std::span<float> g) {
-    g[0] = static_cast<float>(proposal_rng.Normal());
-    return static_cast<float>(kLogNorm - 0.5 * g[0] * g[0]);
-  };
-  float g[1];
-  for (int i = 0; i < 2000; ++i) cap.Sample(0.55f, rng, normal, g);  // past the warm-up
-  cap.ResetCounts();
-  const double phi1 = std::exp(kLogNorm - 0.5);
-  const auto capped = [&](double x) { return std::min(std::exp(kLogNorm - 0.5 * x * x), phi1); };
-  const double z = 2.0 * phi1 + std::erfc(1.0 / std::sqrt(2.0));
-  constexpr int kBins = 8;  // over [-2, 2]
-  std::vector<int> hist(kBins, 0);
-  constexpr int kN = 200000;
-  for (int i = 0; i < kN; ++i) {
-    cap.Sample(0.55f, rng, normal, g);
-    const int b = static_cast<int>(std::floor((g[0] + 2.0) * kBins / 4.0));
-    if (b >= 0 && b < kBins) ++hist[static_cast<size_t>(b)];
-  }
-  for (int b = 0; b < kBins; ++b) {
-    double expected = 0.0;  // midpoint rule, 1000 points per bin
-    const double lo = -2.0 + 4.0 * b / kBins, w = 4.0 / kBins / 1000.0;
-    for (int k = 0; k < 1000; ++k) expected += capped(lo + (k + 0.5) * w) * w / z;
-    EXPECT_NEAR(static_cast<double>(hist[static_cast<size_t>(b)]) / kN, expected, 0.006) << "bin " << b;
-  }
-  // The moving average's own spread is ~0.07 nats (decay 0.98, sd of x^2 / 2 0.71).
-  EXPECT_NEAR(cap.entropy(0.55f), 0.5 * std::log(2.0 * M_PI * M_E), 0.25);
-  EXPECT_TRUE(std::isnan(cap.entropy(0.05f)));  // another f bucket: no proposal yet
-  EXPECT_NEAR(static_cast<double>(cap.counts().proposals) / cap.counts().goals, 1.0 / z, 0.02);
-  EXPECT_EQ(cap.counts().exhausted, 0);
-}
-
-// A flat proposal has no peak to cut: every proposal is kept, whatever its f bucket.
-TEST(DensityCapTest, LeavesAUniformProposalAsItIs) {
-  DensityCap cap({.cap = 1.0});
-  Rng rng(1), proposal_rng(2);
-  const DensityCap::Propose uniform = [&](std::span<float> g) {
-    g[0] = static_cast<float>(proposal_rng.Uniform(0.0, 16.0));
-    return static_cast<float>(-std::log(16.0));
-  };
-  float g[1];
-  for (int i = 0; i < 5000; ++i) cap.Sample(static_cast<float>(i % 10) / 10.f + 0.05f, rng, uniform, g);
-  EXPECT_EQ(cap.counts().goals, 5000);
-  EXPECT_EQ(cap.counts().proposals, 5000);
-  EXPECT_NEAR(cap.entropy(0.95f), std::log(16.0), 1e-5);
-}
-
-// A proposal that is always far above the ceiling after warm-up: each goal stops at max_tries
-// and is counted as exhausted, never looping on.
-TEST(DensityCapTest, GivesUpAfterMaxTriesAndCountsIt) {
-  DensityCap cap({.cap = 1.0, .warmup = 5, .max_tries = 4});
-  Rng rng(3);
-  int calls = 0;
-  const DensityCap::Propose spiky = [&](std::span<float> g) {
-    g[0] = 0.f;
-    // Five low-density proposals set the estimate (H = 10), then every one is 20 nats above it.
-    return ++calls <= 5 ? -10.f : 10.f;
-  };
-  float g[1];
-  for (int i = 0; i < 5; ++i) cap.Sample(0.5f, rng, spiky, g);
-  cap.ResetCounts();
-  cap.Sample(0.5f, rng, spiky, g);
-  EXPECT_EQ(cap.counts().proposals, 4);
-  EXPECT_EQ(cap.counts().exhausted, 1);
 }
 
 // A location2d env reset with seed 3 and the context of its first episode (f = 0.5).
@@ -266,37 +194,46 @@ TEST(GoalSourceTest, FeasibilityPowerSkewsTowardHighFAndStaysInside) {
   for (int i = 0; i < 10; ++i) EXPECT_EQ(models::SampleFeasibility(a, 2.0), models::SampleFeasibility(b, 2.0));
 }
 
-TEST(GoalSourceTest, EveryConfigurableSourceIsImplemented) {
-  // The schema's allowed values of actor.goal_source are exactly the sources MakeGoalSource builds.
+// Every registered name is buildable on a location2d env and builds the source of that name;
+// the four sources of actor/ are registered (their registrars survived the static link). The
+// schema leaves the names to the registry.
+TEST(GoalSourceTest, EveryRegisteredSourceIsBuildable) {
   auto env = env::MakeEnv("location2d", {});
   ASSERT_TRUE(env.ok());
   (*env)->Reset(1);
-  std::string_view allowed;
-  for (const ConfigKey& k : ConfigSchema()) {
-    if (k.key == "actor.goal_source") allowed = k.constraint;
-  }
-  ASSERT_FALSE(allowed.empty());
-  size_t start = 0;
-  int n = 0;
-  while (start <= allowed.size()) {
-    const size_t bar = std::min(allowed.find('|', start), allowed.size());
-    const std::string name(allowed.substr(start, bar - start));
-    start = bar + 1;
+  const std::vector<std::string> names = RegisteredGoalSources();
+  for (const char* n : {"desired", "oracle", "setter", "uniform"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  for (const std::string& name : names) {
+    auto s = MakeGoalSource(name, **env);
     if (name == "setter") {
       // A learned source needs the actor's DDS runtime (its integration tests run it); without
       // one it is a clear error, not another source.
-      auto s = MakeGoalSource(name, **env);
       ASSERT_FALSE(s.ok());
-      EXPECT_NE(s.status().message().find("runtime"), std::string::npos);
-      ++n;
+      EXPECT_EQ(s.status().code(), StatusCode::kFailedPrecondition);
+      EXPECT_NE(s.status().message().find("DDS runtime"), std::string::npos) << s.status().message();
       continue;
     }
-    auto s = MakeGoalSource(name, **env);
     ASSERT_TRUE(s.ok()) << name << ": " << s.status().message();
     EXPECT_EQ(dds::GoalSourceName((*s)->kind()), name);
-    ++n;
+    EXPECT_EQ(FindGoalSource(name)->kind, (*s)->kind());
   }
-  EXPECT_EQ(n, 4);
+  for (const ConfigKey& k : ConfigSchema()) {
+    if (k.key == "actor.goal_source") EXPECT_TRUE(k.constraint.empty()) << k.constraint;
+  }
+}
+
+TEST(GoalSourceTest, UnknownSourceListsTheRegisteredOnes) {
+  auto env = env::MakeEnv("trivial", {});
+  ASSERT_TRUE(env.ok());
+  (*env)->Reset(1);
+  auto s = MakeGoalSource("goal_gun", **env);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(s.status().message(),
+            "unknown goal source 'goal_gun' (registered: " + JoinNames(RegisteredGoalSources()) + ")");
+  EXPECT_NE(s.status().message().find("oracle, setter"), std::string::npos) << s.status().message();
+  EXPECT_EQ(FindGoalSource("goal_gun"), nullptr);
 }
 
 // The per-episode record solver_eval --per-episode prints: one goal, start and outcome per
