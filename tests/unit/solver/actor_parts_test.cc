@@ -219,7 +219,9 @@ TEST(GoalSourceTest, EveryRegisteredSourceIsBuildable) {
     EXPECT_EQ(FindGoalSource(name)->kind, (*s)->kind());
   }
   for (const ConfigKey& k : ConfigSchema()) {
-    if (k.key == "actor.goal_source") EXPECT_TRUE(k.constraint.empty()) << k.constraint;
+    if (k.key == "actor.goal_source") {
+      EXPECT_TRUE(k.constraint.empty()) << k.constraint;
+    }
   }
 }
 
