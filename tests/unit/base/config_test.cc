@@ -60,11 +60,11 @@ TEST(Config, RangesAndAllowedValuesAreCheckedWithTheKeyNamed) {
   // Lists: every element.
   EXPECT_FALSE(Config::FromYaml("solver:\n  channels: [8, 0]\n").ok());
   // Strings: one of the listed values, the list shown.
-  auto src = Config::FromYaml("", {"actor.goal_source=setterx"});
+  auto src = Config::FromYaml("", {"setter.loss_normalization=allx"});
   ASSERT_FALSE(src.ok());
-  EXPECT_NE(src.status().message().find("actor.goal_source"), std::string::npos);
-  EXPECT_NE(src.status().message().find("uniform|oracle"), std::string::npos);
-  EXPECT_TRUE(Config::FromYaml("", {"actor.goal_source=uniform"}).ok());
+  EXPECT_NE(src.status().message().find("setter.loss_normalization"), std::string::npos);
+  EXPECT_NE(src.status().message().find("none|feasibility|all"), std::string::npos);
+  EXPECT_TRUE(Config::FromYaml("", {"setter.loss_normalization=all"}).ok());
 }
 
 TEST(Config, EveryDefaultSatisfiesItsConstraint) {
