@@ -58,7 +58,7 @@ std::string_view Ordered(std::map<std::pair<uint32_t, uint64_t>, uint64_t>& last
   return {};
 }
 
-// "model 'setter' publishes setter.squash_scale=2 where this process has setter.squash_scale=1":
+// "model 'setter' publishes setter.edge_margin=0.02 where this process has setter.edge_margin=0.01":
 // the first word of the two space-separated names that differs.
 std::string ModelDifference(std::string_view got, std::string_view want) {
   const std::vector<std::string_view> g = SplitWords(got);

@@ -41,7 +41,7 @@ Tensor UnaryForward(Tensor x, BackwardFn bw, F f) {
 
 // The same with f applied to the whole buffer as an Eigen array expression, for the
 // transcendental ops Eigen vectorizes (tanh, logistic): the scalar libm calls were 45% of a
-// setter step (perf, location_setter.yaml: expm1f inside tanhf 30%, expf inside the sigmoid 15%).
+// setter step (perf, the paper config of 2D location finding: expm1f inside tanhf 30%, expf inside the sigmoid 15%).
 template <typename F>
 Tensor UnaryForwardArray(Tensor x, BackwardFn bw, F f) {
   Graph& g = G(x);

@@ -1,43 +1,12 @@
 #include "setter_learner/terms/term.h"
 
 #include <cmath>
-#include <mutex>
+
+#include "common/base/registry.h"
 
 namespace ssc::setter {
 
-namespace {
-
-// Name -> registration; a function-local static so registrars in other translation units may
-// run in any order during static initialisation (the pattern of env/env_spec.h's registry).
-class Registry {
- public:
-  static Registry& Get() {
-    static Registry r;
-    return r;
-  }
-  bool Add(SetterTermRegistration registration) {
-    std::lock_guard<std::mutex> lock(mu_);
-    std::string name = registration.name;
-    return items_.emplace(std::move(name), std::move(registration)).second;
-  }
-  const SetterTermRegistration* Find(std::string_view name) const {
-    std::lock_guard<std::mutex> lock(mu_);
-    auto it = items_.find(name);
-    return it == items_.end() ? nullptr : &it->second;
-  }
-  std::vector<std::string> Names() const {
-    std::lock_guard<std::mutex> lock(mu_);
-    std::vector<std::string> names;
-    for (const auto& [name, reg] : items_) names.push_back(name);
-    return names;
-  }
-
- private:
-  mutable std::mutex mu_;
-  std::map<std::string, SetterTermRegistration, std::less<>> items_;
-};
-
-}  // namespace
+using Registry = NamedRegistry<SetterTermRegistration>;
 
 Status TermOptions::Validate() const {
   if (!(weight >= 0.f) || !std::isfinite(weight)) return InvalidArgument("setter loss weights must be finite and >= 0");
@@ -82,7 +51,7 @@ void RegisterSetterTerm(SetterTermRegistration registration) {
   SSC_CHECK_MSG(Registry::Get().Add(std::move(registration)), "setter term '" + name + "' registered twice");
 }
 
-const SetterTermRegistration* FindSetterTerm(std::string_view name) { return Registry::Get().Find(name); }
+const SetterTermRegistration* FindSetterTerm(std::string_view name) { return Registry::Get().Find(std::string(name)); }
 
 std::vector<std::string> SetterTermNames() { return Registry::Get().Names(); }
 

@@ -8,7 +8,7 @@
 // cells at the arms' ends, also divided by the mass inside the room (the ends against the
 // room's average cell, whatever share leaves the room). Masses are sums over the density grid
 // (setter.density_grid per box side), so they are good to about 0.05.
-//   bench_flow_fit --config deploy/experiments/location_setter.yaml [--set setter.hidden=64] [--steps 4000]
+//   bench_flow_fit --config deploy/experiments/location/paper.yaml [--set setter.hidden=64] [--steps 4000]
 // Other losses the config switches on (coverage, the entropy floor) stay on, so the probe
 // can also show what they cost the fit; feasibility is off (there is no solver to judge).
 #include <algorithm>
@@ -75,7 +75,7 @@ ssc::Status Run(const ssc::Config& cfg, const ssc::Flags& flags) {
   const auto& cells = room.room_cells();
   const int size = room.box_size();
   // The six cells at the ends of the L's arms, where the setter's solver fails last on this
-  // room (tests/bench/curriculum/README.md): the two corners of each arm's end and the cell beside the outer one.
+  // room (measured with the curriculum bench): the two corners of each arm's end and the cell beside the outer one.
   const int r = lcfg.room, h = lcfg.room / 2;
   if (h < 2) return ssc::InvalidArgument("bench_flow_fit needs env.params.room >= 4 (the arms' ends), got " + std::to_string(r));
   const std::vector<std::pair<int, int>> ends = {{0, r - 1}, {h - 2, r - 1}, {h - 1, r - 1},

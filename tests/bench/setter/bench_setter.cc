@@ -2,7 +2,7 @@
 // SetterTrainer::Step (judge, [critic,] setter, the shared ResNet's one optimizer step) on
 // synthetic episodes of an experiment config's goal space, one thread, no DDS. Prints one JSON
 // line: steps/s and ms per step (sample included), and the sample's share.
-//   bench_setter --config deploy/experiments/location_setter.yaml [--steps 200]
+//   bench_setter --config deploy/experiments/location/paper.yaml [--steps 200]
 #include <chrono>
 #include <cstdio>
 

@@ -60,11 +60,11 @@ TEST(Config, RangesAndAllowedValuesAreCheckedWithTheKeyNamed) {
   // Lists: every element.
   EXPECT_FALSE(Config::FromYaml("solver:\n  channels: [8, 0]\n").ok());
   // Strings: one of the listed values, the list shown.
-  auto src = Config::FromYaml("", {"setter.loss_normalization=allx"});
+  auto src = Config::FromYaml("", {"setter.conditioning=resize8"});
   ASSERT_FALSE(src.ok());
-  EXPECT_NE(src.status().message().find("setter.loss_normalization"), std::string::npos);
-  EXPECT_NE(src.status().message().find("none|feasibility|all"), std::string::npos);
-  EXPECT_TRUE(Config::FromYaml("", {"setter.loss_normalization=all"}).ok());
+  EXPECT_NE(src.status().message().find("setter.conditioning"), std::string::npos);
+  EXPECT_NE(src.status().message().find("none|resize4|resnet"), std::string::npos);
+  EXPECT_TRUE(Config::FromYaml("", {"setter.conditioning=resize4"}).ok());
 }
 
 TEST(Config, EveryDefaultSatisfiesItsConstraint) {

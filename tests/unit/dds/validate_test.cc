@@ -202,21 +202,21 @@ TEST(ParametersValidatorTest, LayoutVersionAndContent) {
   EXPECT_TRUE(v.Accept(p.Make(1, 4, 42)));
 }
 
-// The model name carries what the layout hash does not see (the setter's squash scale, say): a
+// The model name carries what the layout hash does not see (the setter's edge margin, say): a
 // snapshot under another name is counted and dropped, and the detail names the differing word.
 TEST(ParametersValidatorTest, ModelNameMustMatchWhenExpected) {
   auto counters = std::make_shared<RejectCounters>();
-  const std::string mine = "setter setter.squash_scale=1 setter.edge_margin=0.01 goal_box=0:16,0:16";
+  const std::string mine = "setter setter.edge_margin=0.01 setter.feature_scale=0.1 goal_box=0:16,0:16";
   ParametersValidator v(/*expected_layout_hash=*/42, /*expected_size=*/16, counters, mine);
   SyntheticParameters p(16);
   p.model = mine;
   EXPECT_TRUE(v.Accept(p.Make(1, 1, 42)));
 
-  p.model = "setter setter.squash_scale=2 setter.edge_margin=0.01 goal_box=0:16,0:16";
+  p.model = "setter setter.edge_margin=0.02 setter.feature_scale=0.1 goal_box=0:16,0:16";
   std::string detail;
   EXPECT_EQ(v.Check(p.Make(1, 2, 42), &detail), "model_mismatch");
-  EXPECT_EQ(detail, "model 'setter' publishes setter.squash_scale=2 where this process has setter.squash_scale=1");
-  p.model = "setter setter.squash_scale=1 setter.edge_margin=0.01";
+  EXPECT_EQ(detail, "model 'setter' publishes setter.edge_margin=0.02 where this process has setter.edge_margin=0.01");
+  p.model = "setter setter.edge_margin=0.01 setter.feature_scale=0.1";
   EXPECT_EQ(v.Check(p.Make(1, 3, 42), &detail), "model_mismatch");
   EXPECT_EQ(detail, "model 'setter' publishes (nothing) where this process has goal_box=0:16,0:16");
   EXPECT_FALSE(v.Accept(p.Make(1, 4, 42)));
