@@ -54,6 +54,10 @@ Status LearnerLoop::Run() {
   const auto make_ckpt = [this] { return learner_.MakeCheckpoint(); };
   const auto more = [&] { return options_.max_steps == 0 || learner_.steps() < options_.max_steps; };
   Status result = Status::Ok();
+  // A non-finite loss has already updated the parameters with it: they are neither published nor
+  // checkpointed, so actors keep the last good snapshot and --resume starts from the last good
+  // checkpoint.
+  bool poisoned = false;
   while (!Runtime::StopRequested() && more()) {
     Result<Fetched> fetched = learner_.Fetch(options_.meters);
     if (!fetched.ok()) {
@@ -67,7 +71,8 @@ Status LearnerLoop::Run() {
       options_.meters.Add(st.scalars);
       if (!std::isfinite(st.loss)) {
         result = Internal("non-finite " + options_.loss_noun + " at " + options_.step_noun + " " +
-                          std::to_string(learner_.steps()));
+                          std::to_string(learner_.steps()) + " (not published or checkpointed)");
+        poisoned = true;
         break;
       }
       if (learner_.steps() % options_.publish_every == 0) {
@@ -79,10 +84,12 @@ Status LearnerLoop::Run() {
     if (report_.Due(MonotonicSeconds())) Report(/*final=*/false);
   }
   SSC_RETURN_IF_ERROR(learner_.Finish(options_.meters));
-  if (params_.published_version() != learner_.steps()) (void)Publish();
+  if (!poisoned && params_.published_version() != learner_.steps()) (void)Publish();
   Report(/*final=*/true);
-  SSC_RETURN_IF_ERROR(checkpointer_.Save(learner_.steps(), learner_.MakeCheckpoint(),
-                                         Runtime::StopRequested() ? "shutdown" : "end"));
+  if (!poisoned) {
+    SSC_RETURN_IF_ERROR(checkpointer_.Save(learner_.steps(), learner_.MakeCheckpoint(),
+                                           Runtime::StopRequested() ? "shutdown" : "end"));
+  }
   params_.WaitForAcks(1.0);
   log::Info("{} stopping at {} {} ({} this run)", options_.role, options_.step_noun, learner_.steps(),
             learner_.steps() - steps_at_start);

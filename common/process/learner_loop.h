@@ -92,8 +92,9 @@ class LearnerLoop {
  public:
   LearnerLoop(Learner& learner, LearnerLoopOptions options, ParamSink& params, RecordSink& records,
               Checkpointer& checkpointer);
-  // Runs to the end: the first error (a fetch's, a non-finite loss) after the final report and
-  // checkpoint; a failed checkpoint or AfterStep/Finish at once.
+  // Runs to the end: a fetch's error after the final report and checkpoint; a non-finite loss
+  // after the final report only (its parameters are neither published nor checkpointed); a
+  // failed checkpoint or AfterStep/Finish at once.
   Status Run();
 
  private:

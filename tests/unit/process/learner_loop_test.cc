@@ -69,7 +69,7 @@ TEST_F(LearnerLoopTest, EachReportShowsTheMetersSinceThePreviousOne) {
       << records_.records[6];
 }
 
-TEST_F(LearnerLoopTest, ANonFiniteLossIsAnErrorNamingTheStepAfterTheFinalSave) {
+TEST_F(LearnerLoopTest, ANonFiniteLossIsAnErrorNamingTheStepAndItsParametersGoNowhere) {
   FakeLearner learner;
   learner.loss = [](int64_t step) { return step == 4 ? std::numeric_limits<double>::quiet_NaN() : 0.5; };
   LearnerLoopOptions options = Options(/*max_steps=*/10, /*publish_every=*/3);
@@ -77,12 +77,14 @@ TEST_F(LearnerLoopTest, ANonFiniteLossIsAnErrorNamingTheStepAfterTheFinalSave) {
   options.loss_noun = "fake loss";
   const Status st = Run(learner, std::move(options));
   EXPECT_EQ(st.code(), StatusCode::kInternal);
-  EXPECT_EQ(st.message(), "non-finite fake loss at step 4");
+  EXPECT_EQ(st.message(), "non-finite fake loss at step 4 (not published or checkpointed)");
   EXPECT_EQ(learner.steps(), 4);
   EXPECT_EQ(learner.after_steps, (std::vector<int64_t>{1, 2, 3}));  // not after the bad step
-  // The run ends as any other: final report and checkpoint at the step that failed.
+  // The final report still goes out; the parameters of the bad step are neither published (the
+  // actors keep version 3) nor checkpointed (--resume starts from the last good one).
   EXPECT_EQ(learner.report_finals, (std::vector<bool>{true}));
-  EXPECT_EQ(NewestCheckpointStep(), 4);
+  EXPECT_EQ(params_.versions, (std::vector<int64_t>{0, 3}));
+  EXPECT_LT(NewestCheckpointStep(), 4);
 }
 
 TEST_F(LearnerLoopTest, AFetchErrorEndsTheRunWithItAndACancelledFetchWithout) {
