@@ -40,6 +40,20 @@ if(SSC_NATIVE)
   target_compile_options(ssc_arch INTERFACE -march=native)
 endif()
 
+# Config tables (common/base/config_table.h): one YAML file drives every process, so every
+# executable must know every component's keys. A table registers itself at static
+# initialisation from an object nothing references by symbol, which a static archive would drop:
+# ssc_config_table(<name> SOURCES <files> [LIBS <libs>]) compiles a folder's tables into an
+# OBJECT library (LIBS give the headers of the structs they fill), and ssc::config_tables, made
+# at the end of this file, hands every table's objects to every executable as sources. The
+# objects use only ssc::base symbols, so an executable gains no other library by them.
+function(ssc_config_table name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${name} OBJECT ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ssc::base ${ARG_LIBS} ssc_warnings ssc_arch)
+  set_property(GLOBAL APPEND PROPERTY SSC_CONFIG_TABLES ${name})
+endfunction()
+
 add_subdirectory(common/base)
 add_subdirectory(common/trajectory)
 add_subdirectory(idl)
@@ -58,3 +72,28 @@ if(SSC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Every config table, linked into every executable of the build (tests and tools included):
+# a process that parses the shared YAML file must accept every key in it.
+add_library(ssc_config_tables INTERFACE)
+add_library(ssc::config_tables ALIAS ssc_config_tables)
+get_property(ssc_tables GLOBAL PROPERTY SSC_CONFIG_TABLES)
+foreach(table IN LISTS ssc_tables)
+  target_sources(ssc_config_tables INTERFACE $<TARGET_OBJECTS:${table}>)
+endforeach()
+target_link_libraries(ssc_config_tables INTERFACE ssc::base)
+
+function(ssc_link_config_tables dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      target_link_libraries(${target} PRIVATE ssc::config_tables)
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(subdir IN LISTS subdirs)
+    ssc_link_config_tables(${subdir})
+  endforeach()
+endfunction()
+ssc_link_config_tables(${PROJECT_SOURCE_DIR})

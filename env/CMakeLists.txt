@@ -61,4 +61,6 @@ foreach(list_file ${env_lists})
   endif()
 endforeach()
 
+ssc_config_table(ssc_env_keys SOURCES env_keys.cc)
+
 add_subdirectory(tools)

@@ -6,21 +6,7 @@
 
 namespace ssc::solver {
 
-Result<TrainerOptions> TrainerOptions::FromConfig(const Config& cfg) {
-  // Ranges of every learner.* key are checked by the config schema.
-  TrainerOptions o;
-  auto f = [&](const char* key) { return static_cast<float>(cfg.Float(key)); };
-  o.rmsprop.learning_rate = f("learner.learning_rate");
-  o.rmsprop.epsilon = f("learner.rmsprop_epsilon");
-  o.rmsprop.decay = f("learner.rmsprop_decay");
-  o.lr_anneal_updates = cfg.Int("learner.lr_anneal_updates");
-  o.grad_clip = f("learner.grad_clip");
-  o.loss.discount = f("learner.discount");
-  o.loss.baseline_cost = f("learner.baseline_cost");
-  o.loss.entropy_cost = f("learner.entropy_cost");
-  o.loss.clip = rl::VTraceClip{f("learner.rho_bar"), f("learner.c_bar"), f("learner.pg_rho_bar")};
-  return o;
-}
+Result<TrainerOptions> TrainerOptions::FromConfig(const Config& cfg) { return TrainerKeys().Read(cfg); }
 
 namespace {
 // Parameters are initialised once the net has registered all of them, before the optimizer

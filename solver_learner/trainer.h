@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/base/rng.h"
 #include "common/base/status.h"
 #include "common/models/solver_net.h"
@@ -17,9 +18,10 @@
 
 namespace ssc::solver {
 
+// The defaults are those of the learner.* keys (trainer_keys.cc).
 struct TrainerOptions {
   ImpalaLossOptions loss;
-  nn::RmsPropOptions rmsprop;
+  nn::RmsPropOptions rmsprop{.learning_rate = 2e-4f, .decay = 0.99f, .epsilon = 0.01f};
   float grad_clip = 40.0f;  // global norm; <= 0: off
   // Learning rate rmsprop.learning_rate * max(0, 1 - updates / lr_anneal_updates) (IMPALA's
   // linear schedule); 0: constant.
@@ -27,6 +29,9 @@ struct TrainerOptions {
   // learner.* keys (learning rate and its schedule, RMSProp, clip, discount, costs, V-trace clips).
   static Result<TrainerOptions> FromConfig(const Config& cfg);
 };
+
+// The learner.* keys TrainerOptions reads (trainer_keys.cc).
+const ConfigTable<TrainerOptions>& TrainerKeys();
 
 struct UpdateStats {
   ImpalaLoss loss;  // loss.total is only valid until the next update

@@ -1,6 +1,5 @@
 add_library(ssc_base
   config.cc
-  config_schema.cc
   flags.cc
   json.cc
   log.cc
@@ -12,3 +11,6 @@ target_include_directories(ssc_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_base
   PUBLIC fmt::fmt Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp CLI11::CLI11 ssc_warnings)
+
+# The keys of the run as a whole, and the legacy list still to be moved to its owners.
+ssc_config_table(ssc_base_keys SOURCES config_schema.cc run_keys.cc)

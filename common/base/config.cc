@@ -140,11 +140,19 @@ Result<bool> ParseBool(std::string_view s) {
 }
 
 Status CheckConstraint(const ConfigKey& spec, std::string_view value) {
+  if (spec.choices) {
+    SSC_CHECK_MSG(spec.type == ConfigType::kString, "choices on a key that is not a string: " + spec.key);
+    const std::vector<std::string> allowed = spec.choices();
+    if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return Status::Ok();
+    std::string listed;
+    for (const std::string& a : allowed) listed += (listed.empty() ? "" : "|") + a;
+    return InvalidArgument("config key '" + spec.key + "': '" + std::string(value) + "' is not one of " + listed);
+  }
   const std::string_view c = spec.constraint;
   if (c.empty()) return Status::Ok();
   auto fail = [&](std::string_view what) {
-    return InvalidArgument("config key '" + std::string(spec.key) + "': '" + std::string(value) + "' " +
-                           std::string(what) + " " + std::string(c));
+    return InvalidArgument("config key '" + spec.key + "': '" + std::string(value) + "' " + std::string(what) + " " +
+                           std::string(c));
   };
   switch (spec.type) {
     case ConfigType::kInt:
@@ -152,7 +160,7 @@ Status CheckConstraint(const ConfigKey& spec, std::string_view value) {
     case ConfigType::kIntList:
     case ConfigType::kFloatList: {
       Range r;
-      SSC_CHECK_MSG(ParseRange(c, r), "bad range constraint for " + std::string(spec.key) + ": " + std::string(c));
+      SSC_CHECK_MSG(ParseRange(c, r), "bad range constraint for " + spec.key + ": " + std::string(c));
       for (auto part : SplitList(value)) {
         const double v = *ParseFloat(part);
         const bool ok = (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < r.hi : v <= r.hi);
@@ -174,33 +182,62 @@ Status CheckConstraint(const ConfigKey& spec, std::string_view value) {
     case ConfigType::kOpenMap:
       break;
   }
-  SSC_CHECK_MSG(false, "constraint on a key of a type that takes none: " + std::string(spec.key));
+  SSC_CHECK_MSG(false, "constraint on a key of a type that takes none: " + spec.key);
   return Status::Ok();
 }
 
-Config::Config() {
-  for (const auto& k : ConfigSchema()) {
-    if (k.type != ConfigType::kOpenMap) values_.emplace(std::string(k.key), std::string(k.default_value));
-  }
+ConfigRegistry& ConfigRegistry::Global() {
+  static ConfigRegistry registry;
+  return registry;
 }
 
-const ConfigKey* Config::Find(std::string_view key) {
-  for (const auto& k : ConfigSchema()) if (k.key == key) return &k;
-  return nullptr;
-}
-
-const ConfigKey* Config::FindOpenMapOwner(std::string_view key) {
-  for (const auto& k : ConfigSchema()) {
-    if (k.type == ConfigType::kOpenMap && key.size() > k.key.size() && key.substr(0, k.key.size()) == k.key &&
-        key[k.key.size()] == '.') {
-      return &k;
+void ConfigRegistry::Add(std::string_view owner, const std::vector<ConfigKey>& keys) {
+  for (const ConfigKey& k : keys) {
+    SSC_CHECK_MSG(!k.key.empty(), "a config key without a name in " + std::string(owner));
+    if (auto it = index_.find(k.key); it != index_.end()) {
+      conflicts_.push_back("config key '" + k.key + "' is declared twice: by " + it->second->owner + " and by " +
+                           std::string(owner));
+      continue;
     }
+    keys_.push_back(k);
+    keys_.back().owner = std::string(owner);
+    index_.emplace(k.key, &keys_.back());
+  }
+}
+
+Status ConfigRegistry::status() const {
+  if (conflicts_.empty()) return Status::Ok();
+  return Internal(conflicts_.front());
+}
+
+const ConfigKey* ConfigRegistry::Find(std::string_view key) const {
+  auto it = index_.find(key);
+  return it == index_.end() ? nullptr : it->second;
+}
+
+const ConfigKey* ConfigRegistry::FindOpenMapOwner(std::string_view key) const {
+  // Open maps are few (env.params): a scan over the dotted prefixes of `key` is enough.
+  for (size_t dot = key.rfind('.'); dot != std::string_view::npos && dot > 0; dot = key.rfind('.', dot - 1)) {
+    const ConfigKey* k = Find(key.substr(0, dot));
+    if (k != nullptr && k->type == ConfigType::kOpenMap) return k;
   }
   return nullptr;
+}
+
+const std::deque<ConfigKey>& ConfigSchema() { return ConfigRegistry::Global().keys(); }
+
+Config::Config() : Config(ConfigRegistry::Global()) {}
+
+Config::Config(const ConfigRegistry& registry) : registry_(&registry) {
+  const Status s = registry.status();
+  SSC_CHECK_MSG(s.ok(), s.message());
+  for (const auto& k : registry.keys()) {
+    if (k.type != ConfigType::kOpenMap) values_.emplace(k.key, k.default_value);
+  }
 }
 
 Status Config::Set(const std::string& key, const std::string& value) {
-  if (const ConfigKey* spec = Find(key)) {
+  if (const ConfigKey* spec = registry_->Find(key)) {
     if (spec->type == ConfigType::kOpenMap) {
       if (!value.empty()) return InvalidArgument("config key '" + key + "' is a map: set its sub-keys (" + key + ".NAME)");
       return Status::Ok();
@@ -210,7 +247,7 @@ Status Config::Set(const std::string& key, const std::string& value) {
     values_[key] = value;
     return Status::Ok();
   }
-  if (FindOpenMapOwner(key) != nullptr) {
+  if (registry_->FindOpenMapOwner(key) != nullptr) {
     values_[key] = value;
     return Status::Ok();
   }
@@ -218,7 +255,13 @@ Status Config::Set(const std::string& key, const std::string& value) {
 }
 
 Result<Config> Config::FromYaml(const std::string& yaml_text, const std::vector<std::string>& overrides) {
-  Config cfg;
+  return FromYaml(ConfigRegistry::Global(), yaml_text, overrides);
+}
+
+Result<Config> Config::FromYaml(const ConfigRegistry& registry, const std::string& yaml_text,
+                                const std::vector<std::string>& overrides) {
+  SSC_RETURN_IF_ERROR(registry.status());
+  Config cfg(registry);
   std::vector<std::pair<std::string, std::string>> flat;
   try {
     YAML::Node root = YAML::Load(yaml_text);
@@ -246,7 +289,7 @@ Result<Config> Config::LoadFile(const std::string& path, const std::vector<std::
 }
 
 const std::string& Config::Raw(std::string_view key, ConfigType expected) const {
-  const ConfigKey* spec = Find(key);
+  const ConfigKey* spec = registry_->Find(key);
   SSC_CHECK_MSG(spec != nullptr, "config key not in schema: " + std::string(key));
   SSC_CHECK_MSG(spec->type == expected, "config key read with the wrong type: " + std::string(key));
   auto it = values_.find(key);
@@ -272,7 +315,7 @@ std::vector<double> Config::FloatList(std::string_view key) const {
 }
 
 std::map<std::string, std::string> Config::Map(std::string_view prefix) const {
-  const ConfigKey* spec = Find(prefix);
+  const ConfigKey* spec = registry_->Find(prefix);
   SSC_CHECK_MSG(spec != nullptr && spec->type == ConfigType::kOpenMap, "not an open-map config key: " + std::string(prefix));
   std::map<std::string, std::string> out;
   const std::string p = std::string(prefix) + ".";
@@ -285,6 +328,17 @@ std::map<std::string, std::string> Config::Map(std::string_view prefix) const {
 std::string Config::Dump() const {
   std::string out;
   for (const auto& [k, v] : values_) out += k + ": " + v + "\n";
+  return out;
+}
+
+std::string Config::DumpWithDocs() const {
+  std::string out;
+  for (const auto& [k, v] : values_) {
+    const ConfigKey* spec = registry_->Find(k);
+    if (spec == nullptr) spec = registry_->FindOpenMapOwner(k);
+    SSC_CHECK_MSG(spec != nullptr, "a config value without a declared key: " + k);
+    out += k + ": " + v + "  # " + spec->doc + "\n";
+  }
   return out;
 }
 

@@ -1,46 +1,17 @@
-// Every config key of every process, with its default and a one-line meaning. One YAML file
-// drives all processes, so the schema is the union; a key not listed here is rejected.
-// Add a key here when a module starts reading it.
-#include <array>
+// The config keys still to be moved into their owners' tables (config_table.h), each beside the
+// options struct it fills: actor.*, the solver learner's loop keys, setter.* and judge.*. One
+// YAML file drives all processes; this legacy list joins the registry like any other table.
+// Do not add keys here: declare a new key in its component's table.
+#include <vector>
 
-#include "common/base/config.h"
+#include "common/base/config_table.h"
 
 namespace ssc {
 namespace {
 
 using T = ConfigType;
 
-constexpr ConfigKey kSchema[] = {
-    // --- experiment: names the DDS partition and the run directory runs/<name>/.
-    {"experiment.name", T::kString, "default", "experiment name: DDS partition and run directory runs/<name>/"},
-    {"experiment.seed", T::kInt, "1", "master seed; every process derives its own streams from it", "[0,inf]"},
-    {"experiment.run_root", T::kString, "runs", "parent folder of run directories"},
-
-    // --- transport: Cyclone DDS, configured from here (a user never edits XML).
-    {"transport.domain_id", T::kInt, "0", "DDS domain id (232: the RTPS port mapping limit with the default port gains)", "[0,232]"},
-    {"transport.interface", T::kString, "lo", "network interface name or address (lo for localhost)"},
-    {"transport.hosts_file", T::kString, "", "file with one peer host per line (multi-host); empty: localhost only"},
-    {"transport.max_participants", T::kInt, "100", "MaxAutoParticipantIndex: processes per host (119: 250 ports per domain, 2 per participant, minus the fixed ones)", "[1,119]"},
-    {"transport.trajectory_queue", T::kInt, "32", "trajectory samples a reader buffers per writer before backpressure (8 makes small samples round-trip bound: 1.8k/s vs 6.4k/s at 150 kB)", "[1,100000]"},
-    {"transport.episode_queue", T::kInt, "256", "episode-result samples buffered per writer before backpressure", "[1,1000000]"},
-    {"transport.heartbeat_interval_s", T::kFloat, "0.01", "reliable writers' heartbeat interval (Cyclone default 0.1): acknowledgements answer heartbeats, so this bounds how long an actor waits for them", "[0.002,10]"},
-    {"transport.take_coalesce_us", T::kInt, "200", "trajectory / episode readers: after waking for a sample, wait this long so one take gets the samples right behind it (0: take at once)", "[0,100000]"},
-    {"transport.lease_s", T::kFloat, "10", "liveliness lease: how soon peers notice a killed process", "[0.2,3600]"},
-    {"transport.write_timeout_s", T::kFloat, "5", "max_blocking_time: how long a reliable write waits for reader capacity before it counts a drop", "(0,3600]"},
-
-    // --- env: created through the env registry.
-    {"env.name", T::kString, "location2d", "registered environment name (env_view --list shows them)"},
-    {"env.params", T::kOpenMap, "", "environment parameters, validated by the env (env.params.NAME)"},
-
-    // --- solver network (paper appendix A defaults).
-    {"solver.channels", T::kIntList, "16,32,32", "ResNet section channels", "[1,1024]"},
-    {"solver.blocks", T::kInt, "2", "residual blocks per ResNet section", "[0,64]"},
-    {"solver.torso", T::kInt, "256", "linear layer after the ResNet", "[1,65536]"},
-    {"solver.goal_embed", T::kInt, "64", "linear goal embedding width", "[1,65536]"},
-    {"solver.lstm", T::kInt, "256", "LSTM hidden units", "[1,65536]"},
-    {"solver.policy_hidden", T::kInt, "64", "policy MLP hidden units", "[1,65536]"},
-    {"solver.value_hidden", T::kInt, "128", "value MLP hidden units", "[1,65536]"},
-
+const std::vector<ConfigKey> kSchema = {
     // --- actor.
     {"actor.num_envs", T::kInt, "8", "training environments per actor, stepped with one batched inference; their unrolls are published", "[1,4096]"},
     {"actor.unroll_length", T::kInt, "20", "steps per published trajectory (T)", "[1,10000]"},
@@ -56,19 +27,8 @@ constexpr ConfigKey kSchema[] = {
     {"actor.max_unacked_unrolls", T::kInt, "2", "unrolls published before waiting for the learner to acknowledge them (bounds policy lag)", "[1,1000000]"},
     {"actor.wait_for_params", T::kBool, "true", "wait for the learner's first parameters before acting (false: act with own initial parameters, version -1, never trained on)"},
 
-    // --- solver learner (IMPALA, V-trace; the defaults of Espeholt et al. 2018).
+    // --- solver learner loop (its training step's keys are in solver_learner/trainer_keys.cc).
     {"learner.batch_size", T::kInt, "16", "trajectories per update (B)", "[1,4096]"},
-    {"learner.learning_rate", T::kFloat, "0.0002", "RMSProp learning rate", "[0,inf)"},
-    {"learner.lr_anneal_updates", T::kInt, "0", "anneal the learning rate linearly to 0 over this many updates, then hold 0 (IMPALA's schedule; 0: constant)", "[0,inf]"},
-    {"learner.rmsprop_decay", T::kFloat, "0.99", "RMSProp decay", "[0,1)"},
-    {"learner.rmsprop_epsilon", T::kFloat, "0.01", "RMSProp epsilon", "(0,inf)"},
-    {"learner.grad_clip", T::kFloat, "40", "global gradient-norm clip (0: off)", "[0,inf)"},
-    {"learner.discount", T::kFloat, "0.99", "discount gamma", "[0,1]"},
-    {"learner.baseline_cost", T::kFloat, "0.5", "value loss weight", "[0,inf)"},
-    {"learner.entropy_cost", T::kFloat, "0.01", "entropy regulariser weight", "[0,inf)"},
-    {"learner.rho_bar", T::kFloat, "1", "V-trace rho clip", "(0,inf)"},
-    {"learner.c_bar", T::kFloat, "1", "V-trace c clip", "(0,inf)"},
-    {"learner.pg_rho_bar", T::kFloat, "1", "policy-gradient rho clip", "(0,inf)"},
     {"learner.publish_every", T::kInt, "1", "publish parameters every N updates", "[1,inf]"},
     {"learner.checkpoint_interval_s", T::kFloat, "60", "seconds between checkpoints (and one at shutdown)", "(0,inf)"},
     {"learner.max_updates", T::kInt, "0", "stop after this many updates (0: run until stopped)", "[0,inf]"},
@@ -130,13 +90,9 @@ constexpr ConfigKey kSchema[] = {
     {"judge.feature_scale", T::kFloat, "0.000001", "constant multiplying the conditioning features before the judge sees them (paper: 1e-6 recoloured colour finding, 1e-7 alchemy)", "[0,inf)"},
     {"judge.logit_bound", T::kFloat, "0", "judge logit J = b tanh(raw / b) with this b, for the judge loss and the feasibility loss (0: unbounded, the paper)", "[0,inf)"},
     {"judge.label_smoothing", T::kFloat, "0", "judge targets success (1 - e) + e / 2 with this e (0: the paper)", "[0,1)"},
-
-    // --- metrics and progress.
-    {"metrics.report_interval_s", T::kFloat, "5", "seconds between progress lines and metrics records", "(0,3600]"},
 };
 
+const ConfigRegistrar kLegacyKeys("the legacy list (common/base/config_schema.cc)", kSchema);
+
 }  // namespace
-
-std::span<const ConfigKey> ConfigSchema() { return kSchema; }
-
 }  // namespace ssc

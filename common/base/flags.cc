@@ -40,8 +40,8 @@ Flags::Flags(std::string program, std::string summary)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->allow_extra_args(false);
   app_->add_flag("--print-config", print_config_,
-                 "print the effective config (after --config and --set), one 'key: value' per line, sorted, "
-                 "and exit");
+                 "print the effective config (after --config and --set), one 'key: value  # meaning' per line, "
+                 "sorted, and exit");
   app_->add_option("--get", get_keys_,
                    "print the effective value of config key KEY and exit (repeatable: one line per key)")
       ->type_name("KEY")
@@ -105,9 +105,8 @@ Status Flags::Parse(int argc, char** argv) {
 
 Result<std::string> Flags::ConfigQuery() const {
   SSC_ASSIGN_OR_RETURN(const Config cfg, LoadConfig());
-  const std::string dump = cfg.Dump();
-  if (print_config_) return dump;
-  const std::map<std::string, std::string> lines = DumpLines(dump);
+  if (print_config_) return cfg.DumpWithDocs();
+  const std::map<std::string, std::string> lines = DumpLines(cfg.Dump());
   std::string out;
   for (const std::string& key : get_keys_) {
     auto it = lines.find(key);

@@ -32,8 +32,9 @@ class Flags {
   // Arguments that are not flags are collected in positional() instead of being an error.
   Flags& AllowPositional();
   // Parses argv. Returns Cancelled after printing to stdout for --help (the usage),
-  // --print-config (Config::Dump() of the effective config) and --get KEY (that key's value,
-  // one line per --get); a config that fails to load is returned as its error.
+  // --print-config (Config::DumpWithDocs() of the effective config: each key's value and
+  // meaning) and --get KEY (just that key's value, one line per --get); a config that fails to
+  // load is returned as its error.
   Status Parse(int argc, char** argv);
 
   const std::string& Get(const std::string& name) const;

@@ -14,4 +14,6 @@ target_link_libraries(ssc_dds
   PUBLIC ssc::base ssc::trajectory ssc::idl CycloneDDS::ddsc
   PRIVATE ssc_warnings ssc_arch)
 
+ssc_config_table(ssc_dds_keys SOURCES transport_keys.cc)
+
 add_subdirectory(tools)

@@ -95,13 +95,7 @@ Result<std::vector<std::string>> ReadHostsFile(const std::string& path) {
 }
 
 Result<TransportSettings> TransportFromConfig(const Config& cfg) {
-  // Ranges of every transport.* key are checked by the config schema.
-  TransportSettings t;
-  t.domain_id = static_cast<int>(cfg.Int("transport.domain_id"));
-  t.max_participants = static_cast<int>(cfg.Int("transport.max_participants"));
-  t.heartbeat_interval_s = cfg.Float("transport.heartbeat_interval_s");
-  t.lease_s = cfg.Float("transport.lease_s");
-  t.interface = cfg.Str("transport.interface");
+  SSC_ASSIGN_OR_RETURN(TransportSettings t, TransportKeys().Read(cfg));
   SSC_RETURN_IF_ERROR(CheckInterface(t.interface, &t.interface_is_address));
   const std::string& hosts = cfg.Str("transport.hosts_file");
   if (hosts.empty()) {

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/base/status.h"
 
 namespace ssc::dds {
@@ -41,8 +42,13 @@ struct TransportSettings {
   std::string partition;  // "ssc." + experiment.name
 };
 
-// Validates every transport.* key (domain range, interface existence, hosts file) and
-// resolves the peers. Errors are one line and name the offending value.
+// The transport.* keys (transport_keys.cc): ranges, defaults (those of TransportSettings) and
+// docs.
+const ConfigTable<TransportSettings>& TransportKeys();
+
+// Reads the transport.* keys (their ranges were checked when set), checks that the interface
+// exists, reads the hosts file and resolves the peers. Errors are one line and name the
+// offending value.
 Result<TransportSettings> TransportFromConfig(const Config& cfg);
 
 // Checks that `name_or_address` is a local interface name or one of its IPv4/IPv6 addresses.

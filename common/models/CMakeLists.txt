@@ -14,3 +14,5 @@ target_include_directories(ssc_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_models
   PUBLIC ssc::nn ssc::base
   PRIVATE ssc_warnings ssc_arch)
+
+ssc_config_table(ssc_models_keys SOURCES solver_net_keys.cc LIBS ssc::nn)

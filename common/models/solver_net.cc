@@ -29,14 +29,7 @@ Result<SolverNetConfig> SolverNetConfig::FromConfig(const Config& config, int he
   SolverNetConfig c = Paper(height, width, channels_in, num_actions, goal_dim);
   c.goal_low.assign(goal_low.begin(), goal_low.end());
   c.goal_high.assign(goal_high.begin(), goal_high.end());
-  c.channels.clear();
-  for (int64_t v : config.IntList("solver.channels")) c.channels.push_back(static_cast<int>(v));
-  c.blocks = static_cast<int>(config.Int("solver.blocks"));
-  c.torso = static_cast<int>(config.Int("solver.torso"));
-  c.goal_embed = static_cast<int>(config.Int("solver.goal_embed"));
-  c.lstm = static_cast<int>(config.Int("solver.lstm"));
-  c.policy_hidden = static_cast<int>(config.Int("solver.policy_hidden"));
-  c.value_hidden = static_cast<int>(config.Int("solver.value_hidden"));
+  SSC_RETURN_IF_ERROR(SolverNetKeys().ReadInto(config, c));
   SSC_RETURN_IF_ERROR(c.Validate().WithContext("solver network config"));
   return c;
 }
@@ -63,14 +56,7 @@ Status SolverNetConfig::Validate() const {
     }
   }
   if (channels.empty()) return InvalidArgument("solver.channels must list at least one section");
-  for (int ch : channels) SSC_RETURN_IF_ERROR(positive("solver.channels entry", ch));
-  if (blocks < 0) return InvalidArgument("solver.blocks must be >= 0, got " + std::to_string(blocks));
-  SSC_RETURN_IF_ERROR(positive("solver.torso", torso));
-  SSC_RETURN_IF_ERROR(positive("solver.goal_embed", goal_embed));
-  SSC_RETURN_IF_ERROR(positive("solver.lstm", lstm));
-  SSC_RETURN_IF_ERROR(positive("solver.policy_hidden", policy_hidden));
-  SSC_RETURN_IF_ERROR(positive("solver.value_hidden", value_hidden));
-  return Status::Ok();
+  return SolverNetKeys().Check(*this);
 }
 
 namespace {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/models/layers.h"
 #include "common/nn/nn.h"
 
@@ -31,7 +32,8 @@ struct SolverNetConfig {
   // Goal bounds per dimension (env::EnvSpec::goal): goals are mapped affinely from
   // [goal_low, goal_high] to [-1, 1] before the embedding. Paper() sets [-1, 1] (identity).
   std::vector<float> goal_low = {-1.f}, goal_high = {1.f};
-  // Network sizes (config keys solver.*; the paper's values are the defaults).
+  // Network sizes (config keys solver.*, solver_net_keys.cc; the paper's values are the
+  // defaults).
   std::vector<int> channels = {16, 32, 32};
   int blocks = 2;
   int torso = 256;
@@ -47,11 +49,15 @@ struct SolverNetConfig {
   static Result<SolverNetConfig> FromConfig(const Config& config, int height, int width, int channels_in,
                                             int num_actions, int goal_dim, std::span<const float> goal_low,
                                             std::span<const float> goal_high);
-  // Every size positive, goal bounds finite with low < high; the error names the first bad
-  // field.
+  // Shapes positive, goal bounds finite with low < high, at least one ResNet section, and the
+  // sizes within their solver.* ranges (a struct built in code is checked against the same
+  // table as a config); the error names the first bad field.
   Status Validate() const;
   int state_size() const { return 2 * lstm; }
 };
+
+// The solver.* keys (solver_net_keys.cc).
+const ConfigTable<SolverNetConfig>& SolverNetKeys();
 
 class SolverNet {
  public:

@@ -106,9 +106,11 @@ TEST(Flags, PrintConfigPrintsTheEffectiveConfigAndExitsZero) {
   EXPECT_EQ(s.code(), StatusCode::kCancelled) << s.message();
   auto want = Config::LoadFile(path, {"learner.batch_size=3"});
   ASSERT_TRUE(want.ok());
-  EXPECT_EQ(out, want->Dump());
-  EXPECT_NE(out.find("experiment.name: from_file\n"), std::string::npos);
-  EXPECT_NE(out.find("learner.batch_size: 3\n"), std::string::npos);
+  EXPECT_EQ(out, want->DumpWithDocs());
+  // Each value with its key's meaning.
+  EXPECT_NE(out.find("experiment.name: from_file  # experiment name: "), std::string::npos) << out;
+  EXPECT_NE(out.find("learner.batch_size: 3  # trajectories per update"), std::string::npos) << out;
+  EXPECT_NE(out.find("solver.lstm: 256  # LSTM hidden units\n"), std::string::npos) << out;
   std::remove(path.c_str());
 }
 
