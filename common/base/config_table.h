@@ -1,18 +1,23 @@
-// A component's config keys, declared once beside the options struct they fill:
+// A component's config keys, declared once beside the options struct they fill, in a
+// <component>_keys.cc of its folder (the lines below are an illustration):
 //
-//   const ConfigTable<SolverNetConfig>& SolverNetKeys() {
-//     static const auto table = ConfigTable<SolverNetConfig>("solver network (common/models/solver_net)")
-//         .Field("solver.blocks", &SolverNetConfig::blocks, InRange("[0,64]"), "residual blocks per section")
-//         .Field("learner.discount", Member(&Opts::loss, &LossOpts::discount), InRange("[0,1]"), "gamma")
-//         .Enum("x.mode", &Opts::mode, {{"fast", Mode::kFast}, {"exact", Mode::kExact}}, "...")
-//         .Key("experiment.name", "default", "a key that fills no struct");
+//   const ConfigTable<TrainerOptions>& TrainerKeys() {
+//     using O = TrainerOptions;
+//     static const ConfigTable<O> table = ConfigTable<O>("the solver's training step (trainer_keys.cc)")
+//         .Field("learner.grad_clip", &O::grad_clip, InRange("[0,inf)"), "global gradient-norm clip (0: off)")
+//         .Field("learner.discount", Member(&O::loss, &ImpalaLossOptions::discount), InRange("[0,1]"), "gamma")
+//         .Enum("learner.mode", &O::mode, {{"fast", Mode::kFast}, {"exact", Mode::kExact}}, "one line")
+//         .Field("learner.source", &O::source, Choices(&RegisteredSources), "names known at run time")
+//         .Key("learner.publish_every", 1, InRange("[1,inf]"), "a key that fills no struct, read by name");
 //     return table;
 //   }
-//   namespace { const ConfigRegistrar kKeys(SolverNetKeys()); }   // joins the schema
+//   namespace { const ConfigRegistrar kTrainerKeys(TrainerKeys()); }   // joins the schema
+//   ... TrainerOptions::FromConfig(cfg) is TrainerKeys().Read(cfg).
 //
 // A bound key's default is the member's value in a default-constructed T, so the member
 // initializer is the one statement of the default; its range or choices are checked once, when
-// a value is set (CheckConstraint); Read() fills the struct. Types: int, int64_t, float,
+// a value is set (CheckConstraint); Read() fills the struct, Check() holds a struct built in code
+// to the same ranges (so a Validate() need not restate them). Types: int, int64_t, float,
 // double, bool, std::string, std::vector<int | int64_t | float | double>, std::optional of a
 // scalar (always set from the config), and enums through a name -> value list whose names are
 // the allowed values.

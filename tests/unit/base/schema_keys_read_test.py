@@ -1,34 +1,49 @@
 #!/usr/bin/env python3
-"""Every key the config schema declares is read somewhere in the processes' code: a key that
-no code reads would be accepted and silently ignored (`--set x=y` doing nothing).
+"""Every config key that fills no struct is read somewhere in the processes' code: a key that no
+code reads would be accepted and silently ignored (`--set x=y` doing nothing). Keys bound to a
+struct member (ConfigTable::Field / Enum) are read by the table itself.
 
   schema_keys_read_test.py SOURCE_DIR
 
-Reads common/base/config_schema.cc, then looks for each key as a string literal ("a.b") in the
-C++ sources of the processes and the libraries they link (tests and the schema itself excluded).
+Collects the legacy list's keys (common/base/config_schema.cc) and every table's plain keys
+(`.Key("a.b", ...)` and `.OpenMap("a.b", ...)` in *_keys.cc), then looks for each as a string
+literal ("a.b") in the C++ sources of the processes and the libraries they link (tests and the
+file that declares the key excluded).
 """
 import os
 import re
 import sys
 
 root = sys.argv[1]
-schema = open(os.path.join(root, "common/base/config_schema.cc")).read()
-keys = re.findall(r'\{\s*"([a-z0-9_]+\.[a-z0-9_.]+)",\s*T::', schema)
-if len(keys) < 20:
-    sys.exit(f"FAIL: found only {len(keys)} keys in config_schema.cc; the pattern no longer matches it")
-
-code = []
+sources = {}
 for top in ("actor", "solver_learner", "setter_learner", "common", "env", "deploy"):
     for dirpath, _, files in os.walk(os.path.join(root, top)):
         for f in files:
-            if f.endswith((".cc", ".h")) and f != "config_schema.cc":
-                code.append(open(os.path.join(dirpath, f)).read())
-text = "\n".join(code)
+            if f.endswith((".cc", ".h")):
+                path = os.path.join(dirpath, f)
+                sources[path] = open(path).read()
 
-unread = [k for k in keys if f'"{k}"' not in text]
+declared = {}  # key -> the file declaring it
+legacy = os.path.join(root, "common/base/config_schema.cc")
+legacy_keys = re.findall(r'\{\s*"([a-z0-9_]+\.[a-z0-9_.]+)",\s*T::', sources[legacy])
+for k in legacy_keys:
+    declared[k] = legacy
+bound = 0
+for path, text in sources.items():
+    if not path.endswith("_keys.cc"):
+        continue
+    for k in re.findall(r'\.(?:Key|OpenMap)\(\s*"([a-z0-9_]+\.[a-z0-9_.]+)"', text):
+        declared[k] = path
+    bound += len(re.findall(r'\.(?:Field|Enum)\(\s*"([a-z0-9_]+\.[a-z0-9_.]+)"', text))
+if len(legacy_keys) < 20 or len(declared) - len(legacy_keys) < 5 or bound < 20:
+    sys.exit(f"FAIL: found only {len(legacy_keys)} legacy keys, {len(declared) - len(legacy_keys)} plain table keys "
+             f"and {bound} bound ones; the patterns no longer match the tables")
+
+unread = [k for k, owner in sorted(declared.items())
+          if not any(f'"{k}"' in text for path, text in sources.items() if path != owner)]
 if unread:
-    print("FAIL: config keys declared in the schema but read by no process:", file=sys.stderr)
+    print("FAIL: config keys declared without a struct member and read by no process:", file=sys.stderr)
     for k in unread:
-        print(f"  {k}", file=sys.stderr)
+        print(f"  {k} ({os.path.relpath(declared[k], root)})", file=sys.stderr)
     sys.exit(1)
-print(f"PASS: all {len(keys)} schema keys are read")
+print(f"PASS: all {len(declared)} keys that fill no struct are read ({bound} more fill one)")
