@@ -60,6 +60,11 @@ Status CheckConstraint(const ConfigKey& spec, std::string_view value);
 // by status(), naming both owners.
 class ConfigRegistry {
  public:
+  ConfigRegistry() = default;
+  // The index points into keys_: not copied or moved.
+  ConfigRegistry(const ConfigRegistry&) = delete;
+  ConfigRegistry& operator=(const ConfigRegistry&) = delete;
+
   // The registry every process uses (function-local static: safe from any static initialiser).
   static ConfigRegistry& Global();
 
@@ -88,7 +93,7 @@ class Config {
   // Defaults of every key of `registry`. A registry with a duplicate key is a programmer error
   // (aborts naming both owners); FromYaml / LoadFile return it as a Status instead.
   Config();
-  explicit Config(const ConfigRegistry& registry);
+  explicit Config(const ConfigRegistry& registry);  // `registry` outlives the Config
   static Result<Config> LoadFile(const std::string& path, const std::vector<std::string>& overrides = {});
   static Result<Config> FromYaml(const std::string& yaml_text, const std::vector<std::string>& overrides = {});
   static Result<Config> FromYaml(const ConfigRegistry& registry, const std::string& yaml_text,

@@ -54,14 +54,14 @@ ConfigTable<Options> OptionsTable() {
       .OpenMap("t.params", "sub-keys for someone else");
 }
 
-ConfigRegistry TestRegistry() {
-  ConfigRegistry r;
-  r.Add("test options", OptionsTable().keys());
-  return r;
-}
+// A registry of the test table alone (the global one is tested below).
+class TestRegistry : public ConfigRegistry {
+ public:
+  TestRegistry() { Add("test options", OptionsTable().keys()); }
+};
 
 TEST(ConfigTable, DefaultsComeFromTheStructAndReadBackUnchanged) {
-  const ConfigRegistry registry = TestRegistry();
+  const TestRegistry registry;
   ASSERT_TRUE(registry.status().ok());
   const Config cfg(registry);
   // The defaults' text, as --print-config shows them.
@@ -86,7 +86,7 @@ TEST(ConfigTable, DefaultsComeFromTheStructAndReadBackUnchanged) {
 }
 
 TEST(ConfigTable, ValuesSetInTheConfigFillTheStruct) {
-  const ConfigRegistry registry = TestRegistry();
+  const TestRegistry registry;
   auto cfg = Config::FromYaml(registry, "t:\n  count: 9\n  sizes: [4, 8, 64]\n  mode: fast\n",
                               {"t.rate=0.5", "t.enabled=false", "t.name=y", "t.weight=1", "t.clip=2.5", "t.source=beta",
                                "t.bounds=-1,2", "t.steps=0", "t.params.anything=3"});
@@ -115,7 +115,7 @@ TEST(ConfigTable, ValuesSetInTheConfigFillTheStruct) {
 }
 
 TEST(ConfigTable, ARangeErrorNamesTheKeyAndTheRange) {
-  const ConfigRegistry registry = TestRegistry();
+  const TestRegistry registry;
   for (const char* bad : {"t.count=0", "t.count=11", "t.rate=1", "t.sizes=4,65", "t.weight=-0.5", "t.plain=101"}) {
     auto cfg = Config::FromYaml(registry, "", {bad});
     ASSERT_FALSE(cfg.ok()) << bad;
@@ -136,7 +136,7 @@ TEST(ConfigTable, ARangeErrorNamesTheKeyAndTheRange) {
 }
 
 TEST(ConfigTable, AnEnumOrChoiceErrorListsTheChoices) {
-  const ConfigRegistry registry = TestRegistry();
+  const TestRegistry registry;
   auto mode = Config::FromYaml(registry, "", {"t.mode=slow"});
   ASSERT_FALSE(mode.ok());
   EXPECT_NE(mode.status().message().find("t.mode"), std::string::npos) << mode.status().message();
@@ -179,14 +179,14 @@ TEST(ConfigTable, AKeyDeclaredTwiceIsAnErrorNamingBothOwners) {
 }
 
 TEST(ConfigTable, UnknownKeysStayErrorsNamingTheKey) {
-  const ConfigRegistry registry = TestRegistry();
+  const TestRegistry registry;
   auto cfg = Config::FromYaml(registry, "t:\n  countt: 3\n");
   ASSERT_FALSE(cfg.ok());
   EXPECT_NE(cfg.status().message().find("t.countt"), std::string::npos) << cfg.status().message();
 }
 
 TEST(ConfigTable, DumpWithDocsPutsEachKeysMeaningBesideItsValue) {
-  const ConfigRegistry registry = TestRegistry();
+  const TestRegistry registry;
   auto cfg = Config::FromYaml(registry, "", {"t.count=4", "t.params.size=12"});
   ASSERT_TRUE(cfg.ok()) << cfg.status().message();
   const std::string dump = cfg->DumpWithDocs();
