@@ -13,12 +13,13 @@
 #include "actor/unroll.h"
 #include "common/base/json.h"
 #include "common/base/log.h"
+#include "common/base/registry.h"
 #include "common/base/rng.h"
 #include "common/dds/dds.h"
 #include "common/models/setter_net.h"
 #include "common/nn/nn.h"
 #include "common/process/process.h"
-#include "common/rl/stats.h"
+#include "common/base/meters.h"
 #include "env/env.h"
 
 namespace ssc::actor {
@@ -93,7 +94,7 @@ class Actor {
   // Reporting.
   double start_s_ = 0.0;
   process::Cadence report_;
-  rl::RateMeter fps_meter_;
+  RateMeter fps_meter_;
   process::SuccessBySource tally_;        // since the last report
   // Training goals an expert could achieve, by goal source, since the last report (envs that
   // can tell): the fraction of setter goals that are valid.
@@ -115,6 +116,13 @@ Status Actor::Init() {
   max_frames_ = cfg_.Int("actor.max_frames");
   max_unacked_unrolls_ = static_cast<int>(cfg_.Int("actor.max_unacked_unrolls"));
   report_ = process::Cadence(cfg_.Float("metrics.report_interval_s"));
+  // The schema cannot list the goal sources (they register in actor/), so the name is checked
+  // here, before the process joins DDS.
+  const std::string source_name = cfg_.Str("actor.goal_source");
+  if (FindGoalSource(source_name) == nullptr) {
+    return InvalidArgument("actor.goal_source: '" + source_name + "' is not a registered goal source (registered: " +
+                           JoinNames(RegisteredGoalSources()) + ")");
+  }
 
   SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "actor", id_, /*indexed=*/true));
   const uint64_t base_seed = rt_->Seed(id_, /*per_run=*/true);
@@ -136,7 +144,7 @@ Status Actor::Init() {
                                .channels = spec_.channels, .num_actions = spec_.num_actions,
                                .goal_dim = spec_.goal.dim, .state_size = policy_->state_size()};
   slots_[0].env->Reset(0);
-  SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(cfg_.Str("actor.goal_source"), *slots_[0].env, {&cfg_, rt_.get()}));
+  SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(source_name, *slots_[0].env, {&cfg_, rt_.get()}));
 
   dds::Node& node = rt_->node();
   SSC_ASSIGN_OR_RETURN(auto tw, node.TrajectoryWriter());
@@ -309,7 +317,7 @@ Status Actor::Run() {
   }
   start_s_ = MonotonicSeconds();
   report_.Mark(start_s_);
-  fps_meter_ = rl::RateMeter(start_s_);
+  fps_meter_ = RateMeter(start_s_);
   const int K = static_cast<int>(slots_.size()), O = spec_.obs_size(), G = spec_.goal.dim, A = spec_.num_actions;
   const int S = policy_->state_size();
   // Stopped while waiting: no episode starts, so no goal is drawn from a setter never received.
@@ -347,7 +355,7 @@ Status Actor::Run() {
         const env::StepResult r = s.env->Step(action);
         ++frames_;
         s.episode.episode_return += r.reward;
-        s.unroll.RecordStep(action, r.reward, r.done ? 0.0f : 1.0f, lg);
+        s.unroll.RecordStep(action, r.reward, r.done ? 0.0f : 1.0f, r.truncated, lg);
         if (r.done) {
           SSC_RETURN_IF_ERROR(FinishEpisode(s));
           StartEpisode(s, t + 1);

@@ -15,5 +15,3 @@ target_link_libraries(ssc_dds
   PRIVATE ssc_warnings ssc_arch)
 
 ssc_config_table(ssc_dds_keys SOURCES transport_keys.cc)
-
-add_subdirectory(tools)

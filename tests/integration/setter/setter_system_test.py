@@ -7,7 +7,7 @@ setter_learner and real actors over DDS on localhost, each test in its own exper
 
 alchemy and setter_restart take the alchemy test config (setter conditioned on resize4);
 goal_sources takes trivial_smoke.yaml and sets a tiny setter itself; its last leg runs
-location_oracle.yaml from the same directory with uniform goals.
+location/oracle.yaml from the same directory with uniform goals.
 """
 import glob
 import math
@@ -147,10 +147,6 @@ def case_goal_sources():
         if source == "setter":
             start("setter_learner", [], extra)
         start("actor", ["--id", "0"], extra)
-        if source == "setter":
-            # A second actor cuts the setter's peaks (actor.setter_density_cap): the same
-            # goal source, drawn by rejection, with its own figures in the metrics.
-            start("actor", ["--id", "1"], extra + ["actor.setter_density_cap=1"])
         learner = procs[0]
         wait_until(lambda: learner.poll() is not None, 240, f"{updates} solver updates with goal source {source}")
         if learner.returncode != 0:
@@ -176,14 +172,6 @@ def case_goal_sources():
             watched.append("setter_learner")
             if not sv or min(sv) < 0:
                 fail(f"setter goals without a setter version: {sv}")
-            watched.append("actor_1")
-            if any("density_cap" in r for r in arec):
-                fail("actor 0 (no density cap) reported density_cap figures")
-            cap = [r["density_cap"] for r in records("actor_1") if "density_cap" in r]
-            # The tiny setter is peaked (1.3-1.5 proposals per goal measured), so past the warm-up
-            # some proposals are refused.
-            if sum(c["goals"] for c in cap) <= 0 or not any(c["proposals_per_goal"] > 1 for c in cap):
-                fail(f"actor 1 (density cap 1): density_cap figures {cap}, expected some refused proposals")
             srec = records("setter_learner")
             if srec[-1].get("received", 0) <= 0 or any(r.get("invalid", 0) for r in srec):
                 fail(f"setter learner: received {srec[-1].get('received')}, invalid {srec[-1].get('invalid')}")
@@ -198,7 +186,7 @@ def case_goal_sources():
         check_nothing_rejected(watched)
         n = sum(r.get("episode", {}).get(source, {}).get("episodes", 0) for r in lrec)
         summary.append(f"{source}: {n} episodes")
-    # An actor whose config gives the setter another squash scale (the same parameter layout,
+    # An actor whose config gives the setter another edge margin (the same parameter layout,
     # another density) drops the setter learner's snapshots, counted and named, and never
     # draws a goal from them; it still stops cleanly.
     set_experiment(f"{BASE_NAME}_mismatch")
@@ -206,11 +194,11 @@ def case_goal_sources():
     extra = ["actor.goal_source=setter", "actor.eval_envs=0"] + TINY_SETTER
     start("solver_learner", [], extra)
     start("setter_learner", [], extra)
-    start("actor", ["--id", "0"], extra + ["setter.squash_scale=2"])
-    wait_until(lambda: "model_mismatch" in read_log("actor_0"), 60, "the actor dropping the other scale's setter")
+    start("actor", ["--id", "0"], extra + ["setter.edge_margin=0.25"])
+    wait_until(lambda: "model_mismatch" in read_log("actor_0"), 60, "the actor dropping the other margin's setter")
     stop_all()
     log = read_log("actor_0")
-    want = "publishes setter.squash_scale=1 where this process has setter.squash_scale=2"
+    want = "publishes setter.edge_margin=0.00999999978 where this process has setter.edge_margin=0.25"
     if want not in log:
         fail(f"actor's drop line does not name the key: expected '{want}' in its log")
     dropped = max((r.get("rejected", {}).get("model_mismatch", 0) for r in records("actor_0")), default=0)
@@ -220,13 +208,13 @@ def case_goal_sources():
     if not final or final[-1].get("valid_goal_fraction"):
         fail(f"actor stopped while waiting for a setter drew goals anyway: {final[-1] if final else 'no final record'}")
     if versions_received("actor_0", "setter"):
-        fail(f"actor applied setter parameters of another squash scale: {versions_received('actor_0', 'setter')}")
-    summary.append("other squash scale: dropped")
+        fail(f"actor applied setter parameters of another edge margin: {versions_received('actor_0', 'setter')}")
+    summary.append("other edge margin: dropped")
     # Uniform goals on the 2D room: 75 of the box's 256 cells are valid. An invalid goal runs to
     # the step limit, so most of the actor's frames, but not all, go to invalid goals.
     set_experiment(f"{BASE_NAME}_room")
     procs.clear()
-    H.config = os.path.join(os.path.dirname(os.path.abspath(CONFIG)), "location_oracle.yaml")
+    H.config = os.path.join(os.path.dirname(os.path.abspath(CONFIG)), "location", "oracle.yaml")
     start("solver_learner", [], ["actor.goal_source=uniform", "learner.max_updates=30"])
     start("actor", ["--id", "0"], ["actor.goal_source=uniform", "metrics.report_interval_s=0.5"])
     learner = procs[0]

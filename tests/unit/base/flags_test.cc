@@ -6,6 +6,8 @@
 #include <fstream>
 #include <vector>
 
+#include "tests/unit/scoped_temp_dir.h"
+
 namespace ssc {
 namespace {
 
@@ -99,7 +101,8 @@ TEST(Flags, HelpPrintsUsageAndExitsZero) {
 }
 
 TEST(Flags, PrintConfigPrintsTheEffectiveConfigAndExitsZero) {
-  const std::string path = ::testing::TempDir() + "/flags_test.yaml";
+  const test_util::ScopedTempDir tmp;
+  const std::string path = tmp.File("flags_test.yaml");
   std::ofstream(path) << "experiment:\n  name: from_file\nlearner:\n  batch_size: 8\n";
   Flags f("prog", "test");
   auto [s, out] = ParseCapturing(f, {"--config", path, "--set", "learner.batch_size=3", "--print-config"});
@@ -111,7 +114,6 @@ TEST(Flags, PrintConfigPrintsTheEffectiveConfigAndExitsZero) {
   EXPECT_NE(out.find("experiment.name: from_file  # experiment name: "), std::string::npos) << out;
   EXPECT_NE(out.find("learner.batch_size: 3  # trajectories per update"), std::string::npos) << out;
   EXPECT_NE(out.find("solver.lstm: 256  # LSTM hidden units\n"), std::string::npos) << out;
-  std::remove(path.c_str());
 }
 
 TEST(Flags, GetPrintsOneValuePerKey) {
