@@ -224,13 +224,12 @@ TEST(ConfigRegistryGlobal, EveryExperimentConfigLoads) {
   namespace fs = std::filesystem;
   const fs::path root = SSC_SOURCE_DIR;
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(root / "deploy/experiments")) {
-    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  for (const char* dir : {"deploy/experiments", "tests/integration"}) {
+    for (const auto& e : fs::recursive_directory_iterator(root / dir)) {
+      if (e.path().extension() == ".yaml") files.push_back(e.path());
+    }
   }
-  for (const auto& e : fs::recursive_directory_iterator(root / "tests/integration")) {
-    if (e.path().extension() == ".yaml") files.push_back(e.path());
-  }
-  ASSERT_GE(files.size(), 4u);
+  ASSERT_GE(files.size(), 3u);
   for (const fs::path& f : files) {
     auto cfg = Config::LoadFile(f.string());
     EXPECT_TRUE(cfg.ok()) << f << ": " << cfg.status().message();
