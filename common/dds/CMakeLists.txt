@@ -13,3 +13,5 @@ add_library(ssc::dds ALIAS ssc_dds)
 target_link_libraries(ssc_dds
   PUBLIC ssc::base ssc::trajectory ssc::idl CycloneDDS::ddsc
   PRIVATE ssc_warnings ssc_arch)
+
+ssc_config_table(ssc_dds_keys SOURCES transport_keys.cc)
