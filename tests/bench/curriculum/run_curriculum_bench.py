@@ -151,6 +151,10 @@ def run(cond, config, seed, domain, root):
             f"transport.domain_id={domain}", f"learner.max_updates={updates}",
             f"learner.lr_anneal_updates={updates}", f"learner.checkpoint_every_updates={every_updates}",
             "learner.keep_checkpoints=100000", "setter.checkpoint_interval_s=100000",
+            # Only the --every checkpoints: on a slow or shared machine the learner's 60 s
+            # interval would add checkpoints between them, and the first eval >= 0.95 would be
+            # read on a finer grid than the runs it is paired with.
+            "learner.checkpoint_interval_s=100000",
             "metrics.report_interval_s=5",
             # 8 x 8 density points per room cell: with 2 x 2 the point nearest a wall of the
             # box sits where the atan squashing needs |x| ~ 20, and the cells along the walls
