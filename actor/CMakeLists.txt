@@ -28,6 +28,8 @@ target_link_libraries(ssc_actor
   PUBLIC ssc::base ssc::trajectory ssc::env ssc::dds "$<LINK_LIBRARY:WHOLE_ARCHIVE,ssc_actor_goal_sources>"
   PRIVATE ssc::models ssc::nn ssc::rl ssc::process ssc_warnings ssc_arch)
 
+ssc_config_table(ssc_actor_keys SOURCES actor_keys.cc)
+
 add_executable(actor main.cc)
 target_link_libraries(actor PRIVATE ssc::actor ssc::process ssc_warnings ssc_arch)
 

@@ -65,9 +65,7 @@ class Actor {
   const Config& cfg_;
   const uint32_t id_;
   std::unique_ptr<process::Runtime> rt_;  // first: its DDS node outlives the readers/writers below
-  int num_envs_ = 0, eval_envs_ = 0, unroll_length_ = 0;
-  double feasibility_power_ = 1.0;
-  int64_t max_frames_ = 0;
+  ActorOptions options_;
   env::EnvSpec spec_;
   std::unique_ptr<GoalSource> goal_source_;
   std::unique_ptr<SolverPolicy> policy_;
@@ -78,7 +76,7 @@ class Actor {
   std::optional<dds::TopicWriter<dds::EpisodeResult>> episode_writer_;
   std::optional<process::ParamSubscriber> solver_params_;
 
-  std::vector<Slot> slots_;  // num_envs_ training slots, then eval_envs_ eval slots
+  std::vector<Slot> slots_;  // options_.num_envs training slots, then options_.eval_envs eval slots
   // Batched inference buffers.
   std::vector<uint8_t> obs_batch_;
   std::vector<float> goal_batch_, state_, logits_, values_;
@@ -89,7 +87,7 @@ class Actor {
   uint64_t traj_drops_ = 0, episode_drops_ = 0;
   double inference_s_ = 0.0, publish_s_ = 0.0;
   double ack_timeout_s_ = 1.0;
-  int max_unacked_unrolls_ = 2, unacked_unrolls_ = 0;
+  int unacked_unrolls_ = 0;
 
   // Reporting.
   double start_s_ = 0.0;
@@ -108,21 +106,9 @@ class Actor {
 };
 
 Status Actor::Init() {
-  // Ranges are checked by the config schema.
-  num_envs_ = static_cast<int>(cfg_.Int("actor.num_envs"));
-  eval_envs_ = static_cast<int>(cfg_.Int("actor.eval_envs"));
-  feasibility_power_ = cfg_.Float("actor.feasibility_power");
-  unroll_length_ = static_cast<int>(cfg_.Int("actor.unroll_length"));
-  max_frames_ = cfg_.Int("actor.max_frames");
-  max_unacked_unrolls_ = static_cast<int>(cfg_.Int("actor.max_unacked_unrolls"));
+  // Before the process joins DDS: a bad goal source name is a config error.
+  SSC_ASSIGN_OR_RETURN(options_, ActorOptions::FromConfig(cfg_));
   report_ = process::Cadence(cfg_.Float("metrics.report_interval_s"));
-  // The schema cannot list the goal sources (they register in actor/), so the name is checked
-  // here, before the process joins DDS.
-  const std::string source_name = cfg_.Str("actor.goal_source");
-  if (FindGoalSource(source_name) == nullptr) {
-    return InvalidArgument("actor.goal_source: '" + source_name + "' is not a registered goal source (registered: " +
-                           JoinNames(RegisteredGoalSources()) + ")");
-  }
 
   SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "actor", id_, /*indexed=*/true));
   const uint64_t base_seed = rt_->Seed(id_, /*per_run=*/true);
@@ -130,21 +116,22 @@ Status Actor::Init() {
 
   const std::string env_name = cfg_.Str("env.name");
   const auto env_params = cfg_.Map("env.params");
-  for (int k = 0; k < num_envs_ + eval_envs_; ++k) {
+  for (int k = 0; k < options_.num_envs + options_.eval_envs; ++k) {
     SSC_ASSIGN_OR_RETURN(std::unique_ptr<env::Env> e, env::MakeEnv(env_name, env_params));
     if (k == 0) spec_ = e->spec();
     slots_.push_back(Slot{std::move(e), Rng(DeriveSeed(base_seed, static_cast<uint64_t>(k) + 1)),
                           UnrollBuffer({.unroll_length = 1, .height = 1, .width = 1, .channels = 1, .num_actions = 1}),
-                          {}, /*eval=*/k >= num_envs_});
+                          {}, /*eval=*/k >= options_.num_envs});
   }
-  nn::SetNumThreads(static_cast<int>(cfg_.Int("actor.threads")));
-  SSC_ASSIGN_OR_RETURN(policy_, SolverPolicy::Create(cfg_, spec_, num_envs_ + eval_envs_, DeriveSeed(base_seed, 0x5EED)));
+  nn::SetNumThreads(options_.threads);
+  SSC_ASSIGN_OR_RETURN(policy_, SolverPolicy::Create(cfg_, spec_, options_.num_envs + options_.eval_envs,
+                                                     DeriveSeed(base_seed, 0x5EED)));
   load_policy_ = [this](std::span<const float> blob, uint64_t hash) { return policy_->Load(blob, hash); };
-  const TrajectoryShape ushape{.unroll_length = unroll_length_, .height = spec_.height, .width = spec_.width,
+  const TrajectoryShape ushape{.unroll_length = options_.unroll_length, .height = spec_.height, .width = spec_.width,
                                .channels = spec_.channels, .num_actions = spec_.num_actions,
                                .goal_dim = spec_.goal.dim, .state_size = policy_->state_size()};
   slots_[0].env->Reset(0);
-  SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(source_name, *slots_[0].env, {&cfg_, rt_.get()}));
+  SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(options_.goal_source, *slots_[0].env, {&cfg_, rt_.get()}));
 
   dds::Node& node = rt_->node();
   SSC_ASSIGN_OR_RETURN(auto tw, node.TrajectoryWriter());
@@ -171,15 +158,16 @@ Status Actor::Init() {
     s.episode.desired.resize(static_cast<size_t>(spec_.goal.dim));
   }
   log::Info("actor {} run {:016x}: {} + {} eval x {} ({}x{}x{}, {} actions, goal dim {}), goal source {}, unroll {}",
-            id_, rt_->run_id(), num_envs_, eval_envs_, spec_.name, spec_.height, spec_.width, spec_.channels,
-            spec_.num_actions, spec_.goal.dim, dds::GoalSourceName(goal_source_->kind()), unroll_length_);
+            id_, rt_->run_id(), options_.num_envs, options_.eval_envs, spec_.name, spec_.height, spec_.width,
+            spec_.channels, spec_.num_actions, spec_.goal.dim, dds::GoalSourceName(goal_source_->kind()),
+            options_.unroll_length);
   return Status::Ok();
 }
 
 void Actor::StartEpisode(Slot& s, int t) {
   s.env->Reset(s.rng.Next());
   Episode& ep = s.episode;
-  ep.feasibility = models::SampleFeasibility(s.rng, feasibility_power_);
+  ep.feasibility = models::SampleFeasibility(s.rng, options_.feasibility_power);
   ep.episode_return = 0.0f;
   s.env->FirstObservation(ep.first_observation);
   s.env->ConditioningObservation(ep.conditioning);
@@ -309,9 +297,9 @@ void Actor::Report(bool final) {
 }
 
 Status Actor::Run() {
-  if (cfg_.Bool("actor.wait_for_params")) {
-    SSC_RETURN_IF_ERROR(solver_params_->WaitForFirst(*rt_, cfg_.Float("actor.param_wait_report_s"), load_policy_));
-    SSC_RETURN_IF_ERROR(goal_source_->WaitUntilReady(cfg_.Float("actor.param_wait_report_s")));
+  if (options_.wait_for_params) {
+    SSC_RETURN_IF_ERROR(solver_params_->WaitForFirst(*rt_, options_.param_wait_report_s, load_policy_));
+    SSC_RETURN_IF_ERROR(goal_source_->WaitUntilReady(options_.param_wait_report_s));
   } else {
     log::Info("acting with own initial parameters (version -1) until the learner publishes");
   }
@@ -325,8 +313,8 @@ Status Actor::Run() {
     for (Slot& s : slots_) StartEpisode(s, 0);
   for (Slot& s : slots_) s.unroll.policy_version = solver_params_->version();
 
-  while (!process::Runtime::StopRequested() && (max_frames_ == 0 || frames_ < max_frames_)) {
-    for (int t = 0; t < unroll_length_; ++t) {
+  while (!process::Runtime::StopRequested() && (options_.max_frames == 0 || frames_ < options_.max_frames)) {
+    for (int t = 0; t < options_.unroll_length; ++t) {
       for (int k = 0; k < K; ++k) {
         UnrollBuffer& u = slots_[static_cast<size_t>(k)].unroll;
         std::copy_n(u.ObsSlot(t).data(), O, obs_batch_.data() + static_cast<size_t>(k) * O);
@@ -376,7 +364,7 @@ Status Actor::Run() {
     // fast actor fills the writer history cache (up to WhcHigh bytes, thousands of small
     // unrolls) and the policy lag grows without bound. A timeout just means the learner is
     // slow or gone: keep acting.
-    if (++unacked_unrolls_ >= max_unacked_unrolls_) {
+    if (++unacked_unrolls_ >= options_.max_unacked_unrolls) {
       if (traj_writer_->MatchedReaders() > 0) (void)traj_writer_->WaitForAcks(ack_timeout_s_);
       unacked_unrolls_ = 0;
     }
@@ -397,6 +385,16 @@ Status Actor::Run() {
 }
 
 }  // namespace
+
+Result<ActorOptions> ActorOptions::FromConfig(const Config& cfg) {
+  SSC_ASSIGN_OR_RETURN(ActorOptions o, ActorKeys().Read(cfg));
+  // The table cannot list the goal sources (actor_keys.cc says why), so the name is checked here.
+  if (FindGoalSource(o.goal_source) == nullptr) {
+    return InvalidArgument("actor.goal_source: '" + o.goal_source + "' is not a registered goal source (registered: " +
+                           JoinNames(RegisteredGoalSources()) + ")");
+  }
+  return o;
+}
 
 Status RunActor(const Config& cfg, uint32_t actor_id) {
   return process::RunRole(std::make_unique<Actor>(cfg, actor_id), "actor DDS teardown");

@@ -12,11 +12,34 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/base/status.h"
 
 namespace ssc::actor {
+
+// The actor.* keys of the act loop (actor_keys.cc); the member initializers are the defaults.
+struct ActorOptions {
+  int num_envs = 8;         // training environments, stepped with one batched inference
+  int unroll_length = 20;   // T
+  std::string goal_source = "oracle";  // a registered goal source (goal_source.h)
+  double feasibility_power = 1.0;      // k of f = u^(1/k); 1: the paper's f ~ U(0,1)
+  int64_t max_frames = 0;              // 0: until stopped
+  double param_wait_report_s = 5.0;
+  int eval_envs = 0;                   // extra envs on the fixed eval goal distribution
+  int threads = 1;                     // inference compute threads
+  int max_unacked_unrolls = 2;
+  bool wait_for_params = true;
+
+  // The actor.* keys of `cfg`; a goal source that is not registered is InvalidArgument naming
+  // the key and the registered sources.
+  static Result<ActorOptions> FromConfig(const Config& cfg);
+};
+
+// The keys ActorOptions reads (actor_keys.cc).
+const ConfigTable<ActorOptions>& ActorKeys();
 
 // Runs until shutdown (SIGINT/SIGTERM), actor.max_frames env steps, or an error.
 Status RunActor(const Config& cfg, uint32_t actor_id);

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "actor/actor.h"
 #include "common/base/rng.h"
 #include "env/env.h"
 
@@ -12,7 +13,8 @@ namespace ssc::actor {
 
 Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed) {
   if (episodes < 1) return InvalidArgument("need at least one eval episode");
-  const int K = static_cast<int>(std::min<int64_t>(cfg.Int("actor.num_envs"), episodes));
+  SSC_ASSIGN_OR_RETURN(const ActorOptions options, ActorKeys().Read(cfg));
+  const int K = static_cast<int>(std::min<int64_t>(options.num_envs, episodes));
   std::vector<std::unique_ptr<env::Env>> envs;
   for (int k = 0; k < K; ++k) {
     SSC_ASSIGN_OR_RETURN(std::unique_ptr<env::Env> e, env::MakeEnv(cfg.Str("env.name"), cfg.Map("env.params")));

@@ -12,15 +12,11 @@
 #include <vector>
 
 #include "actor/goal_source.h"
+#include "actor/oracle_goal_source.h"
 #include "common/base/check.h"
 
 namespace ssc::actor {
 namespace {
-
-struct OracleInvalidMix {
-  double share = 0.0;  // probability that an episode's goal is an invalid one
-  double near = 0.0;   // > 0: within this distance (goal units) of a valid goal; 0: anywhere
-};
 
 // FailedPrecondition if `env` has no oracle, or cannot tell invalid goals when `mix` asks for
 // them.
@@ -92,8 +88,7 @@ const GoalSourceRegistrar kOracle({
     /*factory=*/[](env::Env& probe, const GoalSourceDeps& deps) -> Result<std::unique_ptr<GoalSource>> {
       OracleInvalidMix mix;
       if (deps.config != nullptr) {
-        mix.share = deps.config->Float("actor.oracle_invalid_share");
-        mix.near = deps.config->Float("actor.oracle_invalid_near");
+        SSC_ASSIGN_OR_RETURN(mix, OracleInvalidMixKeys().Read(*deps.config));
       }
       SSC_RETURN_IF_ERROR(CheckSupported(probe, mix));
       return std::unique_ptr<GoalSource>(new OracleGoalSource(mix));

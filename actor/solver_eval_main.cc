@@ -5,6 +5,7 @@
 //   solver_eval --config CFG [--episodes 500] [--seed 7] [--per-episode] CKPT...
 #include <cstdio>
 
+#include "actor/actor.h"
 #include "actor/evaluate.h"
 #include "actor/policy.h"
 #include "common/base/flags.h"
@@ -25,7 +26,8 @@ ssc::Status Run(int argc, char** argv) {
   SSC_ASSIGN_OR_RETURN(int64_t seed, ssc::ParseInt(flags.Get("seed")));
   if (flags.positional().empty()) return ssc::InvalidArgument("no checkpoint given");
   SSC_ASSIGN_OR_RETURN(auto probe, ssc::env::MakeEnv(cfg.Str("env.name"), cfg.Map("env.params")));
-  const int K = static_cast<int>(std::min<int64_t>(cfg.Int("actor.num_envs"), episodes));
+  SSC_ASSIGN_OR_RETURN(const ssc::actor::ActorOptions options, ssc::actor::ActorKeys().Read(cfg));
+  const int K = static_cast<int>(std::min<int64_t>(options.num_envs, episodes));
   SSC_ASSIGN_OR_RETURN(auto policy, ssc::actor::SolverPolicy::Create(cfg, probe->spec(), K, 0));
   for (const std::string& path : flags.positional()) {
     SSC_ASSIGN_OR_RETURN(ssc::nn::Checkpoint ckpt, ssc::nn::ReadCheckpoint(path));

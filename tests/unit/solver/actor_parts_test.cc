@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "actor/actor.h"
 #include "actor/evaluate.h"
 #include "actor/goal_source.h"
 #include "actor/policy.h"
@@ -218,11 +219,54 @@ TEST(GoalSourceTest, EveryRegisteredSourceIsBuildable) {
     EXPECT_EQ(dds::GoalSourceName((*s)->kind()), name);
     EXPECT_EQ(FindGoalSource(name)->kind, (*s)->kind());
   }
-  for (const ConfigKey& k : ConfigSchema()) {
-    if (k.key == "actor.goal_source") {
-      EXPECT_TRUE(k.constraint.empty()) << k.constraint;
-    }
+}
+
+// actor.goal_source: the key lists no choices (every executable links the actor's table, most
+// without the goal sources), so the actor's options check the name against the registry before
+// the process joins DDS, with an error naming the key and the registered sources.
+TEST(ActorOptionsTest, GoalSourceIsCheckedAgainstTheRegistry) {
+  const ConfigKey* key = ConfigRegistry::Global().Find("actor.goal_source");
+  ASSERT_NE(key, nullptr);
+  EXPECT_TRUE(key->constraint.empty()) << key->constraint;
+  EXPECT_FALSE(static_cast<bool>(key->choices));
+  Config cfg;
+  ASSERT_TRUE(cfg.Set("actor.goal_source", "goal_gun").ok());
+  Result<ActorOptions> bad = ActorOptions::FromConfig(cfg);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(bad.status().message(), "actor.goal_source: 'goal_gun' is not a registered goal source (registered: " +
+                                        JoinNames(RegisteredGoalSources()) + ")");
+  for (const std::string& name : RegisteredGoalSources()) {
+    ASSERT_TRUE(cfg.Set("actor.goal_source", name).ok());
+    Result<ActorOptions> ok = ActorOptions::FromConfig(cfg);
+    ASSERT_TRUE(ok.ok()) << name << ": " << ok.status().message();
+    EXPECT_EQ(ok->goal_source, name);
   }
+}
+
+// Each actor key fills its own member of ActorOptions.
+TEST(ActorOptionsTest, EveryKeyFillsItsMember) {
+  Config cfg;
+  for (const char* kv : {"actor.num_envs=3", "actor.unroll_length=7", "actor.goal_source=uniform",
+                         "actor.feasibility_power=2.5", "actor.max_frames=99", "actor.param_wait_report_s=0.5",
+                         "actor.eval_envs=2", "actor.threads=4", "actor.max_unacked_unrolls=6",
+                         "actor.wait_for_params=false"}) {
+    const std::string s = kv;
+    const size_t eq = s.find('=');
+    ASSERT_TRUE(cfg.Set(s.substr(0, eq), s.substr(eq + 1)).ok()) << s;
+  }
+  Result<ActorOptions> o = ActorOptions::FromConfig(cfg);
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  EXPECT_EQ(o->num_envs, 3);
+  EXPECT_EQ(o->unroll_length, 7);
+  EXPECT_EQ(o->goal_source, "uniform");
+  EXPECT_DOUBLE_EQ(o->feasibility_power, 2.5);
+  EXPECT_EQ(o->max_frames, 99);
+  EXPECT_DOUBLE_EQ(o->param_wait_report_s, 0.5);
+  EXPECT_EQ(o->eval_envs, 2);
+  EXPECT_EQ(o->threads, 4);
+  EXPECT_EQ(o->max_unacked_unrolls, 6);
+  EXPECT_FALSE(o->wait_for_params);
 }
 
 TEST(GoalSourceTest, UnknownSourceListsTheRegisteredOnes) {
