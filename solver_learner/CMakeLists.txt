@@ -11,7 +11,8 @@ target_link_libraries(ssc_solver_learner
   PUBLIC ssc::base ssc::trajectory ssc::rl ssc::nn ssc::models
   PRIVATE ssc::env_spec ssc::dds ssc::process ssc_warnings ssc_arch)
 
-ssc_config_table(ssc_solver_learner_keys SOURCES trainer_keys.cc LIBS ssc::trajectory ssc::rl ssc::nn ssc::models)
+ssc_config_table(ssc_solver_learner_keys SOURCES learner_keys.cc trainer_keys.cc
+                 LIBS ssc::trajectory ssc::rl ssc::nn ssc::models)
 
 add_executable(solver_learner main.cc)
 target_link_libraries(solver_learner PRIVATE ssc::solver_learner ssc::process ssc_warnings ssc_arch)

@@ -19,14 +19,10 @@ struct ImpalaLossOptions {
   rl::VTraceClip clip;          // rho_bar, c_bar, pg_rho_bar (1 by default)
   // An episode cut by its step limit (TrajectoryBatch::truncated) did not reach a terminal
   // state: with this on, its last step's target bootstraps with discount * V(x_t) instead of
-  // stopping at the reward (a cut taken as terminal teaches the value function a terminal
-  // state it cannot observe); the trace still stops at the cut. Off by default, measured: on
-  // the trivial corridor (8-step limit, deploy/experiments/trivial_smoke.yaml) the bootstrap
-  // makes every state worth about gamma^(steps to the goal) (~0.85), the advantages of moving
-  // toward or away from the goal differ by a few hundredths, and the solver system test's
-  // eval success stays at 0.52-0.61 after 400 updates (4 runs) where with the terminal cut it
-  // passes its 0.9 (2 of 2). The paper's rooms, too, end an episode "with a reward of 0 after 500
-  // environment steps" (appendix B): success within the limit is the task the judge predicts.
+  // stopping at the reward; the trace still stops at the cut. Set by learner.bootstrap_time_limit,
+  // whose doc (trainer_keys.cc) gives the measured cost of turning it on: on the trivial corridor
+  // the bootstrap makes every state worth about gamma^(steps to the goal) (~0.85), and the
+  // advantages of moving toward or away from the goal differ by a few hundredths.
   bool bootstrap_time_limit = false;
 };
 

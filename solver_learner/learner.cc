@@ -86,8 +86,9 @@ class SolverLearner : public process::Learner {
 
   const Config& cfg_;
   LearnerFlags flags_;
+  LearnerOptions options_;
   std::unique_ptr<process::Runtime> rt_;  // first: its DDS node outlives the readers/writers below
-  int batch_size_ = 0, unroll_length_ = 0;
+  int unroll_length_ = 0;
   BatchShape shape_;
   std::unique_ptr<SolverTrainer> trainer_;
   std::optional<process::Checkpointer> ckpt_;
@@ -108,12 +109,12 @@ class SolverLearner : public process::Learner {
 };
 
 Status SolverLearner::Init() {
-  // Ranges are checked by the config schema.
-  batch_size_ = static_cast<int>(cfg_.Int("learner.batch_size"));
+  SSC_ASSIGN_OR_RETURN(options_, LearnerKeys().Read(cfg_));
+  // The actors' unroll length: read by name, as the learner links nothing of the actor.
   unroll_length_ = static_cast<int>(cfg_.Int("actor.unroll_length"));
 
   SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "solver_learner", 0, /*indexed=*/false));
-  nn::SetNumThreads(static_cast<int>(cfg_.Int("learner.threads")));
+  nn::SetNumThreads(options_.threads);
   SSC_ASSIGN_OR_RETURN(const env::EnvSpec spec, env::SpecOf(cfg_.Str("env.name"), cfg_.Map("env.params")));
   SSC_ASSIGN_OR_RETURN(models::SolverNetConfig net_config,
                        models::SolverNetConfig::FromConfig(cfg_, spec.height, spec.width, spec.channels,
@@ -124,16 +125,16 @@ Status SolverLearner::Init() {
   shape_ = BatchShape{{.unroll_length = unroll_length_, .height = spec.height, .width = spec.width,
                        .channels = spec.channels, .num_actions = spec.num_actions, .goal_dim = spec.goal.dim,
                        .state_size = trainer_->net().state_size()},
-                      batch_size_};
+                      options_.batch_size};
   batch_.emplace(shape_);
   trained_goals_.emplace(spec.goal.low, spec.goal.high);
-  if (cfg_.Bool("learner.update_trace")) {
+  if (options_.update_trace) {
     SSC_ASSIGN_OR_RETURN(MetricsWriter w, MetricsWriter::Open(rt_->run_dir().path() + "/solver_learner.updates.jsonl"));
     update_trace_.emplace(std::move(w));
   }
 
-  ckpt_.emplace(rt_->run_dir(), "solver", static_cast<int>(cfg_.Int("learner.keep_checkpoints")),
-                cfg_.Float("learner.checkpoint_interval_s"), cfg_.Int("learner.checkpoint_every_updates"));
+  ckpt_.emplace(rt_->run_dir(), "solver", options_.keep_checkpoints, options_.checkpoint_interval_s,
+                options_.checkpoint_every_updates);
   SSC_ASSIGN_OR_RETURN(std::optional<nn::Checkpoint> ckpt, ckpt_->Start(flags_.resume));
   if (ckpt) {
     SSC_RETURN_IF_ERROR(trainer_->Restore(*ckpt).WithContext("--resume"));
@@ -149,7 +150,7 @@ Status SolverLearner::Init() {
                                     *rt_, {spec.height, spec.width, spec.channels, env::kConditioningSize, spec.goal.dim}));
   episodes_.emplace(std::move(er));
   log::Info("solver_learner run {:016x}: {} ({}x{}x{}), batch {} x unroll {}, {} parameters", rt_->run_id(),
-            spec.name, spec.height, spec.width, spec.channels, batch_size_, unroll_length_,
+            spec.name, spec.height, spec.width, spec.channels, options_.batch_size, unroll_length_,
             trainer_->store().num_floats());
   return Status::Ok();
 }
@@ -159,8 +160,8 @@ process::LearnerLoopOptions SolverLearner::LoopOptions() const {
                                 .step_noun = "update",
                                 .loss_noun = "loss",
                                 .params_noun = "parameters",
-                                .max_steps = cfg_.Int("learner.max_updates"),
-                                .publish_every = cfg_.Int("learner.publish_every"),
+                                .max_steps = options_.max_updates,
+                                .publish_every = options_.publish_every,
                                 .report_interval_s = cfg_.Float("metrics.report_interval_s"),
                                 // A window without an update reports 0 (the setter learner: null),
                                 // as these records always have.
@@ -177,7 +178,7 @@ Result<process::Fetched> SolverLearner::Fetch(Meters& /*meters*/) {
   if (!batch_start_) batch_start_ = MonotonicSeconds();
   // Fill the batch; any actor, any run: each trajectory carries its own initial state.
   const size_t before = loans_.size();
-  if (Result<int> n = traj_reader_->Take(loans_, batch_size_ - static_cast<int>(before), 1.0); !n.ok()) {
+  if (Result<int> n = traj_reader_->Take(loans_, options_.batch_size - static_cast<int>(before), 1.0); !n.ok()) {
     return n.status();
   }
   // Drop trajectories acted with unknown (pre-learner) parameters.
@@ -190,17 +191,17 @@ Result<process::Fetched> SolverLearner::Fetch(Meters& /*meters*/) {
     }
   }
   SSC_RETURN_IF_ERROR(episodes_->Drain([this](const dds::EpisodeResult& e) { Tally(e); }).status());
-  return static_cast<int>(loans_.size()) >= batch_size_ ? process::Fetched::kReady : process::Fetched::kNotYet;
+  return static_cast<int>(loans_.size()) >= options_.batch_size ? process::Fetched::kReady : process::Fetched::kNotYet;
 }
 
 process::StepStats SolverLearner::Step() {
   process::StepStats out;
-  out.scalars.Reserve(static_cast<size_t>(batch_size_) + 9);
+  out.scalars.Reserve(static_cast<size_t>(options_.batch_size) + 9);
   out.scalars.Add("batch_wait_s", MonotonicSeconds() - *batch_start_);
   batch_start_.reset();
   const int64_t version = trainer_->updates();
   MinMeanMax batch_lag;
-  for (int b = 0; b < batch_size_; ++b) {
+  for (int b = 0; b < options_.batch_size; ++b) {
     const dds::Trajectory& t = loans_[static_cast<size_t>(b)].get();
     batch_->SetColumn(b, ViewOf(t));
     trained_goals_->Add(dds::AsSpan(t.goals), unroll_length_);

@@ -9,10 +9,29 @@
 // episode results to report success by goal source (and eval success) against updates.
 #pragma once
 
+#include <cstdint>
+
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/base/status.h"
 
 namespace ssc::solver {
+
+// The learner.* keys of the loop around the training step (learner_keys.cc; the step's own are
+// TrainerOptions'); the member initializers are the defaults.
+struct LearnerOptions {
+  int batch_size = 16;                   // B trajectories per update
+  int64_t publish_every = 1;             // updates between parameter publications
+  double checkpoint_interval_s = 60.0;   // and one at shutdown
+  int64_t max_updates = 0;               // 0: until stopped
+  int threads = 1;                       // compute threads
+  int64_t checkpoint_every_updates = 0;  // 0: off
+  bool update_trace = false;             // one JSON line per update
+  int keep_checkpoints = 3;
+};
+
+// The keys LearnerOptions reads (learner_keys.cc).
+const ConfigTable<LearnerOptions>& LearnerKeys();
 
 struct LearnerFlags {
   bool resume = false;  // continue from the newest valid checkpoint (an error if there is none)

@@ -26,7 +26,8 @@ struct TrainerOptions {
   // Learning rate rmsprop.learning_rate * max(0, 1 - updates / lr_anneal_updates) (IMPALA's
   // linear schedule); 0: constant.
   int64_t lr_anneal_updates = 0;
-  // learner.* keys (learning rate and its schedule, RMSProp, clip, discount, costs, V-trace clips).
+  // learner.* keys (learning rate and its schedule, RMSProp, clip, discount, costs, V-trace clips,
+  // the time-limit bootstrap).
   static Result<TrainerOptions> FromConfig(const Config& cfg);
 };
 

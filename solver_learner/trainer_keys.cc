@@ -28,7 +28,13 @@ const ConfigTable<TrainerOptions>& TrainerKeys() {
           .Field("learner.rho_bar", Member(&O::loss, &L::clip, &V::rho_bar), InRange("(0,inf)"), "V-trace rho clip")
           .Field("learner.c_bar", Member(&O::loss, &L::clip, &V::c_bar), InRange("(0,inf)"), "V-trace c clip")
           .Field("learner.pg_rho_bar", Member(&O::loss, &L::clip, &V::pg_rho_bar), InRange("(0,inf)"),
-                 "policy-gradient rho clip");
+                 "policy-gradient rho clip")
+          .Field("learner.bootstrap_time_limit", Member(&O::loss, &L::bootstrap_time_limit),
+                 "an episode cut by its step limit: false treats the cut as terminal with reward 0, as the paper's "
+                 "environments define it (appendix B: \"the episode would terminate with a reward of 0 after 500 "
+                 "environment steps\") and as IMPALA does; true bootstraps the target with gamma V(x_t) of the cut "
+                 "episode's last observation (partial-episode bootstrapping); measured on the trivial corridor "
+                 "integration test (8-step limit): eval 0.52-0.61 after 400 updates with it on against >= 0.9 off");
   return table;
 }
 

@@ -1,6 +1,6 @@
 // The config keys still to be moved into their owners' tables (config_table.h), each beside the
-// options struct it fills: the solver learner's loop keys, setter.* and judge.*. One
-// YAML file drives all processes; this legacy list joins the registry like any other table.
+// options struct it fills: setter.* and judge.*. One YAML file drives all processes; this legacy
+// list joins the registry like any other table.
 // Do not add keys here: declare a new key in its component's table.
 #include <vector>
 
@@ -12,16 +12,6 @@ namespace {
 using T = ConfigType;
 
 const std::vector<ConfigKey> kSchema = {
-    // --- solver learner loop (its training step's keys are in solver_learner/trainer_keys.cc).
-    {"learner.batch_size", T::kInt, "16", "trajectories per update (B)", "[1,4096]"},
-    {"learner.publish_every", T::kInt, "1", "publish parameters every N updates", "[1,inf]"},
-    {"learner.checkpoint_interval_s", T::kFloat, "60", "seconds between checkpoints (and one at shutdown)", "(0,inf)"},
-    {"learner.max_updates", T::kInt, "0", "stop after this many updates (0: run until stopped)", "[0,inf]"},
-    {"learner.threads", T::kInt, "1", "compute threads of each learner process (solver_learner, setter_learner)", "[1,64]"},
-    {"learner.checkpoint_every_updates", T::kInt, "0", "also checkpoint every N updates (0: off; benchmarks evaluate these)", "[0,inf]"},
-    {"learner.update_trace", T::kBool, "false", "also write one JSON line per update (loss terms, gradient norm before clipping, entropy, value, rho, lag, rewards in the batch) to runs/<name>/solver_learner.updates.jsonl: a finer look at a transient than the metrics windows"},
-    {"learner.keep_checkpoints", T::kInt, "3", "newest checkpoints kept on disk", "[1,100000]"},
-
     // --- setter learner (paper section 3.3 and appendix A defaults).
     {"setter.conditioning", T::kString, "none", "what setter and judge see of the episode: none | resize4 (the env's 4x4x3 resize of the first observation, 48 floats) | resnet (a ResNet over the first observation, shared by setter and judge)", "none|resize4|resnet"},
     {"setter.blocks", T::kInt, "3", "RealNVP blocks (each: up to 3 affine couplings)", "[1,64]"},

@@ -10,6 +10,7 @@
 
 #include "common/base/rng.h"
 #include "solver_learner/batch.h"
+#include "solver_learner/learner.h"
 
 namespace ssc::solver {
 namespace {
@@ -111,6 +112,41 @@ TEST(SolverTrainerTest, NegativeAnnealIsAnError) {
   const Status s = cfg.Set("learner.lr_anneal_updates", "-1");  // refused by the schema's range
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("learner.lr_anneal_updates"), std::string::npos) << s.message();
+}
+
+// learner.bootstrap_time_limit switches the loss's bootstrap at episodes cut by their step
+// limit (impala_loss_test checks what it does); off unless set.
+TEST(SolverTrainerTest, BootstrapTimeLimitKeyReachesTheLossOptions) {
+  Config cfg;
+  Result<TrainerOptions> off = TrainerOptions::FromConfig(cfg);
+  ASSERT_TRUE(off.ok()) << off.status().message();
+  EXPECT_FALSE(off->loss.bootstrap_time_limit);
+  ASSERT_TRUE(cfg.Set("learner.bootstrap_time_limit", "true").ok());
+  Result<TrainerOptions> on = TrainerOptions::FromConfig(cfg);
+  ASSERT_TRUE(on.ok()) << on.status().message();
+  EXPECT_TRUE(on->loss.bootstrap_time_limit);
+}
+
+// Each learner loop key fills its own member of LearnerOptions.
+TEST(LearnerOptionsTest, EveryLoopKeyFillsItsMember) {
+  Config cfg;
+  for (const char* kv : {"learner.batch_size=7", "learner.publish_every=3", "learner.checkpoint_interval_s=2.5",
+                         "learner.max_updates=11", "learner.threads=2", "learner.checkpoint_every_updates=5",
+                         "learner.update_trace=true", "learner.keep_checkpoints=4"}) {
+    const std::string s = kv;
+    const size_t eq = s.find('=');
+    ASSERT_TRUE(cfg.Set(s.substr(0, eq), s.substr(eq + 1)).ok()) << s;
+  }
+  Result<LearnerOptions> o = LearnerKeys().Read(cfg);
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  EXPECT_EQ(o->batch_size, 7);
+  EXPECT_EQ(o->publish_every, 3);
+  EXPECT_DOUBLE_EQ(o->checkpoint_interval_s, 2.5);
+  EXPECT_EQ(o->max_updates, 11);
+  EXPECT_EQ(o->threads, 2);
+  EXPECT_EQ(o->checkpoint_every_updates, 5);
+  EXPECT_TRUE(o->update_trace);
+  EXPECT_EQ(o->keep_checkpoints, 4);
 }
 
 }  // namespace

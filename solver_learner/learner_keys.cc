@@ -1,0 +1,36 @@
+// The solver learner loop's keys: learner.* of LearnerOptions (learner.h), whose member
+// initializers are the defaults; the training step's are in trainer_keys.cc.
+#include "common/base/config_table.h"
+#include "solver_learner/learner.h"
+
+namespace ssc::solver {
+
+const ConfigTable<LearnerOptions>& LearnerKeys() {
+  using O = LearnerOptions;
+  // learner.threads is the setter learner's too, which reads it by name.
+  static const ConfigTable<O> table =
+      ConfigTable<O>("the solver learner loop (solver_learner/learner_keys.cc)")
+          .Field("learner.batch_size", &O::batch_size, InRange("[1,4096]"), "trajectories per update (B)")
+          .Field("learner.publish_every", &O::publish_every, InRange("[1,inf]"), "publish parameters every N updates")
+          .Field("learner.checkpoint_interval_s", &O::checkpoint_interval_s, InRange("(0,inf)"),
+                 "seconds between checkpoints (and one at shutdown)")
+          .Field("learner.max_updates", &O::max_updates, InRange("[0,inf]"),
+                 "stop after this many updates (0: run until stopped)")
+          .Field("learner.threads", &O::threads, InRange("[1,64]"),
+                 "compute threads of each learner process (solver_learner, setter_learner)")
+          .Field("learner.checkpoint_every_updates", &O::checkpoint_every_updates, InRange("[0,inf]"),
+                 "also checkpoint every N updates (0: off; benchmarks evaluate these)")
+          .Field("learner.update_trace", &O::update_trace,
+                 "also write one JSON line per update (loss terms, gradient norm before clipping, entropy, value, "
+                 "rho, lag, rewards in the batch) to runs/<name>/solver_learner.updates.jsonl: a finer look at a "
+                 "transient than the metrics windows")
+          .Field("learner.keep_checkpoints", &O::keep_checkpoints, InRange("[1,100000]"),
+                 "newest checkpoints kept on disk");
+  return table;
+}
+
+namespace {
+const ConfigRegistrar kLearnerKeys(LearnerKeys());
+}  // namespace
+
+}  // namespace ssc::solver
