@@ -26,7 +26,7 @@ add_library(ssc::actor ALIAS ssc_actor)
 target_include_directories(ssc_actor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_actor
   PUBLIC ssc::base ssc::trajectory ssc::env ssc::dds "$<LINK_LIBRARY:WHOLE_ARCHIVE,ssc_actor_goal_sources>"
-  PRIVATE ssc::models ssc::nn ssc::rl ssc::process ssc_warnings ssc_arch)
+  PRIVATE ssc::models ssc::nn ssc::process ssc_warnings ssc_arch)
 
 ssc_config_table(ssc_actor_keys SOURCES actor_keys.cc)
 
