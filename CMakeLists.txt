@@ -43,15 +43,19 @@ endif()
 # Config tables (common/base/config_table.h): one YAML file drives every process, so every
 # executable must know every component's keys. A table registers itself at static
 # initialisation from an object nothing references by symbol, which a static archive would drop:
-# ssc_config_table(<name> SOURCES <files> [LIBS <libs>]) compiles a folder's tables into an
-# OBJECT library (LIBS give the headers of the structs they fill), and ssc::config_tables, made
-# at the end of this file, hands every table's objects to every executable as sources. The
-# objects use only ssc::base symbols, so an executable gains no other library by them.
+# ssc_config_table(<name> SOURCES <files> [LIBS <libs>] [LINK <libs>]) compiles a folder's
+# tables into an OBJECT library (LIBS give the headers of the structs they fill), and
+# ssc::config_tables, made at the end of this file, hands every table's objects to every
+# executable as sources. Most objects use only ssc::base symbols, so an executable gains no
+# other library by them; LINK names the libraries a table's objects do use, which every
+# executable then links too (the setter's loss terms, whose keys are declared in each term's
+# file: setter_learner/CMakeLists.txt).
 function(ssc_config_table name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LINK" ${ARGN})
   add_library(${name} OBJECT ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ssc::base ${ARG_LIBS} ssc_warnings ssc_arch)
+  target_link_libraries(${name} PRIVATE ssc::base ${ARG_LIBS} ${ARG_LINK} ssc_warnings ssc_arch)
   set_property(GLOBAL APPEND PROPERTY SSC_CONFIG_TABLES ${name})
+  set_property(GLOBAL APPEND PROPERTY SSC_CONFIG_TABLE_LINKS ${ARG_LINK})
 endfunction()
 
 add_subdirectory(common/base)
@@ -81,7 +85,8 @@ get_property(ssc_tables GLOBAL PROPERTY SSC_CONFIG_TABLES)
 foreach(table IN LISTS ssc_tables)
   target_sources(ssc_config_tables INTERFACE $<TARGET_OBJECTS:${table}>)
 endforeach()
-target_link_libraries(ssc_config_tables INTERFACE ssc::base)
+get_property(ssc_table_links GLOBAL PROPERTY SSC_CONFIG_TABLE_LINKS)
+target_link_libraries(ssc_config_tables INTERFACE ssc::base ${ssc_table_links})
 
 function(ssc_link_config_tables dir)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)

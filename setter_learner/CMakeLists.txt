@@ -1,28 +1,35 @@
 # setter_learner: the setter/judge training step (ssc::setter_train, no transport), the process
 # loop over the shared runtime (ssc::setter_learner) and a thin main.
 #
-# The loss terms (terms/) register themselves at static initialisation from objects nothing
-# references by symbol, so the archive is linked whole ($<LINK_LIBRARY:WHOLE_ARCHIVE,...>, as
-# env/CMakeLists.txt does for the envs): link it only through ssc::setter_train.
-add_library(ssc_setter_train_lib STATIC
+# The loss terms (terms/) are config tables as well as code: each term's file declares its
+# keys and registers itself and them at static initialisation, so adding a term is adding one
+# file here. One YAML file drives every process, so every executable must know every term's
+# keys: the term files are linked into every executable with the other config tables (their
+# objects use ssc::models and ssc::nn, which every executable then links), not into
+# ssc::setter_train, which finds the terms by name at run time (FindSetterTerm).
+add_library(ssc_setter_train STATIC
   setter_example.cc
   setter_metrics.cc
   setter_trainer.cc
-  terms/term.cc
-  terms/coverage.cc
-  terms/desirability.cc
-  terms/entropy_floor.cc
-  terms/feasibility.cc
-  terms/support.cc
-  terms/validity.cc
 )
-target_include_directories(ssc_setter_train_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ssc_setter_train_lib
+add_library(ssc::setter_train ALIAS ssc_setter_train)
+target_include_directories(ssc_setter_train PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ssc_setter_train
   PUBLIC ssc::base ssc::nn ssc::models
   PRIVATE ssc_warnings ssc_arch)
-add_library(ssc_setter_train INTERFACE)
-target_link_libraries(ssc_setter_train INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,ssc_setter_train_lib>")
-add_library(ssc::setter_train ALIAS ssc_setter_train)
+
+ssc_config_table(ssc_setter_keys
+  SOURCES
+    learner_keys.cc
+    setter_trainer_keys.cc
+    terms/term.cc
+    terms/coverage.cc
+    terms/desirability.cc
+    terms/entropy_floor.cc
+    terms/feasibility.cc
+    terms/support.cc
+    terms/validity.cc
+  LINK ssc::models ssc::nn)
 
 add_library(ssc_setter_learner learner.cc)
 add_library(ssc::setter_learner ALIAS ssc_setter_learner)

@@ -31,11 +31,7 @@ std::string Hex(uint64_t v) {
 }  // namespace
 
 Result<SetterOptions> SetterOptions::FromConfig(const Config& cfg) {
-  SetterOptions o;
-  o.adam.learning_rate = static_cast<float>(cfg.Float("setter.learning_rate"));
-  o.batch_size = static_cast<int>(cfg.Int("setter.batch_size"));
-  o.replay_capacity = static_cast<int>(cfg.Int("setter.replay_capacity"));
-  o.replay_ratio = cfg.Float("setter.replay_ratio");
+  SSC_ASSIGN_OR_RETURN(SetterOptions o, SetterKeys().Read(cfg));
   for (const std::string& name : SetterTermNames()) {
     SSC_ASSIGN_OR_RETURN(std::unique_ptr<TermOptions> t, FindSetterTerm(name)->from_config(cfg));
     o.terms.Set(name, std::move(t));
@@ -45,12 +41,8 @@ Result<SetterOptions> SetterOptions::FromConfig(const Config& cfg) {
 }
 
 Status SetterOptions::Validate() const {
-  if (!(adam.learning_rate > 0.f)) return InvalidArgument("setter.learning_rate must be > 0");
-  if (batch_size < 1) return InvalidArgument("setter.batch_size must be >= 1, got " + std::to_string(batch_size));
-  if (replay_capacity < 1)
-    return InvalidArgument("setter.replay_capacity must be >= 1, got " + std::to_string(replay_capacity));
-  if (!(replay_ratio > 0.0)) return InvalidArgument("setter.replay_ratio must be > 0");
-  for (const auto& [name, t] : terms.all()) SSC_RETURN_IF_ERROR(t->Validate());
+  SSC_RETURN_IF_ERROR(SetterKeys().Check(*this));
+  for (const auto& [name, t] : terms.all()) SSC_RETURN_IF_ERROR(FindSetterTerm(name)->check(*t));
   return Status::Ok();
 }
 

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/base/rng.h"
 #include "common/base/status.h"
 #include "common/models/setter_models.h"
@@ -55,10 +56,15 @@ struct SetterOptions {
     return terms.Get<T>();
   }
 
-  // The setter.* training keys and every term's keys.
+  // The keys above (SetterKeys) and every registered term's (its file's table).
   static Result<SetterOptions> FromConfig(const Config& config);
+  // The keys' ranges (a struct built in code is checked against the same tables as a config),
+  // then every term's own checks.
   Status Validate() const;
 };
+
+// The setter learner's training keys above (setter_trainer_keys.cc).
+const ConfigTable<SetterOptions>& SetterKeys();
 
 // Step's stats: the step counter after it and the named scalars of its parts:
 //   judge.loss, judge.accuracy, judge.auc (both classes in the batch), judge.mean_logit,

@@ -68,12 +68,13 @@ auto Member(Ms... members) {
 namespace config_internal {
 
 // Shortest text that reads back as the same value; fixed notation where that is how people
-// write it (0.0002, not 2e-04).
+// write it (0.0002, not 2e-04). The bounds are compared in F: the float nearest 1e-6 lies
+// below the double 1e-6, and a float default of 1e-6 reads 0.000001 like the double one.
 template <class F>
 std::string FormatFloat(F v) {
   char buf[64];
-  const double a = std::fabs(static_cast<double>(v));
-  const bool fixed = a == 0 || (a >= 1e-6 && a < 1e15);
+  const F a = std::fabs(v);
+  const bool fixed = a == 0 || (a >= static_cast<F>(1e-6) && a < static_cast<F>(1e15));
   auto r = fixed ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
                  : std::to_chars(buf, buf + sizeof buf, v);
   SSC_CHECK(r.ec == std::errc());

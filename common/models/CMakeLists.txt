@@ -15,4 +15,4 @@ target_link_libraries(ssc_models
   PUBLIC ssc::nn ssc::base
   PRIVATE ssc_warnings ssc_arch)
 
-ssc_config_table(ssc_models_keys SOURCES solver_net_keys.cc LIBS ssc::nn)
+ssc_config_table(ssc_models_keys SOURCES setter_models_keys.cc setter_net_keys.cc solver_net_keys.cc LIBS ssc::nn)

@@ -19,11 +19,7 @@ Result<RealNvpConfig> RealNvpConfig::FromConfig(const Config& config, std::vecto
   c.low = std::move(low);
   c.high = std::move(high);
   c.feature_dim = feature_dim;
-  c.blocks = static_cast<int>(config.Int("setter.blocks"));
-  c.hidden = static_cast<int>(config.Int("setter.hidden"));
-  c.highway_layers = static_cast<int>(config.Int("setter.highway_layers"));
-  c.feature_scale = static_cast<float>(config.Float("setter.feature_scale"));
-  c.edge_margin = static_cast<float>(config.Float("setter.edge_margin"));
+  SSC_RETURN_IF_ERROR(RealNvpKeys().ReadInto(config, c));
   SSC_RETURN_IF_ERROR(c.Validate().WithContext("setter flow config"));
   return c;
 }
@@ -43,14 +39,8 @@ Status RealNvpConfig::Validate() const {
         !std::isfinite(high[static_cast<size_t>(i)]))
       return InvalidArgument("goal bound " + std::to_string(i) + " is not a finite low < high");
   if (feature_dim < 0) return InvalidArgument("feature_dim must be >= 0");
-  if (blocks < 1) return InvalidArgument("setter.blocks must be >= 1, got " + std::to_string(blocks));
-  if (hidden < 1) return InvalidArgument("setter.hidden must be >= 1, got " + std::to_string(hidden));
-  if (highway_layers < 0) return InvalidArgument("setter.highway_layers must be >= 0, got " + std::to_string(highway_layers));
-  if (!(edge_margin > 0.f && edge_margin < 0.5f))
-    return InvalidArgument("setter.edge_margin must be in (0, 0.5), got " + std::to_string(edge_margin));
-  if (!std::isfinite(feature_scale)) return InvalidArgument("setter.feature_scale must be finite");
   if (!(min_scale > 0.f)) return InvalidArgument("min_scale must be > 0");
-  return Status::Ok();
+  return RealNvpKeys().Check(*this);
 }
 
 namespace {

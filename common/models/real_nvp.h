@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/models/layers.h"
 #include "common/nn/nn.h"
 
@@ -43,23 +44,27 @@ struct RealNvpConfig {
   int goal_dim = 1;                  // d, 1..8
   std::vector<float> low, high;      // goal bounds per dimension (low < high)
   int feature_dim = 0;               // observation features beside f (0: f only)
-  float feature_scale = 0.1f;        // paper: 0.1 for the setter's visual input
+  float feature_scale = 0.1f;        // setter.feature_scale (paper: 0.1 for the setter's visual input)
   int blocks = 3;                    // setter.blocks
   int hidden = 32;                   // setter.hidden (paper: 32 / 128 / 512)
-  int highway_layers = 3;            // highway blocks between the in and out layers (paper: 3)
+  int highway_layers = 3;            // setter.highway_layers: between the in and out layers (paper: 3)
   float min_scale = 0.01f;           // s >= min_scale keeps every coupling invertible
-  float edge_margin = 0.01f;         // Invert clamps |y| to 1 - edge_margin (in (0, 0.5))
+  float edge_margin = 0.01f;         // setter.edge_margin: Invert clamps |y| to 1 - edge_margin
 
-  // setter.blocks, setter.hidden, setter.highway_layers, setter.feature_scale and
-  // setter.edge_margin from the config; the rest from the env's goal space.
+  // The keys above (RealNvpKeys) from the config; the rest from the env's goal space.
   static Result<RealNvpConfig> FromConfig(const Config& config, std::vector<float> low, std::vector<float> high,
                                           int feature_dim);
+  // The goal box and dimension, then the keyed members against their ranges (the same table as
+  // a config); the error names the first bad field.
   Status Validate() const;
   // The keys that change the density without changing the parameter layout, so the layout
   // hash does not see them: "setter.edge_margin=0.01 setter.feature_scale=0.1".
   // Parameters trained under other values are another density.
   std::string ConstantsText() const;
 };
+
+// The setter flow's setter.* keys (setter_net_keys.cc).
+const ConfigTable<RealNvpConfig>& RealNvpKeys();
 
 class RealNvp {
  public:

@@ -10,18 +10,9 @@ using nn::Graph;
 using nn::Tensor;
 
 Result<JudgeConfig> JudgeConfig::FromConfig(const Config& config, int goal_dim, int feature_dim) {
-  JudgeConfig c;
+  SSC_ASSIGN_OR_RETURN(JudgeConfig c, JudgeKeys().Read(config));
   c.goal_dim = goal_dim;
   c.feature_dim = feature_dim;
-  c.hidden = static_cast<int>(config.Int("judge.hidden"));
-  c.layers = static_cast<int>(config.Int("judge.layers"));
-  c.feature_scale = static_cast<float>(config.Float("judge.feature_scale"));
-  c.logit_bound = static_cast<float>(config.Float("judge.logit_bound"));
-  if (c.hidden < 1) return InvalidArgument("judge.hidden must be >= 1, got " + std::to_string(c.hidden));
-  if (c.layers < 0) return InvalidArgument("judge.layers must be >= 0, got " + std::to_string(c.layers));
-  if (!std::isfinite(c.feature_scale)) return InvalidArgument("judge.feature_scale must be finite");
-  if (!(c.logit_bound >= 0.f) || !std::isfinite(c.logit_bound))
-    return InvalidArgument("judge.logit_bound must be >= 0 (0: off), got " + std::to_string(c.logit_bound));
   if (goal_dim < 1) return InvalidArgument("judge goal dimension must be >= 1");
   if (feature_dim < 0) return InvalidArgument("judge feature dimension must be >= 0");
   return c;

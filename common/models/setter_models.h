@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/models/layers.h"
 #include "common/nn/nn.h"
 
@@ -18,13 +19,15 @@ namespace ssc::models {
 struct JudgeConfig {
   int goal_dim = 1;
   int feature_dim = 0;           // conditioning features concatenated to the goal (0: none)
-  float feature_scale = 1e-6f;   // paper: 1e-7 (alchemy) / 1e-6 (recoloured colour finding)
+  float feature_scale = 1e-6f;   // judge.feature_scale (paper: 1e-7 alchemy / 1e-6 recoloured colour finding)
   int hidden = 64;               // judge.hidden
   int layers = 3;                // judge.layers
   float logit_bound = 0.f;       // judge.logit_bound (0: unbounded, the paper)
-  // judge.hidden, judge.layers, judge.feature_scale, judge.logit_bound.
+  // The keys above (JudgeKeys); the dimensions as given.
   static Result<JudgeConfig> FromConfig(const Config& config, int goal_dim, int feature_dim);
 };
+// The judge.* keys (setter_models_keys.cc).
+const ConfigTable<JudgeConfig>& JudgeKeys();
 class Judge {
  public:
   Judge(const JudgeConfig& config, nn::ParamStore& store, const std::string& prefix = "judge");

@@ -12,22 +12,6 @@ float SampleFeasibility(Rng& rng, double power) {
   return static_cast<float>(1e-6 + (1.0 - 2e-6) * u);
 }
 
-Result<SetterConditioningKind> ParseSetterConditioning(std::string_view name) {
-  if (name == "none") return SetterConditioningKind::kNone;
-  if (name == "resize4") return SetterConditioningKind::kResize4;
-  if (name == "resnet") return SetterConditioningKind::kResnet;
-  return InvalidArgument("setter.conditioning '" + std::string(name) + "' is not one of none, resize4, resnet");
-}
-
-const char* SetterConditioningName(SetterConditioningKind kind) {
-  switch (kind) {
-    case SetterConditioningKind::kNone: return "none";
-    case SetterConditioningKind::kResize4: return "resize4";
-    case SetterConditioningKind::kResnet: return "resnet";
-  }
-  return "?";
-}
-
 int SetterNetConfig::feature_dim() const {
   switch (conditioning) {
     case SetterConditioningKind::kNone: return 0;
@@ -51,17 +35,13 @@ std::string SetterNetConfig::ParamsModel() const {
 }
 
 Result<SetterNetConfig> SetterNetConfig::FromConfig(const Config& config, const SetterEnvSpec& spec) {
-  SetterNetConfig c;
-  SSC_ASSIGN_OR_RETURN(c.conditioning, ParseSetterConditioning(config.Str("setter.conditioning")));
+  // The ResNet's sizes are read whatever the kind; only resnet uses them.
+  SSC_ASSIGN_OR_RETURN(SetterNetConfig c, SetterNetKeys().Read(config));
   if (c.conditioning == SetterConditioningKind::kResize4) c.conditioning_size = spec.conditioning_size;
   if (c.conditioning == SetterConditioningKind::kResnet) {
     c.resnet.height = spec.obs_height;
     c.resnet.width = spec.obs_width;
     c.resnet.in_channels = spec.obs_channels;
-    c.resnet.channels.clear();
-    for (int64_t ch : config.IntList("setter.conditioning_channels")) c.resnet.channels.push_back(static_cast<int>(ch));
-    c.resnet.blocks = static_cast<int>(config.Int("setter.conditioning_blocks"));
-    c.resnet.torso = static_cast<int>(config.Int("setter.conditioning_torso"));
   }
   SSC_ASSIGN_OR_RETURN(c.flow, RealNvpConfig::FromConfig(config, spec.goal_low, spec.goal_high, c.feature_dim()));
   SSC_RETURN_IF_ERROR(c.Validate());
@@ -78,11 +58,8 @@ Status SetterNetConfig::Validate() const {
                              std::to_string(resnet.height) + "x" + std::to_string(resnet.width) + "x" +
                              std::to_string(resnet.in_channels));
     if (resnet.channels.empty()) return InvalidArgument("setter.conditioning_channels is empty");
-    for (int ch : resnet.channels)
-      if (ch < 1) return InvalidArgument("setter.conditioning_channels must be >= 1, got " + std::to_string(ch));
-    if (resnet.blocks < 0) return InvalidArgument("setter.conditioning_blocks must be >= 0");
-    if (resnet.torso < 1) return InvalidArgument("setter.conditioning_torso must be >= 1");
   }
+  SSC_RETURN_IF_ERROR(SetterNetKeys().Check(*this));
   if (flow.feature_dim != feature_dim())
     return InvalidArgument("setter flow feature_dim " + std::to_string(flow.feature_dim) + " != conditioning width " +
                            std::to_string(feature_dim()));

@@ -20,10 +20,10 @@
 #include <memory>
 #include <span>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/base/rng.h"
 #include "common/base/status.h"
 #include "common/models/layers.h"
@@ -35,9 +35,15 @@
 namespace ssc::models {
 
 enum class SetterConditioningKind { kNone, kResize4, kResnet };
-// "none" | "resize4" | "resnet"; anything else is InvalidArgument naming the known kinds.
-Result<SetterConditioningKind> ParseSetterConditioning(std::string_view name);
-const char* SetterConditioningName(SetterConditioningKind kind);
+// Its setter.conditioning value (inline: the key table names the kinds without linking models).
+inline const char* SetterConditioningName(SetterConditioningKind kind) {
+  switch (kind) {
+    case SetterConditioningKind::kNone: return "none";
+    case SetterConditioningKind::kResize4: return "resize4";
+    case SetterConditioningKind::kResnet: return "resnet";
+  }
+  return "?";
+}
 
 // What the environment tells the setter: its goal box and the shape of the per-episode
 // conditioning.
@@ -57,25 +63,32 @@ struct SetterEnvSpec {
 };
 
 struct SetterNetConfig {
-  SetterConditioningKind conditioning = SetterConditioningKind::kNone;
+  SetterConditioningKind conditioning = SetterConditioningKind::kNone;  // setter.conditioning
   int conditioning_size = 0;  // resize4: floats per episode
-  ResNetConfig resnet;        // resnet: the conditioning ResNet (input shape = the observation)
-  RealNvpConfig flow;         // flow.feature_dim == feature_dim()
+  // resnet: the conditioning ResNet (input shape = the observation; channels, blocks and torso:
+  // setter.conditioning_{channels,blocks,torso})
+  ResNetConfig resnet;
+  RealNvpConfig flow;  // flow.feature_dim == feature_dim()
 
   // Width of the feature vector setter and judge see: 0, conditioning_size or resnet.torso.
   int feature_dim() const;
   int goal_dim() const { return flow.goal_dim; }
   // Bytes of one first observation (resnet), else 0.
   int64_t observation_size() const;
-  // setter.conditioning, setter.conditioning_{channels,blocks,torso} and the flow's keys
-  // (RealNvpConfig::FromConfig); goal box and conditioning shape from `spec`.
+  // The keys above (SetterNetKeys) and the flow's (RealNvpKeys); goal box and conditioning shape
+  // from `spec`.
   static Result<SetterNetConfig> FromConfig(const Config& config, const SetterEnvSpec& spec);
+  // The conditioning's shapes, the keyed members against their ranges (the same tables as a
+  // config) and the flow's Validate.
   Status Validate() const;
   // The model name the setter learner publishes its parameters under and an actor expects:
   // "setter", the flow's ConstantsText() and the goal box ("goal_box=0:16,0:16"). Under
   // another name the same blob is another density for this net, whatever its layout.
   std::string ParamsModel() const;
 };
+
+// The setter net's setter.conditioning* keys (setter_net_keys.cc; the flow's: RealNvpKeys).
+const ConfigTable<SetterNetConfig>& SetterNetKeys();
 
 // The conditioning features of setter and judge for a batch of episodes. Registers the
 // ResNet (resnet only) in `store` under `prefix` at construction.

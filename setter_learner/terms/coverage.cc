@@ -2,15 +2,16 @@
 
 namespace ssc::setter {
 
-Result<CoverageOptions> CoverageOptions::FromConfig(const Config& config) {
-  CoverageOptions o;
-  o.on = config.Bool("setter.loss_coverage");
-  SSC_ASSIGN_OR_RETURN(o.weight, NonNegativeFloat(config, "setter.coverage_weight"));
-  SSC_RETURN_IF_ERROR(o.Validate());
-  return o;
-}
-
 namespace {
+
+const ConfigTable<CoverageOptions>& CoverageKeys() {
+  using O = CoverageOptions;
+  static const ConfigTable<O> table =
+      ConfigTable<O>("the setter's coverage loss (setter_learner/terms/coverage.cc)")
+          .Field("setter.loss_coverage", &O::on, "coverage loss log p(S(z,f) | f) on")
+          .Field("setter.coverage_weight", &O::weight, InRange("[0,inf)"), "weight of the coverage loss in the setter loss");
+  return table;
+}
 
 class Coverage final : public SetterTerm {
  public:
@@ -18,7 +19,7 @@ class Coverage final : public SetterTerm {
   nn::Tensor Loss(const TermContext& ctx, NamedScalars&) override { return ctx.mean_log_prob; }
 };
 
-const SetterTermRegistrar<CoverageOptions, Coverage> kRegistrar;
+const SetterTermRegistrar<CoverageOptions, Coverage> kRegistrar(CoverageKeys());
 
 }  // namespace
 }  // namespace ssc::setter

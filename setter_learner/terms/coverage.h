@@ -7,9 +7,7 @@
 namespace ssc::setter {
 
 struct CoverageOptions : TermOptionsOf<CoverageOptions> {
-  static constexpr char kName[] = "coverage";
-  // setter.loss_coverage, setter.coverage_weight.
-  static Result<CoverageOptions> FromConfig(const Config& config);
+  static constexpr char kName[] = "coverage";  // keys: setter.loss_coverage, setter.coverage_weight
 };
 
 }  // namespace ssc::setter

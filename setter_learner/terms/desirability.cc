@@ -2,27 +2,27 @@
 
 namespace ssc::setter {
 
-Result<DesirabilityOptions> DesirabilityOptions::FromConfig(const Config& config) {
-  DesirabilityOptions o;
-  o.on = config.Bool("setter.loss_desirability");
-  SSC_ASSIGN_OR_RETURN(o.weight, NonNegativeFloat(config, "setter.desirability_weight"));
-  o.critic_hidden.clear();
-  for (int64_t h : config.IntList("setter.critic_hidden")) o.critic_hidden.push_back(static_cast<int>(h));
-  o.critic_clip = static_cast<float>(config.Float("setter.critic_clip"));
-  SSC_RETURN_IF_ERROR(o.Validate());
-  return o;
-}
-
 Status DesirabilityOptions::Validate() const {
-  SSC_RETURN_IF_ERROR(TermOptions::Validate());
   if (critic_hidden.empty()) return InvalidArgument("setter.critic_hidden is empty");
-  for (int h : critic_hidden)
-    if (h < 1) return InvalidArgument("setter.critic_hidden widths must be >= 1, got " + std::to_string(h));
-  if (!(critic_clip > 0.f)) return InvalidArgument("setter.critic_clip must be > 0");
   return Status::Ok();
 }
 
 namespace {
+
+const ConfigTable<DesirabilityOptions>& DesirabilityKeys() {
+  using O = DesirabilityOptions;
+  static const ConfigTable<O> table =
+      ConfigTable<O>("the setter's desirability loss (setter_learner/terms/desirability.cc)")
+          .Field("setter.loss_desirability", &O::on,
+                 "desirability on: a Wasserstein critic against the episodes' desired-goal samples, setter loss beta * "
+                 "E[D(S(z,f))]")
+          .Field("setter.desirability_weight", &O::weight, InRange("[0,inf)"),
+                 "desirability weight beta (paper: 5 colour pairs, 1.5 alchemy)")
+          .Field("setter.critic_hidden", &O::critic_hidden, InRange("[1,65536]"), "desirability critic MLP hidden widths")
+          .Field("setter.critic_clip", &O::critic_clip, InRange("(0,inf)"),
+                 "critic parameters are clipped to [-c, c] before each setter step (Lipschitz)");
+  return table;
+}
 
 class Desirability final : public SetterTerm {
  public:
@@ -33,7 +33,7 @@ class Desirability final : public SetterTerm {
   }
 };
 
-const SetterTermRegistrar<DesirabilityOptions, Desirability> kRegistrar;
+const SetterTermRegistrar<DesirabilityOptions, Desirability> kRegistrar(DesirabilityKeys());
 
 }  // namespace
 }  // namespace ssc::setter

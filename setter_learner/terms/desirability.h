@@ -15,9 +15,8 @@ struct DesirabilityOptions : TermOptionsOf<DesirabilityOptions> {
   std::vector<int> critic_hidden = {64, 64, 64};  // setter.critic_hidden
   float critic_clip = 0.1f;                        // setter.critic_clip
 
-  // setter.loss_desirability, setter.desirability_weight, setter.critic_hidden, setter.critic_clip.
-  static Result<DesirabilityOptions> FromConfig(const Config& config);
-  Status Validate() const override;
+  // Keys: setter.loss_desirability (on), setter.desirability_weight and the two above.
+  Status Validate() const override;  // at least one critic layer
 };
 
 }  // namespace ssc::setter

@@ -1,25 +1,20 @@
 #include "setter_learner/terms/entropy_floor.h"
 
-#include <cmath>
 
 namespace ssc::setter {
 
-Result<EntropyFloorOptions> EntropyFloorOptions::FromConfig(const Config& config) {
-  EntropyFloorOptions o;
-  SSC_ASSIGN_OR_RETURN(o.weight, NonNegativeFloat(config, "setter.entropy_floor_weight"));
-  o.on = o.weight > 0.f;
-  o.gap = static_cast<float>(config.Float("setter.entropy_floor_gap"));
-  SSC_RETURN_IF_ERROR(o.Validate());
-  return o;
-}
-
-Status EntropyFloorOptions::Validate() const {
-  SSC_RETURN_IF_ERROR(TermOptions::Validate());
-  if (!std::isfinite(gap)) return InvalidArgument("setter.entropy_floor_gap must be finite");
-  return Status::Ok();
-}
-
 namespace {
+
+const ConfigTable<EntropyFloorOptions>& EntropyFloorKeys() {
+  using O = EntropyFloorOptions;
+  static const ConfigTable<O> table =
+      ConfigTable<O>("the setter's entropy floor (setter_learner/terms/entropy_floor.cc)")
+          .Field("setter.entropy_floor_weight", &O::weight, InRange("[0,inf)"),
+                 "weight of the penalty max(0, H_min - H)^2 on the setter's entropy estimate H (0: off)")
+          .Field("setter.entropy_floor_gap", &O::gap, InRange("[0,inf)"),
+                 "H_min = entropy of the uniform distribution on the goal box minus this many nats");
+  return table;
+}
 
 class EntropyFloor final : public SetterTerm {
  public:
@@ -34,7 +29,9 @@ class EntropyFloor final : public SetterTerm {
   EntropyFloorOptions options_;
 };
 
-const SetterTermRegistrar<EntropyFloorOptions, EntropyFloor> kRegistrar;
+const SetterTermRegistrar<EntropyFloorOptions, EntropyFloor> kRegistrar(EntropyFloorKeys(), [](EntropyFloorOptions& o) {
+  o.on = o.weight > 0.f;
+});
 
 }  // namespace
 }  // namespace ssc::setter

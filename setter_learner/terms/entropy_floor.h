@@ -12,10 +12,7 @@ struct EntropyFloorOptions : TermOptionsOf<EntropyFloorOptions> {
   static constexpr char kName[] = "entropy_floor";
   EntropyFloorOptions() { on = false, weight = 0.f; }
   float gap = 1.f;  // setter.entropy_floor_gap: nats below the uniform entropy of the box
-
-  // setter.entropy_floor_weight (on when > 0), setter.entropy_floor_gap.
-  static Result<EntropyFloorOptions> FromConfig(const Config& config);
-  Status Validate() const override;
+  // Keys: setter.entropy_floor_weight (a config turns the term on when it is > 0) and the one above.
 };
 
 }  // namespace ssc::setter

@@ -4,36 +4,35 @@
 
 namespace ssc::setter {
 
-namespace {
-Result<FeasibilityForm> ParseForm(const std::string& s) {
-  if (s == "goal") return FeasibilityForm::kGoal;
-  if (s == "blend") return FeasibilityForm::kBlend;
-  return InvalidArgument("setter.feasibility_form '" + s + "' is not one of goal, blend");
-}
-}  // namespace
-
-Result<FeasibilityOptions> FeasibilityOptions::FromConfig(const Config& config) {
-  FeasibilityOptions o;
-  o.on = config.Bool("setter.loss_feasibility");
-  SSC_ASSIGN_OR_RETURN(o.weight, NonNegativeFloat(config, "setter.feasibility_weight"));
-  SSC_ASSIGN_OR_RETURN(o.form, ParseForm(config.Str("setter.feasibility_form")));
-  o.group = static_cast<int>(config.Int("setter.feasibility_group"));
-  o.blend_from = static_cast<float>(config.Float("setter.feasibility_blend_from"));
-  o.blend_to = static_cast<float>(config.Float("setter.feasibility_blend_to"));
-  SSC_RETURN_IF_ERROR(o.Validate());
-  return o;
-}
-
 Status FeasibilityOptions::Validate() const {
-  SSC_RETURN_IF_ERROR(TermOptions::Validate());
-  if (group < 1) return InvalidArgument("setter.feasibility_group must be >= 1, got " + std::to_string(group));
-  if (!(blend_from >= 0.f && blend_from < blend_to && blend_to <= 1.f))
-    return InvalidArgument("setter.feasibility_blend_from and _to must satisfy 0 <= from < to <= 1, got " +
+  if (!(blend_from < blend_to))
+    return InvalidArgument("setter.feasibility_blend_from and _to must satisfy from < to, got " +
                            std::to_string(blend_from) + " and " + std::to_string(blend_to));
   return Status::Ok();
 }
 
 namespace {
+
+const ConfigTable<FeasibilityOptions>& FeasibilityKeys() {
+  using O = FeasibilityOptions;
+  static const ConfigTable<O> table =
+      ConfigTable<O>("the setter's feasibility loss (setter_learner/terms/feasibility.cc)")
+          .Field("setter.loss_feasibility", &O::on, "feasibility loss (J(S(z,f)) - logit f)^2 on")
+          .Field("setter.feasibility_weight", &O::weight, InRange("[0,inf)"),
+                 "weight of the feasibility loss in the setter loss")
+          .Enum("setter.feasibility_form", &O::form, {{"goal", FeasibilityForm::kGoal}, {"blend", FeasibilityForm::kBlend}},
+                "goal (paper): each goal's (J(S(z,f)) - logit f)^2 | blend: (1 - a) goal + a group, group = (logit(mean "
+                "sigmoid J) - logit f)^2 over setter.feasibility_group goals that share f and the episode (a mixture of "
+                "easy and hard goals can be feasible on average), a ramping from 0 to 1 as the judge's mean success on the "
+                "batch's achieved goals goes from setter.feasibility_blend_from to _to")
+          .Field("setter.feasibility_group", &O::group, InRange("[1,65536]"),
+                 "goals per shared f (and episode) in setter.feasibility_form=blend")
+          .Field("setter.feasibility_blend_from", &O::blend_from, InRange("[0,1]"),
+                 "feasibility_form=blend: the judge's mean success on achieved goals below which the loss is the goal form")
+          .Field("setter.feasibility_blend_to", &O::blend_to, InRange("[0,1]"),
+                 "feasibility_form=blend: ... above which it is the group form (linear in between)");
+  return table;
+}
 
 // log sum_j exp x[k, j] for x [K, M] -> [K, 1], stable: x - log_softmax(x) is that value in
 // every column.
@@ -88,7 +87,7 @@ class Feasibility final : public SetterTerm {
   std::vector<float> target_;
 };
 
-const SetterTermRegistrar<FeasibilityOptions, Feasibility> kRegistrar;
+const SetterTermRegistrar<FeasibilityOptions, Feasibility> kRegistrar(FeasibilityKeys());
 
 }  // namespace
 }  // namespace ssc::setter

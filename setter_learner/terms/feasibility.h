@@ -29,9 +29,8 @@ struct FeasibilityOptions : TermOptionsOf<FeasibilityOptions> {
   float blend_from = 0.5f;                        // setter.feasibility_blend_from
   float blend_to = 0.8f;                          // setter.feasibility_blend_to
 
-  // setter.loss_feasibility, setter.feasibility_weight and the keys above.
-  static Result<FeasibilityOptions> FromConfig(const Config& config);
-  Status Validate() const override;
+  // Keys: setter.loss_feasibility (on), setter.feasibility_weight and the four above.
+  Status Validate() const override;  // blend_from < blend_to
 };
 
 }  // namespace ssc::setter

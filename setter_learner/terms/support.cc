@@ -5,26 +5,27 @@
 
 namespace ssc::setter {
 
-Result<SupportOptions> SupportOptions::FromConfig(const Config& config) {
-  SupportOptions o;
-  SSC_ASSIGN_OR_RETURN(o.weight, NonNegativeFloat(config, "setter.support_weight"));
-  o.on = o.weight > 0.f;
-  o.radius = static_cast<float>(config.Float("setter.support_radius"));
-  o.memory = static_cast<int>(config.Int("setter.support_memory"));
-  SSC_RETURN_IF_ERROR(o.Validate());
-  return o;
-}
-
-Status SupportOptions::Validate() const {
-  SSC_RETURN_IF_ERROR(TermOptions::Validate());
-  if (!(radius > 0.f && radius <= 1.f))
-    return InvalidArgument("setter.support_radius must be in (0, 1], got " + std::to_string(radius));
-  if (memory < 1 || memory > 65536)
-    return InvalidArgument("setter.support_memory must be in [1, 65536], got " + std::to_string(memory));
-  return Status::Ok();
-}
-
 namespace {
+
+const ConfigTable<SupportOptions>& SupportKeys() {
+  using O = SupportOptions;
+  static const ConfigTable<O> table =
+      ConfigTable<O>("the setter's support barrier (setter_learner/terms/support.cc)")
+          .Field("setter.support_weight", &O::weight, InRange("[0,inf)"),
+                 "weight of a barrier mean relu(d^2 / r^2 - 1) on the setter's samples, d the distance to the nearest of "
+                 "the last setter.support_memory achieved goals (coordinates in units of the goal box's range), r = "
+                 "setter.support_radius: feasibility then meets a low f inside the region the solver has been where it "
+                 "can (0: off; conditioned setters choose the nearest goal among those of episodes with similar "
+                 "conditioning features)")
+          .Field("setter.support_radius", &O::radius, InRange("(0,1]"),
+                 "setter.support_weight > 0: radius of the region around each remembered achieved goal, in units of the "
+                 "goal box's range")
+          .Field("setter.support_memory", &O::memory, InRange("[1,65536]"),
+                 "setter.support_weight > 0: achieved goals remembered (the newest, from the setter learner's batches); "
+                 "each setter step searches them all for every sample, goal and conditioning features (4096: ~1.1 ms on "
+                 "bench_setter's 4.5 ms step for location finding, unconditioned)");
+  return table;
+}
 
 class Support final : public SetterTerm {
  public:
@@ -107,7 +108,9 @@ class Support final : public SetterTerm {
   std::vector<float> low_, inv_range_, nearest_;
 };
 
-const SetterTermRegistrar<SupportOptions, Support> kRegistrar;
+const SetterTermRegistrar<SupportOptions, Support> kRegistrar(SupportKeys(), [](SupportOptions& o) {
+  o.on = o.weight > 0.f;
+});
 
 }  // namespace
 }  // namespace ssc::setter

@@ -31,10 +31,7 @@ struct SupportOptions : TermOptionsOf<SupportOptions> {
   SupportOptions() { on = false, weight = 0.f; }
   float radius = 0.05f;  // setter.support_radius (units of the goal box's range)
   int memory = 4096;     // setter.support_memory (achieved goals remembered)
-
-  // setter.support_weight (on when > 0), setter.support_radius, setter.support_memory.
-  static Result<SupportOptions> FromConfig(const Config& config);
-  Status Validate() const override;
+  // Keys: setter.support_weight (a config turns the term on when it is > 0) and the two above.
 };
 
 }  // namespace ssc::setter

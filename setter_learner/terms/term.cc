@@ -8,11 +8,6 @@ namespace ssc::setter {
 
 using Registry = NamedRegistry<SetterTermRegistration>;
 
-Status TermOptions::Validate() const {
-  if (!(weight >= 0.f) || !std::isfinite(weight)) return InvalidArgument("setter loss weights must be finite and >= 0");
-  return Status::Ok();
-}
-
 TermOptionsSet::TermOptionsSet() {
   for (const std::string& name : SetterTermNames()) items_.emplace(name, FindSetterTerm(name)->defaults());
 }
@@ -72,11 +67,5 @@ nn::Tensor SelectRows(nn::Tensor x, std::span<const int> rows) {
 }
 
 float Logit(float f) { return std::log(f / (1.f - f)); }
-
-Result<float> NonNegativeFloat(const Config& config, const char* key) {
-  const double v = config.Float(key);
-  if (!(v >= 0.0) || !std::isfinite(v)) return InvalidArgument(std::string(key) + " must be >= 0, got " + std::to_string(v));
-  return static_cast<float>(v);
-}
 
 }  // namespace ssc::setter

@@ -1,8 +1,10 @@
 // The setter's loss as a weighted sum of terms (paper section 3.3: validity, feasibility,
 // coverage, desirability; plus the adopted remedy's entropy floor and support barrier), each
-// registered by name. A term is one file: its options struct (switch, weight, its own knobs,
-// read from the config), a SetterTerm that turns the step's shared context into its loss and
-// named stats, and one SetterTermRegistrar line. The trainer builds the context once per step
+// registered by name. A term is one file: its options struct (switch, weight, its own knobs),
+// the config table of its keys (config_table.h), a SetterTerm that turns the step's shared
+// context into its loss and named stats, and one SetterTermRegistrar line that registers the
+// term and its keys. The files are linked into every executable (setter_learner/CMakeLists.txt),
+// so every process knows every term's keys. The trainer builds the context once per step
 // (the batch's columns and features, this step's z, f, generated goals and log-densities) and
 // optimises sum_k weight_k * loss_k over the enabled terms.
 #pragma once
@@ -18,6 +20,7 @@
 
 #include "common/base/check.h"
 #include "common/base/config.h"
+#include "common/base/config_table.h"
 #include "common/base/rng.h"
 #include "common/base/status.h"
 #include "common/models/real_nvp.h"
@@ -35,8 +38,9 @@ struct TermOptions {
   float weight = 1.f;
   virtual ~TermOptions() = default;
   virtual std::unique_ptr<TermOptions> Clone() const = 0;
-  // The weight is finite and >= 0; a term adds its own checks.
-  virtual Status Validate() const;
+  // Checks across keys beyond the ranges of the term's table (which the registration holds the
+  // options to first, SetterTermRegistration::check); none by default.
+  virtual Status Validate() const { return Status::Ok(); }
 };
 
 // CRTP helper for Clone.
@@ -137,7 +141,9 @@ struct TermSetup {
 struct SetterTermRegistration {
   std::string name;
   std::function<std::unique_ptr<TermOptions>()> defaults;
-  std::function<Result<std::unique_ptr<TermOptions>>(const Config&)> from_config;
+  std::function<Result<std::unique_ptr<TermOptions>>(const Config&)> from_config;  // checked as `check` does
+  // The term's key ranges (its table's Check), then its own Validate(): for options built in code.
+  std::function<Status(const TermOptions&)> check;
   std::function<std::unique_ptr<SetterTerm>(const TermOptions&, TermSetup&)> make;
 };
 
@@ -146,18 +152,30 @@ void RegisterSetterTerm(SetterTermRegistration registration);
 const SetterTermRegistration* FindSetterTerm(std::string_view name);
 std::vector<std::string> SetterTermNames();  // sorted
 
-// Registers at static initialisation: `const SetterTermRegistrar<MyOptions, MyTerm> kRegistrar;`
-// at namespace scope in the term's source file. Options: kName, a default constructor,
-// static Result<Options> FromConfig(const Config&); Term(const Options&, TermSetup&).
+// Registers a term and its keys at static initialisation, at namespace scope in the term's file:
+//   const SetterTermRegistrar<MyOptions, MyTerm> kRegistrar(MyKeys());
+// Options: kName and a default constructor whose member initializers are the keys' defaults;
+// Term(const Options&, TermSetup&). The options are read by the table (ConfigTable::Read), then
+// `derive` sets what the keys imply without naming (a remedy is on when its weight is > 0).
 template <class Options, class Term>
 struct SetterTermRegistrar {
-  SetterTermRegistrar() {
+  explicit SetterTermRegistrar(const ConfigTable<Options>& keys, void (*derive)(Options&) = nullptr) {
+    ConfigRegistry::Global().Add(keys.owner(), keys.keys());
+    const auto check = [&keys](const TermOptions& o) -> Status {
+      const Options& t = dynamic_cast<const Options&>(o);
+      SSC_RETURN_IF_ERROR(keys.Check(t));
+      return t.Validate();
+    };
     RegisterSetterTerm(
         {Options::kName, [] { return std::unique_ptr<TermOptions>(std::make_unique<Options>()); },
-         [](const Config& config) -> Result<std::unique_ptr<TermOptions>> {
-           SSC_ASSIGN_OR_RETURN(Options o, Options::FromConfig(config));
-           return std::unique_ptr<TermOptions>(std::make_unique<Options>(std::move(o)));
+         [&keys, derive, check](const Config& config) -> Result<std::unique_ptr<TermOptions>> {
+           auto o = std::make_unique<Options>();
+           SSC_RETURN_IF_ERROR(keys.ReadInto(config, *o));
+           if (derive != nullptr) derive(*o);
+           SSC_RETURN_IF_ERROR(check(*o));
+           return std::unique_ptr<TermOptions>(std::move(o));
          },
+         check,
          [](const TermOptions& o, TermSetup& setup) -> std::unique_ptr<SetterTerm> {
            return std::make_unique<Term>(dynamic_cast<const Options&>(o), setup);
          }});
@@ -168,7 +186,5 @@ struct SetterTermRegistrar {
 // Rows `rows` of x [N, D] (contiguous runs become one slice each; all rows in order: x itself).
 nn::Tensor SelectRows(nn::Tensor x, std::span<const int> rows);
 float Logit(float f);
-// A config float that must be finite and >= 0 (InvalidArgument naming the key).
-Result<float> NonNegativeFloat(const Config& config, const char* key);
 
 }  // namespace ssc::setter

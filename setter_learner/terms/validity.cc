@@ -2,22 +2,18 @@
 
 namespace ssc::setter {
 
-Result<ValidityOptions> ValidityOptions::FromConfig(const Config& config) {
-  ValidityOptions o;
-  o.on = config.Bool("setter.loss_validity");
-  SSC_ASSIGN_OR_RETURN(o.weight, NonNegativeFloat(config, "setter.validity_weight"));
-  SSC_ASSIGN_OR_RETURN(o.noise, NonNegativeFloat(config, "setter.validity_noise"));
-  SSC_RETURN_IF_ERROR(o.Validate());
-  return o;
-}
-
-Status ValidityOptions::Validate() const {
-  SSC_RETURN_IF_ERROR(TermOptions::Validate());
-  if (!(noise >= 0.f && noise < 1.f)) return InvalidArgument("setter.validity_noise must be in [0, 1)");
-  return Status::Ok();
-}
-
 namespace {
+
+const ConfigTable<ValidityOptions>& ValidityKeys() {
+  using O = ValidityOptions;
+  static const ConfigTable<O> table =
+      ConfigTable<O>("the setter's validity loss (setter_learner/terms/validity.cc)")
+          .Field("setter.loss_validity", &O::on, "validity loss -log p(achieved goal + xi | f) on")
+          .Field("setter.validity_weight", &O::weight, InRange("[0,inf)"), "weight of the validity loss in the setter loss")
+          .Field("setter.validity_noise", &O::noise, InRange("[0,1)"),
+                 "validity noise xi ~ U(0, delta) per goal coordinate, delta as a fraction of that coordinate's range");
+  return table;
+}
 
 class Validity final : public SetterTerm {
  public:
@@ -48,7 +44,7 @@ class Validity final : public SetterTerm {
   std::vector<float> noisy_, f_;
 };
 
-const SetterTermRegistrar<ValidityOptions, Validity> kRegistrar;
+const SetterTermRegistrar<ValidityOptions, Validity> kRegistrar(ValidityKeys());
 
 }  // namespace
 }  // namespace ssc::setter

@@ -10,10 +10,7 @@ namespace ssc::setter {
 struct ValidityOptions : TermOptionsOf<ValidityOptions> {
   static constexpr char kName[] = "validity";
   float noise = 0.02f;  // setter.validity_noise: delta as a fraction of each coordinate's range
-
-  // setter.loss_validity, setter.validity_weight, setter.validity_noise.
-  static Result<ValidityOptions> FromConfig(const Config& config);
-  Status Validate() const override;
+  // Keys: setter.loss_validity (on), setter.validity_weight and the one above.
 };
 
 }  // namespace ssc::setter
