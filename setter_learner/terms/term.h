@@ -38,8 +38,8 @@ struct TermOptions {
   float weight = 1.f;
   virtual ~TermOptions() = default;
   virtual std::unique_ptr<TermOptions> Clone() const = 0;
-  // Checks across keys beyond the ranges of the term's table (which the registration holds the
-  // options to first, SetterTermRegistration::check); none by default.
+  // Checks across keys (e.g. a lower bound below an upper one); each key's own range is its
+  // table's, and SetterTermRegistration::check applies both. None by default.
   virtual Status Validate() const { return Status::Ok(); }
 };
 
