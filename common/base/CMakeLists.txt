@@ -13,5 +13,5 @@ target_link_libraries(ssc_base
   PUBLIC fmt::fmt Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp CLI11::CLI11 ssc_warnings)
 
-# The keys of the run as a whole, and the legacy list still to be moved to its owners.
-ssc_config_table(ssc_base_keys SOURCES config_schema.cc run_keys.cc)
+# The keys of the run as a whole (experiment.*, metrics.*).
+ssc_config_table(ssc_base_keys SOURCES run_keys.cc)

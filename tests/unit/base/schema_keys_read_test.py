@@ -5,10 +5,10 @@ struct member (ConfigTable::Field / Enum) are read by the table itself.
 
   schema_keys_read_test.py SOURCE_DIR
 
-Collects the legacy list's keys (common/base/config_schema.cc) and every table's plain keys
-(`.Key("a.b", ...)` and `.OpenMap("a.b", ...)` in *_keys.cc), then looks for each as a string
-literal ("a.b") in the C++ sources of the processes and the libraries they link (tests and the
-file that declares the key excluded).
+Collects every table's plain keys (`.Key("a.b", ...)` and `.OpenMap("a.b", ...)` in the
+ConfigTables of the processes' and libraries' sources: the *_keys.cc files and the setter's loss
+terms), then looks for each as a string literal ("a.b") in the C++ sources of the processes and
+the libraries they link (tests and the file that declares the key excluded).
 """
 import os
 import re
@@ -24,20 +24,16 @@ for top in ("actor", "solver_learner", "setter_learner", "common", "env", "deplo
                 sources[path] = open(path).read()
 
 declared = {}  # key -> the file declaring it
-legacy = os.path.join(root, "common/base/config_schema.cc")
-legacy_keys = re.findall(r'\{\s*"([a-z0-9_]+\.[a-z0-9_.]+)",\s*T::', sources[legacy])
-for k in legacy_keys:
-    declared[k] = legacy
 bound = 0
 for path, text in sources.items():
-    if not path.endswith("_keys.cc"):
+    if "ConfigTable" not in text or not path.endswith(".cc") or "common/base/config" in path:
         continue
     for k in re.findall(r'\.(?:Key|OpenMap)\(\s*"([a-z0-9_]+\.[a-z0-9_.]+)"', text):
         declared[k] = path
     bound += len(re.findall(r'\.(?:Field|Enum)\(\s*"([a-z0-9_]+\.[a-z0-9_.]+)"', text))
-if len(legacy_keys) < 20 or len(declared) - len(legacy_keys) < 5 or bound < 20:
-    sys.exit(f"FAIL: found only {len(legacy_keys)} legacy keys, {len(declared) - len(legacy_keys)} plain table keys "
-             f"and {bound} bound ones; the patterns no longer match the tables")
+if len(declared) < 10 or bound < 80:
+    sys.exit(f"FAIL: found only {len(declared)} plain table keys and {bound} bound ones; the patterns no longer "
+             "match the tables")
 
 unread = [k for k, owner in sorted(declared.items())
           if not any(f'"{k}"' in text for path, text in sources.items() if path != owner)]
