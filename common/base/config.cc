@@ -145,7 +145,10 @@ Status CheckConstraint(const ConfigKey& spec, std::string_view value) {
     const std::vector<std::string> allowed = spec.choices();
     if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return Status::Ok();
     std::string listed;
-    for (const std::string& a : allowed) listed += (listed.empty() ? "" : "|") + a;
+    for (const std::string& a : allowed) {
+      if (!listed.empty()) listed += '|';
+      listed += a;
+    }
     return InvalidArgument("config key '" + spec.key + "': '" + std::string(value) + "' is not one of " + listed);
   }
   const std::string_view c = spec.constraint;

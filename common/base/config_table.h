@@ -53,7 +53,10 @@ struct Constraint {
 inline Constraint InRange(std::string range) { return {std::move(range), {}}; }
 inline Constraint Choices(std::vector<std::string> names) {
   std::string text;
-  for (const std::string& n : names) text += (text.empty() ? "" : "|") + n;
+  for (const std::string& n : names) {
+    if (!text.empty()) text += '|';
+    text += n;
+  }
   return {std::move(text), {}};
 }
 // Allowed names computed when a value is checked, e.g. Choices(&RegisteredGoalSources).
@@ -124,7 +127,10 @@ struct Codec<std::vector<E>> {
   static constexpr ConfigType kType = std::is_integral_v<E> ? ConfigType::kIntList : ConfigType::kFloatList;
   static std::string Format(const std::vector<E>& v) {
     std::string out;
-    for (const E& e : v) out += (out.empty() ? "" : ",") + Codec<E>::Format(e);
+    for (const E& e : v) {
+      if (!out.empty()) out += ',';
+      out += Codec<E>::Format(e);
+    }
     return out;
   }
   static Result<std::vector<E>> Read(const Config& cfg, const std::string& key) {

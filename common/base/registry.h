@@ -52,7 +52,10 @@ class NamedRegistry {
 // "a, b, c": the registered names in an error message.
 inline std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  for (const auto& n : names) {
+    if (!out.empty()) out += ", ";
+    out += n;
+  }
   return out;
 }
 
