@@ -32,6 +32,3 @@ ssc_config_table(ssc_actor_keys SOURCES actor_keys.cc)
 
 add_executable(actor main.cc)
 target_link_libraries(actor PRIVATE ssc::actor ssc::process ssc_warnings ssc_arch)
-
-add_executable(solver_eval solver_eval_main.cc)
-target_link_libraries(solver_eval PRIVATE ssc::actor ssc::base ssc::env ssc::nn ssc_warnings ssc_arch)

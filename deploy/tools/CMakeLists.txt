@@ -2,6 +2,8 @@
 #   dds_probe        checks DDS discovery and throughput between hosts (common/dds/README.md)
 #   plot_metrics     PNG curves from metrics JSON lines
 #   plot_curriculum  the setter's density snapshots as heat maps with the env's valid region
+#   solver_eval      eval success of solver checkpoints on the env's eval goals (the actor's
+#                    policy and eval loop, no DDS)
 # The plot tools link common/base (config, flags) and OpenCV, never DDS.
 
 # Synthetic, verifiable samples (shared by dds_probe, tests and the transport benchmark).
@@ -31,3 +33,6 @@ target_link_libraries(plot_metrics
 add_executable(plot_curriculum plot_curriculum.cc)
 target_link_libraries(plot_curriculum
   PRIVATE ssc::plot ssc::base ssc::env opencv_core opencv_imgproc opencv_imgcodecs ssc_warnings ssc_arch)
+
+add_executable(solver_eval solver_eval.cc)
+target_link_libraries(solver_eval PRIVATE ssc::actor ssc::base ssc::env ssc::nn ssc_warnings ssc_arch)
