@@ -1,0 +1,178 @@
+#!/usr/bin/env bash
+# Starts an experiment on this machine or on every host of a hosts file: solver_learner,
+# setter_learner (when actor.goal_source is setter) and the actors, each under a keeper that
+# restarts it when it dies abnormally (a learner from its last checkpoint), their logs, metrics
+# and pid files in runs/<name>/ on their host. Prints where everything is; then, unless
+# --detach, shows the learners' progress and ends the experiment everywhere when the solver
+# learner finishes (learner.max_updates), every actor has (actor.max_frames), or on Ctrl-C.
+#
+#   deploy/launch.sh CONFIG [--hosts FILE] [--actors N] [--resume] [--set key=value ...]
+#                    [--bin DIR] [--remote-dir DIR] [--grace S] [--detach]
+#
+# --hosts: the hosts file (format in deploy/lib/common.sh; without it, this machine only).
+# --actors: actors on the hosts without an actors=N (default 2). --bin: the binaries' folder on
+# every host (default build/release/bin, else build/ci/bin; on this machine, with neither, the
+# dependencies are installed and the release preset built first). --remote-dir: the repository
+# on the ssh hosts (default: this one's path). --grace: seconds between SIGTERM and SIGKILL when
+# stopping (default 20). ssh: $SSC_SSH (default "ssh"), always with BatchMode.
+# Then: deploy/stop.sh NAME, deploy/scale.sh NAME +N|-N, deploy/collect.sh NAME.
+set -euo pipefail
+SSC_TOOL=launch
+source "$(dirname "$0")/lib/common.sh"
+cd "$SSC_REPO"
+
+usage() {
+  echo "usage: $0 CONFIG [--hosts FILE] [--actors N] [--resume] [--set key=value ...] [--bin DIR] [--remote-dir DIR] [--grace S] [--detach]" >&2
+  exit 2
+}
+[[ $# -ge 1 ]] || usage
+config=$1
+shift
+[[ -f "$config" ]] || die "config '$config' not found"
+hosts_file="" actors=2 resume=0 bin="" detach=0 grace=20
+sets=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --hosts) [[ $# -ge 2 ]] || usage; hosts_file=$2; shift 2 ;;
+    --hosts=*) hosts_file=${1#--hosts=}; shift ;;
+    --actors) [[ $# -ge 2 ]] || usage; actors=$2; shift 2 ;;
+    --actors=*) actors=${1#--actors=}; shift ;;
+    --resume) resume=1; shift ;;
+    --set) [[ $# -ge 2 ]] || usage; sets+=(--set "$2"); shift 2 ;;
+    --set=*) sets+=(--set "${1#--set=}"); shift ;;
+    --bin) [[ $# -ge 2 ]] || usage; bin=$2; shift 2 ;;
+    --bin=*) bin=${1#--bin=}; shift ;;
+    --remote-dir) [[ $# -ge 2 ]] || usage; SSC_REMOTE_DIR=$2; shift 2 ;;
+    --remote-dir=*) SSC_REMOTE_DIR=${1#--remote-dir=}; shift ;;
+    --grace) [[ $# -ge 2 ]] || usage; grace=$2; shift 2 ;;
+    --detach) detach=1; shift ;;
+    *) echo "launch: unknown argument '$1'" >&2; usage ;;
+  esac
+done
+[[ "$actors" =~ ^[0-9]+$ && "$actors" -le 64 ]] || die "--actors must be 0..64, got '$actors'"
+[[ "$grace" =~ ^[0-9]+$ ]] || die "--grace must be whole seconds, got '$grace'"
+if [[ -n "$hosts_file" ]]; then parse_hosts "$hosts_file" "$actors"; else local_hosts "$actors"; fi
+bin=$(find_bin "$bin")
+for exe in solver_learner setter_learner actor; do
+  [[ -x "$bin/$exe" ]] || die "'$bin/$exe' missing: build first (cmake --preset release && cmake --build --preset release) or give --bin"
+done
+
+# experiment.name / experiment.run_root / actor.goal_source of the effective config, asked of a
+# process (every process reads the same schema); a bad config or --set fails here, naming it.
+exp=$("$bin/solver_learner" --config "$config" "${sets[@]}" --get experiment.name --get experiment.run_root \
+  --get actor.goal_source) || exit 2
+{ read -r name; read -r root; read -r goal_source; } <<<"$exp"
+run_dir=$root/$name
+with_setter=0
+[[ "$goal_source" == setter ]] && with_setter=1
+mkdir -p "$run_dir/launch"
+nhosts=${#H_ADDR[@]}
+
+# What every host's processes get on top of the config: the peers and, per host, the interface.
+host_sets() {  # host_sets I: the --set arguments of host I's processes
+  local i=$1
+  printf '%s\0' "${sets[@]}"
+  if [[ -n "$hosts_file" ]]; then printf '%s\0' --set "transport.hosts_file=$run_dir/launch/peers"; fi
+  if [[ -n "${H_IFACE[$i]}" ]]; then printf '%s\0' --set "transport.interface=${H_IFACE[$i]}"; fi
+}
+security_sets=()
+if [[ -n "$hosts_file" ]]; then
+  printf '%s\n' "${H_ADDR[@]}" >"$run_dir/launch/peers"
+  cp "$hosts_file" "$run_dir/launch/hosts"
+  # DDS Security across hosts: deploy/security.sh, when present, prepares the experiment's
+  # certificates and documents in $run_dir/security/ and prints the transport keys (key=value, one
+  # a line) that turn it on; that folder goes to every host with the config.
+  if [[ -x deploy/security.sh && $nhosts -gt 1 ]]; then
+    mapfile -t security_sets < <(deploy/security.sh setup "$run_dir" "${H_ADDR[@]}") || die "deploy/security.sh setup failed"
+    for kv in "${security_sets[@]}"; do sets+=(--set "$kv"); done
+  fi
+fi
+
+# The config each host reads: this one here; a copy in the run folder on the ssh hosts (the
+# file may not exist there, or differ).
+remote_config=$run_dir/launch/config.yaml
+S_NAME=$name S_RUN_DIR=$run_dir S_CONFIG=$config S_REMOTE_CONFIG=$remote_config S_BIN=$bin S_SETS=("${sets[@]}")
+S_WITH_SETTER=$with_setter S_GRACE=$grace
+save_state "$run_dir/launch/state"
+
+echo "launch: experiment '$name' (goals: $goal_source), $nhosts host(s), run folder $run_dir/ on each"
+learner_host=0
+for i in "${!H_ADDR[@]}"; do [[ ${H_LEARN[$i]} -eq 1 ]] && learner_host=$i; done
+tails=(solver_learner.log)
+[[ $with_setter -eq 1 ]] && tails+=(setter_learner.log)
+# Where this run's lines start in the learners' logs (a resumed run appends to them).
+mapfile -t tail_from < <(on_host "$learner_host" size "$run_dir" "${tails[@]}" </dev/null) || tail_from=()
+started=()  # hosts with processes, for stopping on a failure
+fail_start() {
+  echo "launch: $1; stopping what started" >&2
+  for i in "${started[@]}"; do on_host "$i" stop "$run_dir" "$grace" </dev/null >/dev/null 2>&1 || true; done
+  exit 1
+}
+for i in "${!H_ADDR[@]}"; do
+  procs=()
+  if [[ ${H_LEARN[$i]} -eq 1 ]]; then
+    procs+=(solver_learner)
+    [[ $with_setter -eq 1 ]] && procs+=(setter_learner)
+  fi
+  for k in "${!A_IDS[@]}"; do [[ ${A_HOST[$k]} -eq $i ]] && procs+=("actor:${A_IDS[$k]}"); done
+  [[ ${#procs[@]} -gt 0 ]] || { echo "launch: $(host_label "$i"): nothing to run"; continue; }
+  mapfile -d '' -t hs < <(host_sets "$i")
+  cfg=$config
+  if ! is_local "$i"; then
+    cfg=$remote_config
+    on_host "$i" put "$cfg" <"$config" || fail_start "cannot reach $(host_label "$i") (ssh: ${SSC_SSH:-ssh})"
+    if [[ -n "$hosts_file" ]]; then on_host "$i" put "$run_dir/launch/peers" <"$run_dir/launch/peers" || fail_start "cannot write the peers file on ${H_ADDR[$i]}"; fi
+    if [[ -d "$run_dir/security" ]]; then
+      tar -C "$run_dir" -cf - security | on_host "$i" untar "$run_dir" || fail_start "cannot copy the security files to ${H_ADDR[$i]}"
+    fi
+  fi
+  echo "launch: $(host_label "$i") in $(host_dir "$i"):"
+  out=$(on_host "$i" start "$run_dir" "${H_ADDR[$i]}" "$bin" "$cfg" "$resume" "${procs[@]}" -- "${hs[@]}" </dev/null) \
+    || fail_start "starting on $(host_label "$i") failed"
+  started+=("$i")
+  sed 's/^/  /' <<<"$out"
+done
+echo "launch: keepers' log: $run_dir/launcher.log on each host; pids: $run_dir/pids/"
+echo "launch: stop with deploy/stop.sh $run_dir; scale with deploy/scale.sh $run_dir +N|-N; gather with deploy/collect.sh $run_dir"
+[[ $detach -eq 1 ]] && exit 0
+
+# Following: the learners' progress lines, and the end of the run.
+on_host "$learner_host" tail "$run_dir" "${tail_from[@]}" </dev/null &
+tail_job=$!
+kill_tree() {  # kill_tree PID: the process and everything below it
+  local c
+  for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do kill_tree "$c"; done
+  kill "$1" 2>/dev/null || true
+}
+end_follow() { kill_tree "$tail_job"; wait "$tail_job" 2>/dev/null || true; }
+trap 'echo "launch: interrupted, stopping $name everywhere"; end_follow; stop_hosts "$grace"; exit 130' INT TERM
+
+status=0
+polls=0
+while :; do
+  sleep 2
+  polls=$((polls + 1))
+  learner=$(on_host "$learner_host" status "$run_dir" </dev/null | awk '$1 == "solver_learner"') || learner=""
+  read -r _ lstate _ lrc _ <<<"${learner:-solver_learner lost - - 0}"
+  if [[ "$lstate" == exited || "$lstate" == stopped || "$lstate" == lost ]]; then
+    [[ "$lrc" =~ ^[0-9]+$ ]] && status=$lrc || status=1
+    echo "launch: solver_learner $lstate (exit $lrc), stopping the others"
+    break
+  fi
+  # The actors' state on every host, every 5th poll for the ssh ones.
+  live=0
+  for i in "${!H_ADDR[@]}"; do
+    [[ ${H_ACTS[$i]} -eq 1 ]] || continue
+    if ! is_local "$i" && [[ $((polls % 5)) -ne 0 ]]; then live=$((live + 1)); continue; fi
+    n=$(on_host "$i" status "$run_dir" </dev/null | awk '$1 ~ /^actor_/ && ($2 == "running" || $2 == "restarting")' | wc -l) || n=1
+    live=$((live + n))
+  done
+  if [[ $live -eq 0 ]]; then
+    echo "launch: every actor finished its frame budget, stopping the learners"
+    break
+  fi
+done
+end_follow
+trap - INT TERM
+stop_hosts "$grace"
+exit "$status"
