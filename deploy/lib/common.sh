@@ -135,8 +135,9 @@ host_label() {  # how the messages name host I
 save_state() {
   local f=$1
   {
-    declare -p H_ADDR H_LEARN H_ACTS H_NACT H_IFACE H_SSH H_DIR H_LINE A_IDS A_HOST
-    declare -p S_NAME S_RUN_DIR S_CONFIG S_REMOTE_CONFIG S_BIN S_SETS S_WITH_SETTER S_GRACE
+    # -g: find_run sources this inside a function
+    declare -p H_ADDR H_LEARN H_ACTS H_NACT H_IFACE H_SSH H_DIR H_LINE A_IDS A_HOST \
+      S_NAME S_RUN_DIR S_CONFIG S_REMOTE_CONFIG S_BIN S_SETS S_WITH_SETTER S_GRACE | sed -e 's/^declare -- /declare -g /' -e 's/^declare -\([a-zA-Z]*\) /declare -g\1 /'
     echo "SSC_REMOTE_DIR=$(printf '%q' "${SSC_REMOTE_DIR:-}")"
   } >"$f.tmp" && mv "$f.tmp" "$f"
 }
