@@ -21,6 +21,8 @@ packages=(
   libgif-dev               # animated GIFs of the env viewer (env/tools/gif_writer.cc)
   python3                  # plotting/bench helper scripts, the solver system test
   python3-scipy            # Student t quantiles of the curriculum bench's 95% intervals (and its unit test)
+  openssh-client           # deploy/launch.sh, stop.sh, scale.sh, collect.sh reach other hosts over ssh
+  openssh-server           # the private sshd of the launcher's ssh test (tests/integration/launch)
   # Planned, not built yet: the 3D room environment of the paper (physics and off-screen
   # rendering). Installed now so a machine set up today can build it when it lands.
   libbullet-dev            # physics for the 3D room
