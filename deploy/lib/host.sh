@@ -21,6 +21,7 @@ die() { echo "$SSC_TOOL: $*" >&2; exit 2; }
 cmd=$1
 shift
 
+abs() { if [[ "$1" == /* ]]; then echo "$1"; else echo "$PWD/$1"; fi; }
 alive() { [[ -n "${1:-}" ]] && kill -0 "$1" 2>/dev/null; }
 pid_of() { cat "$1" 2>/dev/null || true; }
 
@@ -86,6 +87,11 @@ case "$cmd" in
     fi
     for spec in "${procs[@]}"; do
       proc=${spec/:/_}
+      if [[ "$resume" == 1 && "$proc" == *_learner ]]; then
+        model=${proc%_learner}
+        compgen -G "$run_dir/checkpoints/$model/ckpt-*.ssc" >/dev/null \
+          || die "--resume: no $model checkpoint in $(abs "$run_dir")/checkpoints/$model/ (start without --resume)"
+      fi
       state=$(proc_state "$run_dir/pids" "$proc")
       case "$state" in
         *" running "*|*" restarting "*|*" unkept "*) die "$proc of this experiment already runs here (${state}); deploy/stop.sh first" ;;
@@ -107,9 +113,7 @@ case "$cmd" in
     for spec in "${procs[@]}"; do
       proc=${spec/:/_}
       for _ in $(seq 100); do [[ -s "$run_dir/pids/$proc.pid" ]] && break; sleep 0.05; done
-      where=$run_dir
-      [[ "$where" == /* ]] || where=$PWD/$where
-      echo "$proc pid $(pid_of "$run_dir/pids/$proc.pid") log $where/$proc.log"
+      echo "$proc pid $(pid_of "$run_dir/pids/$proc.pid") log $(abs "$run_dir")/$proc.log"
     done
     ;;
 
@@ -118,7 +122,7 @@ case "$cmd" in
     run_dir=$1 grace=$2
     shift 2
     p=$run_dir/pids
-    [[ -d "$p" ]] || { echo "nothing of this experiment here ($PWD/$p missing)"; exit 0; }
+    [[ -d "$p" ]] || { echo "nothing of this experiment here ($(abs "$p") missing)"; exit 0; }
     if [[ $# -gt 0 ]]; then procs=("$@"); else mapfile -t procs < <(procs_in "$p"); fi
     # The stop marker first: a keeper that sees its process exit after it does not restart it.
     targets=() ended=()
@@ -194,7 +198,7 @@ case "$cmd" in
 
   pack)
     [[ $# -eq 1 ]] || die "usage: host.sh pack RUN_DIR"
-    [[ -d "$1" ]] || die "no run folder $PWD/$1 here"
+    [[ -d "$1" ]] || die "no run folder $(abs "$1") here"
     exec tar -C "$1" --exclude=./hosts --exclude='*.tmp' -cf - .
     ;;
 
