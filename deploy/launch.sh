@@ -19,14 +19,17 @@
 set -euo pipefail
 SSC_TOOL=launch
 source "$(dirname "$0")/lib/common.sh"
+# CONFIG and --hosts: relative to the current folder, else to the repository.
+here=$PWD
 cd "$SSC_REPO"
+from_here() { if [[ "$1" != /* && -e "$here/$1" && ! -e "$1" ]]; then echo "$here/$1"; else echo "$1"; fi; }
 
 usage() {
   echo "usage: $0 CONFIG [--hosts FILE] [--actors N] [--resume] [--set key=value ...] [--bin DIR] [--remote-dir DIR] [--grace S] [--detach]" >&2
   exit 2
 }
 [[ $# -ge 1 ]] || usage
-config=$1
+config=$(from_here "$1")
 shift
 [[ -f "$config" ]] || die "config '$config' not found"
 hosts_file="" actors=2 resume=0 bin="" detach=0 grace=20
@@ -51,7 +54,12 @@ while [[ $# -gt 0 ]]; do
 done
 [[ "$actors" =~ ^[0-9]+$ && "$actors" -le 64 ]] || die "--actors must be 0..64, got '$actors'"
 [[ "$grace" =~ ^[0-9]+$ ]] || die "--grace must be whole seconds, got '$grace'"
-if [[ -n "$hosts_file" ]]; then parse_hosts "$hosts_file" "$actors"; else local_hosts "$actors"; fi
+if [[ -n "$hosts_file" ]]; then
+  hosts_file=$(from_here "$hosts_file")
+  parse_hosts "$hosts_file" "$actors"
+else
+  local_hosts "$actors"
+fi
 bin=$(find_bin "$bin")
 for exe in solver_learner setter_learner actor; do
   [[ -x "$bin/$exe" ]] || die "'$bin/$exe' missing: build first (cmake --preset release && cmake --build --preset release) or give --bin"

@@ -53,7 +53,7 @@ if [[ $delta == +* ]]; then
     is_local "$i" || cfg=$S_REMOTE_CONFIG
     read -ra procs <<<"${add[$i]}"
     echo "scale: adding ${procs[*]/actor:/actor_} on $(host_label "$i")"
-    on_host "$i" start "$S_RUN_DIR" "${H_ADDR[$i]}" "$S_BIN" "$cfg" 0 "${procs[@]}" -- "${hs[@]}" </dev/null | sed 's/^/  /'
+    on_host "$i" add "$S_RUN_DIR" "${H_ADDR[$i]}" "$S_BIN" "$cfg" 0 "${procs[@]}" -- "${hs[@]}" </dev/null | sed 's/^/  /'
   done
   save_state "$S_STATE"
 else

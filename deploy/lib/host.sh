@@ -5,7 +5,9 @@
 # files are in RUN_DIR/pids/.
 #
 #   host.sh start RUN_DIR HOST BIN CONFIG RESUME PROC... -- [--set k=v ...]
-#       PROC: solver_learner | setter_learner | actor:ID. Prints "PROC pid PID" per process.
+#       PROC: solver_learner | setter_learner | actor:ID. Prints "PROC pid PID log PATH" per
+#       process. Refuses when a process of the experiment still runs here.
+#   host.sh add ...                          the same, into a running experiment (scale.sh)
 #   host.sh stop RUN_DIR GRACE_S [PROC...]   SIGTERM, SIGKILL after GRACE_S (every process if none named)
 #   host.sh status RUN_DIR                   "PROC STATE PID EXIT RESTARTS" per process
 #   host.sh put FILE                         writes stdin to FILE (the peers file, a copied config)
@@ -64,8 +66,8 @@ case "$cmd" in
     cat >"$1.tmp" && mv "$1.tmp" "$1"
     ;;
 
-  start)
-    [[ $# -ge 6 ]] || die "usage: host.sh start RUN_DIR HOST BIN CONFIG RESUME PROC... -- [--set k=v ...]"
+  start|add)
+    [[ $# -ge 6 ]] || die "usage: host.sh $cmd RUN_DIR HOST BIN CONFIG RESUME PROC... -- [--set k=v ...]"
     run_dir=$1 host=$2 bin=$3 config=$4 resume=$5
     shift 5
     procs=()
@@ -77,6 +79,16 @@ case "$cmd" in
       [[ -x "$bin/$exe" ]] || die "'$bin/$exe' missing in $PWD (build there, or give --bin / dir= for this host)"
     done
     mkdir -p "$run_dir/pids"
+    if [[ $cmd == start ]]; then
+      # A new launch: nothing of the experiment may still run here; the last launch's pid files go.
+      for proc in $(procs_in "$run_dir/pids"); do
+        state=$(proc_state "$run_dir/pids" "$proc")
+        case "$state" in
+          *" running "*|*" restarting "*|*" unkept "*) die "$proc of this experiment still runs here (${state}); deploy/stop.sh first" ;;
+        esac
+      done
+      rm -f "$run_dir"/pids/*
+    fi
     # This host's Cyclone DDS config as every process of it will generate it (peers, interface):
     # a bad transport.interface fails here, before anything starts.
     if [[ -x "$bin/dds_probe" ]]; then
