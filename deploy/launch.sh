@@ -113,7 +113,7 @@ mapfile -t tail_from < <(on_host "$learner_host" size "$run_dir" "${tails[@]}" <
 started=()  # hosts with processes, for stopping on a failure
 fail_start() {
   echo "launch: $1; stopping what started" >&2
-  for i in "${started[@]}"; do on_host "$i" stop "$run_dir" "$grace" </dev/null >/dev/null 2>&1 || true; done
+  for i in "${started[@]}"; do on_host "$i" stop "$run_dir" "${H_ADDR[$i]}" "$grace" </dev/null >/dev/null 2>&1 || true; done
   exit 1
 }
 for i in "${!H_ADDR[@]}"; do
@@ -140,12 +140,12 @@ for i in "${!H_ADDR[@]}"; do
   started+=("$i")
   sed 's/^/  /' <<<"$out"
 done
-echo "launch: keepers' log: $run_dir/launcher.log on each host; pids: $run_dir/pids/"
+echo "launch: keepers' log: $run_dir/launcher.log on each host; pids: $run_dir/pids/<host>/; Cyclone DDS config: $run_dir/launch/cyclonedds.<host>.xml"
 echo "launch: stop with deploy/stop.sh $run_dir; scale with deploy/scale.sh $run_dir +N|-N; gather with deploy/collect.sh $run_dir"
 [[ $detach -eq 1 ]] && exit 0
 
 # Following: the learners' progress lines, and the end of the run.
-on_host "$learner_host" tail "$run_dir" "${tail_from[@]}" </dev/null &
+on_host "$learner_host" tail "$run_dir" "${H_ADDR[$learner_host]}" "${tail_from[@]}" </dev/null &
 tail_job=$!
 kill_tree() {  # kill_tree PID: the process and everything below it
   local c
@@ -160,7 +160,7 @@ polls=0
 while :; do
   sleep 2
   polls=$((polls + 1))
-  learner=$(on_host "$learner_host" status "$run_dir" </dev/null | awk '$1 == "solver_learner"') || learner=""
+  learner=$(on_host "$learner_host" status "$run_dir" "${H_ADDR[$learner_host]}" </dev/null | awk '$1 == "solver_learner"') || learner=""
   read -r _ lstate _ lrc _ <<<"${learner:-solver_learner lost - - 0}"
   if [[ "$lstate" == exited || "$lstate" == stopped || "$lstate" == lost ]]; then
     [[ "$lrc" =~ ^[0-9]+$ ]] && status=$lrc || status=1
@@ -172,7 +172,7 @@ while :; do
   for i in "${!H_ADDR[@]}"; do
     [[ ${H_ACTS[$i]} -eq 1 ]] || continue
     if ! is_local "$i" && [[ $((polls % 5)) -ne 0 ]]; then live=$((live + 1)); continue; fi
-    n=$(on_host "$i" status "$run_dir" </dev/null | awk '$1 ~ /^actor_/ && ($2 == "running" || $2 == "restarting")' | wc -l) || n=1
+    n=$(on_host "$i" status "$run_dir" "${H_ADDR[$i]}" </dev/null | awk '$1 ~ /^actor_/ && ($2 == "running" || $2 == "restarting")' | wc -l) || n=1
     live=$((live + n))
   done
   if [[ $live -eq 0 ]]; then

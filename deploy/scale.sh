@@ -22,7 +22,7 @@ declare -A per_host=()
 for i in "${!H_ADDR[@]}"; do
   [[ ${H_ACTS[$i]} -eq 1 ]] || continue
   per_host[$i]=0
-  status=$(on_host "$i" status "$S_RUN_DIR" </dev/null) || die "cannot ask $(host_label "$i") for its processes"
+  status=$(on_host "$i" status "$S_RUN_DIR" "${H_ADDR[$i]}" </dev/null) || die "cannot ask $(host_label "$i") for its processes"
   while read -r proc state _; do
     [[ "$proc" == actor_* && ( "$state" == running || "$state" == restarting ) ]] || continue
     live_host[${proc#actor_}]=$i
@@ -65,6 +65,6 @@ else
   for i in "${!drop[@]}"; do
     read -ra procs <<<"${drop[$i]}"
     echo "scale: stopping ${procs[*]} on $(host_label "$i")"
-    on_host "$i" stop "$S_RUN_DIR" "$S_GRACE" "${procs[@]}" </dev/null | sed 's/^/  /'
+    on_host "$i" stop "$S_RUN_DIR" "${H_ADDR[$i]}" "$S_GRACE" "${procs[@]}" </dev/null | sed 's/^/  /'
   done
 fi

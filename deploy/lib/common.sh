@@ -205,7 +205,7 @@ stop_hosts() {
   shift
   local -a jobs=()
   for i in "${!H_ADDR[@]}"; do
-    on_host "$i" stop "$S_RUN_DIR" "$grace" "$@" </dev/null 2>&1 | sed "s|^|  ${H_ADDR[$i]}: |" &
+    on_host "$i" stop "$S_RUN_DIR" "${H_ADDR[$i]}" "$grace" "$@" </dev/null 2>&1 | sed "s|^|  ${H_ADDR[$i]}: |" &
     jobs+=($!)
   done
   local j

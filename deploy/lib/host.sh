@@ -2,18 +2,19 @@
 # One host's part of an experiment, run in the repository folder of that host (directly, or by
 # deploy/lib/common.sh's on_host over ssh). Every process runs under its own keeper
 # (deploy/lib/keep.sh, detached with setsid, so it outlives the ssh session); the keepers' pid
-# files are in RUN_DIR/pids/.
+# files are in RUN_DIR/pids/HOST/ (HOST: the address in the hosts file), so hosts that share a
+# run folder (a shared home) keep theirs apart.
 #
 #   host.sh start RUN_DIR HOST BIN CONFIG RESUME PROC... -- [--set k=v ...]
 #       PROC: solver_learner | setter_learner | actor:ID. Prints "PROC pid PID log PATH" per
 #       process. Refuses when a process of the experiment still runs here.
 #   host.sh add ...                          the same, into a running experiment (scale.sh)
-#   host.sh stop RUN_DIR GRACE_S [PROC...]   SIGTERM, SIGKILL after GRACE_S (every process if none named)
-#   host.sh status RUN_DIR                   "PROC STATE PID EXIT RESTARTS" per process
+#   host.sh stop RUN_DIR HOST GRACE_S [PROC...]  SIGTERM, SIGKILL after GRACE_S (all if none named)
+#   host.sh status RUN_DIR HOST              "PROC STATE PID EXIT RESTARTS" per process
 #   host.sh put FILE                         writes stdin to FILE (the peers file, a copied config)
 #   host.sh untar DIR                        unpacks a tar from stdin into DIR
 #   host.sh size RUN_DIR FILE...             "FILE:BYTES" per file (0 when absent)
-#   host.sh tail RUN_DIR FILE:OFFSET...      follows the files from OFFSET (tail -F) until killed
+#   host.sh tail RUN_DIR HOST FILE:OFFSET... follows the files from OFFSET (tail -F) until killed
 #   host.sh pack RUN_DIR                     tar of RUN_DIR (its hosts/ folder left out) on stdout
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -78,24 +79,26 @@ case "$cmd" in
     for exe in solver_learner setter_learner actor; do
       [[ -x "$bin/$exe" ]] || die "'$bin/$exe' missing in $PWD (build there, or give --bin / dir= for this host)"
     done
-    mkdir -p "$run_dir/pids"
+    p=$run_dir/pids/$host
+    mkdir -p "$p"
     if [[ $cmd == start ]]; then
       # A new launch: nothing of the experiment may still run here; the last launch's pid files go.
-      for proc in $(procs_in "$run_dir/pids"); do
-        state=$(proc_state "$run_dir/pids" "$proc")
+      for proc in $(procs_in "$p"); do
+        state=$(proc_state "$p" "$proc")
         case "$state" in
           *" running "*|*" restarting "*|*" unkept "*) die "$proc of this experiment still runs here (${state}); deploy/stop.sh first" ;;
         esac
       done
-      rm -f "$run_dir"/pids/*
+      rm -f "$p"/*
     fi
     # This host's Cyclone DDS config as every process of it will generate it (peers, interface):
     # a bad transport.interface fails here, before anything starts.
     if [[ -x "$bin/dds_probe" ]]; then
-      "$bin/dds_probe" xml --config "$config" "${sets[@]}" >"$run_dir/cyclonedds.xml.tmp" 2>"$run_dir/cyclonedds.err" \
-        || die "$(grep -v '^$' "$run_dir/cyclonedds.err" | tail -n 1)"
-      mv "$run_dir/cyclonedds.xml.tmp" "$run_dir/cyclonedds.xml"
-      rm -f "$run_dir/cyclonedds.err"
+      xml=$run_dir/launch/cyclonedds.$host.xml
+      mkdir -p "$run_dir/launch"
+      "$bin/dds_probe" xml --config "$config" "${sets[@]}" >"$xml.tmp" 2>"$xml.err" || die "$(grep -v '^$' "$xml.err" | tail -n 1)"
+      mv "$xml.tmp" "$xml"
+      rm -f "$xml.err"
     fi
     for spec in "${procs[@]}"; do
       proc=${spec/:/_}
@@ -104,7 +107,7 @@ case "$cmd" in
         compgen -G "$run_dir/checkpoints/$model/ckpt-*.ssc" >/dev/null \
           || die "--resume: no $model checkpoint in $(abs "$run_dir")/checkpoints/$model/ (start without --resume)"
       fi
-      state=$(proc_state "$run_dir/pids" "$proc")
+      state=$(proc_state "$p" "$proc")
       case "$state" in
         *" running "*|*" restarting "*|*" unkept "*) die "$proc of this experiment already runs here (${state}); deploy/stop.sh first" ;;
       esac
@@ -117,23 +120,23 @@ case "$cmd" in
         actor:*) model=-; args=("$bin/actor" --config "$config" "${sets[@]}" --id "${spec#actor:}") ;;
         *) die "unknown process '$spec'" ;;
       esac
-      rm -f "$run_dir/pids/$proc.pid" "$run_dir/pids/$proc.exit" "$run_dir/pids/$proc.stop" "$run_dir/pids/$proc.restarts"
+      rm -f "$p/$proc.pid" "$p/$proc.exit" "$p/$proc.stop" "$p/$proc.restarts"
       setsid nohup deploy/lib/keep.sh "$run_dir" "$proc" "$model" "$resume" "$host" -- "${args[@]}" \
         >>"$run_dir/launcher.log" 2>&1 </dev/null &
     done
     # Report each process's pid once its keeper has started it.
     for spec in "${procs[@]}"; do
       proc=${spec/:/_}
-      for _ in $(seq 100); do [[ -s "$run_dir/pids/$proc.pid" ]] && break; sleep 0.05; done
-      echo "$proc pid $(pid_of "$run_dir/pids/$proc.pid") log $(abs "$run_dir")/$proc.log"
+      for _ in $(seq 100); do [[ -s "$p/$proc.pid" ]] && break; sleep 0.05; done
+      echo "$proc pid $(pid_of "$p/$proc.pid") log $(abs "$run_dir")/$proc.log"
     done
     ;;
 
   stop)
-    [[ $# -ge 2 ]] || die "usage: host.sh stop RUN_DIR GRACE_S [PROC...]"
-    run_dir=$1 grace=$2
-    shift 2
-    p=$run_dir/pids
+    [[ $# -ge 3 ]] || die "usage: host.sh stop RUN_DIR HOST GRACE_S [PROC...]"
+    run_dir=$1 grace=$3
+    p=$run_dir/pids/$2
+    shift 3
     [[ -d "$p" ]] || { echo "nothing of this experiment here ($(abs "$p") missing)"; exit 0; }
     if [[ $# -gt 0 ]]; then procs=("$@"); else mapfile -t procs < <(procs_in "$p"); fi
     # The stop marker first: a keeper that sees its process exit after it does not restart it.
@@ -177,8 +180,8 @@ case "$cmd" in
     ;;
 
   status)
-    [[ $# -eq 1 ]] || die "usage: host.sh status RUN_DIR"
-    p=$1/pids
+    [[ $# -eq 2 ]] || die "usage: host.sh status RUN_DIR HOST"
+    p=$1/pids/$2
     [[ -d "$p" ]] || exit 0
     for proc in $(procs_in "$p"); do proc_state "$p" "$proc"; done
     ;;
@@ -197,13 +200,13 @@ case "$cmd" in
     ;;
 
   tail)
-    [[ $# -ge 2 ]] || die "usage: host.sh tail RUN_DIR FILE:OFFSET..."
-    run_dir=$1
-    shift
+    [[ $# -ge 3 ]] || die "usage: host.sh tail RUN_DIR HOST FILE:OFFSET..."
+    run_dir=$1 host=$2
+    shift 2
     trap 'kill $(jobs -p) 2>/dev/null; exit 0' TERM INT HUP
     # Ends with the solver learner's keeper too (an ssh session's tail is not always told that
     # its reader went away).
-    keeper=$(pid_of "$run_dir/pids/solver_learner.keeper")
+    keeper=$(pid_of "$run_dir/pids/$host/solver_learner.keeper")
     for f in "$@"; do tail -c +$((${f##*:} + 1)) ${keeper:+--pid=$keeper} -F "$run_dir/${f%:*}" 2>/dev/null & done
     wait
     ;;

@@ -3,9 +3,9 @@
 #
 #   keep.sh RUN_DIR PROC MODEL RESUME HOST -- COMMAND...
 #
-# Runs COMMAND, its pid in RUN_DIR/pids/PROC.pid (its own in PROC.keeper). A process that exits
+# Runs COMMAND, its pid in RUN_DIR/pids/HOST/PROC.pid (its own in PROC.keeper). A process that exits
 # 0 (its budget reached) or is stopped (SIGTERM to the keeper, which passes it on, or the
-# RUN_DIR/pids/PROC.stop marker of deploy/stop.sh and scale.sh) is not started again; one that
+# PROC.stop marker of deploy/stop.sh and scale.sh) is not started again; one that
 # dies otherwise (a signal such as SIGKILL, a crash, an error exit) is, after 1, 2, 4, 8 s, until
 # it fails 5 times in a row within 30 s of starting. A learner (MODEL solver or setter) restarts
 # with --resume when it has written a checkpoint in RUN_DIR/checkpoints/MODEL/ since this keeper
@@ -17,7 +17,7 @@ set -uo pipefail
 run_dir=$1 proc=$2 model=$3 resume=$4 host=$5
 shift 6
 cmd=("$@")
-pids=$run_dir/pids
+pids=$run_dir/pids/$host
 mkdir -p "$pids"
 echo $$ >"$pids/$proc.keeper"
 marker=$pids/$proc.started

@@ -95,12 +95,12 @@ class Run:
 
     def status(self):
         """{process: (state, pid, exit, restarts)} from this host's pid files."""
-        out = subprocess.run([os.path.join(DEPLOY, "lib", "host.sh"), "status", self.run], capture_output=True,
+        out = subprocess.run([os.path.join(DEPLOY, "lib", "host.sh"), "status", self.run, "localhost"], capture_output=True,
                              text=True, check=True).stdout
         return {f[0]: (f[1], f[2], f[3], int(f[4])) for f in (l.split() for l in out.splitlines())}
 
     def pid(self, proc):
-        with open(os.path.join(self.run, "pids", f"{proc}.pid")) as fh:
+        with open(os.path.join(self.run, "pids", "localhost", f"{proc}.pid")) as fh:
             return int(fh.read())
 
     def records(self, process="solver_learner", run=None):
@@ -222,7 +222,7 @@ def case_stop():
     line = [l for l in r.read("solver_learner.log")[log_at:].splitlines() if "launcher]" in l][0]
     if "SIGKILL" not in line or "before its first checkpoint" not in line:
         r.fail(f"unclear restart line: {line}")
-    r.wait_until(lambda: os.path.exists(os.path.join(r.run, "pids", "solver_learner.pid")) and r.pid("solver_learner") != first,
+    r.wait_until(lambda: os.path.exists(os.path.join(r.run, "pids", "localhost", "solver_learner.pid")) and r.pid("solver_learner") != first,
                  30, "the restarted solver_learner")
     r.wait_until(lambda: "update " in r.read("solver_learner.log")[log_at + len(line):], 120, "the fresh learner's updates")
     if "resumed from checkpoint" in r.read("solver_learner.log")[log_at:]:
@@ -434,7 +434,7 @@ def case_ssh():
                      "the ssh host's actor to receive parameters")
         r.wait_until(lambda: r.latest() >= 30, 120, "30 updates from the ssh host's actor")
         xml = r.read("cyclonedds.actor_0.xml", remote_run)
-        if '<Peer address="localhost"/><Peer address="127.0.0.1"/>' not in xml or xml != r.read("cyclonedds.xml", remote_run):
+        if '<Peer address="localhost"/><Peer address="127.0.0.1"/>' not in xml or xml != r.read("launch/cyclonedds.127.0.0.1.xml", remote_run):
             r.fail(f"host B's Cyclone XML does not list the peers, or differs from launch's: {xml}")
         out = r.tool("scale.sh", r.run, "+1", env=env)
         if "actor_1 pid" not in out or "127.0.0.1 (ssh" not in out:
