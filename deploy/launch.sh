@@ -160,7 +160,12 @@ polls=0
 while :; do
   sleep 2
   polls=$((polls + 1))
-  learner=$(on_host "$learner_host" status "$run_dir" "${H_ADDR[$learner_host]}" </dev/null | awk '$1 == "solver_learner"') || learner=""
+  # An unanswered query (ssh down for a while) ends nothing: the keepers run on without us.
+  if ! report=$(on_host "$learner_host" status "$run_dir" "${H_ADDR[$learner_host]}" </dev/null 2>/dev/null); then
+    [[ $((polls % 15)) -eq 1 ]] && echo "launch: no answer from $(host_label "$learner_host"); its processes run on, still asking"
+    continue
+  fi
+  learner=$(awk '$1 == "solver_learner"' <<<"$report")
   read -r _ lstate _ lrc _ <<<"${learner:-solver_learner lost - - 0}"
   if [[ "$lstate" == exited || "$lstate" == stopped || "$lstate" == lost ]]; then
     [[ "$lrc" =~ ^[0-9]+$ ]] && status=$lrc || status=1
@@ -172,7 +177,11 @@ while :; do
   for i in "${!H_ADDR[@]}"; do
     [[ ${H_ACTS[$i]} -eq 1 ]] || continue
     if ! is_local "$i" && [[ $((polls % 5)) -ne 0 ]]; then live=$((live + 1)); continue; fi
-    n=$(on_host "$i" status "$run_dir" "${H_ADDR[$i]}" </dev/null | awk '$1 ~ /^actor_/ && ($2 == "running" || $2 == "restarting")' | wc -l) || n=1
+    if report=$(on_host "$i" status "$run_dir" "${H_ADDR[$i]}" </dev/null 2>/dev/null); then
+      n=$(awk '$1 ~ /^actor_/ && ($2 == "running" || $2 == "restarting")' <<<"$report" | wc -l)
+    else
+      n=1  # no answer: counted as running
+    fi
     live=$((live + n))
   done
   if [[ $live -eq 0 ]]; then
