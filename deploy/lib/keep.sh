@@ -6,8 +6,8 @@
 # Runs COMMAND, its pid in RUN_DIR/pids/HOST/PROC.pid (its own in PROC.keeper). A process that exits
 # 0 (its budget reached) or is stopped (SIGTERM to the keeper, which passes it on, or the
 # PROC.stop marker of deploy/stop.sh and scale.sh) is not started again; one that
-# dies otherwise (a signal such as SIGKILL, a crash, an error exit) is, after 1, 2, 4, 8 s, until
-# it fails 5 times in a row within 30 s of starting. A learner (MODEL solver or setter) restarts
+# dies otherwise (a signal such as SIGKILL, a crash, an error exit) is, after 1, 2, 4, 8, 8 s; after
+# 5 restarts in a row that each ended within 30 s it stays down (PROC.exit holds its exit code). A learner (MODEL solver or setter) restarts
 # with --resume when it has written a checkpoint in RUN_DIR/checkpoints/MODEL/ since this keeper
 # started (or when RESUME is 1: the run was resumed), so its version counter continues; without
 # one it starts fresh, and says so. Each decision is a line in RUN_DIR/launcher.log and in the
@@ -94,7 +94,7 @@ while :; do
   fi
   if [[ $((SECONDS - started)) -lt 30 ]]; then quick=$((quick + 1)); else quick=1; fi
   if [[ $quick -gt 5 ]]; then
-    say "$(describe "$rc"), the 5th time in a row within 30 s of starting: not restarted again"
+    say "died again ($(describe "$rc")) after 5 restarts in a row that each ended within 30 s: not restarted again"
     echo "$rc" >"$pids/$proc.exit"
     exit 1
   fi
