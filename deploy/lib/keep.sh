@@ -3,15 +3,15 @@
 #
 #   keep.sh RUN_DIR PROC MODEL RESUME HOST -- COMMAND...
 #
-# Runs COMMAND, its pid in RUN_DIR/pids/HOST/PROC.pid (its own in PROC.keeper). A process that exits
-# 0 (its budget reached) or is stopped (SIGTERM to the keeper, which passes it on, or the
-# PROC.stop marker of deploy/stop.sh and scale.sh) is not started again; one that
-# dies otherwise (a signal such as SIGKILL, a crash, an error exit) is, after 1, 2, 4, 8, 8 s; after
-# 5 restarts in a row that each ended within 30 s it stays down (PROC.exit holds its exit code). A learner (MODEL solver or setter) restarts
-# with --resume when it has written a checkpoint in RUN_DIR/checkpoints/MODEL/ since this keeper
-# started (or when RESUME is 1: the run was resumed), so its version counter continues; without
-# one it starts fresh, and says so. Each decision is a line in RUN_DIR/launcher.log and in the
-# process's own log.
+# Runs COMMAND, its pid in RUN_DIR/pids/HOST/PROC.pid (its own in PROC.keeper). A process that
+# exits 0 (its budget reached) or is stopped (SIGTERM to the keeper, which passes it on, or the
+# PROC.stop marker of deploy/stop.sh and scale.sh) is not started again; one that dies otherwise
+# (a signal such as SIGKILL, a crash, an error exit) is, after 1, 2, 4, 8, 8 s; after 5 restarts
+# in a row that each ended within 30 s it stays down (PROC.exit holds its exit code). A learner
+# (MODEL solver or setter) restarts with --resume when it has written a checkpoint in
+# RUN_DIR/checkpoints/MODEL/ since this keeper started (or when RESUME is 1: the run was
+# resumed), so its version counter continues; without one it starts fresh, and says so. Each
+# decision is a line in RUN_DIR/launcher.log and in the process's own log.
 set -uo pipefail
 [[ $# -ge 7 && "$6" == -- ]] || { echo "usage: keep.sh RUN_DIR PROC MODEL RESUME HOST -- COMMAND..." >&2; exit 2; }
 run_dir=$1 proc=$2 model=$3 resume=$4 host=$5
