@@ -7,14 +7,15 @@
 # learner finishes (learner.max_updates), every actor has (actor.max_frames), or on Ctrl-C.
 #
 #   deploy/launch.sh CONFIG [--hosts FILE] [--actors N] [--resume] [--set key=value ...]
-#                    [--bin DIR] [--remote-dir DIR] [--grace S] [--detach]
+#                    [--bin DIR] [--remote-dir DIR] [--grace S] [--security auto|on|off] [--detach]
 #
 # --hosts: the hosts file (format in deploy/lib/common.sh; without it, this machine only).
 # --actors: actors on the hosts without an actors=N (default 2). --bin: the binaries' folder on
 # every host (default build/release/bin, else build/ci/bin; on this machine, with neither, the
 # dependencies are installed and the release preset built first). --remote-dir: the repository
 # on the ssh hosts (default: this one's path). --grace: seconds between SIGTERM and SIGKILL when
-# stopping (default 20). ssh: $SSC_SSH (default "ssh"), always with BatchMode.
+# stopping (default 20). --security: DDS Security through deploy/security.sh (auto: on for more
+# than one host, when that script exists). ssh: $SSC_SSH (default "ssh"), always with BatchMode.
 # Then: deploy/stop.sh NAME, deploy/scale.sh NAME +N|-N, deploy/collect.sh NAME.
 set -euo pipefail
 SSC_TOOL=launch
@@ -25,14 +26,14 @@ cd "$SSC_REPO"
 from_here() { if [[ "$1" != /* && -e "$here/$1" && ! -e "$1" ]]; then echo "$here/$1"; else echo "$1"; fi; }
 
 usage() {
-  echo "usage: $0 CONFIG [--hosts FILE] [--actors N] [--resume] [--set key=value ...] [--bin DIR] [--remote-dir DIR] [--grace S] [--detach]" >&2
+  echo "usage: $0 CONFIG [--hosts FILE] [--actors N] [--resume] [--set key=value ...] [--bin DIR] [--remote-dir DIR] [--grace S] [--security auto|on|off] [--detach]" >&2
   exit 2
 }
 [[ $# -ge 1 ]] || usage
 config=$(from_here "$1")
 shift
 [[ -f "$config" ]] || die "config '$config' not found"
-hosts_file="" actors=2 resume=0 bin="" detach=0 grace=20
+hosts_file="" actors=2 resume=0 bin="" detach=0 grace=20 security=auto
 sets=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -48,6 +49,8 @@ while [[ $# -gt 0 ]]; do
     --remote-dir) [[ $# -ge 2 ]] || usage; SSC_REMOTE_DIR=$2; shift 2 ;;
     --remote-dir=*) SSC_REMOTE_DIR=${1#--remote-dir=}; shift ;;
     --grace) [[ $# -ge 2 ]] || usage; grace=$2; shift 2 ;;
+    --security) [[ $# -ge 2 ]] || usage; security=$2; shift 2 ;;
+    --security=*) security=${1#--security=}; shift ;;
     --detach) detach=1; shift ;;
     *) echo "launch: unknown argument '$1'" >&2; usage ;;
   esac
@@ -76,31 +79,30 @@ with_setter=0
 mkdir -p "$run_dir/launch"
 nhosts=${#H_ADDR[@]}
 
-# What every host's processes get on top of the config: the peers and, per host, the interface.
-host_sets() {  # host_sets I: the --set arguments of host I's processes
-  local i=$1
-  printf '%s\0' "${sets[@]}"
-  if [[ -n "$hosts_file" ]]; then printf '%s\0' --set "transport.hosts_file=$run_dir/launch/peers"; fi
-  if [[ -n "${H_IFACE[$i]}" ]]; then printf '%s\0' --set "transport.interface=${H_IFACE[$i]}"; fi
-}
-security_sets=()
-if [[ -n "$hosts_file" ]]; then
-  printf '%s\n' "${H_ADDR[@]}" >"$run_dir/launch/peers"
-  cp "$hosts_file" "$run_dir/launch/hosts"
-  # DDS Security across hosts: deploy/security.sh, when present, prepares the experiment's
-  # certificates and documents in $run_dir/security/ and prints the transport keys (key=value, one
-  # a line) that turn it on; that folder goes to every host with the config.
-  if [[ -x deploy/security.sh && $nhosts -gt 1 ]]; then
-    mapfile -t security_sets < <(deploy/security.sh setup "$run_dir" "${H_ADDR[@]}") || die "deploy/security.sh setup failed"
-    for kv in "${security_sets[@]}"; do sets+=(--set "$kv"); done
-  fi
+# DDS Security (deploy/security.sh: an experiment CA, one identity per host, signed governance
+# and permissions): on for a run on several hosts when that script is there (--security auto),
+# or as asked. Each host gets its own folder of it and transport.security_dir pointing there.
+secure=0
+case "$security" in
+  on) [[ -x deploy/security.sh ]] || die "--security on: deploy/security.sh is missing"; secure=1 ;;
+  auto) [[ -x deploy/security.sh && $nhosts -gt 1 ]] && secure=1 ;;
+  off) ;;
+  *) die "--security must be auto, on or off, got '$security'" ;;
+esac
+printf '%s\n' "${H_ADDR[@]}" >"$run_dir/launch/peers"
+[[ -n "$hosts_file" ]] && cp "$hosts_file" "$run_dir/launch/hosts"
+if [[ $secure -eq 1 ]]; then
+  echo "launch: DDS Security on: deploy/security.sh $name -> $run_dir/security/"
+  deploy/security.sh "$name" --hosts "$run_dir/launch/peers" --out "$run_dir/security" 2>&1 | sed 's/^/  /'
+  [[ ${PIPESTATUS[0]} -eq 0 ]] || die "deploy/security.sh failed"
 fi
 
 # The config each host reads: this one here; a copy in the run folder on the ssh hosts (the
 # file may not exist there, or differ).
 remote_config=$run_dir/launch/config.yaml
 S_NAME=$name S_RUN_DIR=$run_dir S_CONFIG=$config S_REMOTE_CONFIG=$remote_config S_BIN=$bin S_SETS=("${sets[@]}")
-S_WITH_SETTER=$with_setter S_GRACE=$grace
+S_WITH_SETTER=$with_setter S_GRACE=$grace S_PEERS=0 S_SECURE=$secure
+[[ -n "$hosts_file" ]] && S_PEERS=1
 save_state "$run_dir/launch/state"
 
 echo "launch: experiment '$name' (goals: $goal_source), $nhosts host(s), run folder $run_dir/ on each"
@@ -130,8 +132,9 @@ for i in "${!H_ADDR[@]}"; do
     cfg=$remote_config
     on_host "$i" put "$cfg" <"$config" || fail_start "cannot reach $(host_label "$i") (ssh: ${SSC_SSH:-ssh})"
     if [[ -n "$hosts_file" ]]; then on_host "$i" put "$run_dir/launch/peers" <"$run_dir/launch/peers" || fail_start "cannot write the peers file on ${H_ADDR[$i]}"; fi
-    if [[ -d "$run_dir/security" ]]; then
-      tar -C "$run_dir" -cf - security | on_host "$i" untar "$run_dir" || fail_start "cannot copy the security files to ${H_ADDR[$i]}"
+    if [[ $secure -eq 1 ]]; then
+      tar -C "$run_dir" -cf - "security/hosts/${H_ADDR[$i]}" | on_host "$i" untar "$run_dir" \
+        || fail_start "cannot copy the security files to ${H_ADDR[$i]}"
     fi
   fi
   echo "launch: $(host_label "$i") in $(host_dir "$i"):"

@@ -46,9 +46,7 @@ if [[ $delta == +* ]]; then
     A_IDS+=("$id") A_HOST+=("$best")
   done
   for i in "${!add[@]}"; do
-    hs=("${S_SETS[@]}")
-    [[ -f "$S_LOCAL_RUN_DIR/launch/peers" ]] && hs+=(--set "transport.hosts_file=$S_RUN_DIR/launch/peers")
-    [[ -n "${H_IFACE[$i]}" ]] && hs+=(--set "transport.interface=${H_IFACE[$i]}")
+    mapfile -d '' -t hs < <(host_sets "$i")
     cfg=$S_CONFIG
     is_local "$i" || cfg=$S_REMOTE_CONFIG
     read -ra procs <<<"${add[$i]}"

@@ -131,13 +131,23 @@ host_label() {  # how the messages name host I
   if is_local "$i"; then echo "${H_ADDR[$i]} (this machine)"; else echo "${H_ADDR[$i]} (ssh ${H_SSH[$i]:-${H_ADDR[$i]}})"; fi
 }
 
+# host_sets I: the --set arguments host I's processes get on top of the config, NUL-separated:
+# the launch's, the peers (with a hosts file), the host's interface, its DDS Security folder.
+host_sets() {
+  local i=$1
+  printf '%s\0' "${S_SETS[@]}"
+  if [[ $S_PEERS -eq 1 ]]; then printf '%s\0' --set "transport.hosts_file=$S_RUN_DIR/launch/peers"; fi
+  if [[ -n "${H_IFACE[$i]}" ]]; then printf '%s\0' --set "transport.interface=${H_IFACE[$i]}"; fi
+  if [[ $S_SECURE -eq 1 ]]; then printf '%s\0' --set "transport.security_dir=$S_RUN_DIR/security/hosts/${H_ADDR[$i]}"; fi
+}
+
 # The recorded layout of a launched experiment: RUN_DIR/launch/state (bash declarations).
 save_state() {
   local f=$1
   {
     # -g: find_run sources this inside a function
     declare -p H_ADDR H_LEARN H_ACTS H_NACT H_IFACE H_SSH H_DIR H_LINE A_IDS A_HOST \
-      S_NAME S_RUN_DIR S_CONFIG S_REMOTE_CONFIG S_BIN S_SETS S_WITH_SETTER S_GRACE | sed -e 's/^declare -- /declare -g /' -e 's/^declare -\([a-zA-Z]*\) /declare -g\1 /'
+      S_NAME S_RUN_DIR S_CONFIG S_REMOTE_CONFIG S_BIN S_SETS S_WITH_SETTER S_GRACE S_PEERS S_SECURE | sed -e 's/^declare -- /declare -g /' -e 's/^declare -\([a-zA-Z]*\) /declare -g\1 /'
     echo "SSC_REMOTE_DIR=$(printf '%q' "${SSC_REMOTE_DIR:-}")"
   } >"$f.tmp" && mv "$f.tmp" "$f"
 }
