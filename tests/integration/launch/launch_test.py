@@ -4,7 +4,7 @@ localhost over DDS, started through the launcher's keepers, each case in its own
 experiment and run root. Every wait is for a count (updates, steps, a log line, a pid);
 timeouts only guard against hangs.
 
-  launch_test.py BIN_DIR CASE      CASE: bad_hosts | stop | kill_each | scale | ssh
+  launch_test.py BIN_DIR CASE      CASE: bad_hosts | stop | kill_each | scale | ssh | run_local
 
 The ssh case runs the ssh path against a private sshd on a free localhost port (a test key and
 host key in a temp folder, no system config touched) and exits 77 (skipped, with the reason)
@@ -27,7 +27,7 @@ DEPLOY = os.path.join(REPO, "deploy")
 TRIVIAL = os.path.join(REPO, "deploy", "experiments", "trivial_smoke.yaml")
 SETTER = os.path.join(REPO, "tests", "integration", "setter", "alchemy_setter_test.yaml")
 # Own domains: the solver system tests use 61..64, the DDS ones 101..110, the setter ones 121..123.
-DOMAIN = {"bad_hosts": 141, "stop": 142, "kill_each": 143, "scale": 144, "ssh": 145}[CASE]
+DOMAIN = {"bad_hosts": 141, "stop": 142, "kill_each": 143, "scale": 144, "ssh": 145, "run_local": 146}[CASE]
 SKIP = 77
 
 
@@ -364,6 +364,28 @@ def case_scale():
     r.passed()
 
 
+def case_run_local():
+    # deploy/run_local.sh (the README's main job) is launch.sh on this machine plus the plots:
+    # it runs to learner.max_updates, stops the actors, exits 0 and leaves the learning curve.
+    r = Run(TRIVIAL, sets=["learner.max_updates=100"])
+    args = [os.path.join(DEPLOY, "run_local.sh"), TRIVIAL, "--actors", "2"] + sum([["--set", kv] for kv in r.sets], [])
+    r.launched = True
+    p = subprocess.run(args, capture_output=True, text=True, env=dict(os.environ, SSC_BIN=BIN), timeout=300)
+    print(p.stdout[-1500:] + p.stderr[-1500:])
+    if p.returncode != 0:
+        r.fail(f"run_local.sh exited {p.returncode}")
+    if "update 100 " not in p.stdout or "solver_learner exited (exit 0)" not in p.stdout:
+        r.fail("run_local.sh did not show the learner's progress to update 100 and its end")
+    if not os.path.exists(os.path.join(r.run, "learning_curve.png")):
+        r.fail("no learning_curve.png")
+    st = r.status()
+    if sorted(st) != ["actor_0", "actor_1", "solver_learner"] or st["solver_learner"][0] != "exited" or any(
+            s[2] != "0" for s in st.values()):
+        r.fail(f"after run_local.sh: {st}")
+    print("run_local.sh: 100 updates, every process exit 0, learning_curve.png written")
+    r.passed()
+
+
 def free_port():
     s = socket.socket()
     s.bind(("127.0.0.1", 0))
@@ -458,4 +480,5 @@ def case_ssh():
         daemon.wait()
 
 
-{"bad_hosts": case_bad_hosts, "stop": case_stop, "kill_each": case_kill_each, "scale": case_scale, "ssh": case_ssh}[CASE]()
+{"bad_hosts": case_bad_hosts, "stop": case_stop, "kill_each": case_kill_each, "scale": case_scale, "ssh": case_ssh,
+ "run_local": case_run_local}[CASE]()
