@@ -7,8 +7,8 @@ timeouts only guard against hangs.
   launch_test.py BIN_DIR CASE      CASE: bad_hosts | stop | kill_each | scale | ssh | run_local
 
 The ssh case runs the ssh path against a private sshd on a free localhost port (a test key and
-host key in a temp folder, no system config touched) and exits 77 (skipped, with the reason)
-where no sshd can be started.
+host key in a temp folder, no system config touched; as root it makes the empty /run/sshd the
+sshd service would) and exits 77 (skipped, with the reason) where no sshd can be started.
 """
 import json
 import os
@@ -402,6 +402,10 @@ def case_ssh():
     if not os.path.exists(sshd) or not keygen or not shutil.which("ssh"):
         print("SKIP [ssh]: no sshd / ssh / ssh-keygen (deploy/install_deps.sh installs openssh-server)")
         sys.exit(SKIP)
+    if os.geteuid() == 0 and not os.path.isdir("/run/sshd"):
+        # The privilege-separation folder the sshd service makes when it starts (a container
+        # where it never ran has none); empty, on the /run tmpfs.
+        os.makedirs("/run/sshd", mode=0o755, exist_ok=True)
     root = tempfile.mkdtemp(prefix="ssc_launch_ssh_")
     keys = os.path.join(root, "keys")
     os.makedirs(keys)
