@@ -156,7 +156,7 @@ kill_tree() {  # kill_tree PID: the process and everything below it
   kill "$1" 2>/dev/null || true
 }
 end_follow() { kill_tree "$tail_job"; wait "$tail_job" 2>/dev/null || true; }
-trap 'echo "launch: interrupted, stopping $name everywhere"; end_follow; stop_hosts "$grace"; exit 130' INT TERM
+trap 'echo "launch: interrupted, stopping $name everywhere"; end_follow; stop_hosts "$grace" || true; exit 130' INT TERM
 
 status=0
 polls=0
@@ -194,5 +194,5 @@ while :; do
 done
 end_follow
 trap - INT TERM
-stop_hosts "$grace"
+stop_hosts "$grace" || [[ $status -ne 0 ]] || status=1
 exit "$status"

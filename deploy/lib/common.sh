@@ -209,7 +209,7 @@ build_release() {
 }
 
 # stop_hosts GRACE [PROC...]: host.sh stop on every host at once (every process of the
-# experiment when no PROC is named), waiting for all.
+# experiment when no PROC is named), waiting for all; fails when a host did not answer.
 stop_hosts() {
   local grace=$1 i
   shift
@@ -218,6 +218,8 @@ stop_hosts() {
     on_host "$i" stop "$S_RUN_DIR" "${H_ADDR[$i]}" "$grace" "$@" </dev/null 2>&1 | sed "s|^|  ${H_ADDR[$i]}: |" &
     jobs+=($!)
   done
-  local j
-  for j in "${jobs[@]}"; do wait "$j" || true; done
+  local j failed=0
+  for j in "${jobs[@]}"; do wait "$j" || failed=1; done
+  [[ $failed -eq 0 ]] || echo "$SSC_TOOL: a host did not answer (above); its processes may still run: deploy/stop.sh again" >&2
+  return $failed
 }
