@@ -21,6 +21,10 @@ packages=(
   libgif-dev               # animated GIFs of the env viewer (env/tools/gif_writer.cc)
   python3                  # plotting/bench helper scripts, the solver system test
   python3-scipy            # Student t quantiles of the curriculum bench's 95% intervals (and its unit test)
+  iproute2                 # network namespaces of the multi-host tests (tests/integration/multihost)
+  openssh-server           # one sshd per namespace in the multi-host tests (never started as a service)
+  openssh-client           # ssh / ssh-keygen of those tests and of the launcher
+  openssl                  # deploy/security.sh: the experiment CA, certificates, signed DDS Security documents
   # Planned, not built yet: the 3D room environment of the paper (physics and off-screen
   # rendering). Installed now so a machine set up today can build it when it lands.
   libbullet-dev            # physics for the 3D room
