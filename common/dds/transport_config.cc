@@ -4,11 +4,14 @@
 #include <ifaddrs.h>
 #include <net/if.h>
 #include <netinet/in.h>
+#include <sys/stat.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -35,6 +38,33 @@ std::string Trim(const std::string& s) {
   if (b == std::string::npos) return "";
   const auto e = s.find_last_not_of(" \t\r\n");
   return s.substr(b, e - b + 1);
+}
+
+// The Security section (Cyclone 0.10's name; DDSSecurity is a deprecated alias): the three
+// built-in plugins (Debian installs them where its libddsc looks by library name) and one file:
+// URI per element of kSecurityFiles.
+std::string SecurityXml(const std::string& dir) {
+  struct Plugin {
+    const char* section;
+    const char* library;
+    const char* suffix;  // of init_<suffix> / finalize_<suffix>
+  };
+  static constexpr Plugin kPlugins[] = {{"Authentication", "dds_security_auth", "authentication"},
+                                        {"Cryptographic", "dds_security_crypto", "crypto"},
+                                        {"AccessControl", "dds_security_ac", "access_control"}};
+  std::ostringstream x;
+  x << "<Security>";
+  for (const Plugin& p : kPlugins) {
+    x << "<" << p.section << "><Library path=\"" << p.library << "\" initFunction=\"init_" << p.suffix
+      << "\" finalizeFunction=\"finalize_" << p.suffix << "\"/>";
+    for (const SecurityFile& f : kSecurityFiles) {
+      if (std::string_view(f.section) != p.section) continue;
+      x << "<" << f.element << ">file:" << XmlEscape(dir + "/" + f.file) << "</" << f.element << ">";
+    }
+    x << "</" << p.section << ">";
+  }
+  x << "</Security>";
+  return x.str();
 }
 
 }  // namespace
@@ -94,6 +124,21 @@ Result<std::vector<std::string>> ReadHostsFile(const std::string& path) {
   return hosts;
 }
 
+Status CheckSecurityDir(const std::string& dir) {
+  struct stat st {};
+  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    return NotFound(fmt::format("transport.security_dir '{}' is not a directory (deploy/security.sh writes one per host)", dir));
+  }
+  for (const SecurityFile& f : kSecurityFiles) {
+    const std::string path = dir + "/" + f.file;
+    std::ifstream in(path, std::ios::binary);
+    if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || !in || in.peek() == std::ifstream::traits_type::eof()) {
+      return NotFound(fmt::format("transport.security_dir: {} '{}' is missing, unreadable or empty", f.what, path));
+    }
+  }
+  return Status::Ok();
+}
+
 Result<TransportSettings> TransportFromConfig(const Config& cfg) {
   SSC_ASSIGN_OR_RETURN(TransportSettings t, TransportKeys().Read(cfg));
   SSC_RETURN_IF_ERROR(CheckInterface(t.interface, &t.interface_is_address));
@@ -106,6 +151,14 @@ Result<TransportSettings> TransportFromConfig(const Config& cfg) {
   const std::string& name = cfg.Str("experiment.name");
   if (name.empty()) return InvalidArgument("experiment.name is empty (it names the DDS partition)");
   t.partition = "ssc." + name;
+  if (!t.security_dir.empty()) {
+    // Absolute, so the URIs in the XML do not depend on the process's working directory.
+    std::error_code ec;
+    const std::filesystem::path abs = std::filesystem::absolute(t.security_dir, ec);
+    if (!ec) t.security_dir = abs.lexically_normal().string();
+    while (t.security_dir.size() > 1 && t.security_dir.back() == '/') t.security_dir.pop_back();
+    SSC_RETURN_IF_ERROR(CheckSecurityDir(t.security_dir));
+  }
   return t;
 }
 
@@ -134,8 +187,9 @@ std::string CycloneXml(const TransportSettings& t) {
     << "us</HeartbeatInterval>"
     << "<SocketReceiveBufferSize min=\"default\" max=\"8MiB\"/>"
     << "</Internal>"
-    << "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>"
-    << "</Domain></CycloneDDS>";
+    << "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>";
+  if (!t.security_dir.empty()) x << SecurityXml(t.security_dir);
+  x << "</Domain></CycloneDDS>";
   return x.str();
 }
 

@@ -20,6 +20,10 @@
 //                                 acknowledgements (actor.max_unacked_unrolls) idled ~80% of
 //                                 the time at 100 ms (1 actor + learner: 5.2k vs 12.4k frames/s).
 //   Domain id                     transport.domain_id (0..232).
+//   Security (DDS Security)       transport.security_dir (empty: off): the built-in plugins of
+//                                 DDS Security 1.1 (PKI-DH authentication, access control by
+//                                 signed governance / permissions, AES-GCM cryptography) with the
+//                                 files deploy/security.sh writes for one host, as file: URIs.
 #pragma once
 
 #include <string>
@@ -40,6 +44,24 @@ struct TransportSettings {
   double lease_s = 10;
   double heartbeat_interval_s = 0.01;
   std::string partition;  // "ssc." + experiment.name
+  std::string security_dir;  // absolute once read; empty: DDS Security off
+};
+
+// The files of one host's DDS Security directory (deploy/security.sh writes them), by the
+// Security element they fill.
+struct SecurityFile {
+  const char* section;  // Security/<section>
+  const char* element;  // Security/<section>/<element>
+  const char* file;     // name inside transport.security_dir
+  const char* what;     // for the error message
+};
+inline constexpr SecurityFile kSecurityFiles[] = {
+    {"Authentication", "IdentityCA", "identity_ca.pem", "identity CA certificate"},
+    {"Authentication", "IdentityCertificate", "cert.pem", "identity certificate"},
+    {"Authentication", "PrivateKey", "key.pem", "private key"},
+    {"AccessControl", "PermissionsCA", "permissions_ca.pem", "permissions CA certificate"},
+    {"AccessControl", "Governance", "governance.p7s", "signed governance document"},
+    {"AccessControl", "Permissions", "permissions.p7s", "signed permissions document"},
 };
 
 // The transport.* keys (transport_keys.cc): ranges, defaults (those of TransportSettings) and
@@ -47,8 +69,8 @@ struct TransportSettings {
 const ConfigTable<TransportSettings>& TransportKeys();
 
 // Reads the transport.* keys (their ranges were checked when set), checks that the interface
-// exists, reads the hosts file and resolves the peers. Errors are one line and name the
-// offending value.
+// exists, reads the hosts file and resolves the peers, and with transport.security_dir checks
+// that every security file is readable. Errors are one line and name the offending value or file.
 Result<TransportSettings> TransportFromConfig(const Config& cfg);
 
 // Checks that `name_or_address` is a local interface name or one of its IPv4/IPv6 addresses.
@@ -58,6 +80,9 @@ std::vector<std::string> LocalInterfaceNames();
 
 // One peer per line; blank lines and '#' comments skipped. Unreadable or empty => error.
 Result<std::vector<std::string>> ReadHostsFile(const std::string& path);
+
+// Checks that every file of kSecurityFiles is a readable, non-empty regular file in `dir`.
+Status CheckSecurityDir(const std::string& dir);
 
 // The CycloneDDS XML document for these settings.
 std::string CycloneXml(const TransportSettings& t);

@@ -29,6 +29,9 @@ const ConfigTable<TransportSettings>& TransportKeys() {
                "samples right behind it (0: take at once)")
           .Field("transport.lease_s", &S::lease_s, InRange("[0.2,3600]"),
                  "liveliness lease: how soon peers notice a killed process")
+          .Field("transport.security_dir", &S::security_dir,
+                 "DDS Security: one host's directory from deploy/security.sh (its CA, identity, signed governance "
+                 "and permissions); every process of the experiment needs one; empty: off")
           .Key("transport.write_timeout_s", 5.0, InRange("(0,3600]"),
                "max_blocking_time: how long a reliable write waits for reader capacity before it counts a drop");
   return table;

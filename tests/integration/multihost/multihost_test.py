@@ -238,7 +238,8 @@ def case_security():
         H.stop_all(require_zero=True, limit=10)
         print(f"secured training to update {updates()}; intruders (no security, other CA) read 0 trajectories and "
               f"0 parameter snapshots and their 160 samples left the learner's counters at {before}; the control "
-              f"read {csub.get('received', 0)} trajectories, versions {cpar.get('versions')}, and delivered {arrived} "
+              f"read {csub.get('received', 0)} trajectories and {len(cpar.get('versions', [])) + cpar.get('rejected', 0)} parameter "
+              f"snapshots (a layout other than the learner's: rejected), and delivered {arrived} "
               f"episode results")
 
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "common/dds/transport_config.h"
@@ -105,6 +106,90 @@ TEST(TransportConfigTest, ApplySetsUriAndWritesCopy) {
   EXPECT_EQ(content, CycloneXml(*t) + "\n");
   ASSERT_NE(getenv("CYCLONEDDS_URI"), nullptr);
   EXPECT_EQ(std::string(getenv("CYCLONEDDS_URI")), CycloneXml(*t));
+}
+
+// A directory with every file deploy/security.sh leaves for one host (contents do not matter to
+// the XML; Cyclone checks them when the participant is made).
+std::string SecurityDir(const test_util::ScopedTempDir& tmp) {
+  const std::string dir = tmp.File("sec");
+  std::filesystem::create_directory(dir);
+  for (const SecurityFile& f : kSecurityFiles) std::ofstream(dir + "/" + f.file) << "x\n";
+  return dir;
+}
+
+TEST(TransportConfigTest, SecurityOffByDefault) {
+  auto t = TransportFromConfig(Cfg({}));
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  EXPECT_TRUE(t->security_dir.empty());
+  EXPECT_FALSE(Contains(CycloneXml(*t), "<Security>"));
+}
+
+TEST(TransportConfigTest, SecurityDirGivesPluginsAndFileUris) {
+  const test_util::ScopedTempDir tmp;
+  const std::string dir = SecurityDir(tmp);
+  auto t = TransportFromConfig(Cfg({"transport.security_dir=" + dir + "/"}));
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  EXPECT_EQ(t->security_dir, dir);
+  const std::string xml = CycloneXml(*t);
+  // One Security section (0.10's name; DDSSecurity is its deprecated alias) inside the Domain,
+  // the three built-in plugins, each file once.
+  const auto sec = xml.find("<Security>");
+  ASSERT_NE(sec, std::string::npos) << xml;
+  EXPECT_EQ(xml.find("<Security>", sec + 1), std::string::npos);
+  EXPECT_LT(xml.find("<Domain id="), sec);
+  EXPECT_LT(sec, xml.find("</Security></Domain></CycloneDDS>"));
+  for (const char* part :
+       {"<Authentication><Library path=\"dds_security_auth\" initFunction=\"init_authentication\" "
+        "finalizeFunction=\"finalize_authentication\"/>",
+        "<Cryptographic><Library path=\"dds_security_crypto\" initFunction=\"init_crypto\" "
+        "finalizeFunction=\"finalize_crypto\"/></Cryptographic>",
+        "<AccessControl><Library path=\"dds_security_ac\" initFunction=\"init_access_control\" "
+        "finalizeFunction=\"finalize_access_control\"/>"}) {
+    EXPECT_TRUE(Contains(xml, part)) << part << "\n" << xml;
+  }
+  const std::string auth = xml.substr(xml.find("<Authentication>"), xml.find("</Authentication>") - xml.find("<Authentication>"));
+  const std::string ac = xml.substr(xml.find("<AccessControl>"), xml.find("</AccessControl>") - xml.find("<AccessControl>"));
+  EXPECT_TRUE(Contains(auth, "<IdentityCA>file:" + dir + "/identity_ca.pem</IdentityCA>")) << auth;
+  EXPECT_TRUE(Contains(auth, "<IdentityCertificate>file:" + dir + "/cert.pem</IdentityCertificate>")) << auth;
+  EXPECT_TRUE(Contains(auth, "<PrivateKey>file:" + dir + "/key.pem</PrivateKey>")) << auth;
+  EXPECT_TRUE(Contains(ac, "<PermissionsCA>file:" + dir + "/permissions_ca.pem</PermissionsCA>")) << ac;
+  EXPECT_TRUE(Contains(ac, "<Governance>file:" + dir + "/governance.p7s</Governance>")) << ac;
+  EXPECT_TRUE(Contains(ac, "<Permissions>file:" + dir + "/permissions.p7s</Permissions>")) << ac;
+}
+
+TEST(TransportConfigTest, RelativeSecurityDirBecomesAbsolute) {
+  const test_util::ScopedTempDir tmp;
+  const std::string dir = SecurityDir(tmp);
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(tmp.path());
+  auto t = TransportFromConfig(Cfg({"transport.security_dir=sec"}));
+  std::filesystem::current_path(cwd);
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  EXPECT_EQ(std::filesystem::path(t->security_dir), std::filesystem::weakly_canonical(dir));
+  EXPECT_TRUE(Contains(CycloneXml(*t), "file:" + t->security_dir + "/cert.pem"));
+}
+
+TEST(TransportConfigTest, MissingSecurityFileNamed) {
+  const test_util::ScopedTempDir tmp;
+  auto t = TransportFromConfig(Cfg({"transport.security_dir=/nonexistent/sec"}));
+  ASSERT_FALSE(t.ok());
+  EXPECT_TRUE(Contains(t.status().message(), "'/nonexistent/sec'")) << t.status().message();
+  const std::string dir = SecurityDir(tmp);
+  for (const SecurityFile& f : kSecurityFiles) {
+    const std::string path = dir + "/" + f.file;
+    std::filesystem::rename(path, path + ".away");
+    t = TransportFromConfig(Cfg({"transport.security_dir=" + dir}));
+    ASSERT_FALSE(t.ok()) << f.file;
+    EXPECT_TRUE(Contains(t.status().message(), "'" + path + "'")) << t.status().message();
+    EXPECT_FALSE(Contains(t.status().message(), "\n"));
+    std::ofstream(path).flush();  // present but empty: refused too
+    t = TransportFromConfig(Cfg({"transport.security_dir=" + dir}));
+    ASSERT_FALSE(t.ok()) << f.file << " empty";
+    EXPECT_TRUE(Contains(t.status().message(), "'" + path + "'")) << t.status().message();
+    std::filesystem::remove(path);
+    std::filesystem::rename(path + ".away", path);
+  }
+  EXPECT_TRUE(TransportFromConfig(Cfg({"transport.security_dir=" + dir})).ok());
 }
 
 }  // namespace
