@@ -18,10 +18,10 @@
 # material valid; it rewrites the host directories):
 #   DIR/ca/identity_ca.key, DIR/ca/permissions_ca.key   the CA keys: keep them on the first host
 #   DIR/identity_ca.pem, DIR/permissions_ca.pem          self-signed CA certificates
-#   DIR/governance.xml (+ .p7s, signed)                  every topic of domains 0..230 (the
-#        most the 0.10 access-control parser takes; transport.domain_id 231-232 cannot be secured): discovery,
-#        liveliness and payloads encrypted, submessages signed, unauthenticated participants refused,
-#        join / read / write access control on
+#   DIR/governance.xml (+ .p7s, signed)                  every topic of domains 0..230 (the most
+#        Cyclone 0.10's access-control parser takes: domains 231-232 cannot be secured): discovery,
+#        liveliness and payloads encrypted, submessages signed, unauthenticated participants
+#        refused, join / read / write access control on
 #   DIR/hosts/HOST/  what that host needs and nothing of the others: cert.pem and key.pem (its
 #        identity, subject CN=HOST,O=ssc NAME), permissions.xml (+ .p7s, signed: topics ssc_*,
 #        partition ssc.NAME, publish and subscribe, default DENY), and copies of identity_ca.pem,
@@ -33,10 +33,12 @@
 #   deploy/security.sh NAME --hosts HOSTS                      # once, on the first host
 #   copy runs/NAME/security/hosts/HOST/ to each HOST           # e.g. scp -r; same path is simplest
 #   every process on HOST: --set transport.security_dir=<that directory>
-# transport.security_dir (empty: off) makes every process put the Security section (DDS Security) into its
-# generated Cyclone DDS XML with the seven files above as file: URIs; a missing or unreadable
-# file is a one-line error naming it, before any participant is made. Every process of the
-# experiment must have it on: a secure participant and a plain one never match.
+# transport.security_dir (empty: off) makes a process put the Security section into its
+# generated Cyclone DDS XML, the six files of its directory (all but permissions.xml) as file:
+# URIs; a missing or empty file is a one-line error naming it, before any participant is made.
+# Every process of the experiment needs it, the operator's tools too (monitor, dds_probe: the
+# directory of the host they run on): a secure participant and a plain one never match.
+# The domain id must be 0..230 (checked at start-up).
 set -euo pipefail
 
 usage() { echo "usage: $0 NAME [--hosts FILE] [--out DIR] [--days N]" >&2; exit 2; }

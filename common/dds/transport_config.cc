@@ -158,6 +158,12 @@ Result<TransportSettings> TransportFromConfig(const Config& cfg) {
     if (!ec) t.security_dir = abs.lexically_normal().string();
     while (t.security_dir.size() > 1 && t.security_dir.back() == '/') t.security_dir.pop_back();
     SSC_RETURN_IF_ERROR(CheckSecurityDir(t.security_dir));
+    // Cyclone 0.10's access-control parser refuses a governance or permissions domain above
+    // 230; deploy/security.sh's documents cover 0..230.
+    if (t.domain_id > 230) {
+      return InvalidArgument(fmt::format("transport.domain_id {} cannot be secured: DDS Security covers domains 0..230",
+                                         t.domain_id));
+    }
   }
   return t;
 }

@@ -20,7 +20,8 @@ As a library (what the Python tests use):
         c.popen("a", [...]); c.addr("b"); c.link("b", up=False); c.ssh_argv("a", "b", "hostname")
 Teardown (on exit, an exception, SIGTERM/SIGINT/SIGHUP) kills what runs in the namespaces and
 deletes them; namespaces a killed test left behind (named sscmh<pid>-..., pid dead) are deleted by
-the next cluster that starts.
+the next cluster that starts. Every command (sshd, and so what runs over ssh) also gets its own
+UTS namespace with the host's name as hostname.
 
 As a command (what shell scripts use; the state is a JSON file):
     netns.py check                                   exit 0, or 77 with the reason on stderr
@@ -224,7 +225,10 @@ class Cluster:
 
     # --- using it -----------------------------------------------------------------------------
     def argv(self, host, cmd):
-        return ["ip", "netns", "exec", self.ns(host)] + list(cmd)
+        """cmd inside host's network namespace, with its own UTS namespace whose hostname is the
+        host's name (so gethostname() tells the hosts apart, as on separate machines)."""
+        return ["ip", "netns", "exec", self.ns(host), "unshare", "--uts", "--", "sh", "-c",
+                'hostname "$0" && exec "$@"', host] + list(cmd)
 
     def popen(self, host, cmd, **kw):
         """Starts cmd inside host's namespace; killed at teardown if still running."""

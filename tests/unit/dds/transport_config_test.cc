@@ -192,5 +192,15 @@ TEST(TransportConfigTest, MissingSecurityFileNamed) {
   EXPECT_TRUE(TransportFromConfig(Cfg({"transport.security_dir=" + dir})).ok());
 }
 
+TEST(TransportConfigTest, SecuredDomainAbove230Refused) {
+  const test_util::ScopedTempDir tmp;
+  const std::string dir = SecurityDir(tmp);
+  EXPECT_TRUE(TransportFromConfig(Cfg({"transport.security_dir=" + dir, "transport.domain_id=230"})).ok());
+  auto t = TransportFromConfig(Cfg({"transport.security_dir=" + dir, "transport.domain_id=231"}));
+  ASSERT_FALSE(t.ok());
+  EXPECT_TRUE(Contains(t.status().message(), "transport.domain_id 231")) << t.status().message();
+  EXPECT_TRUE(TransportFromConfig(Cfg({"transport.domain_id=231"})).ok());  // plain: any domain
+}
+
 }  // namespace
 }  // namespace ssc::dds
