@@ -7,9 +7,9 @@ hosts file as transport.hosts_file, as on three machines.
 
 
 train_cut: solver_learner on host a, one actor on b and one on c; training progresses with both
-actors; then b's cable is unplugged for 10 s: b's actor gets no parameters meanwhile while the
-learner goes on with c's, nothing crashes, and once b is plugged in again its actor receives
-parameters newer than any it had.
+actors; then b's cable is unplugged for 10 s: b's actor gets no parameters newer than the cut
+while the learner goes on with c's, nothing crashes, and once b is plugged in again its actor
+receives parameters newer than any published during the cut and publishes again.
 security: DDS Security on (deploy/security.sh, transport.security_dir), solver_learner on a and an
 actor on b train; on c, intruders: one without security, one with a certificate and signed
 permissions of another CA (for the same experiment name). While training runs they subscribe to
@@ -89,20 +89,23 @@ def case_train_cut():
 
         c.link("b", up=False)
         cut = time.time()
-        # Once the last parameters sent before the cut have landed (a report later), b's actor
-        # hears nothing more while the learner trains on c's trajectories.
-        H.wait_until(lambda: record_after("actor_1", cut + 1.5) is not None, 30, "a report of actor 1 after the cut")
-        frozen = record_after("actor_1", cut + 1.5)["policy_version"]
-        u_cut = updates()
+        # The learner's version at the cut is at most its update count in its first report after
+        # it: b's actor may still apply a snapshot that arrived before the cut (it takes them
+        # between unrolls), but none newer, while the learner trains on c's trajectories.
+        H.wait_until(lambda: record_after("solver_learner", cut) is not None, 30, "a learner report after the cut")
+        v_cut = record_after("solver_learner", cut)["updates"]
         H.wait_until(lambda: time.time() >= cut + 10, 30, "the 10 s cut")
-        during = [r["policy_version"] for r in H.records("actor_1") if cut + 1.5 <= r.get("t", 0) <= time.time()]
+        during = [r["policy_version"] for r in H.records("actor_1") if cut <= r.get("t", 0) <= time.time()]
         u_end = updates()
         c.link("b", up=True)
         restored = time.time()
-        if any(v != frozen for v in during):
-            H.fail(f"actor 1 got parameters while its link was down: versions {sorted(set(during))}")
-        if u_end <= u_cut:
-            H.fail(f"the learner made no update during b's cut ({u_cut} -> {u_end}): c's actor should feed it")
+        if not during:
+            H.fail("actor 1 wrote no report during the cut")
+        if max(during) > v_cut:
+            H.fail(f"actor 1 got parameters while its link was down: versions {sorted(set(during))}, "
+                   f"the learner was at {v_cut} when it was cut")
+        if u_end <= v_cut + 10:
+            H.fail(f"the learner hardly trained during b's cut ({v_cut} -> {u_end}): c's actor should feed it")
         for p in H.procs:
             if p.poll() is not None:
                 H.fail(f"{p.args[4]} exited with {p.returncode} during the cut")
@@ -116,9 +119,9 @@ def case_train_cut():
                      "actor 1 to publish again and the learner to keep training")
         back_s = time.time() - restored
         took = H.stop_all(require_zero=True, limit=10)
-        print(f"trained to update {updates()}; b cut for 10 s at version {frozen} (learner {u_cut} -> {u_end} "
-              f"meanwhile); b back on version {last('actor_1', 'policy_version')} within {back_s:.1f} s; "
-              f"stop took {took:.1f} s")
+        print(f"trained to update {updates()}; b cut for 10 s, its actor on versions {min(during)}..{max(during)} "
+              f"meanwhile while the learner went {v_cut} -> {u_end}; b back on version "
+              f"{last('actor_1', 'policy_version')} within {back_s:.1f} s; stop took {took:.1f} s")
 
 
 # The trivial env's shapes (deploy/experiments/trivial_smoke.yaml: corridor of 7 cells, LSTM 16),
@@ -236,11 +239,11 @@ def case_security():
         if arrived < 40:
             H.fail(f"only {arrived} of the control's 40 episode results reached the learner")
         H.stop_all(require_zero=True, limit=10)
+        snapshots = len(cpar.get("versions", [])) + cpar.get("rejected", 0)
         print(f"secured training to update {updates()}; intruders (no security, other CA) read 0 trajectories and "
               f"0 parameter snapshots and their 160 samples left the learner's counters at {before}; the control "
-              f"read {csub.get('received', 0)} trajectories and {len(cpar.get('versions', [])) + cpar.get('rejected', 0)} parameter "
-              f"snapshots (a layout other than the learner's: rejected), and delivered {arrived} "
-              f"episode results")
+              f"read {csub.get('received', 0)} trajectories and {snapshots} parameter snapshots (another layout "
+              f"than its own: rejected), and delivered {arrived} episode results")
 
 
 {"train_cut": case_train_cut, "security": case_security}[CASE]()
