@@ -18,7 +18,7 @@ ssh service does).
 As a library (what the Python tests use):
     with Cluster(["a", "b", "c"], sshd=True) as c:    # Cluster.check() first: None or why not
         c.popen("a", [...]); c.addr("b"); c.link("b", up=False); c.ssh_argv("a", "b", "hostname")
-Teardown (on exit, an exception, SIGTERM/SIGINT/SIGHUP) kills what runs in the namespaces and
+Teardown (leaving the with block, an exception, interpreter exit, SIGTERM/SIGINT/SIGHUP) kills what runs in the namespaces and
 deletes them; namespaces a killed test left behind (named sscmh<pid>-..., pid dead) are deleted by
 the next cluster that starts. Every command (sshd, and so what runs over ssh) also gets its own
 UTS namespace with the host's name as hostname.
@@ -32,6 +32,7 @@ As a command (what shell scripts use; the state is a JSON file):
 STATE: {"prefix", "dir", "hosts": {name: {"ns", "addr"}}, "hosts_file", "ssh_config", "ssh_key",
 "sshd": bool}; hosts_file lists every address, one per line (transport.hosts_file).
 """
+import atexit
 import json
 import os
 import re
@@ -174,6 +175,7 @@ class Cluster:
 
     def up(self):
         remove_stale()
+        atexit.register(self.down)
         for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
             self._old_handlers[sig] = signal.signal(sig, self._on_signal)
         self._up = True
@@ -329,8 +331,9 @@ def main(argv):
         # A named prefix (the state file's pid is the caller's shell, which stays alive).
         c = Cluster(argv[3].split(","), sshd="--sshd" in argv, prefix=f"sscmh{os.getppid()}-")
         c.up()
-        # The sshds must outlive this command: they are detached from our signal teardown.
+        # The sshds must outlive this command: they are detached from our exit / signal teardown.
         c._up = False
+        atexit.unregister(c.down)
         for sig, old in c._old_handlers.items():
             signal.signal(sig, old)
         with open(argv[1], "w") as f:
