@@ -12,11 +12,23 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(SSC_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(SSC_BUILD_TESTS "Build unit/integration tests and benchmarks" ON)
+# The libFuzzer target tests/bench/fuzz (the `fuzz` preset): clang only; every target is then
+# built with coverage instrumentation, ASan and UBSan. Never part of the ci build.
+option(SSC_FUZZ "Build the libFuzzer target cdr_fuzz (clang)" OFF)
 
 find_program(SSC_CCACHE ccache)
 if(SSC_CCACHE)
   set(CMAKE_C_COMPILER_LAUNCHER ${SSC_CCACHE})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${SSC_CCACHE})
+endif()
+
+if(SSC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SSC_FUZZ needs clang (cmake --preset fuzz); the compiler is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Threads REQUIRED)
@@ -92,7 +104,10 @@ function(ssc_link_config_tables dir)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(target IN LISTS targets)
     get_target_property(type ${target} TYPE)
-    if(type STREQUAL "EXECUTABLE")
+    # SSC_NO_CONFIG_TABLES: an executable that reads no config (the fuzz target) skips them,
+    # and with them every library their objects need.
+    get_target_property(no_tables ${target} SSC_NO_CONFIG_TABLES)
+    if(type STREQUAL "EXECUTABLE" AND NOT no_tables)
       target_link_libraries(${target} PRIVATE ssc::config_tables)
     endif()
   endforeach()

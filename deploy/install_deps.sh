@@ -3,6 +3,7 @@
 # root or through sudo; runs `apt-get update` only when a package is missing.
 #   deploy/install_deps.sh          build + test dependencies
 #   deploy/install_deps.sh --bench  also the benchmark baselines (PyTorch with OpenBLAS)
+#   deploy/install_deps.sh --fuzz   also clang and libFuzzer for tests/bench/fuzz (options combine)
 set -euo pipefail
 
 packages=(
@@ -26,13 +27,22 @@ packages=(
   libbullet-dev            # physics for the 3D room
   libosmesa6-dev           # off-screen rendering for the 3D room
 )
-if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(
-    python3-torch          # the PyTorch CPU baseline of tests/bench/nn
-    libopenblas0-pthread   # without it Debian's PyTorch uses the slow reference BLAS
-    python3-numpy          # needed by the PyTorch baseline script
-  )
-fi
+for opt in "$@"; do
+  case "$opt" in
+    --bench)
+      packages+=(
+        python3-torch          # the PyTorch CPU baseline of tests/bench/nn
+        libopenblas0-pthread   # without it Debian's PyTorch uses the slow reference BLAS
+        python3-numpy          # needed by the PyTorch baseline script
+      ) ;;
+    --fuzz)
+      packages+=(
+        clang-14               # the fuzz preset's compiler (libFuzzer needs clang's instrumentation)
+        libclang-rt-14-dev     # libFuzzer's runtime (libclang_rt.fuzzer) and ASan/UBSan for clang
+      ) ;;
+    *) echo "install_deps: unknown option $opt (--bench, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -133,8 +133,7 @@ Status SetterLearner::Init() {
   SSC_ASSIGN_OR_RETURN(auto pw, process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSetter,
                                                                 trainer_->net_config().ParamsModel()));
   params_.emplace(std::move(pw));
-  SSC_ASSIGN_OR_RETURN(auto er, process::EpisodeResultStream::Create(
-                                    *rt_, {spec.height, spec.width, spec.channels, env::kConditioningSize, spec.goal.dim}));
+  SSC_ASSIGN_OR_RETURN(auto er, process::EpisodeResultStream::Create(*rt_, process::EpisodeShapeOf(spec)));
   episodes_.emplace(std::move(er));
   log::Info("setter_learner run {:016x}: {} (goal dim {}), conditioning {}, batch {}, replay {}, {} setter parameters",
             rt_->run_id(), spec.name, spec.goal.dim, models::SetterConditioningName(trainer_->net_config().conditioning),

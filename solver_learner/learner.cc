@@ -142,12 +142,11 @@ Status SolverLearner::Init() {
   }
   frames_at_start_ = trainer_->frames();
 
-  SSC_ASSIGN_OR_RETURN(auto tr, rt_->node().TrajectoryReader(shape_));
+  SSC_ASSIGN_OR_RETURN(auto tr, rt_->node().TrajectoryReader(shape_, process::GoalBoxOf(spec)));
   traj_reader_.emplace(std::move(tr));
   SSC_ASSIGN_OR_RETURN(auto pw, process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSolver, "solver"));
   params_.emplace(std::move(pw));
-  SSC_ASSIGN_OR_RETURN(auto er, process::EpisodeResultStream::Create(
-                                    *rt_, {spec.height, spec.width, spec.channels, env::kConditioningSize, spec.goal.dim}));
+  SSC_ASSIGN_OR_RETURN(auto er, process::EpisodeResultStream::Create(*rt_, process::EpisodeShapeOf(spec)));
   episodes_.emplace(std::move(er));
   log::Info("solver_learner run {:016x}: {} ({}x{}x{}), batch {} x unroll {}, {} parameters", rt_->run_id(),
             spec.name, spec.height, spec.width, spec.channels, options_.batch_size, unroll_length_,

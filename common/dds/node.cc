@@ -139,8 +139,8 @@ Result<TopicWriter<Trajectory>> Node::TrajectoryWriter() {
   return MakeWriter<Trajectory>(kTrajectoryTopic, Profile::kTrajectory);
 }
 
-Result<TopicReader<Trajectory>> Node::TrajectoryReader(const TrajectoryShape& shape) {
-  auto v = std::make_shared<TrajectoryValidator>(shape, rejects_);
+Result<TopicReader<Trajectory>> Node::TrajectoryReader(const TrajectoryShape& shape, GoalBox goal_box) {
+  auto v = std::make_shared<TrajectoryValidator>(shape, rejects_, std::move(goal_box));
   return MakeReader<Trajectory>(kTrajectoryTopic, Profile::kTrajectory,
                                 [v](const Trajectory& t) { return v->Accept(t); });
 }

@@ -37,7 +37,7 @@ class Node {
   ~Node();
 
   Result<TopicWriter<Trajectory>> TrajectoryWriter();
-  Result<TopicReader<Trajectory>> TrajectoryReader(const TrajectoryShape& shape);
+  Result<TopicReader<Trajectory>> TrajectoryReader(const TrajectoryShape& shape, GoalBox goal_box = {});
   Result<TopicWriter<EpisodeResult>> EpisodeResultWriter();
   Result<TopicReader<EpisodeResult>> EpisodeResultReader(const EpisodeShape& shape);
   Result<TopicWriter<Parameters>> ParametersWriter(ParamsTopic which);

@@ -75,6 +75,18 @@ struct CdrView<Trajectory> {
   static constexpr bool kEnabled = true;
   static Status Parse(const uint8_t* p, size_t n, Trajectory* t) { return ParseTrajectoryCdr(p, n, t); }
 };
+// Episode results and parameters too: the path the fuzz target covers is the one every
+// received sample takes, and a solver's parameter blob is not copied once more.
+template <>
+struct CdrView<EpisodeResult> {
+  static constexpr bool kEnabled = true;
+  static Status Parse(const uint8_t* p, size_t n, EpisodeResult* e) { return ParseEpisodeResultCdr(p, n, e); }
+};
+template <>
+struct CdrView<Parameters> {
+  static constexpr bool kEnabled = true;
+  static Status Parse(const uint8_t* p, size_t n, Parameters* m) { return ParseParametersCdr(p, n, m); }
+};
 
 // Serialized samples taken with dds_takecdr, each with its in-place view; releases the
 // references when the last Loaned of the batch goes.

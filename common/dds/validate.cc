@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "common/base/check.h"
 #include "common/base/log.h"
 #include "common/base/words.h"
 #include "common/dds/trajectory_sample.h"
@@ -47,6 +48,18 @@ std::string_view Schema(uint32_t schema, std::string* detail) {
   return "wrong_schema";
 }
 
+// Records `value` under `key`, first forgetting an arbitrary entry when the map is full.
+template <class Map, class Key, class Value>
+void Remember(Map& m, const Key& key, const Value& value) {
+  auto it = m.find(key);
+  if (it != m.end()) {
+    it->second = value;
+    return;
+  }
+  if (m.size() >= kMaxTrackedWriters) m.erase(m.begin());
+  m.emplace(key, value);
+}
+
 std::string_view Ordered(std::map<std::pair<uint32_t, uint64_t>, uint64_t>& last, uint32_t actor,
                          uint64_t run, uint64_t seq, bool commit, std::string* detail) {
   auto it = last.find({actor, run});
@@ -54,8 +67,27 @@ std::string_view Ordered(std::map<std::pair<uint32_t, uint64_t>, uint64_t>& last
     SetDetail(detail, fmt::format("actor {} run {:x}: sequence {} after {}", actor, run, seq, it->second));
     return "old_sequence";
   }
-  if (commit) last[{actor, run}] = seq;
+  if (commit) Remember(last, std::pair{actor, run}, seq);
   return {};
+}
+
+// `reason` if a goal of `goals` lies outside `box` (see GoalBox::FirstOutside).
+std::string_view InBox(const GoalBox& box, std::span<const float> goals, std::string_view field,
+                       std::string_view reason, std::string* detail) {
+  const int64_t i = box.FirstOutside(goals);
+  if (i < 0) return {};
+  const size_t g = box.low.size();
+  const size_t d = static_cast<size_t>(i) % g;
+  SetDetail(detail, fmt::format("{}[{}] = {} outside the goal box [{}, {}] (margin {} of its width)", field, i,
+                                goals[static_cast<size_t>(i)], box.low[d], box.high[d], kGoalBoxMargin));
+  return reason;
+}
+
+// A version field: -1 means "no parameters yet", anything below is invalid.
+std::string_view Version(int64_t v, int64_t min, std::string_view field, std::string* detail) {
+  if (v >= min) return {};
+  SetDetail(detail, fmt::format("{} {} below {}", field, v, min));
+  return "bad_version";
 }
 
 // "model 'setter' publishes setter.edge_margin=0.02 where this process has setter.edge_margin=0.01":
@@ -76,6 +108,20 @@ bool CountIfRejected(RejectCounters& counters, std::string_view topic, std::stri
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- GoalBox
+
+int64_t GoalBox::FirstOutside(std::span<const float> goals) const {
+  const size_t g = low.size();
+  if (g == 0) return -1;
+  for (size_t i = 0; i < goals.size(); ++i) {
+    const size_t d = i % g;
+    const float slack = kGoalBoxMargin * (high[d] - low[d]);
+    // Written so that NaN fails the test.
+    if (!(goals[i] >= low[d] - slack && goals[i] <= high[d] + slack)) return static_cast<int64_t>(i);
+  }
+  return -1;
+}
 
 // ---------------------------------------------------------------- RejectCounters
 
@@ -123,8 +169,12 @@ JsonObject RejectCounters::ToJson() const {
 
 // ---------------------------------------------------------------- Trajectory
 
-TrajectoryValidator::TrajectoryValidator(TrajectoryShape shape, std::shared_ptr<RejectCounters> counters)
-    : shape_(shape), counters_(std::move(counters)) {}
+TrajectoryValidator::TrajectoryValidator(TrajectoryShape shape, std::shared_ptr<RejectCounters> counters,
+                                         GoalBox goal_box)
+    : shape_(shape), counters_(std::move(counters)), goal_box_(std::move(goal_box)) {
+  SSC_CHECK(goal_box_.empty() || (goal_box_.low.size() == size_t(shape_.goal_dim) &&
+                                  goal_box_.high.size() == goal_box_.low.size()));
+}
 
 std::string_view TrajectoryValidator::Check(const Trajectory& t, std::string* detail) {
   const TrajectoryShape& s = shape_;
@@ -168,6 +218,8 @@ std::string_view TrajectoryValidator::Check(const Trajectory& t, std::string* de
       return "bad_action";
     }
   }
+  SSC_REJECT_IF(InBox(goal_box_, v.goals, "goals", "goal_out_of_box", detail));
+  SSC_REJECT_IF(Version(t.policy_version, -1, "policy_version", detail));
   return Ordered(last_sequence_, t.actor_id, t.run_id, t.sequence, /*commit=*/true, detail);
 }
 
@@ -179,7 +231,10 @@ bool TrajectoryValidator::Accept(const Trajectory& t) {
 // ---------------------------------------------------------------- EpisodeResult
 
 EpisodeValidator::EpisodeValidator(EpisodeShape shape, std::shared_ptr<RejectCounters> counters)
-    : shape_(shape), counters_(std::move(counters)) {}
+    : shape_(std::move(shape)), counters_(std::move(counters)) {
+  const GoalBox& b = shape_.goal_box;
+  SSC_CHECK(b.empty() || (b.low.size() == size_t(shape_.goal_dim) && b.high.size() == b.low.size()));
+}
 
 std::string_view EpisodeValidator::Check(const EpisodeResult& e, std::string* detail) {
   const EpisodeShape& s = shape_;
@@ -213,11 +268,28 @@ std::string_view EpisodeValidator::Check(const EpisodeResult& e, std::string* de
   }
   if (e.feasibility < 0.f || e.feasibility > 1.f) {
     SetDetail(detail, fmt::format("feasibility {} outside [0, 1]", e.feasibility));
-    return "bad_value";
+    return "bad_feasibility";
   }
   if (!IsKnownGoalSource(static_cast<int>(e.goal_source))) {
     SetDetail(detail, fmt::format("goal_source {} unknown", int(e.goal_source)));
-    return "bad_value";
+    return "bad_goal_source";
+  }
+  SSC_REJECT_IF(InBox(s.goal_box, AsSpan(e.goal), "goal", "goal_out_of_box", detail));
+  SSC_REJECT_IF(InBox(s.goal_box, AsSpan(e.achieved_goal), "achieved_goal", "achieved_goal_out_of_box", detail));
+  SSC_REJECT_IF(InBox(s.goal_box, AsSpan(e.desired_goal), "desired_goal", "desired_goal_out_of_box", detail));
+  // Env::ConditioningObservation: the first observation resized, each value in [0, 1]; the
+  // slack absorbs the resize's float rounding.
+  for (float c : AsSpan(e.conditioning)) {
+    if (c < -1e-3f || c > 1.f + 1e-3f) {
+      SetDetail(detail, fmt::format("conditioning value {} outside [0, 1]", c));
+      return "conditioning_out_of_range";
+    }
+  }
+  SSC_REJECT_IF(Version(e.setter_version, -1, "setter_version", detail));
+  SSC_REJECT_IF(Version(e.solver_version, -1, "solver_version", detail));
+  if (e.episode_length == 0 || (s.max_episode_length > 0 && e.episode_length > uint32_t(s.max_episode_length))) {
+    SetDetail(detail, fmt::format("episode of {} steps (the step limit is {})", e.episode_length, s.max_episode_length));
+    return "bad_episode_length";
   }
   return Ordered(last_sequence_, e.actor_id, e.run_id, e.sequence, /*commit=*/true, detail);
 }
@@ -253,12 +325,13 @@ std::string_view ParametersValidator::Check(const Parameters& p, std::string* de
   }
   if (expected_size_ != 0) SSC_REJECT_IF(LengthReason(p.blob._length, expected_size_, "blob", detail));
   SSC_REJECT_IF(Finite(AsSpan(p.blob), "blob", detail));
+  SSC_REJECT_IF(Version(p.version, 0, "version", detail));
   auto it = last_version_.find(p.learner_run_id);
   if (it != last_version_.end() && p.version <= it->second) {
     SetDetail(detail, fmt::format("learner run {:x}: version {} after {}", p.learner_run_id, p.version, it->second));
     return "old_version";
   }
-  last_version_[p.learner_run_id] = p.version;
+  Remember(last_version_, p.learner_run_id, p.version);
   return {};
 }
 
@@ -280,6 +353,10 @@ std::string_view StatusValidator::Check(const StatusMessage& s, std::string* det
   if (!std::isfinite(s.uptime_s)) {
     SetDetail(detail, "uptime is not finite");
     return "non_finite";
+  }
+  if (s.uptime_s < 0) {
+    SetDetail(detail, fmt::format("uptime {} s is negative", s.uptime_s));
+    return "bad_value";
   }
   return {};
 }

@@ -34,6 +34,7 @@
 #include "common/base/status.h"
 #include "common/dds/dds.h"
 #include "common/nn/checkpoint.h"
+#include "env/env_spec.h"
 
 namespace ssc::process {
 
@@ -205,6 +206,18 @@ class ParamSubscriber {
 
 // ---------------------------------------------------------------------------------------------
 // Episode results.
+
+// The goal box every received goal of `spec`'s env must lie in (validate.h, kGoalBoxMargin).
+inline dds::GoalBox GoalBoxOf(const env::EnvSpec& spec) { return {spec.goal.low, spec.goal.high}; }
+
+// What an episode result of `spec`'s env looks like to the learners' validators: observation,
+// conditioning and goal shapes, the goal box and the step limit. Inline, as
+// models::SetterEnvSpec::Of: env_spec.h is plain data and process links nothing of env.
+inline dds::EpisodeShape EpisodeShapeOf(const env::EnvSpec& spec) {
+  return {.height = spec.height, .width = spec.width, .channels = spec.channels,
+          .cond_size = env::kConditioningSize, .goal_dim = spec.goal.dim, .goal_box = GoalBoxOf(spec),
+          .max_episode_length = spec.max_steps};
+}
 
 class EpisodeResultStream {
  public:

@@ -13,7 +13,7 @@ target_include_directories(ssc_dds_synthetic PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_dds_synthetic PUBLIC ssc::dds PRIVATE ssc_warnings ssc_arch)
 
 add_executable(dds_probe dds_probe.cc)
-target_link_libraries(dds_probe PRIVATE ssc::dds ssc::dds_synthetic ssc::base ssc_warnings ssc_arch)
+target_link_libraries(dds_probe PRIVATE ssc::dds ssc::dds_synthetic ssc::env_spec ssc::base ssc_warnings ssc_arch)
 
 # The metrics and density file readers of the plot tools (unit-tested).
 add_library(ssc_plot

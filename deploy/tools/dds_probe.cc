@@ -4,6 +4,9 @@
 //   dds_probe pub --config X [--size-steps 100 --height 72 --width 96 --rate 0 --seconds 10 --actor-id N --hold-s 0]
 //   dds_probe sub --config X [--seconds 10 --expect N --verify]
 //   dds_probe episode-pub / episode-sub     the same for EpisodeResult
+//             [--env-shape] shapes, goal box and step limit of the config's env (else the flags)
+//             [--corrupt none,bad_length,...]  episode-pub: sample k is corrupted by the k-th
+//             kind of the list (cyclically), so a receiver's reject counters can be checked
 //   dds_probe params-pub [--versions K --blob-size N --layout-hash H --linger-s S]
 //   dds_probe params-sub [--expect-version V --settle-s 1]   late joiner: newest snapshot only
 //   dds_probe status --peers N              heartbeat until N processes are seen
@@ -11,6 +14,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <limits>
+#include <string_view>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -22,6 +27,7 @@
 #include "common/base/run_dir.h"
 #include "common/base/shutdown.h"
 #include "common/dds/dds.h"
+#include "env/env_spec.h"
 #include "deploy/tools/synthetic.h"
 
 namespace ssc::dds {
@@ -64,8 +70,14 @@ Result<TrajectoryShape> ShapeFromFlags(const Args& a) {
   return s;
 }
 
-Result<EpisodeShape> EpisodeShapeFromFlags(const Args& a) {
+Result<EpisodeShape> EpisodeShapeFromFlags(const Args& a, const Config& cfg) {
   EpisodeShape s;
+  if (a.f.Has("env-shape")) {
+    SSC_ASSIGN_OR_RETURN(const env::EnvSpec spec, env::SpecOf(cfg.Str("env.name"), cfg.Map("env.params")));
+    return EpisodeShape{.height = spec.height, .width = spec.width, .channels = spec.channels,
+                        .cond_size = env::kConditioningSize, .goal_dim = spec.goal.dim,
+                        .goal_box = {spec.goal.low, spec.goal.high}, .max_episode_length = spec.max_steps};
+  }
   SSC_ASSIGN_OR_RETURN(int64_t H, a.Int("height"));
   SSC_ASSIGN_OR_RETURN(int64_t W, a.Int("width"));
   SSC_ASSIGN_OR_RETURN(int64_t C, a.Int("channels"));
@@ -261,18 +273,80 @@ Status Sub(const Args& a, Node& node) {
   return SubscribeLoop(a, node, reader, check, TrajectoryBytes, "sub");
 }
 
-Status EpisodePub(const Args& a, Node& node, uint32_t actor_id) {
-  SSC_ASSIGN_OR_RETURN(EpisodeShape shape, EpisodeShapeFromFlags(a));
+// What a malformed episode result of each --corrupt kind looks like; each is named for the
+// reason a receiver's validator counts it under. Sizes stay those of a valid sample
+// (`spare` holds G+1 floats) so the writer itself never refuses one.
+Status Corrupt(std::string_view kind, EpisodeResult& m, SyntheticEpisode& synth, std::vector<float>& spare) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  if (kind == "none") return Status::Ok();
+  if (kind == "wrong_schema") {
+    m.schema = kSchemaVersion + 1;
+  } else if (kind == "bad_length") {
+    m.goal._length = synth.shape.goal_dim > 0 ? uint32_t(synth.shape.goal_dim - 1) : 0;
+    if (synth.shape.goal_dim == 0) return InvalidArgument("--corrupt bad_length needs a goal dimension");
+  } else if (kind == "oversized") {
+    spare.assign(synth.goal.size() + 1, 0.f);
+    Borrow(m.goal, spare);
+  } else if (kind == "non_finite") {
+    synth.goal.at(0) = nan;
+  } else if (kind == "goal_out_of_box") {
+    synth.goal.at(0) = 1e30f;
+  } else if (kind == "achieved_goal_out_of_box") {
+    m.has_achieved_goal = true;
+    Borrow(m.achieved_goal, synth.achieved_goal);
+    synth.achieved_goal.at(0) = 1e30f;
+  } else if (kind == "desired_goal_out_of_box") {
+    Borrow(m.desired_goal, synth.desired_goal);
+    synth.desired_goal.at(0) = -1e30f;
+  } else if (kind == "bad_feasibility") {
+    m.feasibility = 2.f;
+  } else if (kind == "bad_version") {
+    m.solver_version = -5;
+  } else if (kind == "bad_episode_length") {
+    m.episode_length = 0;
+  } else if (kind == "conditioning_out_of_range") {
+    synth.conditioning.at(0) = 1e6f;
+  } else {
+    return InvalidArgument("--corrupt: unknown kind '" + std::string(kind) + "'");
+  }
+  return Status::Ok();
+}
+
+Status EpisodePub(const Args& a, const Config& cfg, Node& node, uint32_t actor_id) {
+  SSC_ASSIGN_OR_RETURN(EpisodeShape shape, EpisodeShapeFromFlags(a, cfg));
+  std::vector<std::string_view> kinds;
+  const std::string_view list = a.f.Get("corrupt");
+  for (size_t i = 0; i <= list.size();) {
+    const size_t j = std::min(list.find(',', i), list.size());
+    if (j > i) kinds.push_back(list.substr(i, j - i));
+    i = j + 1;
+  }
+  if (kinds.empty()) return InvalidArgument("--corrupt needs at least one kind (none: valid samples)");
   SSC_ASSIGN_OR_RETURN(auto writer, node.EpisodeResultWriter());
   SyntheticEpisode synth(shape, actor_id);
   const uint64_t run = node.run_id();
   const size_t bytes = synth.first_observation.size() + 4 * (synth.conditioning.size() + 2 * synth.goal.size());
-  return PublishLoop(a, writer, [&](uint64_t seq) { return writer.Write(synth.Make(run, seq)); }, bytes,
-                     "episode-pub", actor_id);
+  std::vector<float> spare;
+  std::map<std::string, uint64_t, std::less<>> sent_by_kind;
+  const auto send = [&](uint64_t seq) {
+    EpisodeResult m = synth.Make(run, seq);
+    const std::string_view kind = kinds[seq % kinds.size()];
+    SSC_RETURN_IF_ERROR(Corrupt(kind, m, synth, spare));
+    SSC_RETURN_IF_ERROR(writer.Write(m));
+    ++sent_by_kind[std::string(kind)];
+    return Status::Ok();
+  };
+  SSC_RETURN_IF_ERROR(PublishLoop(a, writer, send, bytes, "episode-pub", actor_id));
+  if (kinds.size() > 1 || kinds[0] != "none") {
+    JsonObject o;
+    for (const auto& [k, n] : sent_by_kind) o.Add(k, n);
+    PrintJson(JsonObject().Add("mode", "episode-pub-kinds").Add("sent_by_kind", o));
+  }
+  return Status::Ok();
 }
 
-Status EpisodeSub(const Args& a, Node& node) {
-  SSC_ASSIGN_OR_RETURN(EpisodeShape shape, EpisodeShapeFromFlags(a));
+Status EpisodeSub(const Args& a, const Config& cfg, Node& node) {
+  SSC_ASSIGN_OR_RETURN(EpisodeShape shape, EpisodeShapeFromFlags(a, cfg));
   SSC_ASSIGN_OR_RETURN(auto reader, node.EpisodeResultReader(shape));
   std::map<uint32_t, std::unique_ptr<SyntheticEpisode>> expected;
   auto check = [&](const EpisodeResult& e) {
@@ -411,6 +485,11 @@ Status Run(int argc, char** argv) {
       .Value("goal-dim", "3", "goal dimension G")
       .Value("state-size", "512", "LSTM state size S")
       .Value("cond-size", "48", "episode conditioning length")
+      .Switch("env-shape", "episode-pub / episode-sub: shapes, goal box and step limit of the config's env")
+      .Value("corrupt", "none",
+             "episode-pub: comma-separated kinds, sample k gets kind k mod n: none, wrong_schema, bad_length, "
+             "oversized, non_finite, goal_out_of_box, achieved_goal_out_of_box, desired_goal_out_of_box, "
+             "bad_feasibility, bad_version, bad_episode_length, conditioning_out_of_range")
       .Value("rate", "0", "samples per second to publish (0: as fast as possible)")
       .Value("seconds", "10", "how long to publish / how long to wait at most")
       .Value("count", "0", "publish this many samples then stop (0: run for --seconds)")
@@ -449,8 +528,8 @@ Status Run(int argc, char** argv) {
   SSC_ASSIGN_OR_RETURN(auto node, Node::Create(cfg, "probe", uint32_t(actor_id)));
   if (mode == "pub") return Pub(a, *node, uint32_t(actor_id));
   if (mode == "sub") return Sub(a, *node);
-  if (mode == "episode-pub") return EpisodePub(a, *node, uint32_t(actor_id));
-  if (mode == "episode-sub") return EpisodeSub(a, *node);
+  if (mode == "episode-pub") return EpisodePub(a, cfg, *node, uint32_t(actor_id));
+  if (mode == "episode-sub") return EpisodeSub(a, cfg, *node);
   if (mode == "params-pub") return ParamsPub(a, *node);
   if (mode == "params-sub") return ParamsSub(a, *node);
   return StatusMode(a, *node);

@@ -117,6 +117,16 @@ const EpisodeResult& SyntheticEpisode::Make(uint64_t run_id, uint64_t seq) {
   const bool achieved = seq % 3 != 0;
   for (size_t i = 0; i < achieved_goal.size(); ++i) achieved_goal[i] = Unit(seq + 5, i);
   for (size_t i = 0; i < desired_goal.size(); ++i) desired_goal[i] = Unit(seq + 7, i);
+  // With a goal box every goal lies inside it, where a validator with that box accepts it.
+  if (!shape.goal_box.empty()) {
+    const GoalBox& b = shape.goal_box;
+    for (size_t i = 0; i < goal.size(); ++i) {
+      const float lo = b.low[i], w = b.high[i] - b.low[i];
+      goal[i] = lo + w * (goal[i] + 1) / 2;
+      achieved_goal[i] = lo + w * achieved_goal[i];
+      desired_goal[i] = lo + w * desired_goal[i];
+    }
+  }
   msg = EpisodeResult{};
   msg.actor_id = actor_id_;
   msg.run_id = run_id;
@@ -134,7 +144,8 @@ const EpisodeResult& SyntheticEpisode::Make(uint64_t run_id, uint64_t seq) {
   if (achieved) Borrow(msg.achieved_goal, achieved_goal);
   msg.setter_version = int64_t(seq / 3);
   msg.solver_version = int64_t(seq / 2);
-  msg.episode_length = uint32_t(10 + seq % 50);
+  msg.episode_length = shape.max_episode_length > 0 ? uint32_t(1 + seq % uint64_t(shape.max_episode_length))
+                                                   : uint32_t(10 + seq % 50);
   msg.goal_source = kGoalSources[seq % std::size(kGoalSources)];
   if (seq % 2 == 0) Borrow(msg.desired_goal, desired_goal);
   return msg;

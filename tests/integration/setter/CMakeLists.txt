@@ -1,8 +1,9 @@
 # Real solver_learner + setter_learner + actor processes over DDS on localhost (own domain and
 # partition per test). alchemy and setter_restart run the setter conditioned on the first
-# observation on a small alchemy; goal_sources runs every goal source on the trivial corridor.
-if(TARGET solver_learner AND TARGET setter_learner AND TARGET actor)
-  foreach(case alchemy goal_sources setter_restart)
+# observation on a small alchemy; goal_sources runs every goal source on the trivial corridor;
+# malformed sends the setter learner malformed episode results from dds_probe.
+if(TARGET solver_learner AND TARGET setter_learner AND TARGET actor AND TARGET dds_probe)
+  foreach(case alchemy goal_sources setter_restart malformed)
     if(case STREQUAL goal_sources)
       set(config ${PROJECT_SOURCE_DIR}/deploy/experiments/trivial_smoke.yaml)
     else()

@@ -3,13 +3,15 @@
 setter_learner and real actors over DDS on localhost, each test in its own experiment
 (partition), domain and run root.
 
-  setter_system_test.py BIN_DIR CONFIG CASE      CASE: alchemy | goal_sources | setter_restart
+  setter_system_test.py BIN_DIR CONFIG CASE      CASE: alchemy | goal_sources | setter_restart | malformed
 
 alchemy and setter_restart take the alchemy test config (setter conditioned on resize4);
 goal_sources takes trivial_smoke.yaml and sets a tiny setter itself; its last leg runs
-location/oracle.yaml from the same directory with uniform goals.
+location/oracle.yaml from the same directory with uniform goals. malformed (alchemy config) has a
+standard DDS writer (dds_probe) send the setter learner malformed episode results.
 """
 import glob
+import json
 import math
 import os
 import signal
@@ -20,7 +22,7 @@ from harness import Harness  # noqa: E402
 
 BIN, CONFIG, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
 # Own domains: the DDS integration tests use 101..110, the solver ones 61..64, benchmarks 70..
-H = Harness(BIN, CONFIG, CASE, {"alchemy": 121, "goal_sources": 122, "setter_restart": 123}[CASE], "setter")
+H = Harness(BIN, CONFIG, CASE, {"alchemy": 121, "goal_sources": 122, "setter_restart": 123, "malformed": 124}[CASE], "setter")
 BASE_NAME = H.base_name
 procs, fail, start, records, read_log, wait_until = H.procs, H.fail, H.start, H.records, H.read_log, H.wait_until
 set_experiment = H.set_experiment
@@ -325,5 +327,57 @@ def case_setter_restart():
           f"step {step}, shut down at {stops[-1]}; SIGTERM stop {took:.2f} s")
 
 
-{"alchemy": case_alchemy, "goal_sources": case_goal_sources, "setter_restart": case_setter_restart}[CASE]()
+def case_malformed():
+    # A standard DDS writer (dds_probe, Cyclone's generated type) sends the setter learner valid
+    # episode results between malformed ones of every kind a writer can produce: bad lengths,
+    # non-finite values, goals, achieved and desired goals at +-1e30 (far outside alchemy's
+    # [0, 1]^4 goal box), values out of range. The learner keeps running, counts each kind under
+    # its own reason, and only the valid results reach the judge's replay.
+    per_kind = 40
+    kinds = ["bad_length", "oversized", "non_finite", "goal_out_of_box", "achieved_goal_out_of_box",
+             "desired_goal_out_of_box", "bad_feasibility", "bad_version", "bad_episode_length",
+             "conditioning_out_of_range", "wrong_schema"]
+    cycle = ["none"] + kinds
+    start("setter_learner", [], ["metrics.report_interval_s=0.25"])
+    setter = procs[0]
+    wait_until(lambda: records("setter_learner"), 60, "the setter learner's first metrics record")
+    probe = start("dds_probe", ["episode-pub", "--env-shape", "--corrupt", ",".join(cycle), "--actor-id", "77",
+                                "--count", str(per_kind * len(cycle)), "--wait-s", "30", "--hold-s", "2"])
+    wait_until(lambda: probe.poll() is not None, 120, "dds_probe to publish")
+    if probe.returncode != 0:
+        fail(f"dds_probe exited with {probe.returncode}")
+    with open(os.path.join(H.root, f"{H.name}_dds_probe_1.stderr")) as fh:
+        lines = [json.loads(l) for l in fh if l.startswith("{")]
+    sent = next((l["sent_by_kind"] for l in lines if l.get("mode") == "episode-pub-kinds"), None)
+    if sent != {k: per_kind for k in cycle}:
+        fail(f"dds_probe sent {sent}, expected {per_kind} of each of {cycle}")
+    want = {k: per_kind for k in kinds}
+
+    def counted():
+        rs = records("setter_learner")
+        return bool(rs) and sum(rs[-1].get("rejected", {}).values()) >= len(kinds) * per_kind and \
+            rs[-1].get("received", 0) >= per_kind
+    wait_until(counted, 60, f"{len(kinds) * per_kind} rejected and {per_kind} received results")
+    # One more record: nothing arrives late.
+    n = len(records("setter_learner"))
+    wait_until(lambda: len(records("setter_learner")) > n, 30, "one more setter record")
+    last = records("setter_learner")[-1]
+    if last.get("rejected") != want:
+        fail(f"setter learner rejected {last.get('rejected')}, expected {want}")
+    if last.get("received") != per_kind:
+        fail(f"setter learner received {last.get('received')} results, expected the {per_kind} valid ones")
+    # Every accepted result is in the replay (capacity 2000), skipped as eval, or refused by
+    # the trainer; the valid ones are none of the last two.
+    if last.get("invalid") != 0 or last.get("eval_skipped") != 0 or last.get("replay_size") != per_kind:
+        fail(f"replay {last.get('replay_size')}, invalid {last.get('invalid')}, eval skipped "
+             f"{last.get('eval_skipped')}: expected the {per_kind} valid results in the replay")
+    if setter.poll() is not None:
+        fail(f"setter learner exited with {setter.returncode}")
+    took = stop_all()
+    print(f"setter learner rejected {last['rejected']}, took {last['received']} valid results into its replay; "
+          f"SIGTERM stop {took:.2f} s")
+
+
+{"alchemy": case_alchemy, "goal_sources": case_goal_sources, "setter_restart": case_setter_restart,
+ "malformed": case_malformed}[CASE]()
 H.passed()

@@ -1,4 +1,4 @@
-// Received trajectories are read in place from their serialized bytes (cdr_view.h): what the
+// Received trajectories, episode results and parameters are read in place from their serialized bytes (cdr_view.h): what the
 // view shows equals what was written, the view points into the serialized buffer (no copy),
 // and a malformed buffer is an error, never a crash or an out-of-bounds read.
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@ const TrajectoryShape kShape{.unroll_length = 4, .height = 6, .width = 5, .chann
 class CdrViewTest : public ::testing::Test {
  protected:
   SyntheticTrajectory synth_{kShape, /*actor_id=*/7};
-  std::vector<uint8_t> bytes_ = GeneratedTypeBytes(synth_.Make(/*run_id=*/99, /*sequence=*/5, /*env_index=*/3), /*domain_id=*/203);
+  std::vector<uint8_t> bytes_ = GeneratedTypeBytesOrFail(synth_.Make(/*run_id=*/99, /*sequence=*/5, /*env_index=*/3), /*domain_id=*/203);
 };
 
 TEST_F(CdrViewTest, ViewEqualsTheWrittenSampleAndPointsIntoTheBuffer) {
@@ -86,6 +86,79 @@ TEST_F(CdrViewTest, RejectsABooleanThatIsNotZeroOrOne) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("episode_start"), std::string::npos) << s.message();
 }
+
+// Episode results and parameters take the same path (topic.h CdrView), in both encodings
+// Cyclone writes.
+class CdrViewOtherTypesTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CdrViewOtherTypesTest, EpisodeResultViewEqualsTheWrittenSample) {
+  const EpisodeShape shape{.height = 4, .width = 4, .channels = 3, .cond_size = 48, .goal_dim = 3};
+  SyntheticEpisode synth(shape, /*actor_id=*/4);
+  for (uint64_t seq : {0, 1, 2}) {  // with and without achieved and desired goals
+    const std::vector<uint8_t> bytes = GeneratedTypeBytesOrFail(synth.Make(/*run_id=*/8, seq), 205, GetParam());
+    EpisodeResult e;
+    const Status s = ParseEpisodeResultCdr(bytes.data(), bytes.size(), &e);
+    ASSERT_TRUE(s.ok()) << s.message();
+    EXPECT_EQ(e.sequence, seq);
+    EXPECT_EQ(e.run_id, 8u);
+    EXPECT_EQ(CompareSynthetic(e, synth), "");
+    EXPECT_TRUE(e.goal._buffer >= static_cast<const void*>(bytes.data()) &&
+                e.goal._buffer < static_cast<const void*>(bytes.data() + bytes.size()));
+    for (size_t n = 0; n < bytes.size(); ++n) {
+      std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n));
+      EXPECT_FALSE(ParseEpisodeResultCdr(cut.data(), cut.size(), &e).ok()) << "length " << n;
+    }
+  }
+}
+
+TEST_P(CdrViewOtherTypesTest, ParametersViewEqualsTheWrittenSample) {
+  SyntheticParameters synth(16);
+  synth.model = "setter goal_box=0:16,0:16";
+  const std::vector<uint8_t> bytes = GeneratedTypeBytesOrFail(synth.Make(/*learner_run_id=*/5, 7, 42), 205, GetParam());
+  Parameters p;
+  const Status s = ParseParametersCdr(bytes.data(), bytes.size(), &p);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(p.version, 7);
+  EXPECT_EQ(p.layout_hash, 42u);
+  EXPECT_STREQ(p.model, "setter goal_box=0:16,0:16");
+  EXPECT_EQ(CompareSynthetic(p, synth), "");
+  const size_t at = static_cast<size_t>(p.model - reinterpret_cast<const char*>(bytes.data()));
+  const size_t model_length = std::strlen(p.model);
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n));
+    EXPECT_FALSE(ParseParametersCdr(cut.data(), cut.size(), &p).ok()) << "length " << n;
+  }
+  // The model string's terminator is where its length says, or the sample is malformed.
+  std::vector<uint8_t> b = bytes;
+  b[at + model_length] = 'x';
+  EXPECT_FALSE(ParseParametersCdr(b.data(), b.size(), &p).ok());
+  b = bytes;
+  b[at + 3] = '\0';
+  EXPECT_FALSE(ParseParametersCdr(b.data(), b.size(), &p).ok());
+}
+
+TEST(CdrViewEnumTest, GoalSourceWithoutEnumeratorIsMalformed) {
+  const EpisodeShape shape{.height = 0, .width = 0, .channels = 0, .cond_size = 0, .goal_dim = 2};
+  SyntheticEpisode synth(shape, 1);
+  const EpisodeResult& m = synth.Make(1, 1);
+  const std::vector<uint8_t> bytes = GeneratedTypeBytesOrFail(m, 205);
+  EpisodeResult e;
+  ASSERT_TRUE(ParseEpisodeResultCdr(bytes.data(), bytes.size(), &e).ok());
+  // goal_source is the 4 bytes before desired_goal's length word.
+  const size_t len_at = bytes.size() - 4 - 4 * e.desired_goal._length;
+  std::vector<uint8_t> b = bytes;
+  uint32_t v = 0;
+  std::memcpy(&v, b.data() + len_at - 4, 4);
+  ASSERT_EQ(v, uint32_t(m.goal_source));
+  v = uint32_t(kGoalEval) + 1;
+  std::memcpy(b.data() + len_at - 4, &v, 4);
+  const Status s = ParseEpisodeResultCdr(b.data(), b.size(), &e);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("goal_source"), std::string::npos) << s.message();
+}
+
+INSTANTIATE_TEST_SUITE_P(Encodings, CdrViewOtherTypesTest, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "xcdr2" : "xcdr1"; });
 
 }  // namespace
 }  // namespace ssc::dds

@@ -60,7 +60,7 @@ class GatheredTest : public ::testing::TestWithParam<TrajectoryShape> {
 TEST_P(GatheredTest, SerializesToTheGeneratedTypesBytes) {
   SyntheticTrajectory synth(GetParam(), /*actor_id=*/7);
   const Trajectory& msg = synth.Make(/*run_id=*/99, /*sequence=*/5, /*env_index=*/3);
-  const std::vector<uint8_t> want = GeneratedTypeBytes(msg, kDomain);
+  const std::vector<uint8_t> want = GeneratedTypeBytesOrFail(msg, kDomain);
   ASSERT_GT(want.size(), 4u);
 
   SerdataPtr gathered(NewGatheredTrajectory(type_.get(), msg, synth.observations));
@@ -238,7 +238,7 @@ TEST(TrajectorySertype, AMalformedReceivedSampleIsRefusedNotRead) {
 // that takes it both serialized (what the learner does) and deserialized.
 TEST(TrajectorySertype, AGatheredWriteReachesReadersIntact) {
   SyntheticTrajectory synth({4, 6, 5, 3, 3, 2, 8}, 7);
-  const std::vector<uint8_t> want = GeneratedTypeBytes(synth.Make(99, 0), kDomain);  // before our domain exists
+  const std::vector<uint8_t> want = GeneratedTypeBytesOrFail(synth.Make(99, 0), kDomain);  // before our domain exists
   const dds_entity_t domain = dds_create_domain(kDomain, kLoopback);
   ASSERT_GT(domain, 0);
   const dds_entity_t p = dds_create_participant(kDomain, nullptr, nullptr);

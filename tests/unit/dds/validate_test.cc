@@ -155,10 +155,11 @@ TEST(EpisodeValidatorTest, AcceptsGoodAndRejectsBad) {
   e = synth.Make(1, 13);
   e.feasibility = 1.5f;
   EXPECT_FALSE(v.Accept(e));
+  EXPECT_EQ(counters->Get("bad_feasibility"), 1u);
   e = synth.Make(1, 14);
-  e.goal_source = static_cast<GoalSource>(9);
+  e.goal_source = static_cast<GoalSource>(5 + 1);
   EXPECT_FALSE(v.Accept(e));
-  EXPECT_EQ(counters->Get("bad_value"), 2u);
+  EXPECT_EQ(counters->Get("bad_goal_source"), 1u);
 
   EXPECT_FALSE(v.Accept(synth.Make(1, 3)));
   EXPECT_EQ(counters->Get("old_sequence"), 1u);
@@ -167,6 +168,93 @@ TEST(EpisodeValidatorTest, AcceptsGoodAndRejectsBad) {
   e.schema = 0;
   EXPECT_FALSE(v.Accept(e));
   EXPECT_EQ(counters->Get("wrong_schema"), 1u);
+}
+
+TEST(GoalBoxTest, MarginIsAFractionOfEachDimensionsWidth) {
+  const GoalBox box{{0.f, -1.f}, {16.f, 1.f}};
+  const float m0 = kGoalBoxMargin * 16.f, m1 = kGoalBoxMargin * 2.f;
+  EXPECT_EQ(box.FirstOutside(std::vector<float>{0.f, -1.f, 16.f, 1.f}), -1);
+  EXPECT_EQ(box.FirstOutside(std::vector<float>{-0.99f * m0, 1.f + 0.99f * m1}), -1);
+  EXPECT_EQ(box.FirstOutside(std::vector<float>{8.f, 0.f, 16.f + 1.01f * m0, 0.f}), 2);
+  EXPECT_EQ(box.FirstOutside(std::vector<float>{8.f, -1.f - 1.01f * m1}), 1);
+  EXPECT_EQ(box.FirstOutside(std::vector<float>{1e30f, 0.f}), 0);
+  EXPECT_EQ(box.FirstOutside(std::vector<float>{std::nanf(""), 0.f}), 0);
+  EXPECT_EQ(GoalBox{}.FirstOutside(std::vector<float>{1e30f}), -1);  // no box: unchecked
+}
+
+// The goal box, value ranges and versions of an episode result; each with its own reason.
+TEST(EpisodeValidatorTest, ValuesOutsideTheirRangesAreRejectedByReason) {
+  auto counters = std::make_shared<RejectCounters>();
+  // SyntheticEpisode: goals in [-1, 1], achieved and desired goals and conditioning in [0, 1],
+  // episodes of 10..59 steps.
+  const EpisodeShape shape{.height = 2, .width = 2, .channels = 3, .cond_size = 48, .goal_dim = 3,
+                           .goal_box = {{-1.f, -1.f, -1.f}, {1.f, 1.f, 1.f}}, .max_episode_length = 60};
+  EpisodeValidator v(shape, counters);
+  SyntheticEpisode synth(shape, /*actor_id=*/2);
+  uint64_t seq = 0;
+  for (; seq < 6; ++seq) EXPECT_TRUE(v.Accept(synth.Make(1, seq)));
+  EXPECT_EQ(counters->Total(), 0u);
+  const auto rejected = [&](const char* reason, auto corrupt) {
+    EpisodeResult e = synth.Make(1, ++seq);
+    corrupt(e);
+    std::string detail;
+    EXPECT_EQ(v.Check(e, &detail), reason) << detail;
+    EXPECT_FALSE(v.Accept(e));
+    EXPECT_EQ(counters->Get(reason), 1u) << reason;
+  };
+  rejected("goal_out_of_box", [&](EpisodeResult&) { synth.goal[1] = 1e30f; });
+  EpisodeResult below = synth.Make(1, ++seq);
+  synth.goal[0] = -1.2f;  // 10% of the width below the box
+  EXPECT_EQ(v.Check(below), "goal_out_of_box");
+  rejected("achieved_goal_out_of_box", [&](EpisodeResult& e) {
+    e.has_achieved_goal = true;
+    Borrow(e.achieved_goal, synth.achieved_goal);
+    synth.achieved_goal[2] = 1e30f;
+  });
+  rejected("desired_goal_out_of_box", [&](EpisodeResult& e) {
+    Borrow(e.desired_goal, synth.desired_goal);
+    synth.desired_goal[0] = -1e30f;
+  });
+  rejected("conditioning_out_of_range", [&](EpisodeResult&) { synth.conditioning[7] = 2.f; });
+  rejected("bad_feasibility", [&](EpisodeResult& e) { e.feasibility = -0.5f; });
+  rejected("bad_version", [&](EpisodeResult& e) { e.setter_version = -2; });
+  rejected("bad_episode_length", [&](EpisodeResult& e) { e.episode_length = 61; });
+  rejected("non_finite", [&](EpisodeResult&) { synth.conditioning[0] = std::nanf(""); });
+  // "No parameters yet" (-1) and an episode at the step limit are valid.
+  EpisodeResult e = synth.Make(1, ++seq);
+  e.setter_version = e.solver_version = -1;
+  e.episode_length = 60;
+  EXPECT_TRUE(v.Accept(e));
+  e = synth.Make(1, ++seq);
+  e.episode_length = 0;
+  EXPECT_EQ(v.Check(e), "bad_episode_length");
+}
+
+TEST_F(TrajectoryValidatorTest, GoalsOutsideTheBoxAndNegativeVersionsRejected) {
+  // SyntheticTrajectory's goals lie in [0, 1].
+  TrajectoryValidator boxed(kShape, counters_, GoalBox{{0.f, 0.f}, {1.f, 1.f}});
+  EXPECT_TRUE(boxed.Accept(Good(0)));
+  Trajectory t = Good(1);
+  synth_.goals[synth_.goals.size() - 1] = 1e30f;  // the last step's goal
+  std::string detail;
+  EXPECT_EQ(boxed.Check(t, &detail), "goal_out_of_box");
+  EXPECT_NE(detail.find("goals[9]"), std::string::npos) << detail;
+  t = Good(1);
+  t.policy_version = -2;
+  EXPECT_EQ(boxed.Check(t), "bad_version");
+  t = Good(1);
+  t.policy_version = -1;  // no parameters yet
+  EXPECT_EQ(boxed.Check(t), "");
+}
+
+// Ordering state is bounded: a flood of fresh run ids cannot grow it past kMaxTrackedWriters,
+// and writers it still tracks keep their order.
+TEST_F(TrajectoryValidatorTest, OrderingStateStaysBounded) {
+  for (uint64_t run = 1; run <= kMaxTrackedWriters + 100; ++run) ASSERT_TRUE(validator_.Accept(Good(5, run)));
+  // The newest writer is still tracked: its old sequence is refused.
+  EXPECT_EQ(validator_.Check(Good(5, kMaxTrackedWriters + 100)), "old_sequence");
+  // One of the first ones was forgotten: its sample is accepted again.
+  EXPECT_EQ(validator_.Check(Good(5, 1)), "");
 }
 
 TEST(ParametersValidatorTest, LayoutVersionAndContent) {
@@ -193,6 +281,9 @@ TEST(ParametersValidatorTest, LayoutVersionAndContent) {
   SyntheticParameters big(17);
   EXPECT_FALSE(v.Accept(big.Make(1, 11, 42)));
   EXPECT_EQ(counters->Get("oversized"), 1u);
+
+  EXPECT_FALSE(v.Accept(p.Make(3, -1, 42)));
+  EXPECT_EQ(counters->Get("bad_version"), 1u);
 
   bad = p.Make(1, 12, 42);
   bad.schema = 7;
@@ -242,6 +333,10 @@ TEST(StatusValidatorTest, NullStringsRejected) {
   Borrow(s.last_error, err);
   s.schema = kSchemaVersion;
   EXPECT_TRUE(v.Accept(s));
+  s.uptime_s = -1;
+  EXPECT_FALSE(v.Accept(s));
+  EXPECT_EQ(counters->Get("bad_value"), 1u);
+  s.uptime_s = 0;
   s.host = nullptr;
   EXPECT_FALSE(v.Accept(s));
   EXPECT_EQ(counters->Get("missing_field"), 1u);

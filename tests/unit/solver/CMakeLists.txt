@@ -7,5 +7,5 @@ if(TARGET ssc::actor)
 endif()
 if(TARGET ssc::actor AND TARGET ssc::solver_learner)
   ssc_unit_test(solver_trajectory_roundtrip_test SOURCES trajectory_roundtrip_test.cc
-                LIBS ssc::actor ssc::solver_learner ssc::dds)
+                LIBS ssc::actor ssc::solver_learner ssc::dds ssc::dds_synthetic)
 endif()

@@ -105,7 +105,7 @@ TEST_F(TrajectoryRoundTrip, UnrollSentAndReadInPlaceEqualsTheRecordingAndItsBatc
   std::vector<uint8_t> bytes(ddsi_serdata_size(gathered.get()));
   ddsi_serdata_to_ser(gathered.get(), 0, bytes.size(), bytes.data());
   // The generated type writes the same bytes (the wire format did not change).
-  EXPECT_EQ(bytes, dds::GeneratedTypeBytes(sample, kDomain));
+  EXPECT_EQ(bytes, dds::GeneratedTypeBytesOrFail(sample, kDomain));
 
   dds::Trajectory received;
   ASSERT_TRUE(dds::ParseTrajectoryCdr(bytes.data(), bytes.size(), &received).ok());

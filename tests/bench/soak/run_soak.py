@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""Soak benchmark: the setter-solver main job (deploy/experiments/location/remedy.yaml, with no
+update or frame budget so it runs the whole time) with 4 actors and the setter learner,
+launched by deploy/run_local.sh, for --minutes (30). Every minute it samples the resident memory
+(VmRSS, /proc/PID/status) of every process of the run; at the end it stops the run as Ctrl-C
+would and prints ONE JSON line:
+
+  rss_mb        per process: first sample, the sample after the warm-up, the last
+  growth        per process: (last - after warm-up) / after warm-up; max_growth the largest
+  rejected      DDS samples each process dropped (its last metrics record's "rejected")
+  crashes       processes that went missing during the run, or exited without their final
+                metrics record (what a clean SIGTERM exit writes)
+  ok            max_growth < 5%, nothing rejected, no crash (exit code 0, else 1)
+
+The warm-up is 5 minutes (--warmup-minutes), at most half the run: replay buffers, the goal
+memory and Cyclone's pools fill in that time, and growth after it is a leak.
+
+  tests/bench/soak/run_soak.py [--minutes 30] [--actors 4] [--bin build/release/bin] [--config ...]
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+ROLES = ("solver_learner", "setter_learner", "actor")
+# Its own DDS domain: the integration tests use 61..64, 101..124, the other benchmarks 70..169.
+DOMAIN = 190
+
+
+def children(pid):
+    """Direct children of pid (from /proc/*/stat) as {pid: comm}."""
+    out = {}
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/stat") as fh:
+                stat = fh.read()
+        except OSError:
+            continue
+        comm = stat[stat.index("(") + 1:stat.rindex(")")]
+        ppid = int(stat[stat.rindex(")") + 2:].split()[1])
+        if ppid == pid:
+            out[int(d)] = comm
+    return out
+
+
+def rss_kb(pid):
+    try:
+        with open(f"/proc/{pid}/status") as fh:
+            for line in fh:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
+def cmdline(pid):
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as fh:
+            return fh.read().split(b"\0")
+    except OSError:
+        return []
+
+
+def process_name(pid, comm):
+    """solver_learner, setter_learner or actor_<id> (the metrics file's name), or None."""
+    if comm not in ROLES:
+        return None
+    if comm != "actor":
+        return comm
+    args = [a.decode() for a in cmdline(pid)]
+    return f"actor_{args[args.index('--id') + 1]}" if "--id" in args else None
+
+
+def last_record(run_dir, name):
+    path = os.path.join(run_dir, f"{name}.metrics.jsonl")
+    last, final = None, False
+    if os.path.exists(path):
+        with open(path) as fh:
+            for line in fh:
+                try:
+                    r = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                last = r
+                final = final or bool(r.get("final"))
+    return last, final
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--minutes", type=float, default=30)
+    ap.add_argument("--warmup-minutes", type=float, default=5)
+    ap.add_argument("--actors", type=int, default=4)
+    ap.add_argument("--sample-s", type=float, default=60)
+    ap.add_argument("--config", default=os.path.join(ROOT, "deploy/experiments/location/remedy.yaml"))
+    ap.add_argument("--bin", default=None, help="binaries (default: run_local.sh's choice)")
+    ap.add_argument("--keep", action="store_true", help="keep the run directory")
+    a = ap.parse_args()
+    warmup = min(a.warmup_minutes, a.minutes / 2)
+    root = tempfile.mkdtemp(prefix="ssc_soak_")
+    name = f"soak_{os.getpid()}"
+    run_dir = os.path.join(root, name)
+    sets = [f"experiment.name={name}", f"experiment.run_root={root}", f"transport.domain_id={DOMAIN}",
+            "learner.max_updates=0", "learner.lr_anneal_updates=0", "setter.max_updates=0", "actor.max_frames=0"]
+    env = dict(os.environ)
+    if a.bin:
+        env["SSC_BIN"] = os.path.abspath(a.bin)
+    cmd = [os.path.join(ROOT, "deploy/run_local.sh"), a.config, "--actors", str(a.actors)]
+    for s in sets:
+        cmd += ["--set", s]
+    log = open(os.path.join(root, "run_local.out"), "w")
+    launcher = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+    expected = {"solver_learner", "setter_learner"} | {f"actor_{i}" for i in range(a.actors)}
+    pids = {}  # name -> pid
+    samples = {}  # name -> [(t_min, rss_mb)]
+    crashes = []
+    t0 = time.time()
+    # Discovery: every process of the run is a child of run_local.sh.
+    while time.time() - t0 < 60 and set(pids) != expected and launcher.poll() is None:
+        for pid, comm in children(launcher.pid).items():
+            n = process_name(pid, comm)
+            if n:
+                pids.setdefault(n, pid)
+        time.sleep(0.5)
+    for n in sorted(expected - set(pids)):
+        crashes.append({"process": n, "why": "never started"})
+    next_sample = time.time()
+    end = t0 + a.minutes * 60
+    while time.time() < end + 1 and launcher.poll() is None:
+        if time.time() >= next_sample:
+            t_min = (time.time() - t0) / 60
+            for n, pid in pids.items():
+                kb = rss_kb(pid)
+                if kb is None:
+                    if not any(c["process"] == n for c in crashes):
+                        crashes.append({"process": n, "why": f"missing after {t_min:.1f} min"})
+                    continue
+                samples.setdefault(n, []).append((t_min, kb / 1024))
+            next_sample += a.sample_s
+            if next_sample > end and time.time() < end:
+                next_sample = end
+        time.sleep(min(1.0, max(0.0, next_sample - time.time())))
+    if launcher.poll() is not None:
+        crashes.append({"process": "run_local.sh", "why": f"ended early with exit {launcher.returncode}"})
+    # Stop as Ctrl-C does: run_local.sh SIGTERMs everyone and waits 10 s before SIGKILL.
+    else:
+        launcher.send_signal(signal.SIGINT)
+        try:
+            launcher.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(launcher.pid, signal.SIGKILL)
+            launcher.wait()
+            crashes.append({"process": "run_local.sh", "why": "did not stop within 60 s of SIGINT"})
+    rejected, rss, growth = {}, {}, {}
+    for n in sorted(expected):
+        rec, final = last_record(run_dir, n)
+        bad = {k: v for k, v in ((rec or {}).get("rejected") or {}).items() if v}
+        if bad:
+            rejected[n] = bad
+        if n in pids and not final and not any(c["process"] == n for c in crashes):
+            crashes.append({"process": n, "why": "exited without its final metrics record"})
+        s = samples.get(n, [])
+        if not s:
+            continue
+        base = next((mb for t, mb in s if t >= warmup - 1e-6), s[-1][1])
+        rss[n] = {"first": round(s[0][1], 1), "after_warmup": round(base, 1), "last": round(s[-1][1], 1)}
+        growth[n] = round((s[-1][1] - base) / base, 4) if base > 0 else None
+    max_growth = max((g for g in growth.values() if g is not None), default=None)
+    out = {"bench": "soak", "config": os.path.relpath(a.config, ROOT), "minutes": a.minutes,
+           "warmup_minutes": warmup, "actors": a.actors,
+           "samples": max((len(s) for s in samples.values()), default=0),
+           "rss_mb": rss, "growth": growth, "max_growth": max_growth,
+           "rejected": rejected, "rejected_total": sum(sum(v.values()) for v in rejected.values()),
+           "crashes": crashes}
+    out["ok"] = max_growth is not None and max_growth < 0.05 and not rejected and not crashes
+    print(json.dumps(out))
+    log.close()
+    if a.keep or not out["ok"]:
+        print(f"run_soak: run directory kept in {root}", file=sys.stderr)
+    else:
+        shutil.rmtree(root, ignore_errors=True)
+    return 0 if out["ok"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
