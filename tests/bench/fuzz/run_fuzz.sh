@@ -5,6 +5,8 @@
 # JSON line: executions, executions/s, coverage (libFuzzer's cov = edges, ft = features),
 # corpus size, crashes (target 0) and where their reproducers are. A crash's input goes to
 # tests/bench/fuzz/regressions/ once fixed (dds_cdr_fuzz_replay_test replays it).
+# Measured (10 minutes under nice -n 10 on 2 shared cores): 7.1M executions, ~11.9k/s, cov 879,
+# ft 1353, corpus 239 files from 14 seeds, 0 crashes.
 #   usage: tests/bench/fuzz/run_fuzz.sh [--minutes M] [--keep]   (default 10; run it under nice)
 #   needs: deploy/install_deps.sh --fuzz (clang-14, libclang-rt-14-dev: libFuzzer's runtime)
 set -euo pipefail
