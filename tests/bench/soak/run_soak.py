@@ -33,9 +33,29 @@ ROLES = ("solver_learner", "setter_learner", "actor")
 DOMAIN = 190
 
 
-def children(pid):
-    """Direct children of pid (from /proc/*/stat) as {pid: comm}."""
+def run_processes(name):
+    """{process name: pid} of every process of experiment `name`, found by the
+    experiment.name=NAME every process is started with: whatever launched them (run_local.sh
+    itself, or launch.sh's keepers in their own sessions)."""
     out = {}
+    marker = f"experiment.name={name}".encode()
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/comm") as fh:
+                comm = fh.read().strip()
+        except OSError:
+            continue
+        if comm not in ROLES or marker not in cmdline(int(d)):
+            continue
+        n = process_name(int(d), comm)
+        if n:
+            out[n] = int(d)
+    return out
+
+
+def interrupt_group(pgid):
     for d in os.listdir("/proc"):
         if not d.isdigit():
             continue
@@ -45,10 +65,11 @@ def children(pid):
         except OSError:
             continue
         comm = stat[stat.index("(") + 1:stat.rindex(")")]
-        ppid = int(stat[stat.rindex(")") + 2:].split()[1])
-        if ppid == pid:
-            out[int(d)] = comm
-    return out
+        if int(stat[stat.rindex(")") + 2:].split()[2]) == pgid and comm != "tee":
+            try:
+                os.kill(int(d), signal.SIGINT)
+            except OSError:
+                pass
 
 
 def rss_kb(pid):
@@ -125,12 +146,9 @@ def main():
     samples = {}  # name -> [(t_min, rss_mb)]
     crashes = []
     t0 = time.time()
-    # Discovery: every process of the run is a child of run_local.sh.
     while time.time() - t0 < 60 and set(pids) != expected and launcher.poll() is None:
-        for pid, comm in children(launcher.pid).items():
-            n = process_name(pid, comm)
-            if n:
-                pids.setdefault(n, pid)
+        for n, pid in run_processes(name).items():
+            pids.setdefault(n, pid)
         time.sleep(0.5)
     for n in sorted(expected - set(pids)):
         crashes.append({"process": n, "why": "never started"})
@@ -139,11 +157,16 @@ def main():
     while time.time() < end + 1 and launcher.poll() is None:
         if time.time() >= next_sample:
             t_min = (time.time() - t0) / 60
+            now_running = run_processes(name)
             for n, pid in pids.items():
-                kb = rss_kb(pid)
+                kb = rss_kb(pid) if now_running.get(n) == pid else None
                 if kb is None:
+                    # Gone, or restarted under a new pid by a keeper: a crash either way.
                     if not any(c["process"] == n for c in crashes):
-                        crashes.append({"process": n, "why": f"missing after {t_min:.1f} min"})
+                        why = f"pid {pid} gone after {t_min:.1f} min"
+                        if n in now_running:
+                            why += f", restarted as pid {now_running[n]}"
+                        crashes.append({"process": n, "why": why})
                     continue
                 samples.setdefault(n, []).append((t_min, kb / 1024))
             next_sample += a.sample_s
@@ -152,9 +175,12 @@ def main():
         time.sleep(min(1.0, max(0.0, next_sample - time.time())))
     if launcher.poll() is not None:
         crashes.append({"process": "run_local.sh", "why": f"ended early with exit {launcher.returncode}"})
-    # Stop as Ctrl-C does: run_local.sh SIGTERMs everyone and waits 10 s before SIGKILL.
+    # Stop as Ctrl-C does, SIGINT to run_local.sh's process group (whichever of its processes
+    # handles it stops the others: SIGTERM, 10 s grace, SIGKILL), but not to the `tee`s that
+    # copy the learners' stderr: a learner whose stderr reader died first would die of SIGPIPE
+    # before its final record.
     else:
-        launcher.send_signal(signal.SIGINT)
+        interrupt_group(launcher.pid)
         try:
             launcher.wait(timeout=60)
         except subprocess.TimeoutExpired:
