@@ -292,6 +292,7 @@ void Actor::Report(bool final) {
             traj_drops_ ? fmt::format(" dropped {}", traj_drops_) : "");
   valid_goals_.clear();
   invalid_frames_.clear();
+  rt_->SetVitals({.frames_per_s = fps, .version = solver_params_->version()});
   rt_->Report(std::move(m));
   tally_.Reset();
 }

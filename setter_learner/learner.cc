@@ -86,7 +86,8 @@ class SetterLearner : public process::Learner {
   int64_t last_density_step_ = -1;  // step of this run's newest snapshot
   double replay_ratio_ = 1.0;
   bool keep_observation_ = false;
-  int64_t steps_at_start_ = 0, added_at_start_ = 0;
+  int64_t steps_at_start_ = 0, added_at_start_ = 0, frames_at_start_ = 0;
+  std::optional<RateMeter> frames_meter_;  // frames_ per second, from the loop's start (the first report)
   std::optional<SetterExample> last_example_;  // conditions the density snapshots
   std::string density_path_;
   std::vector<float> blob_;  // the published parameters (Params)
@@ -106,7 +107,7 @@ Status SetterLearner::Init() {
   density_every_ = cfg_.Int("setter.density_every_updates");
   density_grid_ = static_cast<int>(cfg_.Int("setter.density_grid"));
 
-  SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "setter_learner", 0, /*indexed=*/false));
+  SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::StartSingle(cfg_, "setter_learner"));
   nn::SetNumThreads(static_cast<int>(cfg_.Int("learner.threads")));
   SSC_ASSIGN_OR_RETURN(const env::EnvSpec spec, env::SpecOf(cfg_.Str("env.name"), cfg_.Map("env.params")));
   const models::SetterEnvSpec setter_spec = models::SetterEnvSpec::Of(spec);
@@ -127,6 +128,7 @@ Status SetterLearner::Init() {
     log::Info("resumed from checkpoint: step {}", trainer_->steps());
   }
   steps_at_start_ = trainer_->steps();
+  frames_at_start_ = frames_;
   added_at_start_ = replay_->total_added();
   density_path_ = rt_->run_dir().path() + "/setter_density.jsonl";
 
@@ -285,6 +287,21 @@ std::string SetterLearner::Report(const process::ReportInfo& info, JsonObject& r
       info.steps, info.steps_per_s, replay_->size(), m.Mean("judge.loss"), m.Mean("judge.auc"),
       m.Mean("setter_loss.validity"), m.Mean("setter_loss.feasibility"), m.Mean("setter_loss.coverage"),
       m.Mean("setter_entropy"), trainer_->uniform_entropy(), calib, m.Mean("setter_lag"), success_.ProgressText());
+  // The monitor's row: frames of the episodes received, the replay as the queue, the judge and
+  // the calibration as the headline (a figure without samples this report keeps its last value).
+  if (!frames_meter_) frames_meter_.emplace(info.start_s).Take(frames_at_start_, info.start_s);
+  const MinMeanMax& lag = m.Get("setter_lag");
+  process::Vitals vitals{.frames_per_s = frames_meter_->Take(frames_, info.now),
+                         .version = params_->published_version(),
+                         .lag = lag.count() > 0 ? std::optional<double>(lag.mean()) : std::nullopt,
+                         .queue = replay_->size(),
+                         .rejected = {{"unusable_episode", invalid_}}};
+  if (m.Get("judge.loss").count() > 0) vitals.Headline("judge_loss", m.Mean("judge.loss"));
+  if (m.Get("judge.auc").count() > 0) vitals.Headline("judge_auc", m.Mean("judge.auc"));
+  std::vector<std::optional<double>> by_f;
+  for (int b = 0; b < FeasibilityCalibration::kBuckets; ++b) by_f.push_back(calibration_.success_rate(b));
+  if (std::any_of(by_f.begin(), by_f.end(), [](const auto& r) { return r.has_value(); })) vitals.Headline("calibration", by_f);
+  rt_->SetVitals(vitals);
   success_.Reset();
   calibration_.Reset();
   return line;

@@ -113,7 +113,7 @@ Status SolverLearner::Init() {
   // The actors' unroll length: read by name, as the learner links nothing of the actor.
   unroll_length_ = static_cast<int>(cfg_.Int("actor.unroll_length"));
 
-  SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "solver_learner", 0, /*indexed=*/false));
+  SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::StartSingle(cfg_, "solver_learner"));
   nn::SetNumThreads(options_.threads);
   SSC_ASSIGN_OR_RETURN(const env::EnvSpec spec, env::SpecOf(cfg_.Str("env.name"), cfg_.Map("env.params")));
   SSC_ASSIGN_OR_RETURN(models::SolverNetConfig net_config,
@@ -265,6 +265,17 @@ std::string SolverLearner::Report(const process::ReportInfo& info, JsonObject& r
       "update {} ({:.1f}/s, {:.0f} frames/s) lag {:.1f} [{:.0f},{:.0f}] loss {:.3f} entropy {:.3f} success{}",
       info.steps, info.steps_per_s, fps, lag.mean(), lag.min(), lag.max(), info.meters.Mean("loss.total"),
       info.meters.Mean("entropy"), success_.ProgressText());
+  // The monitor's row: the trajectories held for the next batch are the queue; eval success is
+  // the headline (kept from an earlier report when this one had no eval episode).
+  process::Vitals vitals{.frames_per_s = fps,
+                         .version = params_->published_version(),
+                         .lag = lag.count() > 0 ? std::optional<double>(lag.mean()) : std::nullopt,
+                         .queue = static_cast<int64_t>(loans_.size()),
+                         .rejected = {{"unknown_version", unknown_version_}}};
+  if (const double eval = success_.tally().success_rate(dds::GoalSourceName(dds::kGoalEval)); eval >= 0.0) {
+    vitals.Headline("eval_success", eval);
+  }
+  rt_->SetVitals(vitals);
   success_.Reset();
   trained_goals_->Reset();
   return line;

@@ -13,6 +13,7 @@ struct LogState {
   std::FILE* file = nullptr;
   std::string process = "proc";
   Level min_level = Level::kInfo;
+  std::optional<Problem> last_problem;
 };
 
 LogState& State() {
@@ -57,6 +58,12 @@ void Write(Level level, std::string_view message) {
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%H:%M:%S", &tm);
   std::lock_guard<std::mutex> lock(s.mu);
+  if (level >= Level::kWarning) {
+    // Bounded: a heartbeat carries it every second.
+    constexpr size_t kMaxProblem = 300;
+    s.last_problem = Problem{std::chrono::duration<double>(now.time_since_epoch()).count(),
+                             std::string(message.substr(0, kMaxProblem))};
+  }
   std::fprintf(stderr, "%s.%03d %s %s] %.*s\n", stamp, ms, LevelTag(level), s.process.c_str(),
                static_cast<int>(message.size()), message.data());
   if (s.file != nullptr) {
@@ -64,6 +71,12 @@ void Write(Level level, std::string_view message) {
                  static_cast<int>(message.size()), message.data());
     std::fflush(s.file);
   }
+}
+
+std::optional<Problem> LastProblem() {
+  LogState& s = State();
+  std::lock_guard<std::mutex> lock(s.mu);
+  return s.last_problem;
 }
 
 void Flush() {

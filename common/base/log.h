@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -17,6 +18,14 @@ Status Init(const std::string& path, std::string_view process_name);
 void SetMinLevel(Level level);
 void Write(Level level, std::string_view message);
 void Flush();
+
+// The newest warning or error written (its unix time and message): the status heartbeat's
+// last_error. Nothing before the first.
+struct Problem {
+  double unix_s = 0.0;
+  std::string message;
+};
+std::optional<Problem> LastProblem();
 
 template <typename... Args>
 void Info(fmt::format_string<Args...> f, Args&&... args) { Write(Level::kInfo, fmt::format(f, std::forward<Args>(args)...)); }

@@ -1,8 +1,15 @@
 #include "common/process/process.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
+#include <condition_variable>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
 
 #include "common/base/log.h"
 #include "common/base/rng.h"
@@ -20,6 +27,136 @@ int Main(int argc, char** argv, const ProgramSpec& spec, const RoleBody& body) {
 
 // ---------------------------------------------------------------------------------------------
 
+// ---------------------------------------------------------------------------------------------
+// The status heartbeat.
+
+class StatusService {
+ public:
+  static Result<std::unique_ptr<StatusService>> Start(dds::Node& node, const Config& cfg, std::string_view state) {
+    SSC_ASSIGN_OR_RETURN(auto writer, node.StatusWriter());
+    SSC_ASSIGN_OR_RETURN(auto reader, node.StatusReader());
+    std::unique_ptr<StatusService> s(new StatusService(node, std::move(writer), std::move(reader)));
+    s->local_.experiment = cfg.Str("experiment.name");
+    s->local_.run_id = fmt::format("{:016x}", node.run_id());
+    s->local_.started_ms = static_cast<int64_t>(WallSeconds() * 1000.0);
+    s->local_.heartbeat_s = cfg.Float("status.heartbeat_s");
+    s->local_.state = std::string(state);
+    s->roster_ = Roster(s->local_.run_id);
+    s->thread_ = std::thread([p = s.get()] { p->Loop(); });
+    return s;
+  }
+  StatusService(const StatusService&) = delete;
+  StatusService& operator=(const StatusService&) = delete;
+  // The last heartbeat says how the process ended: stopped, or refused.
+  ~StatusService() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+      if (local_.state != kRefused) local_.state = std::string(kStopped);
+    }
+    cv_.notify_all();
+    thread_.join();
+    std::lock_guard<std::mutex> lock(mu_);
+    BeatLocked(MonotonicSeconds());
+  }
+
+  double heartbeat_s() const { return local_.heartbeat_s; }
+  void SetState(std::string_view state, std::string waiting_for) {
+    std::lock_guard<std::mutex> lock(mu_);
+    local_.state = std::string(state);
+    local_.waiting_for = std::move(waiting_for);
+  }
+  void SetVitals(const Vitals& v) {
+    std::lock_guard<std::mutex> lock(mu_);
+    local_.vitals.Merge(v);
+  }
+  void BeatNow(std::string detail_json) {
+    std::lock_guard<std::mutex> lock(mu_);
+    local_.detail_json = std::move(detail_json);
+    BeatLocked(MonotonicSeconds());
+  }
+  // This process as its peers see it (for the start-up order of two learners).
+  PeerStatus Self() const {
+    PeerStatus p;
+    p.role = node_.role();
+    p.host = node_.host();
+    p.pid = static_cast<int64_t>(getpid());
+    p.run_id = local_.run_id;
+    p.started_ms = local_.started_ms;
+    return p;
+  }
+  // The processes of `role` heard directly at or after `since` (monotonic seconds), newest
+  // heartbeats included.
+  std::vector<PeerStatus> HeardSince(const std::string& role, double since) {
+    std::lock_guard<std::mutex> lock(mu_);
+    const double now = MonotonicSeconds();
+    Drain(now);
+    std::vector<PeerStatus> out;
+    for (const Roster::Entry* e : roster_.Entries(now)) {
+      if (e->status.role == role && e->last_direct && *e->last_direct >= since) out.push_back(e->status);
+    }
+    return out;
+  }
+
+ private:
+  StatusService(dds::Node& node, dds::TopicWriter<dds::StatusMessage> w, dds::TopicReader<dds::StatusMessage> r)
+      : node_(node), writer_(std::move(w)), reader_(std::move(r)) {}
+
+  void Loop() {
+    std::unique_lock<std::mutex> lock(mu_);
+    while (!stop_) {
+      BeatLocked(MonotonicSeconds());
+      cv_.wait_for(lock, std::chrono::duration<double>(local_.heartbeat_s), [this] { return stop_; });
+    }
+  }
+
+  // Every heartbeat that has arrived, into the roster (never waits).
+  void Drain(double now) {
+    constexpr int kChunk = 64;
+    for (int round = 0; round < 64; ++round) {
+      got_.clear();
+      Result<int> n = reader_.Take(got_, kChunk, 0.0);
+      if (!n.ok()) break;  // kCancelled once shutdown is requested and nothing is left
+      for (const auto& m : got_) {
+        const dds::StatusMessage& s = m.get();
+        Result<PeerStatus> p = ParseStatus({s.role, s.id, s.host, s.pid, s.uptime_s, s.counters_json, s.last_error});
+        if (p.ok() && p->experiment == local_.experiment) roster_.Observe(*p, now);
+      }
+      got_.clear();
+      if (*n < kChunk) break;
+    }
+  }
+
+  void BeatLocked(double now) {
+    Drain(now);
+    LocalStatus out = local_;
+    if (Shutdown::Requested() && (out.state == kRunning || out.state == kWaiting || out.state == kStarting)) {
+      out.state = std::string(kStopping);
+    }
+    out.dds_rejected = node_.rejects().Snapshot();
+    out.late = roster_.Late(now);
+    std::string last_error;
+    if (const std::optional<log::Problem> p = log::LastProblem()) {
+      last_error = p->message;
+      out.last_error_age_s = std::max(0.0, WallSeconds() - p->unix_s);
+    }
+    (void)node_.PublishStatus(writer_, StatusJson(out), last_error);
+  }
+
+  dds::Node& node_;
+  dds::TopicWriter<dds::StatusMessage> writer_;
+  dds::TopicReader<dds::StatusMessage> reader_;
+  std::vector<dds::Loaned<dds::StatusMessage>> got_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  LocalStatus local_;
+  Roster roster_;
+  std::thread thread_;  // last: started once everything it uses exists
+};
+
+// ---------------------------------------------------------------------------------------------
+
 Result<std::unique_ptr<Runtime>> Runtime::Start(const Config& cfg, const std::string& role, uint32_t id,
                                                 bool indexed) {
   std::unique_ptr<Runtime> rt(new Runtime(cfg));
@@ -29,12 +166,66 @@ Result<std::unique_ptr<Runtime>> Runtime::Start(const Config& cfg, const std::st
   SSC_ASSIGN_OR_RETURN(rt->node_, dds::Node::Create(cfg, role, id,
                                                     {/*xml_copy_path=*/rt->ctx_.run_dir.path() + "/cyclonedds." +
                                                      rt->name_ + ".xml"}));
-  SSC_ASSIGN_OR_RETURN(auto sw, rt->node_->StatusWriter());
-  rt->status_writer_.emplace(std::move(sw));
+  SSC_RETURN_IF_ERROR(rt->StartStatus(kRunning));
   return rt;
 }
 
-Runtime::~Runtime() { ctx_.metrics.Flush(); }
+Result<std::unique_ptr<Runtime>> Runtime::StartSingle(const Config& cfg, const std::string& role) {
+  Shutdown::Install();
+  std::unique_ptr<Runtime> rt(new Runtime(cfg));
+  rt->name_ = role;
+  rt->start_s_ = MonotonicSeconds();
+  // The node first, without its XML copy: a refused learner leaves the run directory of the
+  // one that runs as it was (log, metrics, config, checkpoints).
+  SSC_ASSIGN_OR_RETURN(rt->node_, dds::Node::Create(cfg, role, 0));
+  SSC_RETURN_IF_ERROR(rt->StartStatus(kStarting));
+  SSC_RETURN_IF_ERROR(rt->ClaimSingle());
+  SSC_ASSIGN_OR_RETURN(rt->ctx_, StartProcess(cfg, rt->name_));
+  const std::string xml_copy = rt->ctx_.run_dir.path() + "/cyclonedds." + rt->name_ + ".xml";
+  std::ofstream(xml_copy, std::ios::trunc) << dds::CycloneXml(rt->node_->transport()) << "\n";
+  log::Info("the only {} of experiment '{}': no other heard in {:.1f} s", role, cfg.Str("experiment.name"),
+            MonotonicSeconds() - rt->start_s_);
+  rt->SetState(kRunning);
+  return rt;
+}
+
+Status Runtime::StartStatus(std::string_view state) {
+  SSC_ASSIGN_OR_RETURN(status_, StatusService::Start(*node_, cfg_, state));
+  return Status::Ok();
+}
+
+Status Runtime::ClaimSingle() {
+  const double since = MonotonicSeconds();
+  const std::string& role = node_->role();
+  const std::string experiment = cfg_.Str("experiment.name");
+  if (Shutdown::SleepFor(kClaimBeats * status_->heartbeat_s())) {
+    return Cancelled("stopped while checking for another " + role);
+  }
+  const PeerStatus self = status_->Self();
+  for (const PeerStatus& p : status_->HeardSince(role, since)) {
+    if (p.state == kStopped || p.state == kRefused) continue;
+    if (p.state == kStarting && StartsBefore(self, p)) continue;  // it gives way to this one
+    status_->SetState(kRefused, "");
+    if (p.state == kStarting) {
+      return FailedPrecondition(fmt::format(
+          "another {} is starting in experiment '{}' at the same time and goes first: host {}, pid {} (one {} per "
+          "experiment)",
+          role, experiment, p.host, p.pid, role));
+    }
+    return FailedPrecondition(fmt::format(
+        "a {} already runs in experiment '{}': host {}, pid {}, up {} (one {} per experiment: stop it first, or use "
+        "another experiment.name)",
+        role, experiment, p.host, p.pid, FormatDuration(p.uptime_s), role));
+  }
+  return Status::Ok();
+}
+
+Runtime::Runtime(const Config& cfg) : cfg_(cfg) {}
+
+Runtime::~Runtime() {
+  status_.reset();
+  ctx_.metrics.Flush();
+}
 
 uint64_t Runtime::Seed(uint64_t salt, bool per_run) const {
   const uint64_t seed = static_cast<uint64_t>(cfg_.Int("experiment.seed"));
@@ -44,10 +235,15 @@ uint64_t Runtime::Seed(uint64_t salt, bool per_run) const {
 void Runtime::Report(JsonObject fields) {
   fields.Add("rejected", node_->rejects().ToJson());
   ctx_.metrics.Write(fields);
-  (void)node_->PublishStatus(*status_writer_, fields.Str());
 }
 
-void Runtime::Heartbeat(const JsonObject& fields) { (void)node_->PublishStatus(*status_writer_, fields.Str()); }
+void Runtime::SetVitals(const Vitals& vitals) { status_->SetVitals(vitals); }
+
+void Runtime::SetState(std::string_view state, std::string waiting_for) {
+  status_->SetState(state, std::move(waiting_for));
+}
+
+void Runtime::Heartbeat(const JsonObject& fields) { status_->BeatNow(fields.Str()); }
 
 // ---------------------------------------------------------------------------------------------
 
@@ -147,17 +343,16 @@ Result<bool> ParamSubscriber::Poll(double wait_s, const ParamLoader& load) {
 Status ParamSubscriber::WaitForFirst(Runtime& rt, double report_s, const ParamLoader& load) {
   report_s = std::max(0.1, report_s);
   const double t0 = MonotonicSeconds();
+  if (version_ < 0) rt.SetState(kWaiting, what_ + " parameters");
   while (version_ < 0 && !Runtime::StopRequested()) {
     Result<bool> got = Poll(report_s, load);
     if (!got.ok()) {
       if (got.status().code() == StatusCode::kCancelled) return Status::Ok();
       return got.status();
     }
-    if (version_ < 0) {
-      log::Info("waiting for {} parameters ({:.0f} s)", what_, MonotonicSeconds() - t0);
-      rt.Heartbeat(JsonObject().Add("waiting_for", what_));
-    }
+    if (version_ < 0) log::Info("waiting for {} parameters ({:.0f} s)", what_, MonotonicSeconds() - t0);
   }
+  rt.SetState(kRunning);
   if (version_ >= 0) log::Info("received {} parameters version {} after {:.1f} s", what_, version_, MonotonicSeconds() - t0);
   return Status::Ok();
 }

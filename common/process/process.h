@@ -3,6 +3,8 @@
 //   int main(argc, argv)  -> process::Main: flags, --config/--set, the role's Run, exit code
 //   Runtime::Start        -> run directory, log, metrics file, SIGINT/SIGTERM handling, the
 //                            effective config, the DDS node and the status heartbeat
+//   Runtime::StartSingle  -> the same for a role of which one runs per experiment (the learners):
+//                            refuses to start while another of its role runs (peer_status.h)
 //   Cadence               -> report and checkpoint timing
 //   Checkpointer          -> atomic checkpoints every N seconds / updates and at the end
 //   ParamPublisher        -> versioned parameter snapshots (version, learner run id, layout hash)
@@ -23,6 +25,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/base/config.h"
@@ -34,6 +37,7 @@
 #include "common/base/status.h"
 #include "common/dds/dds.h"
 #include "common/nn/checkpoint.h"
+#include "common/process/peer_status.h"
 
 namespace ssc::process {
 
@@ -72,12 +76,30 @@ class RecordSink {
 // ---------------------------------------------------------------------------------------------
 // Runtime: one per process.
 
+// Every process sends a heartbeat on ssc_status every status.heartbeat_s seconds from a thread
+// of its own (so a long step or a blocked write never reads as a lost process): its state, the
+// role's Vitals, the DDS reject counts, the last warning logged, and the peers it has not heard
+// for a while (peer_status.h has the JSON). The last one, at exit, says "stopped".
+class StatusService;
+
+// How long a learner listens for another of its role before it starts, in heartbeat periods:
+// two heartbeats of a running one, or the claims of one starting at the same time, arrive.
+inline constexpr double kClaimBeats = 2.5;
+
 class Runtime : public RecordSink {
  public:
   // `role` names the process's files (runs/<name>/<role>[_<id>].log ...) and its status key;
   // `indexed` roles (actors) carry their id in the file names.
   static Result<std::unique_ptr<Runtime>> Start(const Config& cfg, const std::string& role, uint32_t id,
                                                 bool indexed);
+  // A role of which one process runs per experiment (solver_learner, setter_learner). Before it
+  // touches the run directory or publishes anything but its status, it listens kClaimBeats
+  // heartbeat periods, its own heartbeats saying "starting". It refuses (an error naming the
+  // other's host and pid) when it hears another process of its role that runs, or that is
+  // starting too and StartsBefore it: of two started at once exactly one goes on. Only
+  // heartbeats heard in that window count, so a learner killed a moment ago (it sends nothing)
+  // never blocks its replacement.
+  static Result<std::unique_ptr<Runtime>> StartSingle(const Config& cfg, const std::string& role);
   Runtime(const Runtime&) = delete;
   Runtime& operator=(const Runtime&) = delete;
   ~Runtime();
@@ -92,22 +114,27 @@ class Runtime : public RecordSink {
   // `per_run`, so a restarted actor does not replay its episodes).
   uint64_t Seed(uint64_t salt, bool per_run = false) const;
 
-  // One metrics record (with the DDS reject counters added) written and published as this
-  // process's status heartbeat.
+  // One metrics record (with the DDS reject counters added) written to the metrics file.
   void Report(JsonObject fields) override;
-  // A heartbeat without a metrics record (e.g. while waiting for a peer).
+  // What the monitor shows of this role from now on (sent with every heartbeat).
+  void SetVitals(const Vitals& vitals);
+  // kRunning, or kWaiting with what for ("solver parameters").
+  void SetState(std::string_view state, std::string waiting_for = "");
+  // A heartbeat now, with `fields` as its detail.
   void Heartbeat(const JsonObject& fields);
 
   static bool StopRequested() { return Shutdown::Requested(); }
 
  private:
-  Runtime(const Config& cfg) : cfg_(cfg) {}
+  explicit Runtime(const Config& cfg);
+  Status StartStatus(std::string_view state);
+  Status ClaimSingle();
   const Config& cfg_;
   std::string name_;
   ProcessContext ctx_;
   double start_s_ = 0.0;
   std::unique_ptr<dds::Node> node_;
-  std::optional<dds::TopicWriter<dds::StatusMessage>> status_writer_;
+  std::unique_ptr<StatusService> status_;  // after node_: stops before the node goes
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -1,5 +1,6 @@
 # deploy/tools: the executables an operator runs beside the processes, and their small libraries.
 #   dds_probe        checks DDS discovery and throughput between hosts (common/dds/README.md)
+#   ssc_monitor      every process of an experiment, live, from the status heartbeats
 #   plot_metrics     PNG curves from metrics JSON lines
 #   plot_curriculum  the setter's density snapshots as heat maps with the env's valid region
 #   solver_eval      eval success of solver checkpoints on the env's eval goals (the actor's
@@ -14,6 +15,15 @@ target_link_libraries(ssc_dds_synthetic PUBLIC ssc::dds PRIVATE ssc_warnings ssc
 
 add_executable(dds_probe dds_probe.cc)
 target_link_libraries(dds_probe PRIVATE ssc::dds ssc::dds_synthetic ssc::base ssc_warnings ssc_arch)
+
+# The monitor's table (unit-tested) and the monitor.
+add_library(ssc_monitor_table monitor_table.cc)
+add_library(ssc::monitor_table ALIAS ssc_monitor_table)
+target_include_directories(ssc_monitor_table PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ssc_monitor_table PUBLIC ssc::peer_status PRIVATE ssc_warnings ssc_arch)
+
+add_executable(ssc_monitor ssc_monitor.cc)
+target_link_libraries(ssc_monitor PRIVATE ssc::monitor_table ssc::peer_status ssc::dds ssc::base ssc_warnings ssc_arch)
 
 # The metrics and density file readers of the plot tools (unit-tested).
 add_library(ssc_plot
