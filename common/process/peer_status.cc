@@ -285,7 +285,11 @@ std::vector<LatePeer> Roster::Late(double now) {
   Prune(now);
   std::vector<LatePeer> out;
   for (const auto& [run, e] : entries_) {
-    const double age = now - e.last_seen;
+    // Only what this process heard itself: a report passed on again would come back younger by
+    // each hop's delivery delay, and processes that pass it round in a cycle would keep a dead
+    // one looking alive.
+    if (!e.last_direct) continue;
+    const double age = now - *e.last_direct;
     if (e.status.state == kStopped || age >= kLateAfterBeats * e.status.heartbeat_s) out.push_back({e.status, age});
   }
   std::sort(out.begin(), out.end(), [](const LatePeer& a, const LatePeer& b) { return a.age_s < b.age_s; });

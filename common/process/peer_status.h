@@ -36,9 +36,10 @@ namespace ssc::process {
 
 // A process is lost when no heartbeat of it arrived for this many of its heartbeat periods.
 inline constexpr double kLostAfterBeats = 3.0;
-// A heartbeat lists the peers its sender has not heard for this many periods (the monitor's
-// view of a process that died before the monitor started).
-inline constexpr double kLateAfterBeats = 1.5;
+// A heartbeat lists the peers its sender has not heard from directly for this many periods (the
+// monitor's view of a process that died before the monitor started). Above 1 + the jitter of
+// one drain per period, so a live peer is seldom listed.
+inline constexpr double kLateAfterBeats = 2.0;
 // How many late peers one heartbeat lists at most (the most recently heard first).
 inline constexpr size_t kMaxLatePeers = 32;
 
@@ -148,8 +149,9 @@ class Roster {
   // Entries in a stable order (role, id, start). Runs replaced by a later run of the same role
   // and id are folded into it (restarts) once they are not live.
   std::vector<const Entry*> Entries(double now);
-  // Peers not heard for kLateAfterBeats of their periods (what this process's heartbeat lists),
-  // the most recently heard first, at most kMaxLatePeers.
+  // Peers not heard directly for kLateAfterBeats of their periods, or stopped (what this
+  // process's heartbeat lists), the most recently heard first, at most kMaxLatePeers. Peers known
+  // only from others' reports are not passed on.
   std::vector<LatePeer> Late(double now);
   const Entry* Find(const std::string& run_id) const;
   size_t size() const { return entries_.size(); }

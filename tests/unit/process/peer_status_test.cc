@@ -142,6 +142,20 @@ TEST(RosterTest, LatePeersReportedByOthersAppearWithTheirAge) {
   EXPECT_DOUBLE_EQ(monitor.Find("a1")->last_seen, 101.0);
 }
 
+TEST(RosterTest, ReportsOfOthersAreNotPassedOnSoADeadPeerAges) {
+  // Three processes that each pass on what they heard would refresh a dead peer by every hop's
+  // delay; a process lists only the peers it heard itself.
+  Roster a("a"), b("b");
+  a.Observe(Beat("actor", 9, "dead", 100), 10.0);  // the last heartbeat of the dead one
+  b.Observe(Beat("actor", 1, "a", 100, kRunning, a.Late(13.0)), 13.5);
+  ASSERT_NE(b.Find("dead"), nullptr);
+  EXPECT_DOUBLE_EQ(b.Find("dead")->last_seen, 10.5);
+  const std::vector<LatePeer> from_b = b.Late(20.0);
+  ASSERT_EQ(from_b.size(), 1u);
+  EXPECT_EQ(from_b[0].status.run_id, "a");
+  EXPECT_DOUBLE_EQ(a.Late(20.0)[0].age_s, 10.0);
+}
+
 TEST(RosterTest, ARestartReplacesTheLostRunOfTheSameRoleAndId) {
   Roster r;
   r.Observe(Beat("actor", 1, "old", 100), 1.0);
