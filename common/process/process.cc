@@ -32,10 +32,15 @@ int Main(int argc, char** argv, const ProgramSpec& spec, const RoleBody& body) {
 
 class StatusService {
  public:
-  static Result<std::unique_ptr<StatusService>> Start(dds::Node& node, const Config& cfg, std::string_view state) {
+  // `listen`: also read the others' heartbeats (a roster of peers, passed on as late peers).
+  static Result<std::unique_ptr<StatusService>> Start(dds::Node& node, const Config& cfg, std::string_view state,
+                                                      bool listen) {
     SSC_ASSIGN_OR_RETURN(auto writer, node.StatusWriter());
-    SSC_ASSIGN_OR_RETURN(auto reader, node.StatusReader());
-    std::unique_ptr<StatusService> s(new StatusService(node, std::move(writer), std::move(reader)));
+    std::unique_ptr<StatusService> s(new StatusService(node, std::move(writer)));
+    if (listen) {
+      SSC_ASSIGN_OR_RETURN(auto reader, node.StatusReader());
+      s->reader_.emplace(std::move(reader));
+    }
     s->local_.experiment = cfg.Str("experiment.name");
     s->local_.run_id = fmt::format("{:016x}", node.run_id());
     s->local_.started_ms = static_cast<int64_t>(WallSeconds() * 1000.0);
@@ -99,8 +104,7 @@ class StatusService {
   }
 
  private:
-  StatusService(dds::Node& node, dds::TopicWriter<dds::StatusMessage> w, dds::TopicReader<dds::StatusMessage> r)
-      : node_(node), writer_(std::move(w)), reader_(std::move(r)) {}
+  StatusService(dds::Node& node, dds::TopicWriter<dds::StatusMessage> w) : node_(node), writer_(std::move(w)) {}
 
   void Loop() {
     std::unique_lock<std::mutex> lock(mu_);
@@ -112,10 +116,11 @@ class StatusService {
 
   // Every heartbeat that has arrived, into the roster (never waits).
   void Drain(double now) {
+    if (!reader_) return;
     constexpr int kChunk = 64;
     for (int round = 0; round < 64; ++round) {
       got_.clear();
-      Result<int> n = reader_.Take(got_, kChunk, 0.0);
+      Result<int> n = reader_->Take(got_, kChunk, 0.0);
       if (!n.ok()) break;  // kCancelled once shutdown is requested and nothing is left
       for (const auto& m : got_) {
         const dds::StatusMessage& s = m.get();
@@ -145,7 +150,7 @@ class StatusService {
 
   dds::Node& node_;
   dds::TopicWriter<dds::StatusMessage> writer_;
-  dds::TopicReader<dds::StatusMessage> reader_;
+  std::optional<dds::TopicReader<dds::StatusMessage>> reader_;
   std::vector<dds::Loaned<dds::StatusMessage>> got_;
   std::mutex mu_;
   std::condition_variable cv_;
@@ -166,7 +171,7 @@ Result<std::unique_ptr<Runtime>> Runtime::Start(const Config& cfg, const std::st
   SSC_ASSIGN_OR_RETURN(rt->node_, dds::Node::Create(cfg, role, id,
                                                     {/*xml_copy_path=*/rt->ctx_.run_dir.path() + "/cyclonedds." +
                                                      rt->name_ + ".xml"}));
-  SSC_RETURN_IF_ERROR(rt->StartStatus(kRunning));
+  SSC_RETURN_IF_ERROR(rt->StartStatus(kRunning, /*listen=*/false));
   return rt;
 }
 
@@ -178,7 +183,7 @@ Result<std::unique_ptr<Runtime>> Runtime::StartSingle(const Config& cfg, const s
   // The node first, without its XML copy: a refused learner leaves the run directory of the
   // one that runs as it was (log, metrics, config, checkpoints).
   SSC_ASSIGN_OR_RETURN(rt->node_, dds::Node::Create(cfg, role, 0));
-  SSC_RETURN_IF_ERROR(rt->StartStatus(kStarting));
+  SSC_RETURN_IF_ERROR(rt->StartStatus(kStarting, /*listen=*/true));
   SSC_RETURN_IF_ERROR(rt->ClaimSingle());
   SSC_ASSIGN_OR_RETURN(rt->ctx_, StartProcess(cfg, rt->name_));
   const std::string xml_copy = rt->ctx_.run_dir.path() + "/cyclonedds." + rt->name_ + ".xml";
@@ -189,8 +194,8 @@ Result<std::unique_ptr<Runtime>> Runtime::StartSingle(const Config& cfg, const s
   return rt;
 }
 
-Status Runtime::StartStatus(std::string_view state) {
-  SSC_ASSIGN_OR_RETURN(status_, StatusService::Start(*node_, cfg_, state));
+Status Runtime::StartStatus(std::string_view state, bool listen) {
+  SSC_ASSIGN_OR_RETURN(status_, StatusService::Start(*node_, cfg_, state, listen));
   return Status::Ok();
 }
 

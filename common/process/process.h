@@ -78,8 +78,11 @@ class RecordSink {
 
 // Every process sends a heartbeat on ssc_status every status.heartbeat_s seconds from a thread
 // of its own (so a long step or a blocked write never reads as a lost process): its state, the
-// role's Vitals, the DDS reject counts, the last warning logged, and the peers it has not heard
-// for a while (peer_status.h has the JSON). The last one, at exit, says "stopped".
+// role's Vitals, the DDS reject counts and the last warning logged (peer_status.h has the JSON).
+// The last one, at exit, says "stopped". The learners also read every heartbeat (the check
+// below) and list the peers they have not heard for a while in theirs, so a monitor started
+// after a process died still shows it; actors only write: every reader of the topic receives
+// every process's heartbeat, and N actors reading would make that N^2.
 class StatusService;
 
 // How long a learner listens for another of its role before it starts, in heartbeat periods:
@@ -127,7 +130,7 @@ class Runtime : public RecordSink {
 
  private:
   explicit Runtime(const Config& cfg);
-  Status StartStatus(std::string_view state);
+  Status StartStatus(std::string_view state, bool listen);
   Status ClaimSingle();
   const Config& cfg_;
   std::string name_;
