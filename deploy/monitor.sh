@@ -44,7 +44,7 @@ fi
 }
 
 if [[ -z "$config" ]]; then
-  for f in "${SSC_RUN_ROOT:-runs}/$name"/config.{solver_learner,setter_learner,actor_0}.txt; do
+  for f in "${SSC_RUN_ROOT:-runs}/$name"/config.{solver_learner,setter_learner}.txt "${SSC_RUN_ROOT:-runs}/$name"/config.*.txt; do
     [[ -f "$f" ]] && { config=$f; break; }
   done
 fi
