@@ -333,6 +333,26 @@ def resumed_solver(r):
     return int(m[-1]) if m else 0
 
 
+def monitor_rows(r):
+    """deploy/monitor.sh NAME --once: {(role, id): row} of its fixed columns."""
+    sets = sum([["--set", kv] for kv in r.sets], [])
+    p = subprocess.run([os.path.join(DEPLOY, "monitor.sh"), r.name, "--config", r.config, "--once"] + sets,
+                       capture_output=True, text=True, env=dict(os.environ, SSC_BIN=BIN), timeout=60)
+    print(p.stdout, end="")
+    if p.returncode != 0:
+        r.fail(f"monitor.sh exited {p.returncode}: {p.stderr}")
+    lines = p.stdout.splitlines()
+    head = next(i for i, l in enumerate(lines) if l.startswith("ROLE "))
+    names = lines[head].split()
+    rows = {}
+    for line in lines[head + 1:]:
+        if not line.strip():
+            break
+        row = dict(zip(names, line.split(None, len(names) - 1)))
+        rows[(row["ROLE"], int(row["ID"]))] = row
+    return rows
+
+
 def case_scale():
     # scale.sh +2 starts actor_2 and actor_3, which get the newest parameters; -2 stops them
     # (exit 0, not restarted) while training goes on with the first two.
@@ -347,7 +367,13 @@ def case_scale():
     r.wait_until(lambda: all(r.latest("trajectories", a) > 0 for a in ("actor_2", "actor_3")), 60, "the new actors' trajectories")
     st = r.status()
     if sorted(st) != ["actor_0", "actor_1", "actor_2", "actor_3", "solver_learner"] or any(s[0] != "running" for s in st.values()):
-        r.fail(f"after scale +2 (from the pid files; deploy/monitor.sh is not there yet): {st}")
+        r.fail(f"after scale +2 (from the pid files): {st}")
+    # The monitor, from the status heartbeats: every process with its role, host and pid.
+    rows = monitor_rows(r)
+    want = {("solver_learner", 0): "solver_learner"} | {("actor", i): f"actor_{i}" for i in range(4)}
+    if set(rows) != set(want) or any(rows[k]["STATE"] != "running" or rows[k]["HOST"] != socket.gethostname() or
+                                     int(rows[k]["PID"]) != r.pid(proc) for k, proc in want.items()):
+        r.fail(f"monitor.sh after scale +2: {rows}")
     r.tool("scale.sh", r.run, "-2")
     at = r.latest()
     r.wait_until(lambda: r.latest() >= at + 40, 120, "training to continue after scale -2")
@@ -356,6 +382,11 @@ def case_scale():
     if {p: s[0] for p, s in st.items()} != want or st["actor_2"][2] != "0" or st["actor_3"][2] != "0" or any(
             s[3] for s in st.values()):
         r.fail(f"after scale -2: {st}, expected {want}, exit 0 and no restart")
+    # The stopped actors stay in the monitor's table (stopped at their clean exit, never dropped).
+    rows = monitor_rows(r)
+    if len(rows) != 5 or any(rows[("actor", i)]["STATE"] not in ("stopped", "lost") for i in (2, 3)) or any(
+            rows[k]["STATE"] != "running" for k in (("actor", 0), ("actor", 1), ("solver_learner", 0))):
+        r.fail(f"monitor.sh after scale -2: {rows}")
     out = r.tool("scale.sh", r.run, "-2", check=False)
     if "would leave none" not in out:
         r.fail("scale -2 with 2 live actors was not refused")
