@@ -10,7 +10,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-option(SSC_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(SSC_NATIVE "Compile everything for the build machine's CPU (-march=native): the binaries may then die with SIGILL on another host; the hot kernels choose their instruction set at run time either way (common/nn/kernels.h)" OFF)
 option(SSC_BUILD_TESTS "Build unit/integration tests and benchmarks" ON)
 
 find_program(SSC_CCACHE ccache)

@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/nn/kernels.h"
+
 namespace ssc::models {
 namespace {
 
-using nn::ConstMatrixMap;
-using nn::MatrixMap;
 
 void TanBackward(nn::Graph& g, nn::Node& n) {
   nn::Node& x = g.node(n.inputs[0]);
@@ -49,7 +49,7 @@ void LstmSequenceBackward(nn::Graph& g, nn::Node& n) {
   float* dc_next = g.arena().AllocFloats(batch * hidden);
   std::memset(dh_next, 0, static_cast<size_t>(batch * hidden) * sizeof(float));
   std::memcpy(dc_next, n.grad + rows * hidden, static_cast<size_t>(batch * hidden) * sizeof(float));
-  const ConstMatrixMap w(wh.value, hidden, 4 * hidden);
+  const nn::kernels::Table& kt = nn::kernels::Active();
   for (int64_t t = steps - 1; t >= 0; --t) {
     for (int64_t b = 0; b < batch; ++b) {
       const int64_t r = t * batch + b;
@@ -71,8 +71,8 @@ void LstmSequenceBackward(nn::Graph& g, nn::Node& n) {
       }
     }
     // d h_prev = dz W_h^T, then the episode-start masks cut the gradient where the state was zeroed.
-    MatrixMap dh(dh_next, batch, hidden);
-    dh.noalias() = ConstMatrixMap(dgates + t * batch * 4 * hidden, batch, 4 * hidden) * w.transpose();
+    kt.gemm(false, true, batch, hidden, 4 * hidden, dgates + t * batch * 4 * hidden, 4 * hidden, wh.value, 4 * hidden,
+            /*accumulate=*/false, dh_next, hidden);
     if (start != nullptr)
       for (int64_t b = 0; b < batch; ++b)
         if (start[t * batch + b]) {
@@ -84,9 +84,10 @@ void LstmSequenceBackward(nn::Graph& g, nn::Node& n) {
     const int64_t size = rows * 4 * hidden;
     for (int64_t k = 0; k < size; ++k) gx.grad[k] += dgates[k];
   }
+  // dW_h [H, 4H] += hprev^T dgates.
   if (wh.requires_grad)
-    MatrixMap(wh.grad, hidden, 4 * hidden).noalias() +=
-        ConstMatrixMap(s.hprev, rows, hidden).transpose() * ConstMatrixMap(dgates, rows, 4 * hidden);
+    kt.gemm(true, false, hidden, 4 * hidden, rows, s.hprev, hidden, dgates, 4 * hidden, /*accumulate=*/true, wh.grad,
+            4 * hidden);
   if (h0.requires_grad)
     for (int64_t k = 0; k < batch * hidden; ++k) h0.grad[k] += dh_next[k];
   if (c0.requires_grad)
@@ -137,7 +138,7 @@ LstmSequenceOutputs LstmSequence(nn::Tensor gates_x, nn::Tensor w_h, nn::Tensor 
   const LstmSaved s(n.aux, rows, hidden);
   const int32_t* start = n.iaux;
   float* h_out = n.value;
-  const ConstMatrixMap w(w_h.data(), hidden, 4 * hidden);
+  const nn::kernels::Table& kt = nn::kernels::Active();
   const size_t row_bytes = static_cast<size_t>(hidden) * sizeof(float);
   for (int64_t t = 0; t < steps; ++t) {
     const float* h_prev = t == 0 ? h0.data() : h_out + (t - 1) * batch * hidden;
@@ -152,9 +153,10 @@ LstmSequenceOutputs LstmSequence(nn::Tensor gates_x, nn::Tensor w_h, nn::Tensor 
         std::memcpy(s.cprev + r * hidden, c_prev + b * hidden, row_bytes);
       }
     }
-    MatrixMap z(s.acts + t * batch * 4 * hidden, batch, 4 * hidden);
-    z = ConstMatrixMap(gates_x.data() + t * batch * 4 * hidden, batch, 4 * hidden);
-    z.noalias() += ConstMatrixMap(s.hprev + t * batch * hidden, batch, hidden) * w;
+    float* z = s.acts + t * batch * 4 * hidden;
+    std::memcpy(z, gates_x.data() + t * batch * 4 * hidden, static_cast<size_t>(batch * 4 * hidden) * sizeof(float));
+    kt.gemm(false, false, batch, 4 * hidden, hidden, s.hprev + t * batch * hidden, hidden, w_h.data(), 4 * hidden,
+            /*accumulate=*/true, z, 4 * hidden);
     for (int64_t b = 0; b < batch; ++b) {
       const int64_t r = t * batch + b;
       float* a = s.acts + r * 4 * hidden;

@@ -5,9 +5,12 @@
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <ostream>
 #include <sstream>
 
+#include "common/base/log.h"
+#include "common/nn/kernels.h"
 #include "common/nn/params.h"
 
 namespace ssc::nn {
@@ -215,6 +218,10 @@ void SetNumThreads(int n) {
   SSC_CHECK_GE(n, 1);
   g_num_threads = n;
   Eigen::setNbThreads(n);
+  // Every process sets its thread count once at start-up, with its log open: the kernel path
+  // it runs (kernels.h) goes in the log there, once.
+  static std::once_flag logged;
+  std::call_once(logged, [] { log::Info("{}", kernels::Describe()); });
 }
 
 int NumThreads() { return g_num_threads; }

@@ -155,7 +155,8 @@ class NoGradGuard {
   bool prev_;
 };
 
-// Number of threads the library's own kernels and Eigen may use (default 1 per process).
+// Number of threads the library's own kernels and Eigen may use (default 1 per process). The
+// first call also logs which kernel path runs ("nn kernels: avx512 (...)", kernels.h).
 void SetNumThreads(int n);
 int NumThreads();
 

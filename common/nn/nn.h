@@ -39,6 +39,9 @@
 // - Use ReluConv2d3x3(x, w, b) for Conv2d3x3(Relu(x), w, b): same result, faster, and the
 //   ReLU output and its gradient are never stored.
 // - Threads: SetNumThreads(n) (default 1 per process) splits large convs over the batch.
+// - Kernels: the convs, matmuls and tanh/sigmoid run on the widest instruction set the CPU
+//   has (AVX-512, AVX2+FMA or plain), or the one SSC_KERNELS names; the first
+//   SetNumThreads logs which (kernels.h).
 // - Memory: a Graph's arena holds every value, gradient and saved intermediate of one step;
 //   with fixed shapes it stops growing after the first step (arena().allocated_bytes()).
 // - Writing an op outside the library: NewNode(shape, {inputs}, &Backward) and a backward

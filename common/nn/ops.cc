@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 
+#include "common/nn/kernels.h"
 #include "common/nn/ops.h"
 
 namespace ssc::nn {
@@ -39,17 +40,14 @@ Tensor UnaryForward(Tensor x, BackwardFn bw, F f) {
   return y;
 }
 
-// The same with f applied to the whole buffer as an Eigen array expression, for the
-// transcendental ops Eigen vectorizes (tanh, logistic): the scalar libm calls were 45% of a
-// setter step (perf, the paper config of 2D location finding: expm1f inside tanhf 30%, expf inside the sigmoid 15%).
-template <typename F>
-Tensor UnaryForwardArray(Tensor x, BackwardFn bw, F f) {
+// The same with a vectorised kernel over the whole buffer, for the transcendental ops
+// (tanh, logistic): the scalar libm calls were 45% of a setter step (perf, the paper config
+// of 2D location finding: expm1f inside tanhf 30%, expf inside the sigmoid 15%).
+Tensor UnaryForwardKernel(Tensor x, BackwardFn bw, void (*kernel)(const float*, float*, int64_t)) {
   Graph& g = G(x);
   Tensor y = g.NewNode(x.shape(), {x}, bw);
   g.node(y).assigns_grads = true;
-  const Eigen::Map<const Eigen::ArrayXf> a(x.data(), x.size());
-  Eigen::Map<Eigen::ArrayXf> o(y.data(), x.size());
-  o = f(a);
+  kernel(x.data(), y.data(), x.size());
   return y;
 }
 
@@ -235,9 +233,10 @@ void MatMulBw(Graph& g, Node& n) {
   Node& a = In(g, n, 0);
   Node& b = In(g, n, 1);
   const int64_t rows = a.shape.rows(), k = a.shape.last(), m = b.shape.last();
-  ConstMatrixMap dy(n.grad, rows, m);
-  if (a.requires_grad) MatrixMap(a.grad, rows, k).noalias() += dy * ConstMatrixMap(b.value, k, m).transpose();
-  if (b.requires_grad) MatrixMap(b.grad, k, m).noalias() += ConstMatrixMap(a.value, rows, k).transpose() * dy;
+  const kernels::Table& kt = kernels::Active();
+  // da [rows, k] += dy [rows, m] b^T; db [k, m] += a^T dy.
+  if (a.requires_grad) kt.gemm(false, true, rows, k, m, n.grad, m, b.value, m, true, a.grad, k);
+  if (b.requires_grad) kt.gemm(true, false, k, m, rows, a.value, k, n.grad, m, true, b.grad, m);
   if (n.num_inputs == 3) {
     Node& bias = In(g, n, 2);
     if (bias.requires_grad) {
@@ -259,13 +258,15 @@ Tensor MatMulImpl(Tensor x, Tensor w, const Tensor* bias) {
   const Shape out = x.shape().rank() == 0 ? Shape{m} : x.shape().WithDim(-1, m);
   Tensor y = bias ? g.NewNode(out, {x, w, *bias}, &MatMulBw) : g.NewNode(out, {x, w}, &MatMulBw);
   const int64_t rows = x.shape().rows();
-  MatrixMap ym(y.data(), rows, m);
-  ym.noalias() = ConstMatrixMap(x.data(), rows, k) * ConstMatrixMap(w.data(), k, m);
+  float* yv = y.data();
+  kernels::Active().gemm(false, false, rows, m, k, x.data(), k, w.data(), m, false, yv, m);
   if (bias) {
     SameGraph(x, *bias);
     SSC_CHECK_MSG(bias->size() == m, "bias " + bias->shape().ToString() + " does not match output width " +
                                          std::to_string(m));
-    ym.rowwise() += Eigen::Map<const Eigen::RowVectorXf>(bias->data(), m);
+    const float* bv = bias->data();
+    for (int64_t r = 0; r < rows; ++r)
+      for (int64_t c = 0; c < m; ++c) yv[r * m + c] += bv[c];
   }
   return y;
 }
@@ -508,10 +509,10 @@ Tensor LeakyRelu(Tensor x, float slope) {
   return y;
 }
 Tensor Tanh(Tensor x) {
-  return UnaryForwardArray(x, &TanhBw, [](const auto& a) { return a.tanh(); });
+  return UnaryForwardKernel(x, &TanhBw, kernels::Active().tanh);
 }
 Tensor Sigmoid(Tensor x) {
-  return UnaryForwardArray(x, &SigmoidBw, [](const auto& a) { return a.logistic(); });
+  return UnaryForwardKernel(x, &SigmoidBw, kernels::Active().logistic);
 }
 Tensor Atan(Tensor x) { return UnaryForward(x, &AtanBw, [](float v) { return std::atan(v); }); }
 Tensor Softplus(Tensor x) { return UnaryForward(x, &SoftplusBw, [](float v) { return StableSoftplus(v); }); }

@@ -1,43 +1,39 @@
 // Convolution and pooling over NHWC images.
 //
 // Conv2d3x3 has two paths:
-// - direct (AVX-512, Cout a multiple of 16 up to 64): the input is copied once into a
-//   zero-padded [N, H+2, W+2, C] buffer; a register tile of P output pixels x Cout channels
-//   accumulates over the 9 taps and C input channels (broadcast input x weight row), no
-//   im2col. The input gradient is the same kernel run over the padded output gradient with
-//   flipped, transposed weights; the weight gradient is 9 GEMMs (one per tap) of shifted
-//   views of the padded input against the output gradient laid out on the same padded grid.
-// - im2col + GEMM otherwise, in chunks of output pixels so the column buffer stays in cache:
-//   cols [P, 9*C] x w [9*C, Cout] = out [P, Cout] (NHWC rows).
+// - direct (the avx2 and avx512 kernel paths, kernels.h; Cout a multiple of 16 up to 64): the
+//   input is copied once into a zero-padded [N, H+2, W+2, C] buffer and the kernel runs
+//   register tiles over it, no im2col. The input gradient is the same kernel run over the
+//   padded output gradient with flipped, transposed weights; the weight gradient a
+//   register-tiled kernel over the padded input and the output gradient.
+// - im2col + GEMM otherwise (and on the plain path), in chunks of output pixels so the column
+//   buffer stays in cache: cols [P, 9*C] x w [9*C, Cout] = out [P, Cout] (NHWC rows).
 #include <algorithm>
 #include <cstring>
 #include <limits>
 #include <utility>
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#define SSC_NN_DIRECT_CONV 1
-#else
-#define SSC_NN_DIRECT_CONV 0
-#endif
-
+#include "common/nn/kernels.h"
 #include "common/nn/ops.h"
 #include "common/nn/parallel.h"
 
 namespace ssc::nn {
 namespace {
 
-// Below this many multiply-adds a conv runs on one thread (thread start-up would dominate).
+using kernels::ConvGeom;
+
+// Below this many multiply-adds a conv's weight gradient runs on one thread (thread start-up
+// would dominate); the kernels use the same threshold for the forward.
 constexpr double kMinParallelMacs = 2e7;
 
 // Output pixels per im2col chunk.
 constexpr int64_t kChunkPixels = 512;
 
-struct ConvGeom {
-  int64_t n, h, w, c, cout;
-  int64_t pixels() const { return n * h * w; }
-  int64_t k() const { return 9 * c; }
-};
+// out[rows, n] (+)= a[rows, k] b[k, n] (all row-major, contiguous).
+void Gemm(int64_t rows, int64_t n, int64_t k, const float* a, bool trans_a, const float* b, bool trans_b,
+          bool accumulate, float* out) {
+  kernels::Active().gemm(trans_a, trans_b, rows, n, k, a, trans_a ? rows : k, b, trans_b ? k : n, accumulate, out, n);
+}
 
 ConvGeom GeomOf(const Shape& x, const Shape& w) {
   return {x.dim(0), x.dim(1), x.dim(2), x.dim(3), w.dim(1)};
@@ -83,8 +79,9 @@ void Col2ImAdd(const ConvGeom& gm, const float* dcols, int64_t p0, int64_t p1, f
 }
 
 
-#if SSC_NN_DIRECT_CONV
-bool UseDirect(int64_t cout) { return cout % 16 == 0 && cout >= 16 && cout <= 64; }
+bool UseDirect(int64_t cout) {
+  return kernels::Active().direct_conv != nullptr && cout % 16 == 0 && cout >= 16 && cout <= 64;
+}
 
 // x [N,H,W,C] -> pad [N,H+2,W+2,C] with a zero border (and max(x, 0) inside with relu).
 void PadInput(const ConvGeom& gm, const float* x, float* pad, bool relu = false) {
@@ -108,200 +105,6 @@ void PadInput(const ConvGeom& gm, const float* x, float* pad, bool relu = false)
     }
 }
 
-// A register tile: P output pixels x 16V channels. `in` is the tile's top-left input pixel
-// in the padded image, `row_stride` the padded row length in floats. The tile starts from the
-// bias if there is one, else from `out` (accumulate) or from zero.
-// kC > 0 fixes the input channel count at compile time, so that every pixel's input is a
-// constant offset from one pointer (otherwise P pointers compete for the registers).
-template <int V, int P, int kC>
-inline void Tile(const float* in, int64_t row_stride, int64_t c_runtime, const float* w, const float* bias,
-                 bool accumulate, float* out) {
-  constexpr int kCo = 16 * V;
-  const int64_t c = kC > 0 ? kC : c_runtime;
-  __m512 acc[P][V];
-  if (bias != nullptr) {
-#pragma GCC unroll 4
-    for (int v = 0; v < V; ++v) {
-      const __m512 b = _mm512_loadu_ps(bias + 16 * v);
-#pragma GCC unroll 16
-      for (int p = 0; p < P; ++p) acc[p][v] = b;
-    }
-  } else if (accumulate) {
-#pragma GCC unroll 16
-    for (int p = 0; p < P; ++p)
-#pragma GCC unroll 4
-      for (int v = 0; v < V; ++v) acc[p][v] = _mm512_loadu_ps(out + p * kCo + 16 * v);
-  } else {
-#pragma GCC unroll 16
-    for (int p = 0; p < P; ++p)
-#pragma GCC unroll 4
-      for (int v = 0; v < V; ++v) acc[p][v] = _mm512_setzero_ps();
-  }
-  for (int ky = 0; ky < 3; ++ky)
-    for (int kx = 0; kx < 3; ++kx) {
-      const float* src = in + ky * row_stride + kx * c;
-      const float* wt = w + (ky * 3 + kx) * c * kCo;
-      for (int64_t ci = 0; ci < c; ++ci) {
-        __m512 wv[V];
-#pragma GCC unroll 4
-        for (int v = 0; v < V; ++v) wv[v] = _mm512_loadu_ps(wt + ci * kCo + 16 * v);
-#pragma GCC unroll 16
-        for (int p = 0; p < P; ++p) {
-          const __m512 xb = _mm512_set1_ps(src[p * c + ci]);
-#pragma GCC unroll 4
-          for (int v = 0; v < V; ++v) acc[p][v] = _mm512_fmadd_ps(xb, wv[v], acc[p][v]);
-        }
-      }
-    }
-#pragma GCC unroll 16
-  for (int p = 0; p < P; ++p)
-#pragma GCC unroll 4
-    for (int v = 0; v < V; ++v) _mm512_storeu_ps(out + p * kCo + 16 * v, acc[p][v]);
-}
-
-// Pixels per tile: as many accumulators as the 32 vector registers allow.
-template <int V>
-constexpr int kTilePixels = V == 1 ? 14 : (V == 2 ? 12 : (V == 3 ? 8 : 6));
-
-template <int V, int kC, size_t... Ps>
-void TileRemainder(int p, std::index_sequence<Ps...>, const float* in, int64_t row_stride, int64_t c,
-                   const float* w, const float* bias, bool accumulate, float* out) {
-  (void)((p == static_cast<int>(Ps) + 1 &&
-          (Tile<V, static_cast<int>(Ps) + 1, kC>(in, row_stride, c, w, bias, accumulate, out), true)) ||
-         ...);
-}
-
-template <int V, int kC>
-void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const float* bias, bool accumulate,
-                    float* out) {
-  constexpr int kP = kTilePixels<V>;
-  constexpr int64_t kCo = 16 * V;
-  const int64_t wp = gm.w + 2, row_stride = wp * gm.c;
-  const bool split = static_cast<double>(gm.pixels()) * static_cast<double>(gm.k() * kCo) >= kMinParallelMacs;
-  // Tiles of equal width where one divides the row (48 = 4 x 12 beats 3 x 14 + 6).
-  int64_t tile = kP;
-  for (int64_t p = kP; p >= (kP * 2) / 3; --p)
-    if (gm.w % p == 0) {
-      tile = p;
-      break;
-    }
-  internal::ParallelFor(gm.n, split, [&](int, int64_t n0, int64_t n1) {
-    for (int64_t n = n0; n < n1; ++n)
-      for (int64_t y = 0; y < gm.h; ++y) {
-        const float* in_row = pad + (n * (gm.h + 2) + y) * row_stride;
-        float* out_row = out + (n * gm.h + y) * gm.w * kCo;
-        for (int64_t x = 0; x < gm.w; x += tile) {
-          const int p = static_cast<int>(std::min<int64_t>(tile, gm.w - x));
-          TileRemainder<V, kC>(p, std::make_index_sequence<kP>{}, in_row + x * gm.c, row_stride, gm.c, w, bias,
-                           accumulate, out_row + x * kCo);
-        }
-      }
-  });
-}
-
-// out [N,H,W,Cout] = bias + conv of the padded input with w [9*C, Cout]; without a bias
-// out = conv, or out += conv when accumulating.
-void DirectConv(const ConvGeom& gm, const float* pad, const float* w, const float* bias, float* out,
-                bool accumulate = false) {
-  // The solver's channel counts (RGB, 16, 32) get compile-time kernels.
-  const int kc = gm.c == 3 || gm.c == 16 || gm.c == 32 ? static_cast<int>(gm.c) : 0;
-  switch (gm.cout / 16 * 100 + kc) {
-    case 103: DirectConvImpl<1, 3>(gm, pad, w, bias, accumulate, out); break;
-    case 116: DirectConvImpl<1, 16>(gm, pad, w, bias, accumulate, out); break;
-    case 132: DirectConvImpl<1, 32>(gm, pad, w, bias, accumulate, out); break;
-    case 203: DirectConvImpl<2, 3>(gm, pad, w, bias, accumulate, out); break;
-    case 216: DirectConvImpl<2, 16>(gm, pad, w, bias, accumulate, out); break;
-    case 232: DirectConvImpl<2, 32>(gm, pad, w, bias, accumulate, out); break;
-    case 100: DirectConvImpl<1, 0>(gm, pad, w, bias, accumulate, out); break;
-    case 200: DirectConvImpl<2, 0>(gm, pad, w, bias, accumulate, out); break;
-    case 300: case 303: case 316: case 332: DirectConvImpl<3, 0>(gm, pad, w, bias, accumulate, out); break;
-    case 400: case 403: case 416: case 432: DirectConvImpl<4, 0>(gm, pad, w, bias, accumulate, out); break;
-    default: SSC_CHECK_MSG(false, "direct conv needs Cout in {16,32,48,64}");
-  }
-}
-
-// Weight-gradient tile: dW rows [ky*3C + j0, +G) (+= over a block of image rows), i.e. the
-// (kx, c) pairs j0..j0+G of one kernel row ky, which are contiguous both in dW and in the
-// padded input. acc[g] += pad[y+ky, x + (j0+g)/C, (j0+g)%C] * dY[y, x, :].
-template <int V, int G>
-inline void WGradTile(const float* pad, int64_t pad_row, int64_t c, const float* dy, int64_t dy_row, int64_t w,
-                      int64_t rows, float* dw) {
-  constexpr int kCo = 16 * V;
-  __m512 acc[G][V];
-#pragma GCC unroll 32
-  for (int g = 0; g < G; ++g)
-#pragma GCC unroll 4
-    for (int v = 0; v < V; ++v) acc[g][v] = _mm512_setzero_ps();
-  for (int64_t r = 0; r < rows; ++r) {
-    const float* pr = pad + r * pad_row;
-    const float* dr = dy + r * dy_row;
-    for (int64_t x = 0; x < w; ++x) {
-      __m512 dv[V];
-#pragma GCC unroll 4
-      for (int v = 0; v < V; ++v) dv[v] = _mm512_loadu_ps(dr + x * kCo + 16 * v);
-      const float* px = pr + x * c;
-#pragma GCC unroll 32
-      for (int g = 0; g < G; ++g) {
-        const __m512 xb = _mm512_set1_ps(px[g]);
-#pragma GCC unroll 4
-        for (int v = 0; v < V; ++v) acc[g][v] = _mm512_fmadd_ps(xb, dv[v], acc[g][v]);
-      }
-    }
-  }
-#pragma GCC unroll 32
-  for (int g = 0; g < G; ++g)
-#pragma GCC unroll 4
-    for (int v = 0; v < V; ++v) {
-      float* d = dw + g * kCo + 16 * v;
-      _mm512_storeu_ps(d, _mm512_add_ps(_mm512_loadu_ps(d), acc[g][v]));
-    }
-}
-
-template <int V>
-constexpr int kWGradRows = 24 / V;
-
-template <int V, size_t... Gs>
-void WGradRemainder(int g, std::index_sequence<Gs...>, const float* pad, int64_t pad_row, int64_t c, const float* dy,
-                    int64_t dy_row, int64_t w, int64_t rows, float* dw) {
-  (void)((g == static_cast<int>(Gs) + 1 &&
-          (WGradTile<V, static_cast<int>(Gs) + 1>(pad, pad_row, c, dy, dy_row, w, rows, dw), true)) ||
-         ...);
-}
-
-// dW [9C, Cout] += sum over the images [n0, n1) of the padded input's 3x3 neighbourhood x dY.
-template <int V>
-void WGradImpl(const ConvGeom& gm, int64_t n0, int64_t n1, const float* pad, const float* dy, float* dw) {
-  constexpr int kG = kWGradRows<V>;
-  constexpr int64_t kCo = 16 * V;
-  const int64_t c = gm.c, wp = gm.w + 2, pad_row = wp * c, dy_row = gm.w * kCo, span = 3 * c;
-  // Image rows per block: ~512 pixels, so the block's dY and input rows stay in cache.
-  const int64_t block = std::max<int64_t>(1, 512 / std::max<int64_t>(gm.w, 1));
-  for (int64_t n = n0; n < n1; ++n)
-    for (int64_t y0 = 0; y0 < gm.h; y0 += block) {
-      const int64_t rows = std::min(block, gm.h - y0);
-      const float* dyb = dy + (n * gm.h + y0) * dy_row;
-      for (int ky = 0; ky < 3; ++ky) {
-        const float* pb = pad + (n * (gm.h + 2) + y0 + ky) * pad_row;
-        float* dwk = dw + ky * span * kCo;
-        int64_t j = 0;
-        for (; j + kG <= span; j += kG) WGradTile<V, kG>(pb + j, pad_row, c, dyb, dy_row, gm.w, rows, dwk + j * kCo);
-        if (j < span)
-          WGradRemainder<V>(static_cast<int>(span - j), std::make_index_sequence<kG - 1>{}, pb + j, pad_row, c, dyb,
-                            dy_row, gm.w, rows, dwk + j * kCo);
-      }
-    }
-}
-
-void WGradRange(const ConvGeom& gm, int64_t n0, int64_t n1, const float* pad, const float* dy, float* dw) {
-  switch (gm.cout / 16) {
-    case 1: WGradImpl<1>(gm, n0, n1, pad, dy, dw); break;
-    case 2: WGradImpl<2>(gm, n0, n1, pad, dy, dw); break;
-    case 3: WGradImpl<3>(gm, n0, n1, pad, dy, dw); break;
-    case 4: WGradImpl<4>(gm, n0, n1, pad, dy, dw); break;
-    default: SSC_CHECK_MSG(false, "direct conv needs Cout in {16,32,48,64}");
-  }
-}
-
 // Threads other than the first accumulate into zeroed scratch copies, summed at the end.
 void WGrad(Graph& g, const ConvGeom& gm, const float* pad, const float* dy, float* dw) {
   const int64_t size = gm.k() * gm.cout;
@@ -310,7 +113,7 @@ void WGrad(Graph& g, const ConvGeom& gm, const float* pad, const float* dy, floa
   float* scratch = parts > 1 ? g.arena().Scratch(3, (parts - 1) * size) : nullptr;
   if (scratch) std::memset(scratch, 0, static_cast<size_t>((parts - 1) * size) * sizeof(float));
   internal::ParallelFor(gm.n, split, [&](int part, int64_t n0, int64_t n1) {
-    WGradRange(gm, n0, n1, pad, dy, part == 0 ? dw : scratch + (part - 1) * size);
+    kernels::Active().conv_wgrad(gm, n0, n1, pad, dy, part == 0 ? dw : scratch + (part - 1) * size);
   });
   for (int p = 1; p < parts; ++p)
     for (int64_t i = 0; i < size; ++i) dw[i] += scratch[(p - 1) * size + i];
@@ -335,13 +138,14 @@ void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
       for (int64_t o = 0; o < co; ++o)
         for (int64_t ci = 0; ci < c; ++ci) wf[(tap * co + o) * c + ci] = w.value[((8 - tap) * c + ci) * co + o];
     if (!relu) {
-      DirectConv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, x.grad, /*accumulate=*/!g.GradForAssign(x));
+      kernels::Active().direct_conv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, /*accumulate=*/!g.GradForAssign(x),
+                                    x.grad);
       return;
     }
     // Through the fused ReLU: dX = [x > 0] * conv(dY).
     const int64_t size = x.shape.size();
     float* tmp = g.arena().Scratch(4, size);
-    DirectConv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, tmp, /*accumulate=*/false);
+    kernels::Active().direct_conv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, /*accumulate=*/false, tmp);
     const float* xv = x.value;
     float* dx = x.grad;
     if (g.GradForAssign(x)) {
@@ -354,16 +158,12 @@ void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
   // Few input channels (e.g. RGB): dcols = dY w^T, scattered back.
   g.EnsureGrad(x);
   float* dcols = g.arena().AllocFloats(std::min(gm.pixels(), kChunkPixels) * gm.k());
-  ConstMatrixMap wm(w.value, gm.k(), co);
   for (int64_t p0 = 0; p0 < gm.pixels(); p0 += kChunkPixels) {
     const int64_t p1 = std::min(gm.pixels(), p0 + kChunkPixels), rows = p1 - p0;
-    MatrixMap(dcols, rows, gm.k()).noalias() = ConstMatrixMap(n.grad + p0 * co, rows, co) * wm.transpose();
+    Gemm(rows, gm.k(), co, n.grad + p0 * co, false, w.value, /*trans_b=*/true, /*accumulate=*/false, dcols);
     Col2ImAdd(gm, dcols, p0, p1, x.grad);
   }
 }
-#else
-bool UseDirect(int64_t) { return false; }
-#endif
 
 // inputs: x, w, b. iparam[0]: 1 for the direct path, else im2col
 // (aux: column scratch [kChunkPixels, 9C]).
@@ -383,26 +183,23 @@ void Conv2dBw(Graph& g, Node& n) {
       for (int64_t o = 0; o < gm.cout; ++o) db[o] += dy[p * gm.cout + o];
   }
   if (!x.requires_grad && !w.requires_grad) return;
-#if SSC_NN_DIRECT_CONV
   if (n.iparam[0] == 1) {
     DirectConvBw(g, n, x, w, gm);
     return;
   }
-#endif
   if (x.requires_grad) g.EnsureGrad(x);
   float* cols = n.aux;
   float* dcols = x.requires_grad ? g.arena().AllocFloats(std::min(pixels, kChunkPixels) * k) : nullptr;
-  ConstMatrixMap wm(w.value, k, gm.cout);
   for (int64_t p0 = 0; p0 < pixels; p0 += kChunkPixels) {
     const int64_t p1 = std::min(pixels, p0 + kChunkPixels), rows = p1 - p0;
-    ConstMatrixMap dy(n.grad + p0 * gm.cout, rows, gm.cout);
+    const float* dy = n.grad + p0 * gm.cout;
     if (w.requires_grad) {
       Im2Col(gm, x.value, p0, p1, cols);
-      MatrixMap(w.grad, k, gm.cout).noalias() += ConstMatrixMap(cols, rows, k).transpose() * dy;
+      // dW [k, Cout] += cols^T dY: as Gemm's out [k, Cout] = cols^T [k, rows] x dY [rows, Cout].
+      kernels::Active().gemm(true, false, k, gm.cout, rows, cols, k, dy, gm.cout, true, w.grad, gm.cout);
     }
     if (x.requires_grad) {
-      MatrixMap dc(dcols, rows, k);
-      dc.noalias() = dy * wm.transpose();
+      Gemm(rows, k, gm.cout, dy, false, w.value, /*trans_b=*/true, /*accumulate=*/false, dcols);
       Col2ImAdd(gm, dcols, p0, p1, x.grad);
     }
   }
@@ -437,27 +234,25 @@ Tensor ConvImpl(Tensor x, Tensor w, Tensor b, bool relu_input) {
   Tensor y = g.NewNode(x.shape().WithDim(3, gm.cout), {x, w, b}, &Conv2dBw);
   g.node(y).assigns_grads = true;
   const int64_t k = gm.k(), pixels = gm.pixels();
-#if SSC_NN_DIRECT_CONV
   if (UseDirect(gm.cout)) {
     // The padded input is scratch: the backward pads again rather than keep a copy per conv.
     float* pad = g.arena().Scratch(0, gm.n * (gm.h + 2) * (gm.w + 2) * gm.c);
     g.node(y).iparam[0] = 1;
     g.node(y).iparam[1] = relu_input ? 1 : 0;
     PadInput(gm, x.data(), pad, relu_input);
-    DirectConv(gm, pad, w.data(), b.data(), y.data());
+    kernels::Active().direct_conv(gm, pad, w.data(), b.data(), /*accumulate=*/false, y.data());
     return y;
   }
-#endif
   float* cols = g.arena().AllocFloats(std::min(pixels, kChunkPixels) * k);
   g.node(y).aux = cols;
-  ConstMatrixMap wm(w.data(), k, gm.cout);
-  Eigen::Map<const Eigen::RowVectorXf> bias(b.data(), gm.cout);
+  const float* bias = b.data();
   for (int64_t p0 = 0; p0 < pixels; p0 += kChunkPixels) {
     const int64_t p1 = std::min(pixels, p0 + kChunkPixels), rows = p1 - p0;
     Im2Col(gm, x.data(), p0, p1, cols);
-    MatrixMap out(y.data() + p0 * gm.cout, rows, gm.cout);
-    out.noalias() = ConstMatrixMap(cols, rows, k) * wm;
-    out.rowwise() += bias;
+    float* out = y.data() + p0 * gm.cout;
+    Gemm(rows, gm.cout, k, cols, false, w.data(), false, /*accumulate=*/false, out);
+    for (int64_t r = 0; r < rows; ++r)
+      for (int64_t o = 0; o < gm.cout; ++o) out[r * gm.cout + o] += bias[o];
   }
   return y;
 }

@@ -4,8 +4,10 @@
 // (SolverNet::Step), for 1 and 2 threads; where a training step's time goes (CNN forward,
 // the rest of the forward, backward, optimizer; the CNN torso's forward(+backward) and the
 // LSTM core + heads' forward+backward measured alone); the
-// achieved GFLOP/s (convolution + linear + LSTM FLOPs) against an Eigen 1024^3 SGEMM measured
-// here. Prints one JSON line. Shapes must match torch_solver.py's SHAPES.
+// achieved GFLOP/s (convolution + linear + LSTM FLOPs) against a 1024^3 SGEMM of the same
+// kernel path measured here. Prints one JSON line, with the kernel path that ran ("kernels":
+// avx512, avx2 or plain; SSC_KERNELS=avx2 runs the AVX2 path on an AVX-512 machine). Shapes
+// must match torch_solver.py's SHAPES.
 //
 //   bench_nn [--threads 1,2] [--shapes 72x96,22x22] [--min_seconds 2] [--unroll 20] [--batch 16]
 #include "common/nn/eigen.h"  // first: Eigen with GCC 12's AVX-512 false positive silenced
@@ -23,6 +25,7 @@
 #include "common/base/json.h"
 #include "common/base/rng.h"
 #include "common/models/solver_net.h"
+#include "common/nn/kernels.h"
 #include "common/nn/nn.h"
 
 namespace ssc::models {
@@ -66,10 +69,13 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
+// The peak: the active kernel path's SGEMM (the one the nets' linear layers and LSTM use).
 double GemmGflops(double min_seconds) {
   const int n = 1024;
   Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n), c(n, n);
-  const double sec = BestSeconds([&] { c.noalias() = a * b; }, 3, min_seconds);
+  const nn::kernels::Table& k = nn::kernels::Active();
+  const double sec =
+      BestSeconds([&] { k.gemm(false, false, n, n, n, a.data(), n, b.data(), n, false, c.data(), n); }, 3, min_seconds);
   return 2.0 * n * n * n / sec / 1e9;
 }
 
@@ -118,7 +124,8 @@ int Main(int argc, char** argv) {
 
   const int T = args.unroll, B = args.batch, T1 = T + 1;
   JsonObject out;
-  out.Add("bench", "bench_nn").Add("unroll", T).Add("batch", B);
+  out.Add("bench", "bench_nn").Add("kernels", nn::kernels::IsaName(nn::kernels::Active().isa));
+  out.Add("unroll", T).Add("batch", B);
   for (int threads : args.threads) {
     nn::SetNumThreads(threads);
     const std::string ts = "_t" + std::to_string(threads);

@@ -1,7 +1,8 @@
 // Micro-benchmark of ssc::nn's convolutional hot path: Conv2d3x3 forward/backward GFLOP/s on
 // the solver's layer shapes, and frames/s of the solver's ResNet torso (3 sections of
 // 16/32/32 channels: conv3x3 + maxpool 3x3/2 + 2 residual blocks) for batch-16 inference and
-// a T=20 x B=16 forward+backward. Prints one JSON line.
+// a T=20 x B=16 forward+backward. Prints one JSON line, with the kernel path that ran
+// ("kernels"; SSC_KERNELS chooses another: common/nn/kernels.h).
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "common/base/rng.h"
+#include "common/nn/kernels.h"
 #include "common/nn/nn.h"
 
 namespace ssc::nn {
@@ -174,7 +176,8 @@ int main(int argc, char** argv) {
   SetNumThreads(1);
   const std::string only = argc > 1 ? argv[1] : "";
   // Layers run on one thread; the torso on one and on two.
-  std::string out = "{\"bench\":\"nn_conv\",\"layer_threads\":1";
+  std::string out = "{\"bench\":\"nn_conv\",\"kernels\":\"" + std::string(kernels::IsaName(kernels::Active().isa)) +
+                    "\",\"layer_threads\":1";
   if (only != "torso") {
   out += "," + ConvLayer("conv_72x96_3to16_b16", 16, 72, 96, 3, 16);
   out += "," + ConvLayer("conv_36x48_16to16_b16", 16, 36, 48, 16, 16);

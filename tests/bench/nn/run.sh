@@ -3,8 +3,9 @@
 # with OpenBLAS) in the same run, same model and shapes. Prints ONE JSON line: frames/s of
 # both, ratios ours/PyTorch for the training step (T=20 x B=16) and batch-16 inference on
 # 72x96 and 22x22 with 1 and 2 threads, our GFLOP/s against the Eigen SGEMM peak, and where
-# our training step's time goes.
+# our training step's time goes, and which of our kernel paths ran ("kernels"; common/nn/kernels.h).
 #   tests/bench/nn/run.sh [build_dir]      (default: build/release; needs target bench_nn)
+#   SSC_KERNELS=avx2 tests/bench/nn/run.sh  (the AVX2 path on an AVX-512 machine; or plain)
 # Extra arguments for both sides can go in BENCH_ARGS, e.g. BENCH_ARGS="--min_seconds 1".
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -21,7 +22,7 @@ theirs=$($py "$here/torch_solver.py" $args)
 $py - "$ours" "$theirs" <<'PY'
 import json, sys
 ours, torch = json.loads(sys.argv[1]), json.loads(sys.argv[2])
-out = {"bench": "nn_solver", "unroll": ours["unroll"], "batch": ours["batch"],
+out = {"bench": "nn_solver", "kernels": ours["kernels"], "unroll": ours["unroll"], "batch": ours["batch"],
        "torch": torch["torch"], "torch_blas_loaded": torch["blas_loaded"], "torch_blas_info": torch["blas_info"],
        "torch_openblas": torch["openblas"]}
 ratios = []
