@@ -60,6 +60,10 @@ class Actor {
   void StartEpisode(Slot& s, int t);
   Status FinishEpisode(Slot& s);
   Status PublishUnroll(Slot& s, int k);
+  // Flow control: returns once the learner's credits let the next round be published (or at
+  // shutdown), applying parameters and reporting meanwhile.
+  Status WaitForCredits();
+  Status TakeCredits(double timeout_s);
   void Report(bool final);
 
   const Config& cfg_;
@@ -75,6 +79,9 @@ class Actor {
   std::optional<dds::TopicWriter<dds::Trajectory>> traj_writer_;
   std::optional<dds::TopicWriter<dds::EpisodeResult>> episode_writer_;
   std::optional<process::ParamSubscriber> solver_params_;
+  std::optional<dds::TopicReader<dds::Credits>> credits_reader_;  // actor.wait_for_credits
+  std::optional<dds::CreditGate> gate_;
+  std::vector<dds::Loaned<dds::Credits>> credits_got_;
 
   std::vector<Slot> slots_;  // options_.num_envs training slots, then options_.eval_envs eval slots
   // Batched inference buffers.
@@ -86,8 +93,8 @@ class Actor {
   int64_t frames_ = 0, episodes_ = 0;
   uint64_t traj_drops_ = 0, episode_drops_ = 0;
   double inference_s_ = 0.0, publish_s_ = 0.0;
-  double ack_timeout_s_ = 1.0;
-  int unacked_unrolls_ = 0;
+  double credit_wait_s_ = 0.0;  // waiting for credits, in total
+  int64_t credit_waits_ = 0;    // rounds that had to wait
 
   // Reporting.
   double start_s_ = 0.0;
@@ -141,6 +148,19 @@ Status Actor::Init() {
   SSC_ASSIGN_OR_RETURN(auto sp, process::ParamSubscriber::Create(*rt_, dds::ParamsTopic::kSolver, "solver",
                                                                  policy_->layout_hash(), policy_->num_params(), "solver"));
   solver_params_.emplace(std::move(sp));
+  if (options_.wait_for_credits) {
+    // The writer keeps the last transport.trajectory_queue trajectories (qos_profiles.h): a
+    // round must fit, or the learner could lose one before it is acknowledged.
+    const int64_t depth = cfg_.Int("transport.trajectory_queue");
+    if (depth < options_.num_envs) {
+      return InvalidArgument(fmt::format("transport.trajectory_queue ({}) must be >= actor.num_envs ({}): one round of "
+                                         "unrolls must fit the trajectory writer's history",
+                                         depth, options_.num_envs));
+    }
+    SSC_ASSIGN_OR_RETURN(auto cr, node.CreditsReader());
+    credits_reader_.emplace(std::move(cr));
+    gate_.emplace(id_, rt_->run_id(), options_.num_envs, static_cast<int>(depth), options_.credit_retry_s);
+  }
 
   const size_t K = slots_.size();
   obs_batch_.resize(K * static_cast<size_t>(spec_.obs_size()));
@@ -249,6 +269,62 @@ Status Actor::PublishUnroll(Slot& s, int k) {
   return Status::Ok();
 }
 
+Status Actor::TakeCredits(double timeout_s) {
+  credits_got_.clear();
+  Result<int> n = credits_reader_->Take(credits_got_, 64, timeout_s);
+  if (!n.ok()) return n.status().code() == StatusCode::kCancelled ? Status::Ok() : n.status();
+  const double now = MonotonicSeconds();
+  for (const auto& c : credits_got_) {
+    const uint64_t before = gate_->learner_run_id();
+    gate_->OnCredits(c.get(), traj_sequence_, now);
+    if (gate_->learner_run_id() != before) {
+      log::Info("solver_learner run {:016x} at update {}: writing one round to join", gate_->learner_run_id(),
+                gate_->learner_version());
+    }
+  }
+  credits_got_.clear();  // returns the loans
+  return Status::Ok();
+}
+
+Status Actor::WaitForCredits() {
+  if (!gate_) return Status::Ok();
+  SSC_RETURN_IF_ERROR(TakeCredits(0.0));
+  if (gate_->MayStartRound(traj_sequence_)) return Status::Ok();
+  const double t0 = MonotonicSeconds();
+  const double report_s = std::max(0.1, options_.param_wait_report_s);
+  double next_report = t0 + report_s;
+  bool reported = false;
+  ++credit_waits_;
+  while (!process::Runtime::StopRequested()) {
+    SSC_RETURN_IF_ERROR(TakeCredits(0.05));
+    const double now = MonotonicSeconds();
+    gate_->Tick(traj_sequence_, now);
+    if (gate_->MayStartRound(traj_sequence_)) break;
+    // Parameters keep coming while the envs are paused: the round starts with the newest.
+    if (Result<bool> got = solver_params_->Poll(0.0, load_policy_);
+        !got.ok() && got.status().code() != StatusCode::kCancelled) {
+      return got.status();
+    }
+    if (now >= next_report) {
+      log::Info("waiting for learner credits ({:.0f} s): next trajectory {}, limit {}, {}", now - t0, traj_sequence_,
+                gate_->limit(),
+                gate_->has_learner() ? fmt::format("last heard of learner run {:016x}", gate_->learner_run_id())
+                                     : std::string("no learner yet"));
+      rt_->Heartbeat(JsonObject()
+                         .Add("waiting_for", "learner credits")
+                         .Add("credit_wait_s", now - t0)
+                         .Add("frames", frames_)
+                         .Add("policy_version", solver_params_->version()));
+      next_report = now + report_s;
+      reported = true;
+    }
+  }
+  const double waited = MonotonicSeconds() - t0;
+  credit_wait_s_ += waited;
+  if (reported && !process::Runtime::StopRequested()) log::Info("learner credits again after {:.1f} s", waited);
+  return Status::Ok();
+}
+
 void Actor::Report(bool final) {
   const double now = MonotonicSeconds();
   report_.Mark(now);
@@ -266,6 +342,8 @@ void Actor::Report(bool final) {
       .Add("trajectories", static_cast<int64_t>(traj_sequence_))
       .Add("dropped_trajectories", static_cast<int64_t>(traj_drops_))
       .Add("dropped_episodes", static_cast<int64_t>(episode_drops_))
+      .Add("credit_wait_s", credit_wait_s_)
+      .Add("credit_waits", credit_waits_)
       .Add("inference_fraction", inference_s_ / elapsed)
       .Add("publish_fraction", publish_s_ / elapsed);
   tally_.AddTo(m);
@@ -313,7 +391,21 @@ Status Actor::Run() {
     for (Slot& s : slots_) StartEpisode(s, 0);
   for (Slot& s : slots_) s.unroll.policy_version = solver_params_->version();
 
+  bool first_round = true;
   while (!process::Runtime::StopRequested() && (options_.max_frames == 0 || frames_ < options_.max_frames)) {
+    SSC_RETURN_IF_ERROR(WaitForCredits());
+    if (process::Runtime::StopRequested()) break;
+    // The round acts with the newest parameters (non-blocking).
+    if (Result<bool> got = solver_params_->Poll(0.0, load_policy_);
+        !got.ok() && got.status().code() != StatusCode::kCancelled) {
+      return got.status();
+    }
+    for (Slot& s : slots_) s.unroll.policy_version = solver_params_->version();
+    if (first_round && gate_) {
+      log::Info("first round: policy version {}, learner at update {}", solver_params_->version(),
+                gate_->learner_version());
+    }
+    first_round = false;
     for (int t = 0; t < options_.unroll_length; ++t) {
       for (int k = 0; k < K; ++k) {
         UnrollBuffer& u = slots_[static_cast<size_t>(k)].unroll;
@@ -360,22 +452,9 @@ Status Actor::Run() {
       if (!s.eval) SSC_RETURN_IF_ERROR(PublishUnroll(s, k));
       s.unroll.StartNext(std::span<const float>(state_.data() + static_cast<size_t>(k) * S, static_cast<size_t>(S)));
     }
-    // Bound the trajectories in flight to what the learner's reader holds: without this, a
-    // fast actor fills the writer history cache (up to WhcHigh bytes, thousands of small
-    // unrolls) and the policy lag grows without bound. A timeout just means the learner is
-    // slow or gone: keep acting.
-    if (++unacked_unrolls_ >= options_.max_unacked_unrolls) {
-      if (traj_writer_->MatchedReaders() > 0) (void)traj_writer_->WaitForAcks(ack_timeout_s_);
-      unacked_unrolls_ = 0;
-    }
     publish_s_ += MonotonicSeconds() - t0;
-    // Between unrolls: newest solver parameters (non-blocking), then the goal source's hook.
-    if (Result<bool> got = solver_params_->Poll(0.0, load_policy_);
-        !got.ok() && got.status().code() != StatusCode::kCancelled) {
-      return got.status();
-    }
+    // Between unrolls: the goal source's hook.
     SSC_RETURN_IF_ERROR(goal_source_->OnUnrollBoundary());
-    for (Slot& s : slots_) s.unroll.policy_version = solver_params_->version();
     if (report_.Due(MonotonicSeconds())) Report(false);
   }
   Report(true);

@@ -7,8 +7,16 @@
 // first snapshot, logging "waiting for solver_learner" every actor.param_wait_report_s, so every
 // trajectory it publishes carries a known policy version. With false it acts at once with its
 // own initial parameters under version -1 (benchmarks of actors alone); the learner rejects
-// version -1 trajectories. Once it has parameters it never blocks on the learner again: if the
-// learner goes away it keeps acting with the newest parameters it has.
+// version -1 trajectories. Once it has parameters it never blocks on the learner's parameters
+// again.
+//
+// Flow control (actor.wait_for_credits, default true; common/dds/credits.h): before each round
+// of unrolls the actor waits until the solver learner's consumption credits let it publish the
+// whole round, so the learner's queue and the policy lag stay bounded at any actor count.
+// Meanwhile its environments stay paused (nothing is dropped) and it keeps applying parameters;
+// after actor.param_wait_report_s it logs "waiting for learner credits" and says so in its
+// status. With no learner it waits instead of writing into the void, and when a learner
+// (re)starts it joins with one round. The trajectory writer never waits for a reader.
 #pragma once
 
 #include <cstdint>
@@ -30,8 +38,9 @@ struct ActorOptions {
   double param_wait_report_s = 5.0;
   int eval_envs = 0;                   // extra envs on the fixed eval goal distribution
   int threads = 1;                     // inference compute threads
-  int max_unacked_unrolls = 2;
   bool wait_for_params = true;
+  bool wait_for_credits = true;
+  double credit_retry_s = 5.0;
 
   // The actor.* keys of `cfg`; a goal source that is not registered is InvalidArgument naming
   // the key and the registered sources.

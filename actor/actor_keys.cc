@@ -37,11 +37,16 @@ const ConfigTable<ActorOptions>& ActorKeys() {
                  "same policy, their unrolls are never published and their episode results (goal source eval) "
                  "train nothing")
           .Field("actor.threads", &O::threads, InRange("[1,64]"), "compute threads for inference")
-          .Field("actor.max_unacked_unrolls", &O::max_unacked_unrolls, InRange("[1,1000000]"),
-                 "unrolls published before waiting for the learner to acknowledge them (bounds policy lag)")
           .Field("actor.wait_for_params", &O::wait_for_params,
                  "wait for the learner's first parameters before acting (false: act with own initial parameters, "
-                 "version -1, never trained on)");
+                 "version -1, never trained on)")
+          .Field("actor.wait_for_credits", &O::wait_for_credits,
+                 "flow control: act a round of unrolls only when the solver learner's consumption credits let it "
+                 "be published (bounds the policy lag; with no learner the actor waits); false: publish without "
+                 "(benchmarks of actors alone)")
+          .Field("actor.credit_retry_s", &O::credit_retry_s, InRange("(0,3600]"),
+                 "flow control: a learner that published no credits for this long is gone (the actor waits for the "
+                 "next); an actor the learner has not listed this long after its first round sends another round");
   return table;
 }
 

@@ -102,6 +102,15 @@ class SolverLearner : public process::Learner {
   process::SuccessBySource success_;
   std::vector<dds::Loaned<dds::Trajectory>> loans_;  // the batch being filled
 
+  // Flow control (credits.h).
+  void PublishCredits(double now, bool changed);
+  std::optional<dds::TopicWriter<dds::Credits>> credits_writer_;
+  std::optional<dds::CreditLedger> ledger_;
+  std::vector<dds::ActorCredit> credit_entries_;
+  uint64_t credit_sequence_ = 0;
+  double credits_sent_s_ = -1.0;
+  int64_t actor_runs_ = 0;
+
   int64_t unknown_version_ = 0;
   int64_t frames_at_start_ = 0;
   std::optional<double> batch_start_;  // when the loop started waiting for the next batch
@@ -144,6 +153,16 @@ Status SolverLearner::Init() {
 
   SSC_ASSIGN_OR_RETURN(auto tr, rt_->node().TrajectoryReader(shape_));
   traj_reader_.emplace(std::move(tr));
+  // Credits after the trajectory reader: an actor that hears of this learner finds it matched.
+  // The actors' round (actor.num_envs) and queue are read by name, as the learner links
+  // nothing of the actor; their trajectories' env_index corrects the round per actor.
+  ledger_.emplace(dds::CreditBudget{
+      .unrolls = static_cast<int64_t>(std::ceil(options_.credit_batches * options_.batch_size)),
+      .per_actor = cfg_.Int("transport.trajectory_queue"),
+      .default_round = static_cast<int>(cfg_.Int("actor.num_envs")),
+      .expire_s = options_.credit_expire_s});
+  SSC_ASSIGN_OR_RETURN(auto cw, rt_->node().CreditsWriter());
+  credits_writer_.emplace(std::move(cw));
   SSC_ASSIGN_OR_RETURN(auto pw, process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSolver, "solver"));
   params_.emplace(std::move(pw));
   SSC_ASSIGN_OR_RETURN(auto er, process::EpisodeResultStream::Create(
@@ -181,6 +200,18 @@ Result<process::Fetched> SolverLearner::Fetch(Meters& /*meters*/) {
   if (Result<int> n = traj_reader_->Take(loans_, options_.batch_size - static_cast<int>(before), 1.0); !n.ok()) {
     return n.status();
   }
+  // What was received goes back to the actors as credits before this batch trains, so they act
+  // meanwhile.
+  const double now = MonotonicSeconds();
+  for (size_t i = before; i < loans_.size(); ++i) {
+    const dds::Trajectory& t = loans_[i].get();
+    if (ledger_->OnReceived(t.actor_id, t.run_id, t.sequence, t.env_index, now)) {
+      ++actor_runs_;
+      log::Info("actor {} run {:016x} joined: first trajectory sequence {}, policy version {} at update {}",
+                t.actor_id, t.run_id, t.sequence, t.policy_version, trainer_->updates());
+    }
+  }
+  PublishCredits(now, ledger_->Allocate(now));
   // Drop trajectories acted with unknown (pre-learner) parameters.
   for (size_t i = before; i < loans_.size();) {
     if (loans_[i]->policy_version < 0) {
@@ -192,6 +223,22 @@ Result<process::Fetched> SolverLearner::Fetch(Meters& /*meters*/) {
   }
   SSC_RETURN_IF_ERROR(episodes_->Drain([this](const dds::EpisodeResult& e) { Tally(e); }).status());
   return static_cast<int>(loans_.size()) >= options_.batch_size ? process::Fetched::kReady : process::Fetched::kNotYet;
+}
+
+void SolverLearner::PublishCredits(double now, bool changed) {
+  if (!changed && credits_sent_s_ >= 0.0 && now - credits_sent_s_ < options_.credit_heartbeat_s) return;
+  dds::Credits m{};
+  m.learner_run_id = rt_->run_id();
+  m.version = trainer_->updates();
+  m.sequence = credit_sequence_++;
+  m.schema = dds::kSchemaVersion;
+  ledger_->Fill(m, credit_entries_);
+  // A failed write is retried with the next take (the heartbeat): credits are idempotent.
+  if (const Status st = credits_writer_->Write(m); !st.ok()) {
+    log::Warn("publishing credits: {}", st.message());
+    return;
+  }
+  credits_sent_s_ = now;
 }
 
 process::StepStats SolverLearner::Step() {
@@ -258,7 +305,13 @@ std::string SolverLearner::Report(const process::ReportInfo& info, JsonObject& r
       .Add("frames_per_s", fps)
       .Add("episodes", episodes_->received())
       .Add("trained_goals", trained_goals_->Json())
-      .Add("rejected_unknown_version", unknown_version_);
+      .Add("rejected_unknown_version", unknown_version_)
+      .Add("credits", JsonObject()
+                          .Add("actors", ledger_->runs())
+                          .Add("actor_runs", actor_runs_)
+                          .Add("circulating", ledger_->circulating())
+                          .Add("budget", ledger_->budget())
+                          .Add("sequence_gaps", ledger_->gaps()));
   success_.AddTo(record);
   const MinMeanMax& lag = info.meters.Get("policy_lag");
   std::string line = fmt::format(

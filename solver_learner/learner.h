@@ -4,6 +4,10 @@
 // --resume) every learner.publish_every updates, checkpoints atomically every
 // learner.checkpoint_interval_s and at shutdown.
 //
+// Flow control: after every take it publishes consumption credits (ssc_credits): per actor run
+// what it received and how far that actor may write, so that about learner.credit_batches
+// batches circulate over all actors whatever their number (credits.h).
+//
 // Trajectories with policy_version < 0 (actors acting before they had learner parameters)
 // are never trained on; they are counted as rejected "unknown_version". It also reads the
 // episode results to report success by goal source (and eval success) against updates.
@@ -28,6 +32,11 @@ struct LearnerOptions {
   int64_t checkpoint_every_updates = 0;  // 0: off
   bool update_trace = false;             // one JSON line per update
   int keep_checkpoints = 3;
+  // Consumption credits (common/dds/credits.h): trajectories in circulation over all actors, in
+  // batches; how often the credits go out when nothing changed; when a silent actor's go.
+  double credit_batches = 2.0;
+  double credit_heartbeat_s = 0.5;
+  double credit_expire_s = 10.0;
 };
 
 // The keys LearnerOptions reads (learner_keys.cc).

@@ -25,7 +25,17 @@ const ConfigTable<LearnerOptions>& LearnerKeys() {
                  "rho, lag, rewards in the batch) to runs/<name>/solver_learner.updates.jsonl: a finer look at a "
                  "transient than the metrics windows")
           .Field("learner.keep_checkpoints", &O::keep_checkpoints, InRange("[1,100000]"),
-                 "newest checkpoints kept on disk");
+                 "newest checkpoints kept on disk")
+          .Field("learner.credit_batches", &O::credit_batches, InRange("[1,1000]"),
+                 "flow control: trajectories in circulation (granted to actors, not yet taken by the learner) over "
+                 "all actors, in batches (x learner.batch_size; at least one actor's round): bounds the learner's "
+                 "queue and so the policy lag whatever the actor count; too few starve the learner")
+          .Field("learner.credit_heartbeat_s", &O::credit_heartbeat_s, InRange("(0,60]"),
+                 "flow control: publish the consumption credits at least this often (they also go out after every "
+                 "take that changed them); actors take a silent learner for gone after actor.credit_retry_s")
+          .Field("learner.credit_expire_s", &O::credit_expire_s, InRange("(0,3600]"),
+                 "flow control: an actor run not heard from for this long loses its credits (a killed actor's go "
+                 "back to the others)");
   return table;
 }
 

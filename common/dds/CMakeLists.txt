@@ -3,6 +3,7 @@ add_library(ssc_dds
   cdr_view.cc
   trajectory_sample.cc
   trajectory_sertype.cc
+  credits.cc
   node.cc
   qos_profiles.cc
   reader_set.cc

@@ -22,6 +22,8 @@ using Trajectory = ssc_idl_Trajectory;
 using EpisodeResult = ssc_idl_EpisodeResult;
 using Parameters = ssc_idl_Parameters;
 using StatusMessage = ssc_idl_Status;  // "Status" is taken by ssc::Status
+using Credits = ssc_idl_Credits;
+using ActorCredit = ssc_idl_ActorCredit;
 
 inline constexpr uint32_t kSchemaVersion = ssc_idl_kSchemaVersion;
 
@@ -30,6 +32,7 @@ inline constexpr const char* kEpisodeResultTopic = "ssc_episode_result";
 inline constexpr const char* kSolverParamsTopic = "ssc_solver_params";
 inline constexpr const char* kSetterParamsTopic = "ssc_setter_params";
 inline constexpr const char* kStatusTopic = "ssc_status";
+inline constexpr const char* kCreditsTopic = "ssc_credits";
 
 // Where an episode's goal came from (the IDL enum, carried in EpisodeResult.goal_source). Its
 // name is the metrics category ("success_oracle", the progress line's "oracle=0.83") and the
@@ -74,6 +77,10 @@ struct TopicTraits<Parameters> {
 template <>
 struct TopicTraits<StatusMessage> {
   static const dds_topic_descriptor_t* Descriptor() { return &ssc_idl_Status_desc; }
+};
+template <>
+struct TopicTraits<Credits> {
+  static const dds_topic_descriptor_t* Descriptor() { return &ssc_idl_Credits_desc; }
 };
 
 // Element type of a generated dds_sequence_* struct.

@@ -167,6 +167,13 @@ Result<TopicReader<Parameters>> Node::ParametersReader(ParamsTopic which, uint64
                                 [v](const Parameters& p) { return v->Accept(p); });
 }
 
+Result<TopicWriter<Credits>> Node::CreditsWriter() { return MakeWriter<Credits>(kCreditsTopic, Profile::kCredits); }
+
+Result<TopicReader<Credits>> Node::CreditsReader() {
+  auto v = std::make_shared<CreditsValidator>(rejects_);
+  return MakeReader<Credits>(kCreditsTopic, Profile::kCredits, [v](const Credits& c) { return v->Accept(c); });
+}
+
 Result<TopicWriter<StatusMessage>> Node::StatusWriter() {
   return MakeWriter<StatusMessage>(kStatusTopic, Profile::kStatus);
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/base/config.h"
+#include "common/dds/credits.h"
 #include "common/dds/entity.h"
 #include "common/dds/qos_profiles.h"
 #include "common/dds/reader_set.h"
@@ -44,6 +45,8 @@ class Node {
   // expected_layout_hash / expected_size 0, expected_model empty: not checked.
   Result<TopicReader<Parameters>> ParametersReader(ParamsTopic which, uint64_t expected_layout_hash,
                                                    size_t expected_size = 0, std::string expected_model = {});
+  Result<TopicWriter<Credits>> CreditsWriter();
+  Result<TopicReader<Credits>> CreditsReader();
   Result<TopicWriter<StatusMessage>> StatusWriter();
   Result<TopicReader<StatusMessage>> StatusReader();
 

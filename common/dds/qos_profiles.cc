@@ -20,6 +20,7 @@ void FillCommon(dds_qos_t* q, Profile p, const QosLimits& l) {
       dds_qset_resource_limits(q, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, QueueOf(p, l));
       break;
     case Profile::kParameters:
+    case Profile::kCredits:
       dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, Seconds(l.write_timeout_s));
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
@@ -42,6 +43,7 @@ const char* ProfileName(Profile p) {
     case Profile::kEpisodeResult: return "episode_result";
     case Profile::kParameters: return "parameters";
     case Profile::kStatus: return "status";
+    case Profile::kCredits: return "credits";
   }
   return "?";
 }
@@ -57,6 +59,13 @@ Qos WriterQos(Profile p, const QosLimits& l) {
   FillCommon(q.get(), p, l);
   // Keep-all writers: a sample stays in the writer history cache until every reader has
   // acknowledged it; the WhcHigh watermark (transport XML) bounds the unacknowledged bytes.
+  // The trajectory writer keeps the last `queue` samples of its instance instead: Cyclone
+  // 0.10.2 deletes an overwritten sample from a KEEP_LAST writer's history even when a reader
+  // has not acknowledged it (whc_default_insert prunes it), and that reader gets a GAP. With
+  // KEEP_ALL, one reliable reader that stopped taking held every actor at max_blocking_time per
+  // write: the solver learner kept 0.07 of its frames/s. History kind is not a requested /
+  // offered QoS, so KEEP_ALL readers still match.
+  if (p == Profile::kTrajectory) dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, l.trajectory_queue);
   return q;
 }
 

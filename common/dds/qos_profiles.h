@@ -1,9 +1,15 @@
 // Every QoS of the system, named in one place (common/dds/README.md lists the topics).
 //
-//   trajectory, episode_result: reliable + KEEP_ALL, max_samples_per_instance = queue (per
-//       actor, the key), so a slow reader stops acknowledging and dds_write blocks up to
-//       max_blocking_time: real backpressure, bounded memory. A write that times out is
-//       returned to the caller and counted as a drop.
+//   trajectory: reliable; readers KEEP_ALL with max_samples_per_instance = queue (per actor,
+//       the key); the writer KEEP_LAST queue. The writer never waits for a reader: the solver
+//       learner's consumption credits (ssc_credits) bound what an actor has in flight to the
+//       learner below the queue, so nothing the learner needs is overwritten, while a reader
+//       that stops taking (a stuck debugging tool) only loses samples of its own.
+//   episode_result: reliable + KEEP_ALL, max_samples_per_instance = queue, so a slow reader
+//       stops acknowledging and dds_write blocks up to max_blocking_time: real backpressure,
+//       bounded memory. A write that times out is returned to the caller and counted as a drop.
+//   credits: reliable + TRANSIENT_LOCAL + KEEP_LAST 1, unkeyed, like parameters: an actor that
+//       joins gets the learner's newest credits at once.
 //   parameters: reliable + TRANSIENT_LOCAL + KEEP_LAST 1 (durability service keep-last 1),
 //       unkeyed: a late joiner receives the newest snapshot at once and only that one.
 //   status: best effort + KEEP_LAST 1 per (role, id).
@@ -17,7 +23,7 @@
 
 namespace ssc::dds {
 
-enum class Profile { kTrajectory, kEpisodeResult, kParameters, kStatus };
+enum class Profile { kTrajectory, kEpisodeResult, kParameters, kStatus, kCredits };
 const char* ProfileName(Profile p);
 
 struct QosLimits {

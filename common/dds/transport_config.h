@@ -17,7 +17,7 @@
 //   Internal/HeartbeatInterval    transport.heartbeat_interval_s (10 ms; Cyclone's default is
 //                                 100 ms): a writer learns that its samples arrived only from the
 //                                 reader's answer to a heartbeat, and an actor that waits for
-//                                 acknowledgements (actor.max_unacked_unrolls) idled ~80% of
+//                                 acknowledgements (as actors did before consumption credits) idled ~80% of
 //                                 the time at 100 ms (1 actor + learner: 5.2k vs 12.4k frames/s).
 //   Domain id                     transport.domain_id (0..232).
 #pragma once

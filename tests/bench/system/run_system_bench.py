@@ -20,15 +20,10 @@ import argparse
 import json
 import statistics
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
-import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from children import stop_on_signals, track  # noqa: E402
-from config_query import config_values  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from system_runs import SystemRuns  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
@@ -41,107 +36,26 @@ ap.add_argument("--setter-rounds", type=int, default=3, help="alternating with/w
 ap.add_argument("--setter-set", action="append", default=[], metavar="KEY=VALUE",
                 help="config override of the with-setter rounds only (e.g. the curriculum remedy's keys)")
 args = ap.parse_args()
-stop_on_signals("run_system_bench")
 os.chdir(os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")))
-root = tempfile.mkdtemp(prefix="ssc_system_bench_")
-procs = []
-
-
-def sets(name, domain, extra=()):
-    out = []
-    for kv in [f"experiment.name={name}", f"experiment.run_root={root}", f"transport.domain_id={domain}",
-               "learner.threads=1", "actor.threads=1", "metrics.report_interval_s=2",
-               "learner.checkpoint_interval_s=100000"] + list(extra):
-        out += ["--set", kv]
-    return out
-
-
-def spawn(cmd, log):
-    p = track(subprocess.Popen(cmd, stdout=open(log, "w"), stderr=subprocess.STDOUT))
-    procs.append(p)
-    return p
-
-
-def stop(ps):
-    for p in ps:
-        if p.poll() is None:
-            p.terminate()
-    for p in ps:
-        try:
-            p.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
-
-
-exit_hangs = []
-
-
-def wait_learner(p, log, name):
-    """Waits for the learner to exit; if it has logged its stop but still hangs 15 s later (a
-    known DDS teardown hang), stops it and records the phase in exit_hangs: its metrics file is
-    complete by then, so the figures stand."""
-    stopped_at = None
-    while p.poll() is None:
-        time.sleep(0.5)
-        if stopped_at is None and "stopping at update" in open(log).read():
-            stopped_at = time.time()
-        if stopped_at is not None and time.time() - stopped_at > 15:
-            exit_hangs.append(name)
-            stop([p])
-            return
-
-
-def records(name, process):
-    path = os.path.join(root, name, f"{process}.metrics.jsonl")
-    out = []
-    for line in open(path):
-        try:
-            out.append(json.loads(line))
-        except json.JSONDecodeError:
-            pass
-    return out
-
-
-def learner_figures(name):
-    """Steady-state learner frames/s (between the first and the final record) and lag."""
-    rs = [r for r in records(name, "solver_learner") if "frames" in r]
-    first, last = rs[0], rs[-1]
-    dt = last["elapsed_s"] - first["elapsed_s"]
-    fps = (last["frames"] - first["frames"]) / dt if dt > 0 else 0.0
-    lags = [r["policy_lag"] for r in rs[1:] if r["policy_lag"]["max"] > 0 or r["policy_lag"]["mean"] > 0]
-    lag = {"mean": sum(l["mean"] for l in lags) / len(lags) if lags else 0.0,
-           "max": max((l["max"] for l in lags), default=0.0)}
-    return fps, lag
+runs = SystemRuns(args.bin, args.config, "run_system_bench")
+sets, spawn, stop, records, learner_figures = runs.sets, runs.spawn, runs.stop, runs.records, runs.learner_figures
+root = runs.root
 
 
 # --- 1. learner alone on synthetic trajectories ------------------------------------------------
-def config_ints(*keys):
-    return [int(v) for v in config_values(args.bin, args.config, keys, (), "run_system_bench")]
-
-
-T, B = config_ints("actor.unroll_length", "learner.batch_size")
+T, B = runs.config_ints("actor.unroll_length", "learner.batch_size")
 results = {"bench": "system", "config": args.config, "unroll_length": T, "batch_size": B, "threads_per_process": 1}
 
-# In-process (bench_learner_alone): SolverTrainer updates on batches of the config's shape made
-# from real env frames, no DDS, no feeder process competing for the cores (a dds_probe feeder
-# took CPU from the learner it measured: the baseline came out below the full system).
 # Measured first and again last (these machines are noisy): the baseline is the better of the two.
-def learner_alone():
-    la = subprocess.run([os.path.join(args.bin, "bench_learner_alone"), "--config", args.config,
-                         "--updates", str(args.updates), "--set", "learner.threads=1"],
-                        check=True, capture_output=True, text=True)
-    return json.loads(next(l for l in la.stdout.splitlines() if l.startswith("{")))["frames_per_s"]
-
-
-learner_alone_runs = [learner_alone()]
+learner_alone_runs = [runs.learner_alone(args.updates)]
 
 # --- 2. actors alone with a fixed parameter set ------------------------------------------------
 best_actor_fps, actors_alone = 0.0, {}
 for n in (1, 2):
     name = f"actors_alone_{n}"
     ps = [spawn([os.path.join(args.bin, "actor"), "--config", args.config] +
-                sets(name, 92 + n, ["actor.wait_for_params=false", f"actor.max_frames={args.actor_frames}"]) +
+                sets(name, 92 + n, ["actor.wait_for_params=false", "actor.wait_for_credits=false",
+                                     f"actor.max_frames={args.actor_frames}"]) +
                 ["--id", str(i)], os.path.join(root, f"{name}_{i}.log")) for i in range(n)]
     for p in ps:
         p.wait(timeout=3600)
@@ -163,7 +77,7 @@ for n in [int(c) for c in args.counts.split(",")]:
                     sets(name, 100 + n, [f"learner.max_updates={args.updates}"]), learner_log)
     ps = [spawn([os.path.join(args.bin, "actor"), "--config", args.config] + sets(name, 100 + n) + ["--id", str(i)],
                 os.path.join(root, f"{name}_actor_{i}.log")) for i in range(n)]
-    wait_learner(learner, learner_log, name)
+    runs.wait_learner(learner, learner_log, name)
     stop(ps)
     fps, lag = learner_figures(name)
     full[str(n)] = {"fps": round(fps, 1), "policy_lag_mean": round(lag["mean"], 2), "policy_lag_max": lag["max"]}
@@ -188,7 +102,7 @@ def setter_round(n, r, with_setter):
                         sets(name, domain, extra), os.path.join(root, f"{name}_setter.log")))
     ps += [spawn([os.path.join(args.bin, "actor"), "--config", args.config] + sets(name, domain, extra) +
                  ["--id", str(i)], os.path.join(root, f"{name}_actor_{i}.log")) for i in range(n)]
-    wait_learner(learner, learner_log, name)
+    runs.wait_learner(learner, learner_log, name)
     stop(ps)
     fps, lag = learner_figures(name)
     out = {"fps": round(fps, 1), "policy_lag_mean": round(lag["mean"], 2)}
@@ -215,7 +129,7 @@ ratios = [x["ratio"] for x in setter_rounds if x["ratio"] is not None]
 results["setter_system"] = {"actors": args.setter_actors, "setter_sets": args.setter_set, "rounds": setter_rounds,
                             "ratio": round(statistics.median(ratios), 3) if ratios else None,
                             "target": "solver frames/s with the setter learner >= 0.85 of without"}
-learner_alone_runs.append(learner_alone())
+learner_alone_runs.append(runs.learner_alone(args.updates))
 results["learner_alone_runs_fps"] = [round(x, 1) for x in learner_alone_runs]
 results["learner_alone_fps"] = max(learner_alone_runs)
 best_n = max(full, key=lambda k: full[k]["fps"])
@@ -229,7 +143,7 @@ results["ratio_vs_shared_core_bound"] = round(full[best_n]["fps"] / shared, 3)
 results["best_actor_count"] = int(best_n)
 results["ratio"] = round(full[best_n]["fps"] / bound, 3) if bound > 0 else None
 results["learner_alone_fps"] = round(results["learner_alone_fps"], 1)
-results["learner_exit_hangs"] = exit_hangs
+results["learner_exit_hangs"] = runs.exit_hangs
 results["target"] = "ratio >= 0.9 at the best actor count"
 print(json.dumps(results))
-shutil.rmtree(root, ignore_errors=True)
+runs.cleanup()

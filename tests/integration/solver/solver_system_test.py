@@ -2,7 +2,8 @@
 """Integration tests of the solver system: a real solver_learner and real actors over DDS on
 localhost, each test in its own experiment (partition), domain and run root.
 
-  solver_system_test.py BIN_DIR CONFIG CASE      CASE: learn | restart | resume | eval_never_trains
+  solver_system_test.py BIN_DIR CONFIG CASE
+      CASE: learn | restart | resume | eval_never_trains | stuck_reader | learner_kill | actor_kill
 """
 import json
 import math
@@ -14,7 +15,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from harness import Harness  # noqa: E402
 
 BIN, CONFIG, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
-H = Harness(BIN, CONFIG, CASE, {"learn": 61, "restart": 62, "resume": 63, "eval_never_trains": 64}[CASE], "solver")
+# Domains: 61..64, and 171..173 for the flow-control cases.
+H = Harness(BIN, CONFIG, CASE, {"learn": 61, "restart": 62, "resume": 63, "eval_never_trains": 64,
+                                "stuck_reader": 171, "learner_kill": 172, "actor_kill": 173}[CASE], "solver")
 procs, fail, start, read_log, wait_until = H.procs, H.fail, H.start, H.read_log, H.wait_until
 
 
@@ -180,6 +183,177 @@ def case_eval_never_trains():
           f"{evals} eval and {desired} desired episodes reported")
 
 
+def learner_records_since(offset):
+    """The learner's metrics records written after the first `offset` ones."""
+    return [r for r in records()[offset:] if "frames" in r]
+
+
+def frames_rate(rs):
+    """Frames/s between the first and the last of these records (one learner run)."""
+    if len(rs) < 2 or rs[-1]["elapsed_s"] <= rs[0]["elapsed_s"]:
+        fail(f"too few learner records to measure frames/s: {len(rs)}")
+    return (rs[-1]["frames"] - rs[0]["frames"]) / (rs[-1]["elapsed_s"] - rs[0]["elapsed_s"])
+
+
+def rejected_total(rs):
+    return max((sum(r.get("rejected", {}).values()) for r in rs), default=0)
+
+
+def probe_output(index):
+    path = os.path.join(H.root, f"{H.name}_dds_probe_{index}.stderr")
+    return open(path).read() if os.path.exists(path) else ""
+
+
+def trajectory_shape_flags():
+    """dds_probe's shape flags for the actors' trajectories: a probe with its default shape
+    rejects them (bad_shape) and names their header."""
+    index = len(procs)
+    p = start("dds_probe", ["sub", "--seconds", "60"])
+    marker = "header T,H,W,C,A,G,S = "
+    wait_until(lambda: marker in probe_output(index), 60, "a probe to name the trajectories' shape")
+    p.kill()
+    p.wait()
+    procs.remove(p)
+    values = probe_output(index).split(marker)[1].split(",")[:7]
+    flags = []
+    for name, v in zip(["size-steps", "height", "width", "channels", "actions", "goal-dim", "state-size"], values):
+        flags += [f"--{name}", v.strip()]
+    return flags
+
+
+def case_stuck_reader():
+    # A reliable reader of the trajectory topic that takes one sample and never another (a
+    # debugging tool left running): the trajectory writer does not wait for it, so the learner
+    # keeps at least half of its frames/s (before flow control: 0.07 of it). Periods are counted
+    # in the learner's own metrics records (1 per second), not timed here.
+    start("solver_learner", [], ["learner.max_updates=0"])
+    start("actor", ["--id", "0"])
+    start("actor", ["--id", "1"])
+    wait_until(lambda: latest_updates() >= 20, 120, "20 updates")
+    shape = trajectory_shape_flags()
+    n0 = len(records())
+    wait_until(lambda: len(records()) >= n0 + 10, 60, "10 learner records without the stuck reader")
+    before = learner_records_since(n0)
+    index = len(procs)
+    probe = start("dds_probe", ["sub", "--take-max", "1", "--take-delay-ms", "1000000", "--seconds", "100000"] + shape)
+    n1 = len(records())
+    wait_until(lambda: len(records()) >= n1 + 20, 120, "20 learner records with the stuck reader")
+    during = learner_records_since(n1)
+    if probe.poll() is not None:
+        fail(f"the stuck reader exited with {probe.returncode}")
+    probe.send_signal(signal.SIGTERM)  # wakes it from its delay: it reports what it took
+    probe.wait(timeout=30)
+    procs.remove(probe)
+    report = json.loads([l for l in probe_output(index).splitlines() if l.startswith("{")][-1])
+    if report["received"] < 1 or report["rejected"] != 0 or report["missing_sequences"] == 0:
+        fail(f"the probe was not a stuck reader of the actors' trajectories: {report}")
+    fps_before, fps_during = frames_rate(before), frames_rate(during)
+    ratio = fps_during / fps_before
+    drops = [x.get("dropped_trajectories", 0) for a in ("actor_0", "actor_1") for x in records(a)[-1:]]
+    gaps = during[-1].get("credits", {}).get("sequence_gaps", 0)
+    stop_all_and_time()
+    print(f"learner frames/s {fps_before:.0f} before, {fps_during:.0f} with a stuck reader (ratio {ratio:.2f}; "
+          f"the reader took {report['received']}, missed {report['missing_sequences']}); actors dropped {drops}, "
+          f"learner sequence gaps {gaps}")
+    if ratio < 0.5:
+        fail(f"with a stuck reader the learner kept {ratio:.2f} of its frames/s (< 0.5)")
+    if any(drops) or gaps:
+        fail(f"trajectories lost for the learner: actor drops {drops}, sequence gaps {gaps}")
+
+
+def case_learner_kill():
+    # SIGKILL the solver learner: the actors wait for credits (and say so), nothing of theirs
+    # times out; restarted with --resume the learner continues its version count, the actors
+    # join it with one round each, and it sees no hole in any actor's sequence.
+    sets = ["learner.max_updates=0", "learner.checkpoint_every_updates=20", "actor.param_wait_report_s=1"]
+    learner = start("solver_learner", [], sets)
+    start("actor", ["--id", "0"], sets)
+    start("actor", ["--id", "1"], sets)
+    wait_until(lambda: latest_updates() >= 60 and "checkpoint at update" in read_log("solver_learner"), 120,
+               "60 updates and a checkpoint")
+    learner.send_signal(signal.SIGKILL)
+    learner.wait()
+    procs.remove(learner)
+    saved = max(int(l.split("checkpoint at update")[1].split()[0]) for l in read_log("solver_learner").splitlines()
+                if "checkpoint at update" in l)
+    logs_at_kill = {a: len(read_log(a)) for a in ("actor_0", "actor_1")}
+
+    def both_wait():
+        return all("waiting for learner credits" in read_log(a)[logs_at_kill[a]:] for a in logs_at_kill)
+
+    wait_until(both_wait, 60, "both actors to report that they wait for learner credits")
+    n0 = len(records())
+    start("solver_learner", ["--resume"], sets[:2])
+    wait_until(lambda: len(learner_records_since(n0)) > 0 and learner_records_since(n0)[-1]["updates"] >= saved + 40,
+               120, f"the resumed learner to reach update {saved + 40}")
+    log = read_log("solver_learner")
+    if f"resumed from checkpoint: update {saved}," not in log:
+        fail(f"the restarted learner did not resume from update {saved}")
+    after = learner_records_since(n0)
+    if min(r["version"] for r in after if "version" in r) < saved:
+        fail(f"versions after the restart went below the checkpoint's {saved}")
+    for a in logs_at_kill:
+        new = read_log(a)[logs_at_kill[a]:]
+        if "writing one round to join" not in new or "learner credits again" not in new:
+            fail(f"{a} did not rejoin the restarted learner:\n{new[-2000:]}")
+    gaps = after[-1]["credits"]["sequence_gaps"]
+    drops = [x.get("dropped_trajectories", 0) for a in logs_at_kill for x in records(a)[-1:]]
+    waits = [x.get("credit_wait_s", 0) for a in logs_at_kill for x in records(a)[-1:]]
+    rejected = rejected_total(after)
+    stop_all_and_time()
+    print(f"killed after checkpoint {saved}; resumed to {after[-1]['updates']}; actors waited {waits} s, "
+          f"dropped {drops}; sequence gaps {gaps}, rejected {rejected}")
+    if gaps or any(drops) or rejected:
+        fail(f"trajectories lost after the restart: gaps {gaps}, actor drops {drops}, rejected {rejected}")
+
+
+def case_actor_kill():
+    # SIGKILL an actor mid-run and start it again with the same id: its first round acts with
+    # the learner's current parameters, the learner rejects nothing, and the other actor got
+    # the killed one's credits meanwhile (training went on).
+    start("solver_learner", [], ["learner.max_updates=0"])
+    start("actor", ["--id", "0"])
+    victim = start("actor", ["--id", "1"])
+    wait_until(lambda: latest_updates() >= 40, 120, "40 updates")
+    victim.send_signal(signal.SIGKILL)
+    victim.wait()
+    procs.remove(victim)
+    at_kill = latest_updates()
+    wait_until(lambda: latest_updates() >= at_kill + 40, 60, "40 updates with the other actor alone")
+    old_log = read_log("actor_1")
+    learner_log_len = len(read_log("solver_learner"))
+    start("actor", ["--id", "1"])
+
+    def first_round():
+        return [l for l in read_log("actor_1")[len(old_log):].splitlines() if "first round: policy version" in l]
+
+    wait_until(lambda: first_round(), 60, "the restarted actor's first round")
+    line = first_round()[0]
+    version = int(line.split("policy version")[1].split(",")[0])
+    learner_at = int(line.split("learner at update")[1].split()[0])
+
+    def joined():
+        return [l for l in read_log("solver_learner")[learner_log_len:].splitlines() if "actor 1 run" in l and "joined" in l]
+
+    wait_until(lambda: joined(), 60, "the learner to receive the restarted actor's trajectories")
+    j = joined()[0]
+    first_lag = int(j.split("at update")[1].split()[0]) - int(j.split("policy version")[1].split()[0])
+    at_restart = latest_updates()
+    wait_until(lambda: latest_updates() >= at_restart + 40, 60, "training to continue after the restart")
+    rejected = rejected_total(records())
+    lag_max = max(r["policy_lag"]["max"] for r in records() if "policy_lag" in r)
+    stop_all_and_time()
+    print(f"restarted actor's first round: version {version}, learner at {learner_at}; its first trajectory "
+          f"trained at lag {first_lag} (run max {lag_max}); learner rejected {rejected}")
+    if version < learner_at - 1:
+        fail(f"the restarted actor acted with version {version}, the learner was at update {learner_at}")
+    if first_lag > lag_max:
+        fail(f"the restarted actor's first trajectory had lag {first_lag} > the run's maximum {lag_max}")
+    if rejected > 1:
+        fail(f"the learner rejected {rejected} samples (at most the killed actor's one unroll)")
+
+
 {"learn": case_learn, "restart": case_restart, "resume": case_resume,
- "eval_never_trains": case_eval_never_trains}[CASE]()
+ "eval_never_trains": case_eval_never_trains, "stuck_reader": case_stuck_reader,
+ "learner_kill": case_learner_kill, "actor_kill": case_actor_kill}[CASE]()
 H.passed()

@@ -249,8 +249,8 @@ TEST(ActorOptionsTest, EveryKeyFillsItsMember) {
   Config cfg;
   for (const char* kv : {"actor.num_envs=3", "actor.unroll_length=7", "actor.goal_source=uniform",
                          "actor.feasibility_power=2.5", "actor.max_frames=99", "actor.param_wait_report_s=0.5",
-                         "actor.eval_envs=2", "actor.threads=4", "actor.max_unacked_unrolls=6",
-                         "actor.wait_for_params=false"}) {
+                         "actor.eval_envs=2", "actor.threads=4", "actor.credit_retry_s=6",
+                         "actor.wait_for_params=false", "actor.wait_for_credits=false"}) {
     const std::string s = kv;
     const size_t eq = s.find('=');
     ASSERT_TRUE(cfg.Set(s.substr(0, eq), s.substr(eq + 1)).ok()) << s;
@@ -265,8 +265,9 @@ TEST(ActorOptionsTest, EveryKeyFillsItsMember) {
   EXPECT_DOUBLE_EQ(o->param_wait_report_s, 0.5);
   EXPECT_EQ(o->eval_envs, 2);
   EXPECT_EQ(o->threads, 4);
-  EXPECT_EQ(o->max_unacked_unrolls, 6);
+  EXPECT_DOUBLE_EQ(o->credit_retry_s, 6.0);
   EXPECT_FALSE(o->wait_for_params);
+  EXPECT_FALSE(o->wait_for_credits);
 }
 
 TEST(GoalSourceTest, UnknownSourceListsTheRegisteredOnes) {
