@@ -95,6 +95,7 @@ class Actor {
   double inference_s_ = 0.0, publish_s_ = 0.0;
   double credit_wait_s_ = 0.0;  // waiting for credits, in total
   int64_t credit_waits_ = 0;    // rounds that had to wait
+  bool waiting_for_credits_ = false;
 
   // Reporting.
   double start_s_ = 0.0;
@@ -295,6 +296,7 @@ Status Actor::WaitForCredits() {
   double next_report = t0 + report_s;
   bool reported = false;
   ++credit_waits_;
+  waiting_for_credits_ = true;
   while (!process::Runtime::StopRequested()) {
     SSC_RETURN_IF_ERROR(TakeCredits(0.05));
     const double now = MonotonicSeconds();
@@ -310,15 +312,13 @@ Status Actor::WaitForCredits() {
                 gate_->limit(),
                 gate_->has_learner() ? fmt::format("last heard of learner run {:016x}", gate_->learner_run_id())
                                      : std::string("no learner yet"));
-      rt_->Heartbeat(JsonObject()
-                         .Add("waiting_for", "learner credits")
-                         .Add("credit_wait_s", now - t0)
-                         .Add("frames", frames_)
-                         .Add("policy_version", solver_params_->version()));
       next_report = now + report_s;
       reported = true;
     }
+    // Metrics and status go on while waiting (frames/s 0, "waiting_for": "learner credits").
+    if (report_.Due(now)) Report(false);
   }
+  waiting_for_credits_ = false;
   const double waited = MonotonicSeconds() - t0;
   credit_wait_s_ += waited;
   if (reported && !process::Runtime::StopRequested()) log::Info("learner credits again after {:.1f} s", waited);
@@ -342,6 +342,7 @@ void Actor::Report(bool final) {
       .Add("trajectories", static_cast<int64_t>(traj_sequence_))
       .Add("dropped_trajectories", static_cast<int64_t>(traj_drops_))
       .Add("dropped_episodes", static_cast<int64_t>(episode_drops_))
+      .Add("waiting_for", waiting_for_credits_ ? "learner credits" : "")
       .Add("credit_wait_s", credit_wait_s_)
       .Add("credit_waits", credit_waits_)
       .Add("inference_fraction", inference_s_ / elapsed)

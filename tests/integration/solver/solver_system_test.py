@@ -265,7 +265,7 @@ def case_learner_kill():
     # SIGKILL the solver learner: the actors wait for credits (and say so), nothing of theirs
     # times out; restarted with --resume the learner continues its version count, the actors
     # join it with one round each, and it sees no hole in any actor's sequence.
-    sets = ["learner.max_updates=0", "learner.checkpoint_every_updates=20", "actor.param_wait_report_s=1"]
+    sets = ["learner.max_updates=0", "learner.checkpoint_every_updates=50", "actor.param_wait_report_s=1"]
     learner = start("solver_learner", [], sets)
     start("actor", ["--id", "0"], sets)
     start("actor", ["--id", "1"], sets)
@@ -281,14 +281,23 @@ def case_learner_kill():
     def both_wait():
         return all("waiting for learner credits" in read_log(a)[logs_at_kill[a]:] for a in logs_at_kill)
 
-    wait_until(both_wait, 60, "both actors to report that they wait for learner credits")
+    wait_until(both_wait, 60, "both actors to log that they wait for learner credits")
+    wait_until(lambda: all(any(r.get("waiting_for") == "learner credits" for r in records(a)) for a in logs_at_kill),
+               60, "both actors' metrics and status to say that they wait for learner credits")
     n0 = len(records())
     start("solver_learner", ["--resume"], sets[:2])
+
+    def resumed():
+        lines = [l for l in read_log("solver_learner").splitlines() if "resumed from checkpoint: update" in l]
+        return int(lines[-1].split("update")[1].split(",")[0]) if lines else None
+
+    wait_until(lambda: resumed() is not None, 60, "the learner to resume")
+    # The newest checkpoint may be newer than the newest log line about one (killed meanwhile).
+    if resumed() < saved:
+        fail(f"the restarted learner resumed from update {resumed()}, older than the checkpoint at {saved}")
+    saved = resumed()
     wait_until(lambda: len(learner_records_since(n0)) > 0 and learner_records_since(n0)[-1]["updates"] >= saved + 40,
                120, f"the resumed learner to reach update {saved + 40}")
-    log = read_log("solver_learner")
-    if f"resumed from checkpoint: update {saved}," not in log:
-        fail(f"the restarted learner did not resume from update {saved}")
     after = learner_records_since(n0)
     if min(r["version"] for r in after if "version" in r) < saved:
         fail(f"versions after the restart went below the checkpoint's {saved}")
