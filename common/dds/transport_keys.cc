@@ -17,13 +17,16 @@ const ConfigTable<TransportSettings>& TransportKeys() {
                  "MaxAutoParticipantIndex: processes per host (119: 250 ports per domain, 2 per participant, minus "
                  "the fixed ones)")
           .Key("transport.trajectory_queue", 32, InRange("[1,100000]"),
-               "trajectory samples a reader buffers per writer before backpressure (8 makes small samples "
-               "round-trip bound: 1.8k/s vs 6.4k/s at 150 kB)")
+               "trajectory samples a reader buffers per writer, and the trajectories an actor's writer keeps for "
+               "readers that have not acknowledged them (older ones are dropped for those readers: a stuck reader "
+               "never blocks an actor); the learner's credits never let an actor run further ahead of it, so it "
+               "must hold one round (actor.num_envs) (8 made small samples round-trip bound: 1.8k/s vs 6.4k/s at "
+               "150 kB)")
           .Key("transport.episode_queue", 256, InRange("[1,1000000]"),
                "episode-result samples buffered per writer before backpressure")
           .Field("transport.heartbeat_interval_s", &S::heartbeat_interval_s, InRange("[0.002,10]"),
-                 "reliable writers' heartbeat interval (Cyclone default 0.1): acknowledgements answer heartbeats, "
-                 "so this bounds how long an actor waits for them")
+                 "reliable writers' heartbeat interval (Cyclone default 0.1): acknowledgements and repairs of lost "
+                 "fragments answer heartbeats")
           .Key("transport.take_coalesce_us", 200, InRange("[0,100000]"),
                "trajectory / episode readers: after waking for a sample, wait this long so one take gets the "
                "samples right behind it (0: take at once)")
