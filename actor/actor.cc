@@ -142,7 +142,10 @@ Status Actor::Init() {
   SSC_ASSIGN_OR_RETURN(goal_source_, MakeGoalSource(options_.goal_source, *slots_[0].env, {&cfg_, rt_.get()}));
 
   dds::Node& node = rt_->node();
-  SSC_ASSIGN_OR_RETURN(auto tw, node.TrajectoryWriter());
+  // Under flow control the writer never waits for a reader (a stuck one costs nothing); without,
+  // readers' backpressure is what bounds the actor.
+  SSC_ASSIGN_OR_RETURN(auto tw, node.TrajectoryWriter(options_.wait_for_credits ? dds::WriterHistory::kKeepLastQueue
+                                                                                : dds::WriterHistory::kProfile));
   traj_writer_.emplace(std::move(tw));
   SSC_ASSIGN_OR_RETURN(auto ew, node.EpisodeResultWriter());
   episode_writer_.emplace(std::move(ew));

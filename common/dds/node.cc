@@ -115,9 +115,9 @@ Result<dds_entity_t> Node::Topic(const std::string& name, Profile profile) {
 }
 
 template <class Msg>
-Result<TopicWriter<Msg>> Node::MakeWriter(const std::string& topic, Profile profile) {
+Result<TopicWriter<Msg>> Node::MakeWriter(const std::string& topic, Profile profile, WriterHistory history) {
   SSC_ASSIGN_OR_RETURN(dds_entity_t t, Topic<Msg>(topic, profile));
-  Qos q = WriterQos(profile, limits_);
+  Qos q = WriterQos(profile, limits_, history);
   SSC_ASSIGN_OR_RETURN(Entity w, Entity::Adopt(dds_create_writer(publisher_.get(), t, q.get(), nullptr),
                                                "creating writer on '" + topic + "'"));
   auto st = sertypes_.find(topic);
@@ -135,8 +135,8 @@ Result<TopicReader<Msg>> Node::MakeReader(const std::string& topic, Profile prof
   return TopicReader<Msg>::Create(std::move(r), topic, std::move(validator), readers_, coalesce_s, rejects_);
 }
 
-Result<TopicWriter<Trajectory>> Node::TrajectoryWriter() {
-  return MakeWriter<Trajectory>(kTrajectoryTopic, Profile::kTrajectory);
+Result<TopicWriter<Trajectory>> Node::TrajectoryWriter(WriterHistory history) {
+  return MakeWriter<Trajectory>(kTrajectoryTopic, Profile::kTrajectory, history);
 }
 
 Result<TopicReader<Trajectory>> Node::TrajectoryReader(const TrajectoryShape& shape) {

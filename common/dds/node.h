@@ -37,7 +37,8 @@ class Node {
   Node& operator=(const Node&) = delete;
   ~Node();
 
-  Result<TopicWriter<Trajectory>> TrajectoryWriter();
+  // kKeepLastQueue: never waits for a reader (qos_profiles.h); for actors under flow control.
+  Result<TopicWriter<Trajectory>> TrajectoryWriter(WriterHistory history = WriterHistory::kProfile);
   Result<TopicReader<Trajectory>> TrajectoryReader(const TrajectoryShape& shape);
   Result<TopicWriter<EpisodeResult>> EpisodeResultWriter();
   Result<TopicReader<EpisodeResult>> EpisodeResultReader(const EpisodeShape& shape);
@@ -72,7 +73,8 @@ class Node {
   template <class Msg>
   Result<dds_entity_t> Topic(const std::string& name, Profile profile);
   template <class Msg>
-  Result<TopicWriter<Msg>> MakeWriter(const std::string& topic, Profile profile);
+  Result<TopicWriter<Msg>> MakeWriter(const std::string& topic, Profile profile,
+                                      WriterHistory history = WriterHistory::kProfile);
   template <class Msg>
   Result<TopicReader<Msg>> MakeReader(const std::string& topic, Profile profile,
                                       typename TopicReader<Msg>::Validator validator);

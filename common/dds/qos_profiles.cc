@@ -54,18 +54,18 @@ Qos TopicQos(Profile p, const QosLimits& l) {
   return q;
 }
 
-Qos WriterQos(Profile p, const QosLimits& l) {
+Qos WriterQos(Profile p, const QosLimits& l, WriterHistory history) {
   Qos q;
   FillCommon(q.get(), p, l);
   // Keep-all writers: a sample stays in the writer history cache until every reader has
   // acknowledged it; the WhcHigh watermark (transport XML) bounds the unacknowledged bytes.
-  // The trajectory writer keeps the last `queue` samples of its instance instead: Cyclone
+  // An actor under flow control keeps the last `queue` samples of its instance instead: Cyclone
   // 0.10.2 deletes an overwritten sample from a KEEP_LAST writer's history even when a reader
   // has not acknowledged it (whc_default_insert prunes it), and that reader gets a GAP. With
   // KEEP_ALL, one reliable reader that stopped taking held every actor at max_blocking_time per
   // write: the solver learner kept 0.07 of its frames/s. History kind is not a requested /
   // offered QoS, so KEEP_ALL readers still match.
-  if (p == Profile::kTrajectory) dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, l.trajectory_queue);
+  if (history == WriterHistory::kKeepLastQueue) dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, QueueOf(p, l));
   return q;
 }
 

@@ -1,13 +1,14 @@
 // Every QoS of the system, named in one place (common/dds/README.md lists the topics).
 //
-//   trajectory: reliable; readers KEEP_ALL with max_samples_per_instance = queue (per actor,
-//       the key); the writer KEEP_LAST queue. The writer never waits for a reader: the solver
-//       learner's consumption credits (ssc_credits) bound what an actor has in flight to the
-//       learner below the queue, so nothing the learner needs is overwritten, while a reader
-//       that stops taking (a stuck debugging tool) only loses samples of its own.
-//   episode_result: reliable + KEEP_ALL, max_samples_per_instance = queue, so a slow reader
-//       stops acknowledging and dds_write blocks up to max_blocking_time: real backpressure,
-//       bounded memory. A write that times out is returned to the caller and counted as a drop.
+//   trajectory, episode_result: reliable + KEEP_ALL, max_samples_per_instance = queue (per
+//       actor, the key), so a slow reader stops acknowledging and dds_write blocks up to
+//       max_blocking_time: real backpressure, bounded memory. A write that times out is
+//       returned to the caller and counted as a drop.
+//       An actor under flow control writes trajectories with WriterHistory::kKeepLastQueue
+//       instead (KEEP_LAST queue): it never waits for a reader; the solver learner's
+//       consumption credits (ssc_credits) keep what it has in flight to the learner within the
+//       queue, so nothing the learner needs is overwritten, while a reader that stops taking (a
+//       stuck debugging tool) only loses samples of its own.
 //   credits: reliable + TRANSIENT_LOCAL + KEEP_LAST 1, unkeyed, like parameters: an actor that
 //       joins gets the learner's newest credits at once.
 //   parameters: reliable + TRANSIENT_LOCAL + KEEP_LAST 1 (durability service keep-last 1),
@@ -33,7 +34,9 @@ struct QosLimits {
   double take_coalesce_s = 2e-4;  // transport.take_coalesce_us: TopicReader::Take, see there
 };
 
-Qos WriterQos(Profile profile, const QosLimits& limits);
+// Writer history: KEEP_ALL (backpressure), or for trajectories KEEP_LAST queue (see above).
+enum class WriterHistory { kProfile, kKeepLastQueue };
+Qos WriterQos(Profile profile, const QosLimits& limits, WriterHistory history = WriterHistory::kProfile);
 Qos ReaderQos(Profile profile, const QosLimits& limits);
 Qos TopicQos(Profile profile, const QosLimits& limits);
 // Publisher / subscriber QoS: the experiment's partition.
