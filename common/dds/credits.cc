@@ -28,6 +28,10 @@ bool CreditLedger::OnReceived(uint32_t actor_id, uint64_t run_id, uint64_t seque
   if (sequence > r.received && !new_run) gaps_ += static_cast<int64_t>(sequence - r.received);
   r.received = std::max(r.received, sequence + 1);
   r.round = std::max(r.round, env_index + 1);
+  // A round's unrolls are consecutive sequences in env order, so this one's round ends at
+  // sequence - env_index + round: the actor has written (or is writing) up to there.
+  const uint64_t start = sequence >= static_cast<uint64_t>(env_index) ? sequence - static_cast<uint64_t>(env_index) : 0;
+  r.written = std::max(r.written, start + static_cast<uint64_t>(r.round));
   r.last_seen_s = now;
   return new_run;
 }
@@ -56,22 +60,30 @@ bool CreditLedger::Allocate(double now) {
   }
   const int64_t budget = this->budget();
   int64_t total = circulating();
+  // A grant is one whole round after the round in flight (`written`): granting from what was
+  // received would leave an actor in mid-round a grant it cannot use, which starved it
+  // (measured: one of two actors acted 1 round in 10 s).
+  const auto granted = [](const Run& r) { return std::max(r.limit, r.written) + static_cast<uint64_t>(r.round); };
   while (true) {
     Run* best = nullptr;
+    int64_t best_delta = 0;
     for (auto& [id, r] : runs_) {
-      const int64_t c = Circulating(r);
-      // A round fits the budget and the actor's own queue (transport.trajectory_queue: its
+      const uint64_t limit = granted(r);
+      const int64_t c = limit > r.received ? int64_t(limit - r.received) : 0;
+      const int64_t delta = c - Circulating(r);
+      // It must fit the budget and the actor's own queue (transport.trajectory_queue: its
       // writer's history and the learner's per-actor reader queue, which must never overflow).
-      if (total + r.round > budget || c + r.round > std::max<int64_t>(budget_.per_actor, r.round)) continue;
-      if (best == nullptr || c < Circulating(*best) ||
-          (c == Circulating(*best) && r.last_grant_s < best->last_grant_s)) {
+      if (total + delta > budget || c > std::max<int64_t>(budget_.per_actor, r.round)) continue;
+      if (best == nullptr || Circulating(r) < Circulating(*best) ||
+          (Circulating(r) == Circulating(*best) && r.last_grant_s < best->last_grant_s)) {
         best = &r;
+        best_delta = delta;
       }
     }
     if (best == nullptr) break;
-    best->limit = std::max(best->limit, best->received) + static_cast<uint64_t>(best->round);
+    best->limit = granted(*best);
     best->last_grant_s = now;
-    total += best->round;
+    total += best_delta;
     changed = true;
   }
   return changed;

@@ -65,6 +65,7 @@ class CreditLedger {
     uint64_t run_id = 0;
     uint64_t received = 0;  // highest sequence received + 1
     uint64_t limit = 0;
+    uint64_t written = 0;   // end of the round of the newest received trajectory
     int round = 0;
     double last_seen_s = 0.0;
     double last_grant_s = -1.0;

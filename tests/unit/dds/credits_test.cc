@@ -35,9 +35,9 @@ const ActorCredit* Entry(const Message& m, uint32_t actor) {
   return nullptr;
 }
 
-// Receives sequences [from, to) of one actor run (env indices 0.. in order).
+// Receives sequences [from, to) of one actor run whose rounds of `round` start at sequence 0.
 void Receive(CreditLedger& l, uint32_t actor, uint64_t run, uint64_t from, uint64_t to, int round, double now) {
-  for (uint64_t s = from; s < to; ++s) l.OnReceived(actor, run, s, static_cast<int>((s - from) % round), now);
+  for (uint64_t s = from; s < to; ++s) l.OnReceived(actor, run, s, static_cast<int>(s % round), now);
 }
 
 TEST(CreditLedger, GrantsWholeRoundsWithinTheBudget) {
@@ -100,6 +100,17 @@ TEST(CreditLedger, ARestartedActorReplacesItsOldRunAndASilentOneExpires) {
   const Message m(l, 1, 0);
   EXPECT_EQ(Entry(m, 1), nullptr);
   EXPECT_EQ(Entry(m, 0)->limit, 24u);  // two rounds: the whole budget
+}
+
+TEST(CreditLedger, GrantsARoundAfterTheRoundInFlight) {
+  CreditLedger l(Budget(32, 64, 8));
+  Receive(l, 0, 1, 0, 11, 8, 0.0);  // all of round 0, 3 of round 1 (8..15, being received)
+  l.Allocate(0.0);
+  const Message m(l, 1, 0);
+  // The grant lets the actor write round 2 (16..23) once round 1 is out: a limit counted from
+  // what was received (11 + 8 = 19) would be a grant it cannot use.
+  EXPECT_EQ(Entry(m, 0)->limit % 8, 0u);
+  EXPECT_GE(Entry(m, 0)->limit, 24u);
 }
 
 TEST(CreditLedger, CountsLostSequences) {
@@ -225,7 +236,8 @@ TEST(CreditsValidator, DropsWrongSchemaBadLimitsAndOldSequences) {
 // N actors (round K, instant acting) and a learner that takes B per tick, with the message
 // delivered every tick: after the actors have joined, the trajectories in circulation never
 // exceed the budget, the learner is never short of a batch, and every actor keeps acting.
-void Simulate(int actors, int round, int batch, int64_t budget) {
+// With `partial` the learner takes 1..batch per tick (as takes return whatever has arrived).
+void Simulate(int actors, int round, int batch, int64_t budget, bool partial = false) {
   CreditLedger l(Budget(budget, 64, round));
   std::vector<CreditGate> gates;
   std::vector<uint64_t> next(static_cast<size_t>(actors), 0);
@@ -249,7 +261,8 @@ void Simulate(int actors, int round, int batch, int64_t budget) {
       ++rounds[static_cast<size_t>(a)];
     }
     if (tick > 50 && static_cast<int>(queue.size()) < batch) ++short_ticks;
-    for (int b = 0; b < batch && !queue.empty(); ++b) {
+    const int take = partial ? 1 + (tick * 7) % batch : batch;
+    for (int b = 0; b < take && !queue.empty(); ++b) {
       const Item it = queue.front();
       queue.pop_front();
       l.OnReceived(it.actor, 1000 + it.actor, it.seq, it.env, now);
@@ -262,7 +275,9 @@ void Simulate(int actors, int round, int batch, int64_t budget) {
     const Message m(l, 1, msg_seq++);
     for (int a = 0; a < actors; ++a) gates[static_cast<size_t>(a)].OnCredits(m.msg, next[static_cast<size_t>(a)], now);
   }
-  EXPECT_EQ(short_ticks, 0) << actors << " actors";
+  if (!partial) {
+    EXPECT_EQ(short_ticks, 0) << actors << " actors";
+  }
   EXPECT_EQ(l.gaps(), 0);
   const auto [lo, hi] = std::minmax_element(rounds.begin(), rounds.end());
   EXPECT_GT(*lo, 0);
@@ -272,6 +287,10 @@ void Simulate(int actors, int round, int batch, int64_t budget) {
 TEST(CreditSimulation, BoundedAndFairAtAnyActorCount) {
   for (int n : {1, 2, 4, 8}) Simulate(n, /*round=*/16, /*batch=*/16, /*budget=*/32);
   Simulate(3, 8, 16, 48);
+}
+
+TEST(CreditSimulation, FairWhenTakesSplitRounds) {
+  for (int n : {2, 3, 8}) Simulate(n, /*round=*/16, /*batch=*/16, /*budget=*/32, /*partial=*/true);
 }
 
 }  // namespace
