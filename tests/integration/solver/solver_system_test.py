@@ -247,12 +247,17 @@ def case_stuck_reader():
     report = json.loads([l for l in probe_output(index).splitlines() if l.startswith("{")][-1])
     if report["received"] < 1 or report["rejected"] != 0 or report["missing_sequences"] == 0:
         fail(f"the probe was not a stuck reader of the actors' trajectories: {report}")
-    fps_before, fps_during = frames_rate(before), frames_rate(during)
-    ratio = fps_during / fps_before
+    n2 = len(records())
+    wait_until(lambda: len(records()) >= n2 + 10, 60, "10 learner records after the stuck reader")
+    after = learner_records_since(n2)
+    # Against the mean of the periods before and after: the machine's own speed drifts.
+    fps_before, fps_during, fps_after = frames_rate(before), frames_rate(during), frames_rate(after)
+    ratio = fps_during / ((fps_before + fps_after) / 2)
     drops = [x.get("dropped_trajectories", 0) for a in ("actor_0", "actor_1") for x in records(a)[-1:]]
     gaps = during[-1].get("credits", {}).get("sequence_gaps", 0)
     stop_all_and_time()
-    print(f"learner frames/s {fps_before:.0f} before, {fps_during:.0f} with a stuck reader (ratio {ratio:.2f}; "
+    print(f"learner frames/s {fps_before:.0f} before, {fps_during:.0f} with a stuck reader, {fps_after:.0f} after "
+          f"(ratio {ratio:.2f}; "
           f"the reader took {report['received']}, missed {report['missing_sequences']}); actors dropped {drops}, "
           f"learner sequence gaps {gaps}")
     if ratio < 0.5:
