@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/base/config.h"
+#include "common/dds/credits.h"
 #include "common/dds/entity.h"
 #include "common/dds/qos_profiles.h"
 #include "common/dds/reader_set.h"
@@ -36,7 +37,8 @@ class Node {
   Node& operator=(const Node&) = delete;
   ~Node();
 
-  Result<TopicWriter<Trajectory>> TrajectoryWriter();
+  // kKeepLastQueue: never waits for a reader (qos_profiles.h); for actors under flow control.
+  Result<TopicWriter<Trajectory>> TrajectoryWriter(WriterHistory history = WriterHistory::kProfile);
   Result<TopicReader<Trajectory>> TrajectoryReader(const TrajectoryShape& shape, GoalBox goal_box = {});
   Result<TopicWriter<EpisodeResult>> EpisodeResultWriter();
   Result<TopicReader<EpisodeResult>> EpisodeResultReader(const EpisodeShape& shape);
@@ -44,6 +46,8 @@ class Node {
   // expected_layout_hash / expected_size 0, expected_model empty: not checked.
   Result<TopicReader<Parameters>> ParametersReader(ParamsTopic which, uint64_t expected_layout_hash,
                                                    size_t expected_size = 0, std::string expected_model = {});
+  Result<TopicWriter<Credits>> CreditsWriter();
+  Result<TopicReader<Credits>> CreditsReader();
   Result<TopicWriter<StatusMessage>> StatusWriter();
   Result<TopicReader<StatusMessage>> StatusReader();
 
@@ -69,7 +73,8 @@ class Node {
   template <class Msg>
   Result<dds_entity_t> Topic(const std::string& name, Profile profile);
   template <class Msg>
-  Result<TopicWriter<Msg>> MakeWriter(const std::string& topic, Profile profile);
+  Result<TopicWriter<Msg>> MakeWriter(const std::string& topic, Profile profile,
+                                      WriterHistory history = WriterHistory::kProfile);
   template <class Msg>
   Result<TopicReader<Msg>> MakeReader(const std::string& topic, Profile profile,
                                       typename TopicReader<Msg>::Validator validator);

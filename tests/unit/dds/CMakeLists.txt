@@ -5,3 +5,4 @@ ssc_unit_test(dds_trajectory_sertype_test SOURCES trajectory_sertype_test.cc LIB
 ssc_unit_test(dds_cdr_fuzz_replay_test SOURCES cdr_fuzz_replay_test.cc LIBS ssc::cdr_fuzz_entry)
 target_compile_definitions(dds_cdr_fuzz_replay_test
   PRIVATE SSC_FUZZ_REGRESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/bench/fuzz/regressions")
+ssc_unit_test(dds_credits_test SOURCES credits_test.cc LIBS ssc::dds)
