@@ -10,8 +10,8 @@
 # them or its share of --actors; a line without roles runs actors. interface: transport.interface
 # on that host (the config's otherwise). ssh: the ssh destination when it is not ADDRESS (a user,
 # a name in ~/.ssh/config); a host is reached over ssh unless it is localhost / 127.0.0.1 / ::1 /
-# this machine's name without an ssh= of its own. dir: the repository on that host (--remote-dir,
-# else the same path as here).
+# this machine's name or one of its addresses, without an ssh= of its own. dir: the repository
+# on that host (--remote-dir, else the same path as here).
 
 # Repository root of this checkout (deploy/lib/..). A logical path: a symlinked deploy/ keeps
 # the folder it was reached through.
@@ -95,11 +95,20 @@ assign_actors() {  # assign_actors TOTAL FILE: actor ids 0.. over the hosts, in 
   [[ ${#A_IDS[@]} -ge 1 ]] || die "${file:-localhost}: no actors to run (give --actors N or actors=N on a host)"
 }
 
-# A host is run directly when it is this machine by name and has no ssh= of its own.
+# A host is run directly when it is this machine, by name or by one of its addresses (hosts
+# files usually list addresses: the learners' host is where launch.sh runs), and has no ssh= of
+# its own.
 is_local() {
   local i=$1 a=${H_ADDR[$1]}
   [[ -n "${H_SSH[$i]}" ]] && return 1
-  [[ "$a" == localhost || "$a" == 127.0.0.1 || "$a" == ::1 || "$a" == "$(hostname)" || "$a" == "$(hostname -f 2>/dev/null)" ]]
+  [[ "$a" == localhost || "$a" == 127.0.0.1 || "$a" == ::1 || "$a" == "$(hostname)" || "$a" == "$(hostname -f 2>/dev/null)" ]] \
+    && return 0
+  [[ -n "${SSC_OWN_ADDRS:-}" ]] || SSC_OWN_ADDRS=" $(own_addrs | tr '\n' ' ') "
+  [[ "$SSC_OWN_ADDRS" == *" $a "* ]]
+}
+
+own_addrs() {  # every address of this machine's interfaces, one a line
+  ip -o addr show 2>/dev/null | awk '{ sub(/\/.*/, "", $4); print $4 }' || hostname -I 2>/dev/null | tr ' ' '\n'
 }
 
 host_dir() {  # the repository on host I
