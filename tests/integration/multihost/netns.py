@@ -283,20 +283,26 @@ class Cluster:
             log = open(os.path.join(self.dir, f"sshd_{h}.log"), "w")
             # -D: stays in the foreground, so it is our child and dies with the namespace.
             self.sshd[h] = self.popen(h, ["/usr/sbin/sshd", "-D", "-e", "-f", conf], stdout=log, stderr=log)
-        for h in self.hosts:
-            self._wait_ssh(h)
+        self._wait_ssh()
 
-    def _wait_ssh(self, host):
-        deadline = time.time() + 15
-        while True:
-            r = subprocess.run(self.ssh_argv(host, host, ["true"]), stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, text=True)
-            if r.returncode == 0:
-                return
-            if self.sshd[host].poll() is not None or time.time() > deadline:
-                log = open(os.path.join(self.dir, f"sshd_{host}.log")).read().strip()
-                raise RuntimeError(f"sshd of {host} not reachable: {r.stderr.strip()} {log}")
-            time.sleep(0.2)
+    def _wait_ssh(self):
+        """Until every host's sshd takes a login, tried on all hosts at once: a login also runs the
+        user's shell start-up (~/.bashrc), which takes seconds on some machines."""
+        deadline = time.time() + 20
+        tries = {h: None for h in self.hosts}
+        while tries:
+            for h, p in list(tries.items()):
+                if p is not None and p.poll() is None:
+                    continue
+                if p is not None and p.returncode == 0:
+                    del tries[h]
+                    continue
+                if p is not None and (self.sshd[h].poll() is not None or time.time() > deadline):
+                    log = open(os.path.join(self.dir, f"sshd_{h}.log")).read().strip()
+                    raise RuntimeError(f"sshd of {h} not reachable: {p.stderr.read().strip()} {log}")
+                tries[h] = subprocess.Popen(self.ssh_argv(h, h, ["true"]), stdout=subprocess.DEVNULL,
+                                            stderr=subprocess.PIPE, text=True)
+            time.sleep(0.1)
 
     def state(self):
         return {"prefix": self.prefix, "dir": self.dir, "sshd": bool(self.sshd),
