@@ -98,8 +98,9 @@ if [[ $secure -eq 1 ]]; then
 fi
 
 # The config each host reads: this one here; a copy in the run folder on the ssh hosts (the
-# file may not exist there, or differ).
+# file may not exist there, or differ), also kept here as the record of what they read.
 remote_config=$run_dir/launch/config.yaml
+if [[ "$(realpath "$config")" != "$(realpath -m "$remote_config")" ]]; then cp "$config" "$remote_config"; fi
 S_NAME=$name S_RUN_DIR=$run_dir S_CONFIG=$config S_REMOTE_CONFIG=$remote_config S_BIN=$bin S_SETS=("${sets[@]}")
 S_WITH_SETTER=$with_setter S_GRACE=$grace S_PEERS=0 S_SECURE=$secure
 [[ -n "$hosts_file" ]] && S_PEERS=1
@@ -129,13 +130,13 @@ for i in "${!H_ADDR[@]}"; do
   mapfile -d '' -t hs < <(host_sets "$i")
   cfg=$config
   if ! is_local "$i"; then
+    # What the host reads, in one ssh session (each costs a login): the config, the peers file
+    # and its own security folder.
     cfg=$remote_config
-    on_host "$i" put "$cfg" <"$config" || fail_start "cannot reach $(host_label "$i") (ssh: ${SSC_SSH:-ssh})"
-    if [[ -n "$hosts_file" ]]; then on_host "$i" put "$run_dir/launch/peers" <"$run_dir/launch/peers" || fail_start "cannot write the peers file on ${H_ADDR[$i]}"; fi
-    if [[ $secure -eq 1 ]]; then
-      tar -C "$run_dir" -cf - "security/hosts/${H_ADDR[$i]}" | on_host "$i" untar "$run_dir" \
-        || fail_start "cannot copy the security files to ${H_ADDR[$i]}"
-    fi
+    files=(launch/config.yaml launch/peers)
+    [[ $secure -eq 1 ]] && files+=("security/hosts/${H_ADDR[$i]}")
+    tar -C "$run_dir" -cf - "${files[@]}" | on_host "$i" untar "$run_dir" \
+      || fail_start "cannot copy the config, peers and security files to $(host_label "$i") (ssh: ${SSC_SSH:-ssh})"
   fi
   echo "launch: $(host_label "$i") in $(host_dir "$i"):"
   out=$(on_host "$i" start "$run_dir" "${H_ADDR[$i]}" "$bin" "$cfg" "$resume" "${procs[@]}" -- "${hs[@]}" </dev/null) \

@@ -117,7 +117,7 @@ host_dir() {  # the repository on host I
 }
 
 # on_host I ARGS...: deploy/lib/host.sh ARGS on host I, in its repository folder; stdin is passed
-# on (host.sh put reads it). ssh: $SSC_SSH (default "ssh"; e.g. "ssh -i KEY -p 2222 -o
+# on (host.sh untar reads it). ssh: $SSC_SSH (default "ssh"; e.g. "ssh -i KEY -p 2222 -o
 # StrictHostKeyChecking=accept-new") with BatchMode, so a missing key fails instead of prompting.
 on_host() {
   local i=$1

@@ -11,8 +11,7 @@
 #   host.sh add ...                          the same, into a running experiment (scale.sh)
 #   host.sh stop RUN_DIR HOST GRACE_S [PROC...]  SIGTERM, SIGKILL after GRACE_S (all if none named)
 #   host.sh status RUN_DIR HOST              "PROC STATE PID EXIT RESTARTS" per process
-#   host.sh put FILE                         writes stdin to FILE (the peers file, a copied config)
-#   host.sh untar DIR                        unpacks a tar from stdin into DIR
+#   host.sh untar DIR                        unpacks a tar from stdin into DIR (launch's files)
 #   host.sh size RUN_DIR FILE...             "FILE:BYTES" per file (0 when absent)
 #   host.sh tail RUN_DIR HOST FILE:OFFSET... follows the files from OFFSET (tail -F) until killed
 #   host.sh pack RUN_DIR                     tar of RUN_DIR (its hosts/ folder left out) on stdout
@@ -20,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 SSC_TOOL="host.sh($(hostname))"
 die() { echo "$SSC_TOOL: $*" >&2; exit 2; }
-[[ $# -ge 1 ]] || die "usage: host.sh start|stop|status|put|tail|pack ..."
+[[ $# -ge 1 ]] || die "usage: host.sh start|add|stop|status|untar|size|tail|pack ..."
 cmd=$1
 shift
 
@@ -61,12 +60,6 @@ procs_in() {  # every process with a keeper pid file in PIDS_DIR
 }
 
 case "$cmd" in
-  put)
-    [[ $# -eq 1 ]] || die "usage: host.sh put FILE"
-    mkdir -p "$(dirname "$1")"
-    cat >"$1.tmp" && mv "$1.tmp" "$1"
-    ;;
-
   start|add)
     [[ $# -ge 6 ]] || die "usage: host.sh $cmd RUN_DIR HOST BIN CONFIG RESUME PROC... -- [--set k=v ...]"
     run_dir=$1 host=$2 bin=$3 config=$4 resume=$5
