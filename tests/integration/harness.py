@@ -103,3 +103,25 @@ class Harness:
                 if p.returncode != 0:
                     self.fail(f"{' '.join(p.args[:1] + p.args[-2:])} exited with {p.returncode}")
         return time.time() - t0
+
+
+def _fnv64(data):
+    h = 0xcbf29ce484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def checkpoint_problem(path):
+    """None when `path` is a whole checkpoint (common/nn/checkpoint.cc: magic, format version,
+    payload size, FNV-1a 64 of the payload), else what is wrong with it."""
+    with open(path, "rb") as fh:
+        b = fh.read()
+    if len(b) < 28 or b[:8] != b"SSCCKPT1":
+        return "truncated or bad magic"
+    version, size, checksum = int.from_bytes(b[8:12], "little"), int.from_bytes(b[12:20], "little"), int.from_bytes(b[20:28], "little")
+    if version != 1 or size != len(b) - 28:
+        return f"format {version}, payload {size} of {len(b) - 28} bytes"
+    if _fnv64(b[28:]) != checksum:
+        return "checksum mismatch"
+    return None

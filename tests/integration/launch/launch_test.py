@@ -29,28 +29,8 @@ SETTER = os.path.join(REPO, "tests", "integration", "setter", "alchemy_setter_te
 # Own domains: the solver system tests use 61..64, the DDS ones 101..110, the setter ones 121..123.
 DOMAIN = {"bad_hosts": 141, "stop": 142, "kill_each": 143, "scale": 144, "ssh": 145, "run_local": 146}[CASE]
 SKIP = 77
-
-
-def fnv64(data):
-    h = 0xcbf29ce484222325
-    for b in data:
-        h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
-    return h
-
-
-def checkpoint_problem(path):
-    """None when `path` is a whole checkpoint (common/nn/checkpoint.cc: magic, format version,
-    payload size, FNV-1a 64 of the payload), else what is wrong with it."""
-    with open(path, "rb") as fh:
-        b = fh.read()
-    if len(b) < 28 or b[:8] != b"SSCCKPT1":
-        return "truncated or bad magic"
-    version, size, checksum = int.from_bytes(b[8:12], "little"), int.from_bytes(b[12:20], "little"), int.from_bytes(b[20:28], "little")
-    if version != 1 or size != len(b) - 28:
-        return f"format {version}, payload {size} of {len(b) - 28} bytes"
-    if fnv64(b[28:]) != checksum:
-        return "checksum mismatch"
-    return None
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from harness import checkpoint_problem  # noqa: E402
 
 
 class Run:
