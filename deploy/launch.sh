@@ -92,9 +92,10 @@ esac
 printf '%s\n' "${H_ADDR[@]}" >"$run_dir/launch/peers"
 [[ -n "$hosts_file" ]] && cp "$hosts_file" "$run_dir/launch/hosts"
 if [[ $secure -eq 1 ]]; then
-  echo "launch: DDS Security on: deploy/security.sh $name -> $run_dir/security/"
-  deploy/security.sh "$name" --hosts "$run_dir/launch/peers" --out "$run_dir/security" 2>&1 | sed 's/^/  /'
-  [[ ${PIPESTATUS[0]} -eq 0 ]] || die "deploy/security.sh failed"
+  echo "launch: DDS Security on (--security off: plain): deploy/security.sh $name -> $run_dir/security/"
+  # Its hints name this machine's copies; each host gets its own folder below instead.
+  deploy/security.sh "$name" --hosts "$run_dir/launch/peers" --out "$run_dir/security" 2>&1 \
+    | sed -e '/--set transport.security_dir=/d' -e 's/^/  /' || die "deploy/security.sh failed"
 fi
 
 # The config each host reads: this one here; a copy in the run folder on the ssh hosts (the
