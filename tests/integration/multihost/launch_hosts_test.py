@@ -193,9 +193,10 @@ with netns.Cluster(HOSTS, sshd=True) as cluster:
     for h in HOSTS:
         proc = "solver_learner" if h == "a" else ACTOR[h]
         xml = read(h, f"cyclonedds.{proc}.xml")
-        sec = f"runs/{NAME}/security/hosts/{cluster.addr(h)}"
+        # Its own host's copy (the folders share one file system here, as a shared home would).
+        sec = f"file:{os.path.join(run[h], 'security', 'hosts', cluster.addr(h))}/cert.pem"
         if "<Security>" not in xml or sec not in xml or '<NetworkInterface name="eth0"/>' not in xml:
-            fail(f"{proc} on {h} runs without its host's Security section ({sec}) or eth0: {xml[:400]}")
+            fail(f"{proc} on {h} runs without its host's Security section ({sec}) or eth0: {xml}")
         if h != "a" and os.path.exists(os.path.join(run[h], "security", "ca")):
             fail(f"host {h} received the CA keys: only its own identity should travel")
     phase("both actors on version 10")
