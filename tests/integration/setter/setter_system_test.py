@@ -224,9 +224,24 @@ def case_goal_sources():
     wait_until(lambda: any("uniform" in r.get("invalid_goal_frame_fraction", {}) for r in records("actor_0")), 60,
                "an actor report of frames on invalid goals")
     stop_all()
-    arec = [r for r in records("actor_0") if "uniform" in r.get("invalid_goal_frame_fraction", {})]
-    valid = sum(r["valid_goal_fraction"]["uniform"] for r in arec) / len(arec)
-    share = sum(r["invalid_goal_frame_fraction"]["uniform"] for r in arec) / len(arec)
+    # Each report's fractions cover only the episodes that ended since the one before; pool them,
+    # weighting a report by its episodes (valid fraction) and its frames (frame share). An
+    # unweighted mean lets a report with one or two episodes count as much as one with hundreds,
+    # which on a loaded machine moved the share from 0.78 to 0.50.
+    valid_sum = share_sum = episodes_w = frames_w = 0.0
+    prev_episodes = prev_frames = 0
+    for r in records("actor_0"):
+        d_episodes, d_frames = r.get("episodes", 0) - prev_episodes, r.get("frames", 0) - prev_frames
+        prev_episodes, prev_frames = r.get("episodes", 0), r.get("frames", 0)
+        if "uniform" not in r.get("invalid_goal_frame_fraction", {}):
+            continue
+        valid_sum += d_episodes * r["valid_goal_fraction"]["uniform"]
+        share_sum += d_frames * r["invalid_goal_frame_fraction"]["uniform"]
+        episodes_w += d_episodes
+        frames_w += d_frames
+    if episodes_w <= 0 or frames_w <= 0:
+        fail(f"uniform room goals: reports cover {episodes_w:.0f} episodes and {frames_w:.0f} frames")
+    valid, share = valid_sum / episodes_w, share_sum / frames_w
     if not valid < 0.5 <= share < 1:
         fail(f"uniform room goals: valid fraction {valid:.3f}, frames on invalid goals {share:.3f}; "
              "expected a minority valid and a majority, not all, of the frames on invalid goals")
