@@ -12,6 +12,19 @@ import tempfile
 import time
 
 
+def read_metrics(path):
+    """The JSON records of a metrics file; [] while it does not exist, a half-written line skipped."""
+    out = []
+    if os.path.exists(path):
+        with open(path) as fh:
+            for line in fh:
+                try:
+                    out.append(json.loads(line))
+                except json.JSONDecodeError:
+                    pass  # a line being written
+    return out
+
+
 class Harness:
     def __init__(self, bin_dir, config, case, domain, prefix):
         self.bin, self.config, self.case, self.domain = bin_dir, config, case, domain
@@ -60,16 +73,7 @@ class Harness:
         return p
 
     def records(self, process):
-        path = os.path.join(self.run, f"{process}.metrics.jsonl")
-        out = []
-        if os.path.exists(path):
-            with open(path) as fh:
-                for line in fh:
-                    try:
-                        out.append(json.loads(line))
-                    except json.JSONDecodeError:
-                        pass  # a line being written
-        return out
+        return read_metrics(os.path.join(self.run, f"{process}.metrics.jsonl"))
 
     def read_log(self, process):
         path = os.path.join(self.run, f"{process}.log")

@@ -30,7 +30,7 @@ SETTER = os.path.join(REPO, "tests", "integration", "setter", "alchemy_setter_te
 DOMAIN = {"bad_hosts": 141, "stop": 142, "kill_each": 143, "scale": 144, "ssh": 145, "run_local": 146}[CASE]
 SKIP = 77
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from harness import checkpoint_problem  # noqa: E402
+from harness import checkpoint_problem, read_metrics  # noqa: E402
 
 
 class Run:
@@ -84,16 +84,7 @@ class Run:
             return int(fh.read())
 
     def records(self, process="solver_learner", run=None):
-        path = os.path.join(run or self.run, f"{process}.metrics.jsonl")
-        out = []
-        if os.path.exists(path):
-            with open(path) as fh:
-                for line in fh:
-                    try:
-                        out.append(json.loads(line))
-                    except json.JSONDecodeError:
-                        pass  # a line being written
-        return out
+        return read_metrics(os.path.join(run or self.run, f"{process}.metrics.jsonl"))
 
     def latest(self, key="updates", process="solver_learner"):
         return max((r.get(key, 0) for r in self.records(process)), default=0)
