@@ -1,0 +1,76 @@
+// Off-screen rendering of the 3D room (paper section 4, appendix B.3): OSMesa on llvmpipe,
+// no X server, one GL context per renderer (so one per env instance), one rendering thread
+// per process.
+//
+// The room is drawn from a Scene: a list of coloured boxes (walls, floor, ceiling, furniture,
+// pillows; every object of the room is a box or a union of boxes) and a camera. The physics
+// side (env/room3d) builds the Scene from its Bullet world each step; this library knows no
+// physics. Lighting is a fixed directional light plus ambient, so the colour an object shows
+// varies with the face seen and the angle, as in the paper's room.
+//
+// World frame: x east, y north, z up, metres.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "common/base/status.h"
+
+namespace ssc::env::room3d {
+
+struct Box {
+  std::array<float, 3> center{};
+  std::array<float, 3> half_extents{};
+  std::array<float, 4> rotation{0, 0, 0, 1};  // unit quaternion (x, y, z, w), box frame -> world
+  std::array<float, 3> rgb{};                 // albedo in [0, 1]
+};
+
+// A pinhole camera at `position`, looking along yaw (about +z, 0 = +x, counter-clockwise) and
+// pitch (positive looks up), no roll.
+struct Camera {
+  std::array<float, 3> position{};
+  float yaw = 0.0f;
+  float pitch = 0.0f;
+  float vertical_fov_degrees = 60.0f;
+  float near_plane = 0.05f;
+  float far_plane = 30.0f;
+};
+
+struct Scene {
+  std::vector<Box> boxes;
+  Camera camera;
+};
+
+class Renderer {
+ public:
+  // A renderer producing height x width RGB images. Errors (no OSMesa context, bad size) are
+  // returned, naming the problem. The first call in a process pins llvmpipe to the calling
+  // thread (no rendering worker threads): an actor runs one env thread per core already.
+  static Result<std::unique_ptr<Renderer>> Create(int height, int width);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  int height() const;
+  int width() const;
+
+  // The camera's view: uint8 HWC RGB, row 0 at the top, out.size() == height * width * 3
+  // (checked). Deterministic: the same scene gives the same bytes.
+  void Render(const Scene& scene, std::span<uint8_t> out);
+
+  // An orthographic view from above of the area [x_min, x_max] x [y_min, y_max] (the viewer's
+  // overview), ceiling boxes (those whose bottom is above `cut_height`) left out and the camera
+  // drawn as a marker with its heading; same output format, at this renderer's size.
+  void RenderTopDown(const Scene& scene, float x_min, float x_max, float y_min, float y_max, float cut_height,
+                     std::span<uint8_t> out);
+
+ private:
+  struct State;
+  explicit Renderer(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace ssc::env::room3d
