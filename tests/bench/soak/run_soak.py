@@ -5,12 +5,24 @@ launched by deploy/run_local.sh, for --minutes (30). Every minute it samples the
 (VmRSS, /proc/PID/status) of every process of the run; at the end it stops the run as Ctrl-C
 would and prints ONE JSON line:
 
+  t_min         the minutes since the start at which memory was sampled
+  rss_series_mb per process: its resident memory at each of those times (null: not running)
   rss_mb        per process: first sample, the sample after the warm-up, the last
-  growth        per process: (last - after warm-up) / after warm-up; max_growth the largest
+  slope_kb_min  per process: the Theil-Sen slope (the median of the slopes between every pair
+                of post-warm-up samples, so one step or spike does not move it) over the whole
+                post-warm-up period, and over its first and second halves: a plateau has a
+                second-half slope near 0, a leak keeps its slope
+  growth        per process: the fitted growth, slope x post-warm-up minutes / the fitted level
+                at the end of the warm-up
+  growth_last   per process: (last - after warm-up) / after warm-up
+  max_growth    the largest growth or growth_last of any process
   rejected      DDS samples each process dropped (its last metrics record's "rejected")
   crashes       processes that went missing during the run, or exited without their final
                 metrics record (what a clean SIGTERM exit writes)
   ok            max_growth < 5%, nothing rejected, no crash (exit code 0, else 1)
+
+Processes are told apart by their executable (/proc/PID/exe), not their command line: the
+keepers of deploy/lib/keep.sh carry the actor's command line too (a 3 MB bash each).
 
 The warm-up is 5 minutes (--warmup-minutes), at most half the run: replay buffers, the goal
 memory and Cyclone's pools fill in that time, and growth after it is a leak.
@@ -20,6 +32,7 @@ memory and Cyclone's pools fill in that time, and growth after it is a leak.
 import argparse
 import json
 import os
+import statistics
 import shutil
 import signal
 import subprocess
@@ -42,11 +55,7 @@ def run_processes(name):
     for d in os.listdir("/proc"):
         if not d.isdigit():
             continue
-        try:
-            with open(f"/proc/{d}/comm") as fh:
-                comm = fh.read().strip()
-        except OSError:
-            continue
+        comm = exe_name(int(d))
         if comm not in ROLES or marker not in cmdline(int(d)):
             continue
         n = process_name(int(d), comm)
@@ -81,6 +90,42 @@ def rss_kb(pid):
     except OSError:
         pass
     return None
+
+
+def exe_name(pid):
+    """The file name of the executable PID runs (a keeper's is bash), or None."""
+    try:
+        return os.path.basename(os.readlink(f"/proc/{pid}/exe")).removesuffix(" (deleted)")
+    except OSError:
+        return None
+
+
+def theil_sen(points):
+    """The median of the pairwise slopes of [(t, y)], with the median intercept: (slope, a) for
+    y ~ a + slope * t, or None with fewer than 2 distinct times."""
+    slopes = [(y2 - y1) / (t2 - t1) for i, (t1, y1) in enumerate(points) for t2, y2 in points[i + 1:] if t2 > t1]
+    if not slopes:
+        return None
+    b = statistics.median(slopes)
+    return b, statistics.median(y - b * t for t, y in points)
+
+
+def fit_growth(series, warmup):
+    """{slope_kb_min: {all, first_half, second_half}, growth} of one process's [(t_min, mb)]
+    after the warm-up, or None."""
+    post = [(t, mb) for t, mb in series if t >= warmup - 1e-6]
+    fit = theil_sen(post)
+    if fit is None:
+        return None
+    b, a = fit
+    t0, t1 = post[0][0], post[-1][0]
+    mid = (t0 + t1) / 2
+    halves = [theil_sen([p for p in post if p[0] <= mid + 1e-6]), theil_sen([p for p in post if p[0] >= mid - 1e-6])]
+    level = a + b * t0
+    return {"slope_kb_min": {"all": round(b * 1024, 1),
+                             "first_half": round(halves[0][0] * 1024, 1) if halves[0] else None,
+                             "second_half": round(halves[1][0] * 1024, 1) if halves[1] else None},
+            "growth": round(b * (t1 - t0) / level, 4) if level > 0 else None}
 
 
 def cmdline(pid):
@@ -144,6 +189,8 @@ def main():
     expected = {"solver_learner", "setter_learner"} | {f"actor_{i}" for i in range(a.actors)}
     pids = {}  # name -> pid
     samples = {}  # name -> [(t_min, rss_mb)]
+    times = []  # t_min of each sampling round
+    series = {n: [] for n in expected}  # name -> rss_mb or None, one per sampling round
     crashes = []
     t0 = time.time()
     while time.time() - t0 < 60 and set(pids) != expected and launcher.poll() is None:
@@ -158,8 +205,13 @@ def main():
         if time.time() >= next_sample:
             t_min = (time.time() - t0) / 60
             now_running = run_processes(name)
+            times.append(round(t_min, 2))
+            for n in expected:
+                series[n].append(None)
             for n, pid in pids.items():
                 kb = rss_kb(pid) if now_running.get(n) == pid else None
+                if kb is not None:
+                    series[n][-1] = round(kb / 1024, 2)
                 if kb is None:
                     # Gone, or restarted under a new pid by a keeper: a crash either way.
                     if not any(c["process"] == n for c in crashes):
@@ -187,7 +239,7 @@ def main():
             os.killpg(launcher.pid, signal.SIGKILL)
             launcher.wait()
             crashes.append({"process": "run_local.sh", "why": "did not stop within 60 s of SIGINT"})
-    rejected, rss, growth = {}, {}, {}
+    rejected, rss, growth, growth_last, slopes = {}, {}, {}, {}, {}
     for n in sorted(expected):
         rec, final = last_record(run_dir, n)
         bad = {k: v for k, v in ((rec or {}).get("rejected") or {}).items() if v}
@@ -200,12 +252,19 @@ def main():
             continue
         base = next((mb for t, mb in s if t >= warmup - 1e-6), s[-1][1])
         rss[n] = {"first": round(s[0][1], 1), "after_warmup": round(base, 1), "last": round(s[-1][1], 1)}
-        growth[n] = round((s[-1][1] - base) / base, 4) if base > 0 else None
-    max_growth = max((g for g in growth.values() if g is not None), default=None)
+        growth_last[n] = round((s[-1][1] - base) / base, 4) if base > 0 else None
+        fit = fit_growth(s, warmup)
+        if fit:
+            slopes[n] = fit["slope_kb_min"]
+            growth[n] = fit["growth"]
+    max_growth = max((g for d in (growth, growth_last) for g in d.values() if g is not None), default=None)
     out = {"bench": "soak", "config": os.path.relpath(a.config, ROOT), "minutes": a.minutes,
            "warmup_minutes": warmup, "actors": a.actors,
            "samples": max((len(s) for s in samples.values()), default=0),
-           "rss_mb": rss, "growth": growth, "max_growth": max_growth,
+           "malloc_arena_max": os.environ.get("MALLOC_ARENA_MAX"),
+           "t_min": times, "rss_series_mb": {n: series[n] for n in sorted(expected)},
+           "rss_mb": rss, "slope_kb_min": slopes, "growth": growth, "growth_last": growth_last,
+           "max_growth": max_growth,
            "rejected": rejected, "rejected_total": sum(sum(v.values()) for v in rejected.values()),
            "crashes": crashes}
     out["ok"] = max_growth is not None and max_growth < 0.05 and not rejected and not crashes
