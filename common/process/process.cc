@@ -13,6 +13,7 @@
 
 #include "common/base/log.h"
 #include "common/base/rng.h"
+#include "common/process/heap_trim.h"
 
 namespace ssc::process {
 
@@ -47,6 +48,7 @@ class StatusService {
     s->local_.heartbeat_s = cfg.Float("status.heartbeat_s");
     s->local_.state = std::string(state);
     s->roster_ = Roster(s->local_.run_id);
+    s->heap_trimmer_ = HeapTrimmer(cfg.Float("process.heap_trim_s"), MonotonicSeconds());
     s->thread_ = std::thread([p = s.get()] { p->Loop(); });
     return s;
   }
@@ -63,6 +65,10 @@ class StatusService {
     thread_.join();
     std::lock_guard<std::mutex> lock(mu_);
     BeatLocked(MonotonicSeconds());
+    if (heap_trimmer_.trims() > 0) {
+      log::Info("heap trimmed {} times, {:.1f} ms in total; resident {:.1f} MB", heap_trimmer_.trims(),
+                heap_trimmer_.seconds() * 1e3, static_cast<double>(ResidentBytes()) / (1 << 20));
+    }
   }
 
   double heartbeat_s() const { return local_.heartbeat_s; }
@@ -111,6 +117,11 @@ class StatusService {
     while (!stop_) {
       BeatLocked(MonotonicSeconds());
       cv_.wait_for(lock, std::chrono::duration<double>(local_.heartbeat_s), [this] { return stop_; });
+      if (stop_) break;
+      // Unlocked: the role's threads never wait for a trim to set their state or vitals.
+      lock.unlock();
+      heap_trimmer_.MaybeTrim(MonotonicSeconds());
+      lock.lock();
     }
   }
 
@@ -157,6 +168,7 @@ class StatusService {
   bool stop_ = false;
   LocalStatus local_;
   Roster roster_;
+  HeapTrimmer heap_trimmer_{0.0, 0.0};  // the loop thread's only
   std::thread thread_;  // last: started once everything it uses exists
 };
 

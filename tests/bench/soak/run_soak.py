@@ -28,6 +28,7 @@ The warm-up is 5 minutes (--warmup-minutes), at most half the run: replay buffer
 memory and Cyclone's pools fill in that time, and growth after it is a leak.
 
   tests/bench/soak/run_soak.py [--minutes 30] [--actors 4] [--bin build/release/bin] [--config ...]
+      [--domain 190] [--set key=value ...]
 """
 import argparse
 import json
@@ -170,13 +171,15 @@ def main():
     ap.add_argument("--config", default=os.path.join(ROOT, "deploy/experiments/location/remedy.yaml"))
     ap.add_argument("--bin", default=None, help="binaries (default: run_local.sh's choice)")
     ap.add_argument("--keep", action="store_true", help="keep the run directory")
+    ap.add_argument("--domain", type=int, default=DOMAIN, help="DDS domain (two soaks at once need two)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override")
     a = ap.parse_args()
     warmup = min(a.warmup_minutes, a.minutes / 2)
     root = tempfile.mkdtemp(prefix="ssc_soak_")
     name = f"soak_{os.getpid()}"
     run_dir = os.path.join(root, name)
-    sets = [f"experiment.name={name}", f"experiment.run_root={root}", f"transport.domain_id={DOMAIN}",
-            "learner.max_updates=0", "learner.lr_anneal_updates=0", "setter.max_updates=0", "actor.max_frames=0"]
+    sets = [f"experiment.name={name}", f"experiment.run_root={root}", f"transport.domain_id={a.domain}",
+            "learner.max_updates=0", "learner.lr_anneal_updates=0", "setter.max_updates=0", "actor.max_frames=0"] + a.set
     env = dict(os.environ)
     if a.bin:
         env["SSC_BIN"] = os.path.abspath(a.bin)
@@ -258,10 +261,9 @@ def main():
             slopes[n] = fit["slope_kb_min"]
             growth[n] = fit["growth"]
     max_growth = max((g for d in (growth, growth_last) for g in d.values() if g is not None), default=None)
-    out = {"bench": "soak", "config": os.path.relpath(a.config, ROOT), "minutes": a.minutes,
+    out = {"bench": "soak", "config": os.path.relpath(a.config, ROOT), "sets": a.set, "minutes": a.minutes,
            "warmup_minutes": warmup, "actors": a.actors,
            "samples": max((len(s) for s in samples.values()), default=0),
-           "malloc_arena_max": os.environ.get("MALLOC_ARENA_MAX"),
            "t_min": times, "rss_series_mb": {n: series[n] for n in sorted(expected)},
            "rss_mb": rss, "slope_kb_min": slopes, "growth": growth, "growth_last": growth_last,
            "max_growth": max_growth,
