@@ -235,13 +235,18 @@ def main():
     # copy the learners' stderr: a learner whose stderr reader died first would die of SIGPIPE
     # before its final record.
     else:
+        # 180 s: at load ~40 (other builds and benchmarks on the 2 cores) run_local.sh's stop
+        # took longer than 60 s. If it still runs then, deploy/stop.sh stops the processes: the
+        # keepers live in sessions of their own, which killing run_local.sh's group leaves running.
         interrupt_group(launcher.pid)
         try:
-            launcher.wait(timeout=60)
+            launcher.wait(timeout=180)
         except subprocess.TimeoutExpired:
             os.killpg(launcher.pid, signal.SIGKILL)
             launcher.wait()
-            crashes.append({"process": "run_local.sh", "why": "did not stop within 60 s of SIGINT"})
+            subprocess.run([os.path.join(ROOT, "deploy/stop.sh"), run_dir, "--grace", "20"], cwd=ROOT,
+                           stdout=log, stderr=subprocess.STDOUT)
+            crashes.append({"process": "run_local.sh", "why": "did not stop within 180 s of SIGINT"})
     rejected, rss, growth, growth_last, slopes = {}, {}, {}, {}, {}
     for n in sorted(expected):
         rec, final = last_record(run_dir, n)
