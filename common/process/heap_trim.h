@@ -5,8 +5,8 @@
 // page it ever used: Cyclone's 1 MB receive buffers and the parameter samples land at shifting
 // places in the arenas, and the process's resident memory creeps up with its live heap flat.
 // Measured on the 30-minute soak (location/remedy.yaml, 4 actors): actors +4-9% after the
-// 5-minute warm-up, about 80 kB a minute, while heaptrack showed the actor's live heap at
-// 7.70 MB from minute 1 to minute 14; one malloc_trim(0) took an actor from 31.2 MB to 28.0 MB,
+// 5-minute warm-up, 60-100 kB a minute, while heaptrack showed the actor's live heap flat
+// (7.66-7.70 MB over 15 minutes); one malloc_trim(0) took an actor from 31.2 MB to 28.0 MB,
 // below its size after the warm-up. malloc_trim returns the whole free pages of every arena
 // (madvise) and the main heap's top; the buffers in use stay mapped, so a sample buffer
 // page-faults again at most once per trim, not once per sample as with fresh mmaps.
