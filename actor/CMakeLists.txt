@@ -7,6 +7,7 @@
 add_library(ssc_actor_goal_sources STATIC
   goal_source.cc
   desired_goal_source.cc
+  goal_gan_goal_source.cc
   oracle_goal_source.cc
   setter_goal_source.cc
   uniform_goal_source.cc
@@ -28,7 +29,7 @@ target_link_libraries(ssc_actor
   PUBLIC ssc::base ssc::trajectory ssc::env ssc::dds "$<LINK_LIBRARY:WHOLE_ARCHIVE,ssc_actor_goal_sources>"
   PRIVATE ssc::models ssc::nn ssc::process ssc_warnings ssc_arch)
 
-ssc_config_table(ssc_actor_keys SOURCES actor_keys.cc)
+ssc_config_table(ssc_actor_keys SOURCES actor_keys.cc goal_gan_keys.cc)
 
 add_executable(actor main.cc)
 target_link_libraries(actor PRIVATE ssc::actor ssc::process ssc_warnings ssc_arch)

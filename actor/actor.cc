@@ -29,6 +29,7 @@ namespace {
 struct Episode {
   dds::GoalSource source = dds::kGoalUniform;
   int64_t setter_version = -1;
+  uint64_t goal_id = 0;  // GoalSource::goal_id
   float feasibility = 0.5f;
   float episode_return = 0.0f;
   std::vector<uint8_t> first_observation;
@@ -200,11 +201,13 @@ void Actor::StartEpisode(Slot& s, int t) {
     s.env->SampleEvalGoal(s.rng, ep.goal);
     ep.source = dds::kGoalEval;
     ep.setter_version = -1;
+    ep.goal_id = 0;
   } else {
     const EpisodeContext ctx{*s.env, ep.feasibility, ep.first_observation, ep.conditioning};
     goal_source_->Sample(ctx, s.rng, ep.goal);
     ep.source = goal_source_->kind();
     ep.setter_version = goal_source_->version();
+    ep.goal_id = goal_source_->goal_id();
   }
   s.env->SetGoal(ep.goal);
   ep.goal_valid = s.eval ? std::nullopt : s.env->IsValidGoal(ep.goal);
@@ -230,7 +233,7 @@ Status Actor::FinishEpisode(Slot& s) {
     invalid += *ep.goal_valid ? 0 : s.env->steps();
     judged += s.env->steps();
   }
-  if (!s.eval) goal_source_->OnEpisodeEnd({ep.goal, ep.feasibility, success, has_achieved, ep.achieved});
+  if (!s.eval) goal_source_->OnEpisodeEnd({ep.goal, ep.feasibility, success, has_achieved, ep.achieved, ep.goal_id});
 
   dds::EpisodeResult m{};
   m.actor_id = id_;
@@ -252,6 +255,7 @@ Status Actor::FinishEpisode(Slot& s) {
   m.solver_version = solver_params_->version();
   m.episode_length = static_cast<uint32_t>(s.env->steps());
   m.goal_source = ep.source;
+  m.goal_id = ep.goal_id;
   const Status st = episode_writer_->Write(m);
   if (!st.ok()) {
     ++episode_drops_;

@@ -23,7 +23,8 @@ const ConfigTable<ActorOptions>& ActorKeys() {
           .Field("actor.goal_source", &O::goal_source,
                  "where training goals come from, a goal source registered in actor/ (the actor checks the name): "
                  "uniform (over the goal box), oracle (the env's valid goals), setter (the newest setter from "
-                 "setter_learner), desired (the env's desired distribution)")
+                 "setter_learner), desired (the env's desired distribution), goal_gan (the newest Goal GAN generator "
+                 "from setter_learner with setter.algorithm goal_gan, and a goal memory)")
           .Field("actor.feasibility_power", &O::feasibility_power, InRange("[1,100]"),
                  "each episode's desired feasibility f = u^(1/k), u ~ U(0,1), with this k: density k f^(k-1); 1 is "
                  "the paper's f ~ U(0,1), larger k asks the setter for feasible goals more often (every f bucket "

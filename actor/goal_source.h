@@ -45,6 +45,7 @@ struct EpisodeOutcome {
   bool success = false;
   bool has_achieved = false;
   std::span<const float> achieved;  // valid when has_achieved
+  uint64_t goal_id = 0;             // the source's goal_id() when it proposed the goal
 };
 
 class GoalSource {
@@ -55,6 +56,10 @@ class GoalSource {
   virtual dds::GoalSource kind() const = 0;
   // Version of the model behind the goals (setter parameters); -1 for fixed distributions.
   virtual int64_t version() const { return -1; }
+  // Id of the goal the last Sample wrote, carried in its episode result (EpisodeResult.goal_id):
+  // a source that repeats a goal over several episodes (the Goal GAN's attempts) gives them one
+  // id >= 1; 0 for the others.
+  virtual uint64_t goal_id() const { return 0; }
   // Called once before the first episode when the actor waits for its peers
   // (actor.wait_for_params): a learned source blocks here until its first parameters arrive.
   virtual Status WaitUntilReady(double report_s) { return Status::Ok(); }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Starts an experiment on this machine or on every host of a hosts file: solver_learner,
-# setter_learner (when actor.goal_source is setter) and the actors, each under a keeper that
+# setter_learner (when actor.goal_source is setter or goal_gan) and the actors, each under a keeper that
 # restarts it when it dies abnormally (a learner from its last checkpoint), their logs, metrics
 # and pid files in runs/<name>/ on their host. Prints where everything is; then, unless
 # --detach, shows the learners' progress and ends the experiment everywhere when the solver
@@ -75,7 +75,7 @@ exp=$("$bin/solver_learner" --config "$config" "${sets[@]}" --get experiment.nam
 { read -r name; read -r root; read -r goal_source; } <<<"$exp"
 run_dir=$root/$name
 with_setter=0
-[[ "$goal_source" == setter ]] && with_setter=1
+[[ "$goal_source" == setter || "$goal_source" == goal_gan ]] && with_setter=1
 mkdir -p "$run_dir/launch"
 nhosts=${#H_ADDR[@]}
 

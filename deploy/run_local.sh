@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # The main job on one machine: 1 solver_learner + N actors on localhost (+ 1 setter_learner
-# when actor.goal_source is setter), in the DDS partition of experiment.name: deploy/launch.sh
+# when actor.goal_source is setter or goal_gan), in the DDS partition of experiment.name: deploy/launch.sh
 # on this machine (each process under a keeper that restarts it if it dies), then the plots. Shows the
 # learners' progress, stops everything at the end (the solver learner reaching
 # learner.max_updates, or every actor reaching actor.max_frames) or on Ctrl-C, and leaves
 # metrics, logs and, in runs/<name>/, learning_curve.png (+ curriculum.png, the setter's density
 # over training with the room outlined, and calibration.png, solver success per desired
-# feasibility, for the setter).
+# feasibility, for the setter; goal_gan.png, the share of intermediate goals and the GAN losses, for
+# the Goal GAN).
 #
 #   deploy/run_local.sh CONFIG [--actors N] [--resume] [--set key=value ...]
 #
@@ -46,7 +47,7 @@ exp=$("$bin/solver_learner" --config "$config" "${sets[@]}" --get experiment.nam
 { read -r name; read -r root; read -r goal_source; } <<<"$exp"
 run_dir="$root/$name"
 with_setter=0
-[[ "$goal_source" == setter ]] && with_setter=1
+[[ "$goal_source" == setter || "$goal_source" == goal_gan ]] && with_setter=1
 
 # launch.sh follows the run and stops it at its end or on Ctrl-C (the terminal's SIGINT reaches
 # it too); the plots follow a run that ended by itself.
@@ -60,7 +61,12 @@ trap - INT
   --panel "success_eval,success_$goal_source;loss.total,loss.policy,loss.baseline;entropy;policy_lag.mean,policy_lag.max" \
   "$run_dir/solver_learner.metrics.jsonl" && echo "run_local: learning curve: $run_dir/learning_curve.png" \
   || echo "run_local: no learning curve (no learner metrics yet)"
-if [[ $with_setter == 1 ]]; then
+if [[ "$goal_source" == goal_gan ]]; then
+  "$bin/plot_metrics" --out "$run_dir/goal_gan.png" --title "$name: Goal GAN" \
+    --panel "goal_gan.intermediate_fraction;gan.d_loss,gan.g_loss;gan.d_labelled,gan.d_generated" \
+    "$run_dir/setter_learner.metrics.jsonl" && echo "run_local: Goal GAN: $run_dir/goal_gan.png" \
+    || echo "run_local: no Goal GAN plot (no setter_learner metrics yet)"
+elif [[ $with_setter == 1 ]]; then
   if [[ -s "$run_dir/setter_density.jsonl" ]]; then
     "$bin/plot_curriculum" --config "$config" "${sets[@]}" "$run_dir/setter_density.jsonl" --out "$run_dir/curriculum.png" \
       2>/dev/null && echo "run_local: curriculum heat map: $run_dir/curriculum.png" \

@@ -8,6 +8,7 @@
 # objects use ssc::models and ssc::nn, which every executable then links), not into
 # ssc::setter_train, which finds the terms by name at run time (FindSetterTerm).
 add_library(ssc_setter_train STATIC
+  goal_gan_trainer.cc
   setter_example.cc
   setter_metrics.cc
   setter_trainer.cc
@@ -20,6 +21,7 @@ target_link_libraries(ssc_setter_train
 
 ssc_config_table(ssc_setter_keys
   SOURCES
+    goal_gan_keys.cc
     learner_keys.cc
     setter_trainer_keys.cc
     terms/term.cc
@@ -31,7 +33,7 @@ ssc_config_table(ssc_setter_keys
     terms/validity.cc
   LINK ssc::models ssc::nn)
 
-add_library(ssc_setter_learner learner.cc)
+add_library(ssc_setter_learner learner.cc goal_gan_learner.cc)
 add_library(ssc::setter_learner ALIAS ssc_setter_learner)
 target_include_directories(ssc_setter_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_setter_learner

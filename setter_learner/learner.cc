@@ -17,6 +17,7 @@
 #include "common/process/learner_loop.h"
 #include "common/process/process.h"
 #include "env/env_spec.h"
+#include "setter_learner/goal_gan_learner.h"
 #include "setter_learner/setter_example.h"
 #include "setter_learner/setter_metrics.h"
 #include "setter_learner/setter_trainer.h"
@@ -309,6 +310,13 @@ std::string SetterLearner::Report(const process::ReportInfo& info, JsonObject& r
 }  // namespace
 
 Status RunSetterLearner(const Config& cfg, const LearnerFlags& flags) {
+  // The Goal GAN's learner labels only goals its own goal source repeated, and that source
+  // loads only the Goal GAN's generator: one without the other trains on nothing.
+  const bool gan = cfg.Str("setter.algorithm") == "goal_gan";
+  if (gan != (cfg.Str("actor.goal_source") == "goal_gan"))
+    return InvalidArgument("setter.algorithm '" + cfg.Str("setter.algorithm") + "' with actor.goal_source '" +
+                           cfg.Str("actor.goal_source") + "': the Goal GAN (goal_gan) needs both set to goal_gan");
+  if (gan) return RunGoalGanLearner(cfg, flags);
   return process::RunRole(std::make_unique<SetterLearner>(cfg, flags), "setter_learner DDS teardown");
 }
 

@@ -8,6 +8,9 @@ namespace {
 const PlainConfigTable& LearnerKeys() {
   static const PlainConfigTable table =
       PlainConfigTable("the setter learner's loop (setter_learner/learner_keys.cc)")
+          .Key("setter.algorithm", "setter", Choices({"setter", "goal_gan"}),
+               "what setter_learner trains: setter (judge + RealNVP setter, paper section 3) or goal_gan (the Goal GAN "
+               "baseline, paper appendix D; with actor.goal_source goal_gan)")
           .Key("setter.publish_every", 1, InRange("[1,inf]"), "publish setter parameters every N setter steps")
           .Key("setter.max_updates", 0, InRange("[0,inf]"),
                "setter_learner stops after this many setter steps (0: run until stopped)")

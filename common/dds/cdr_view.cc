@@ -158,7 +158,8 @@ Status ParseEpisodeResultCdr(const uint8_t* data, size_t size, EpisodeResult* ou
   SSC_RETURN_IF_ERROR(c.Read(&e.solver_version, "solver_version"));
   SSC_RETURN_IF_ERROR(c.Read(&e.episode_length, "episode_length"));
   SSC_RETURN_IF_ERROR(c.ReadEnum(&e.goal_source, uint32_t(kGoalEval), "goal_source"));
-  return c.View(&e.desired_goal, "desired_goal");
+  SSC_RETURN_IF_ERROR(c.View(&e.desired_goal, "desired_goal"));
+  return c.Read(&e.goal_id, "goal_id");
 }
 
 Status ParseParametersCdr(const uint8_t* data, size_t size, Parameters* out) {

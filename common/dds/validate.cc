@@ -274,6 +274,12 @@ std::string_view EpisodeValidator::Check(const EpisodeResult& e, std::string* de
     SetDetail(detail, fmt::format("goal_source {} unknown", int(e.goal_source)));
     return "bad_goal_source";
   }
+  // The Goal GAN labels a goal from all its attempts, found by this id (paper appendix D);
+  // no other source repeats a goal.
+  if ((e.goal_source == kGoalGan) != (e.goal_id != 0)) {
+    SetDetail(detail, fmt::format("goal_id {} with goal_source {}", e.goal_id, GoalSourceName(e.goal_source)));
+    return "bad_goal_id";
+  }
   SSC_REJECT_IF(InBox(s.goal_box, AsSpan(e.goal), "goal", "goal_out_of_box", detail));
   SSC_REJECT_IF(InBox(s.goal_box, AsSpan(e.achieved_goal), "achieved_goal", "achieved_goal_out_of_box", detail));
   SSC_REJECT_IF(InBox(s.goal_box, AsSpan(e.desired_goal), "desired_goal", "desired_goal_out_of_box", detail));

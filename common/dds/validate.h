@@ -19,6 +19,7 @@
 //   conditioning_out_of_range   a conditioning value outside [0, 1] (it is a resized image)
 //   bad_feasibility  a feasibility outside [0, 1]
 //   bad_goal_source  a goal_source that names no GoalSource
+//   bad_goal_id      a goal_gan episode result without a goal id (0), or another source's with one
 //   bad_version      a parameter version < 0, or a policy / setter / solver version < -1
 //                    (-1: no parameters yet)
 //   bad_episode_length  an episode of 0 steps or more than the env's step limit

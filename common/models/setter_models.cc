@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
 namespace ssc::models {
 
 using nn::Graph;
@@ -55,10 +57,41 @@ void WassersteinCritic::ClipParameters() const {
   }
 }
 
+Result<GoalGanConfig> GoalGanConfig::FromConfig(const Config& config, std::vector<float> low, std::vector<float> high) {
+  SSC_ASSIGN_OR_RETURN(GoalGanConfig c, GoalGanKeys().Read(config));
+  if (low.empty() || low.size() != high.size()) return InvalidArgument("Goal GAN goal box: low and high differ in size");
+  for (size_t i = 0; i < low.size(); ++i)
+    if (!(low[i] < high[i])) return InvalidArgument(fmt::format("Goal GAN goal box: dimension {} has low >= high", i));
+  c.goal_dim = static_cast<int>(low.size());
+  c.low = std::move(low);
+  c.high = std::move(high);
+  return c;
+}
+
+std::string GoalGanConfig::ParamsModel() const {
+  std::string box;
+  for (size_t i = 0; i < low.size(); ++i)
+    box += fmt::format("{}{:.9g}:{:.9g}", i == 0 ? "" : ",", static_cast<double>(low[i]), static_cast<double>(high[i]));
+  return "goal_gan_generator goal_box=" + box;
+}
+
+Result<GoalGanLabelOptions> GoalGanLabelOptions::FromConfig(const Config& config) {
+  SSC_ASSIGN_OR_RETURN(GoalGanLabelOptions o, GoalGanLabelKeys().Read(config));
+  if (!(o.r_min < o.r_max))
+    return InvalidArgument(fmt::format("goal_gan.r_min {} must be below goal_gan.r_max {}", o.r_min, o.r_max));
+  return o;
+}
+
+bool GoalGanLabelOptions::Intermediate(int successes) const {
+  SSC_CHECK_GE(successes, 0);
+  SSC_CHECK_LE(successes, attempts);
+  const double rate = static_cast<double>(successes) / static_cast<double>(attempts);
+  return r_min < rate && rate < r_max;
+}
+
 namespace {
 const GoalGanConfig& CheckedGan(const GoalGanConfig& c) {
   SSC_CHECK_GE(c.goal_dim, 1);
-  SSC_CHECK_GE(c.noise_dim, 1);
   SSC_CHECK_EQ(static_cast<int>(c.low.size()), c.goal_dim);
   SSC_CHECK_EQ(static_cast<int>(c.high.size()), c.goal_dim);
   return c;
@@ -67,7 +100,7 @@ const GoalGanConfig& CheckedGan(const GoalGanConfig& c) {
 
 GoalGanGenerator::GoalGanGenerator(const GoalGanConfig& config, nn::ParamStore& store, const std::string& prefix)
     : config_(CheckedGan(config)),
-      mlp_(store, prefix, {config.noise_dim, config.generator_hidden, config.goal_dim, Activation::kLeakyRelu}) {
+      mlp_(store, prefix, {config.goal_dim, config.generator_hidden, config.goal_dim, Activation::kLeakyRelu}) {
   for (int i = 0; i < config.goal_dim; ++i) {
     const float lo = config.low[static_cast<size_t>(i)], hi = config.high[static_cast<size_t>(i)];
     SSC_CHECK_LT(lo, hi);

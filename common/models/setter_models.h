@@ -63,20 +63,45 @@ class WassersteinCritic {
   Mlp mlp_;
 };
 
-// Goal GAN (Florensa et al. 2017; paper appendix D). The generator maps noise [N, noise_dim]
-// to goals inside the bounds through the same (2/pi) atan squashing as the setter; the
-// discriminator (LSGAN) maps a goal to one score.
+// Goal GAN (Florensa et al. 2017; paper appendix D). The generator maps noise z ~ N(0, I) of
+// the goal's dimension (appendix D: "a latent noise vector ... of the same dimensionality as
+// the goal outputs") to goals inside the bounds through the same (2/pi) atan squashing as the
+// setter; the discriminator (LSGAN) maps a goal to one score. MLPs with leaky ReLUs: appendix D
+// found the RealNVP collapse to modes here.
 struct GoalGanConfig {
-  int goal_dim = 1;
+  int goal_dim = 1;                                  // also the noise's dimension
   std::vector<float> low, high;
-  int noise_dim = 4;
-  std::vector<int> generator_hidden = {64, 64, 64};  // paper: 3 x 64 or 3 x 128
-  std::vector<int> discriminator_hidden = {128, 128, 128};
+  std::vector<int> generator_hidden = {64, 64, 64};  // goal_gan.generator_hidden (paper: 3 x 64 location, 3 x 128 colour)
+  std::vector<int> discriminator_hidden = {128, 128, 128};  // goal_gan.discriminator_hidden (paper: 3 x 128)
+  // The goal_gan.* sizes (GoalGanKeys) over the goal box [low, high].
+  static Result<GoalGanConfig> FromConfig(const Config& config, std::vector<float> low, std::vector<float> high);
+  // The published generator's model name (process::ParamPublisher): "goal_gan_generator" and the
+  // goal box the layout hash does not see, e.g. "goal_gan_generator goal_box=0:16,0:16".
+  std::string ParamsModel() const;
 };
+// The goal_gan.* network sizes (setter_models_keys.cc).
+const ConfigTable<GoalGanConfig>& GoalGanKeys();
+
+// How a Goal GAN goal is labelled, what actors (who repeat it) and the learner (who labels it)
+// agree on (paper appendix D; Florensa et al. 2017, section 4.1): each goal is attempted
+// `attempts` times and is of intermediate difficulty (label 1, "GOID") iff its success rate
+// over them lies strictly between r_min and r_max.
+struct GoalGanLabelOptions {
+  // goal_gan.attempts. Appendix D does not say how often; Florensa's code labels each goal from
+  // n_traj = 3 rollouts in most of its experiments (curriculum/experiments/goals/*).
+  int attempts = 3;
+  double r_min = 0.1;  // goal_gan.r_min (Florensa et al.: R_min = 0.1)
+  double r_max = 0.9;  // goal_gan.r_max (R_max = 0.9)
+  static Result<GoalGanLabelOptions> FromConfig(const Config& config);
+  // r_min < successes / attempts < r_max.
+  bool Intermediate(int successes) const;
+};
+const ConfigTable<GoalGanLabelOptions>& GoalGanLabelKeys();
 class GoalGanGenerator {
  public:
   GoalGanGenerator(const GoalGanConfig& config, nn::ParamStore& store, const std::string& prefix = "gan_generator");
-  nn::Tensor Generate(nn::Graph& g, nn::Tensor noise) const;  // [N, noise_dim] -> [N, G]
+  nn::Tensor Generate(nn::Graph& g, nn::Tensor noise) const;  // [N, goal_dim] -> [N, goal_dim]
+  const GoalGanConfig& config() const { return config_; }
 
  private:
   GoalGanConfig config_;

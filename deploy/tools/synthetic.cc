@@ -148,6 +148,7 @@ const EpisodeResult& SyntheticEpisode::Make(uint64_t run_id, uint64_t seq) {
                                                    : uint32_t(10 + seq % 50);
   msg.goal_source = kGoalSources[seq % std::size(kGoalSources)];
   if (seq % 2 == 0) Borrow(msg.desired_goal, desired_goal);
+  msg.goal_id = msg.goal_source == kGoalGan ? 1 + seq / 3 : 0;  // a Goal GAN goal's attempts share its id
   return msg;
 }
 
@@ -163,6 +164,7 @@ std::string CompareSynthetic(const EpisodeResult& got, SyntheticEpisode& want) {
   if (got.feasibility != w.feasibility || got.reward != w.reward) return "feasibility/reward";
   if (got.setter_version != w.setter_version || got.solver_version != w.solver_version) return "versions";
   if (got.episode_length != w.episode_length || got.goal_source != w.goal_source) return "scalars";
+  if (got.goal_id != w.goal_id) return "goal_id";
   if (got.desired_goal._length != w.desired_goal._length ||
       (w.desired_goal._length != 0 && !SameSeq(got.desired_goal, want.desired_goal))) {
     return "desired_goal";

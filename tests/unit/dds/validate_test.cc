@@ -220,6 +220,21 @@ TEST(EpisodeValidatorTest, ValuesOutsideTheirRangesAreRejectedByReason) {
   rejected("bad_version", [&](EpisodeResult& e) { e.setter_version = -2; });
   rejected("bad_episode_length", [&](EpisodeResult& e) { e.episode_length = 61; });
   rejected("non_finite", [&](EpisodeResult&) { synth.conditioning[0] = std::nanf(""); });
+  // A Goal GAN goal carries its id (its repeated attempts are labelled together); no other does.
+  rejected("bad_goal_id", [&](EpisodeResult& e) {
+    e.goal_source = kGoalGan;
+    e.goal_id = 0;
+  });
+  for (const GoalSource other : {kGoalUniform, kGoalSetter, kGoalEval}) {
+    EpisodeResult e = synth.Make(1, ++seq);
+    e.goal_source = other;
+    e.goal_id = 7;
+    EXPECT_EQ(v.Check(e), "bad_goal_id") << GoalSourceName(other);
+  }
+  EpisodeResult gan = synth.Make(1, ++seq);
+  gan.goal_source = kGoalGan;
+  gan.goal_id = 12;
+  EXPECT_TRUE(v.Accept(gan));
   // "No parameters yet" (-1) and an episode at the step limit are valid.
   EpisodeResult e = synth.Make(1, ++seq);
   e.setter_version = e.solver_version = -1;

@@ -126,7 +126,6 @@ TEST(GoalGanTest, GeneratorStaysInBoundsAndGradientsMatch) {
   c.goal_dim = 2;
   c.low = {-1.f, 0.f};
   c.high = {1.f, 5.f};
-  c.noise_dim = 3;
   c.generator_hidden = {8, 8, 8};
   c.discriminator_hidden = {8, 8, 8};
   nn::ParamStore gen_store, disc_store;
@@ -136,12 +135,12 @@ TEST(GoalGanTest, GeneratorStaysInBoundsAndGradientsMatch) {
   disc_store.Initialize(9);
   // Huge noise pushes the generator's pre-squash outputs far out: goals stay in the box.
   nn::Graph g;
-  const nn::Tensor goals = gen.Generate(g, g.Full({1, 3}, 1e4f));
+  const nn::Tensor goals = gen.Generate(g, g.Full({1, 2}, 1e4f));
   EXPECT_GE(goals.data()[0], -1.f);
   EXPECT_LE(goals.data()[0], 1.f);
   EXPECT_GE(goals.data()[1], 0.f);
   EXPECT_LE(goals.data()[1], 5.f);
-  CheckModel("gan generator", gen_store, 4, 3, [&](nn::Graph& gr, nn::Tensor x) { return gen.Generate(gr, x); }, 10);
+  CheckModel("gan generator", gen_store, 4, 2, [&](nn::Graph& gr, nn::Tensor x) { return gen.Generate(gr, x); }, 10);
   CheckModel("gan discriminator", disc_store, 4, 2, [&](nn::Graph& gr, nn::Tensor x) { return disc.Score(gr, x); },
              11);
 }

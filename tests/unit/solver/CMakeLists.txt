@@ -3,7 +3,7 @@ if(TARGET ssc::solver_learner)
   ssc_unit_test(solver_trainer_test SOURCES trainer_test.cc LIBS ssc::solver_learner ssc::models)
 endif()
 if(TARGET ssc::actor)
-  ssc_unit_test(solver_actor_test SOURCES actor_parts_test.cc LIBS ssc::actor ssc::env ssc::models)
+  ssc_unit_test(solver_actor_test SOURCES actor_parts_test.cc goal_gan_memory_test.cc LIBS ssc::actor ssc::env ssc::models)
 endif()
 if(TARGET ssc::actor AND TARGET ssc::solver_learner)
   ssc_unit_test(solver_trajectory_roundtrip_test SOURCES trajectory_roundtrip_test.cc
