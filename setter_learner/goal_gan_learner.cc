@@ -1,5 +1,6 @@
 #include "setter_learner/goal_gan_learner.h"
 
+#include <cmath>
 #include <deque>
 #include <memory>
 #include <optional>

@@ -116,9 +116,19 @@ Tensor GoalGanGenerator::Generate(Graph& g, Tensor noise) const {
 
 GoalGanDiscriminator::GoalGanDiscriminator(const GoalGanConfig& config, nn::ParamStore& store,
                                            const std::string& prefix)
-    : mlp_(store, prefix, {CheckedGan(config).goal_dim, config.discriminator_hidden, 1, Activation::kLeakyRelu}) {}
+    : goal_dim_(CheckedGan(config).goal_dim),
+      mlp_(store, prefix, {config.goal_dim, config.discriminator_hidden, 1, Activation::kLeakyRelu}) {
+  for (int i = 0; i < config.goal_dim; ++i) {
+    const float lo = config.low[static_cast<size_t>(i)], hi = config.high[static_cast<size_t>(i)];
+    inv_half_range_.push_back(2.f / (hi - lo));
+    neg_mid_.push_back(-0.5f * (lo + hi));
+  }
+}
 
-Tensor GoalGanDiscriminator::Score(Graph& g, Tensor goal) const { return mlp_.Forward(g, goal); }
+Tensor GoalGanDiscriminator::Score(Graph& g, Tensor goal) const {
+  const Tensor unit = (goal + g.Constant({goal_dim_}, neg_mid_)) * g.Constant({goal_dim_}, inv_half_range_);
+  return mlp_.Forward(g, unit);
+}
 
 ConditioningNet::ConditioningNet(const ResNetConfig& config, nn::ParamStore& store, const std::string& prefix)
     : torso_(store, prefix, config) {}

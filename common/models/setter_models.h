@@ -112,10 +112,15 @@ class GoalGanDiscriminator {
  public:
   GoalGanDiscriminator(const GoalGanConfig& config, nn::ParamStore& store,
                        const std::string& prefix = "gan_discriminator");
-  nn::Tensor Score(nn::Graph& g, nn::Tensor goal) const;  // [N, G] -> [N, 1]
+  // [N, G] -> [N, 1]. The goal enters the MLP rescaled from the box to [-1, 1] (Florensa et
+  // al.'s code normalises goals by the box the same way), so its first layer's scale does not
+  // depend on the goal's units.
+  nn::Tensor Score(nn::Graph& g, nn::Tensor goal) const;
 
  private:
+  int goal_dim_;
   Mlp mlp_;
+  std::vector<float> inv_half_range_, neg_mid_;
 };
 
 // Conditioning network shared by setter and judge (not the solver's weights): the solver's

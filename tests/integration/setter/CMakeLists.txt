@@ -15,3 +15,11 @@ if(TARGET solver_learner AND TARGET setter_learner AND TARGET actor AND TARGET d
     set_tests_properties(setter_system_${case} PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE)
   endforeach()
 endif()
+
+# The Goal GAN baseline end to end on location finding (goal_gan_system_test.py).
+if(TARGET solver_learner AND TARGET setter_learner AND TARGET actor)
+  add_test(NAME setter_system_goal_gan
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/goal_gan_system_test.py $<TARGET_FILE_DIR:solver_learner>
+                   ${PROJECT_SOURCE_DIR}/deploy/experiments/location/goal_gan.yaml)
+  set_tests_properties(setter_system_goal_gan PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "common/base/rng.h"
@@ -66,16 +67,17 @@ TEST(GoalLabelerTest, DropsTheOldestPendingGoalBeyondItsBound) {
   EXPECT_EQ(labeler.dropped(), 2);
 }
 
-models::GoalGanConfig UnitBox() {
+// Location finding's goal box (16 x 16).
+models::GoalGanConfig Box16() {
   models::GoalGanConfig c;
   c.goal_dim = 2;
   c.low = {0.f, 0.f};
-  c.high = {1.f, 1.f};
+  c.high = {16.f, 16.f};
   return c;
 }
 
-// The intermediate region of the synthetic set: a corner square of area 0.09.
-bool InRegion(float x, float y) { return x > 0.6f && x < 0.9f && y > 0.1f && y < 0.4f; }
+// The intermediate region of the synthetic set: a square of 9% of the box.
+bool InRegion(float x, float y) { return x > 9.6f && x < 14.4f && y > 1.6f && y < 6.4f; }
 
 double FractionInRegion(const std::vector<float>& goals) {
   int in = 0;
@@ -86,39 +88,40 @@ double FractionInRegion(const std::vector<float>& goals) {
 TEST(GoalGanTrainerTest, GeneratorMovesItsMassOntoTheIntermediateGoals) {
   // Goals uniform over the box, labelled intermediate inside the region: the discriminator
   // learns where the labelled-1 goals are, and the generator moves there (Florensa et al.
-  // section 4.2). Default nets, step and LSGAN constants.
-  GoalGanTrainer trainer(UnitBox(), GoalGanOptions{}, /*seed=*/3);
-  trainer.PretrainUniform(200);
+  // section 4.2). Default nets, step, LSGAN constants and uniform pretraining.
+  GoalGanTrainer trainer(Box16(), GoalGanOptions{}, /*seed=*/3);
+  trainer.PretrainUniform(trainer.options().pretrain_steps);
   const double before = FractionInRegion(trainer.Sample(4000));
   Rng rng(5);
   std::vector<LabelledGoal> data;
   for (int i = 0; i < 2000; ++i) {
-    const float x = rng.UniformF(), y = rng.UniformF();
+    const float x = 16.f * rng.UniformF(), y = 16.f * rng.UniformF();
     data.push_back({{x, y}, InRegion(x, y)});
   }
   std::vector<LabelledGoal> batch;
-  for (int step = 0; step < 1500; ++step) {
+  for (int step = 0; step < 600; ++step) {
     batch.clear();
     for (int i = 0; i < trainer.options().batch_size; ++i) batch.push_back(data[rng.UniformInt(data.size())]);
     const NamedScalars st = trainer.Step(batch);
     ASSERT_TRUE(std::isfinite(*st.Find("gan.d_loss")) && std::isfinite(*st.Find("gan.g_loss"))) << step;
   }
-  EXPECT_EQ(trainer.steps(), 1500);
+  EXPECT_EQ(trainer.steps(), 600);  // pretraining steps are not counted
   const double after = FractionInRegion(trainer.Sample(4000));
-  std::printf("generated goals in the intermediate region (area 0.09): %.3f before, %.3f after\n", before, after);
-  EXPECT_LT(before, 0.2);
-  EXPECT_GT(after, 0.4);  // well above the region's area
+  std::printf("generated goals in the intermediate region (9%% of the box): %.3f before, %.3f after\n", before, after);
+  // Measured at this seed: 0.00 after the pretraining, 0.99 after these 600 steps.
+  EXPECT_LT(before, 0.3);
+  EXPECT_GT(after, 0.5);  // well above the region's area
   // The discriminator scores the region above the rest of the box.
-  const std::vector<float> scores = trainer.Scores(std::vector<float>{0.75f, 0.25f, 0.2f, 0.8f});
+  const std::vector<float> scores = trainer.Scores(std::vector<float>{12.f, 4.f, 3.f, 13.f});
   EXPECT_GT(scores[0], scores[1]);
 }
 
 TEST(GoalGanTrainerTest, ARestoredTrainerStepsAsTheOriginal) {
   GoalGanOptions o;
   o.batch_size = 8;
-  GoalGanTrainer a(UnitBox(), o, 1), b(UnitBox(), o, 2);
+  GoalGanTrainer a(Box16(), o, 1), b(Box16(), o, 2);
   std::vector<LabelledGoal> batch;
-  for (int i = 0; i < 8; ++i) batch.push_back({{0.1f * static_cast<float>(i), 0.5f}, i % 2 == 0});
+  for (int i = 0; i < 8; ++i) batch.push_back({{1.5f * static_cast<float>(i), 8.f}, i % 2 == 0});
   for (int i = 0; i < 3; ++i) (void)a.Step(batch);
   ASSERT_TRUE(b.Restore(a.MakeCheckpoint()).ok());
   EXPECT_EQ(b.steps(), 3);
@@ -129,7 +132,7 @@ TEST(GoalGanTrainerTest, ARestoredTrainerStepsAsTheOriginal) {
   for (size_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i], pb[i]) << i;
   EXPECT_EQ(a.Sample(4), b.Sample(4));
   // Another net size is refused, and leaves the trainer as it was.
-  models::GoalGanConfig wider = UnitBox();
+  models::GoalGanConfig wider = Box16();
   wider.generator_hidden = {32};
   GoalGanTrainer c(wider, o, 1);
   EXPECT_FALSE(c.Restore(a.MakeCheckpoint()).ok());
