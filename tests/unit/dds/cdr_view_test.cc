@@ -140,12 +140,14 @@ TEST_P(CdrViewOtherTypesTest, ParametersViewEqualsTheWrittenSample) {
 TEST(CdrViewEnumTest, GoalSourceWithoutEnumeratorIsMalformed) {
   const EpisodeShape shape{.height = 0, .width = 0, .channels = 0, .cond_size = 0, .goal_dim = 2};
   SyntheticEpisode synth(shape, 1);
-  const EpisodeResult& m = synth.Make(1, 1);
+  const EpisodeResult& m = synth.Make(1, 2);  // an even sequence: with a desired goal
   const std::vector<uint8_t> bytes = GeneratedTypeBytesOrFail(m, 205);
   EpisodeResult e;
   ASSERT_TRUE(ParseEpisodeResultCdr(bytes.data(), bytes.size(), &e).ok());
-  // goal_source is the 4 bytes before desired_goal's length word.
-  const size_t len_at = bytes.size() - 4 - 4 * e.desired_goal._length;
+  ASSERT_EQ(e.desired_goal._length, 2u);
+  // goal_source is the 4 bytes before desired_goal's length word, which precedes its floats
+  // (the view points into the bytes; goal_id follows them).
+  const size_t len_at = static_cast<size_t>(reinterpret_cast<const uint8_t*>(e.desired_goal._buffer) - bytes.data()) - 4;
   std::vector<uint8_t> b = bytes;
   uint32_t v = 0;
   std::memcpy(&v, b.data() + len_at - 4, 4);

@@ -131,7 +131,7 @@ TEST(GoalGanTest, GeneratorStaysInBoundsAndGradientsMatch) {
   nn::ParamStore gen_store, disc_store;
   GoalGanGenerator gen(c, gen_store);
   GoalGanDiscriminator disc(c, disc_store);
-  gen_store.Initialize(8);
+  gen_store.Initialize(9);  // few of its coordinates sit on a leaky-ReLU kink at this seed
   disc_store.Initialize(9);
   // Huge noise pushes the generator's pre-squash outputs far out: goals stay in the box.
   nn::Graph g;

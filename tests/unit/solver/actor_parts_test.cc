@@ -196,18 +196,18 @@ TEST(GoalSourceTest, FeasibilityPowerSkewsTowardHighFAndStaysInside) {
 }
 
 // Every registered name is buildable on a location2d env and builds the source of that name;
-// the four sources of actor/ are registered (their registrars survived the static link). The
+// the five sources of actor/ are registered (their registrars survived the static link). The
 // schema leaves the names to the registry.
 TEST(GoalSourceTest, EveryRegisteredSourceIsBuildable) {
   auto env = env::MakeEnv("location2d", {});
   ASSERT_TRUE(env.ok());
   (*env)->Reset(1);
   const std::vector<std::string> names = RegisteredGoalSources();
-  for (const char* n : {"desired", "oracle", "setter", "uniform"})
+  for (const char* n : {"desired", "goal_gan", "oracle", "setter", "uniform"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   for (const std::string& name : names) {
     auto s = MakeGoalSource(name, **env);
-    if (name == "setter") {
+    if (name == "setter" || name == "goal_gan") {
       // A learned source needs the actor's DDS runtime (its integration tests run it); without
       // one it is a clear error, not another source.
       ASSERT_FALSE(s.ok());

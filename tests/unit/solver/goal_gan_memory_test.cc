@@ -3,6 +3,7 @@
 // each goal's repeated attempts under one id.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -30,8 +31,8 @@ TEST(GoalMemoryTest, KeepsAtMostItsCapacityReplacingUniformly) {
   for (int i = 0; i < 1000; ++i) memory.Add(std::vector<float>{float(i), 0.f}, rng);
   EXPECT_EQ(memory.size(), 100);
   EXPECT_EQ(memory.added(), 1000);
-  // Replacement by uniform choice keeps each added goal with probability ~ capacity / added:
-  // the survivors span the whole history, not only the newest 100.
+  // A uniformly replaced slot: goal i (>= 100) survives the later insertions with probability
+  // 0.99^(999 - i), so about 63 of the kept goals are older than the newest 100 (a FIFO: 0).
   std::set<int> seen;
   std::vector<float> g(2);
   for (int i = 0; i < 5000; ++i) {
@@ -40,7 +41,9 @@ TEST(GoalMemoryTest, KeepsAtMostItsCapacityReplacingUniformly) {
   }
   EXPECT_LE(seen.size(), 100u);
   EXPECT_GT(seen.size(), 90u);  // all 100 kept goals are drawn (5000 draws)
-  EXPECT_LT(*seen.begin(), 500);
+  const auto older = std::count_if(seen.begin(), seen.end(), [](int i) { return i < 900; });
+  EXPECT_GT(older, 30);
+  EXPECT_LT(older, 90);
 }
 
 // Runs `goals` goals of `attempts` attempts each, every attempt ending right after it started.
