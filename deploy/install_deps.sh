@@ -26,10 +26,10 @@ packages=(
   openssh-server           # the private sshd of the launcher ssh test and one per namespace in the multi-host tests (never started as a service)
   openssh-client           # ssh / deploy/launch.sh, stop.sh, scale.sh, collect.sh reach other hosts over ssh; ssh-keygen of the tests
   openssl                  # deploy/security.sh: the experiment CA, certificates, signed DDS Security documents
-  # Planned, not built yet: the 3D room environment of the paper (physics and off-screen
-  # rendering). Installed now so a machine set up today can build it when it lands.
+  libosmesa6-dev           # off-screen rendering of the 3D room (env/room3d/render: OSMesa on llvmpipe)
+  # Planned, not built yet: the 3D room environment of the paper (physics). Installed now so
+  # a machine set up today can build it when it lands.
   libbullet-dev            # physics for the 3D room
-  libosmesa6-dev           # off-screen rendering for the 3D room
 )
 for opt in "$@"; do
   case "$opt" in

@@ -44,11 +44,37 @@ struct Scene {
   Camera camera;
 };
 
+// Lighting (the same on every face of every box, camera and top-down views alike): a
+// directional light shining along -kLightDirection plus ambient, Lambertian, no specular, no
+// attenuation, so a face's colour depends only on its albedo and its world-frame normal n:
+//   shown = albedo * (kAmbient + kDiffuse * max(0, n . kLightDirection))
+// kAmbient + kDiffuse = 1, so a face turned straight to the light shows its albedo and one
+// turned away shows kAmbient * albedo; nothing saturates. The pixel is round(255 * shown) per
+// channel, the same for every pixel of the face (flat shading, no dithering, no fog), so the
+// mean colour of a patch inside one face is ShadedColour to within 0.5 / 255.
+inline constexpr std::array<float, 3> kLightDirection{0.5f, 0.3f, 0.8f};  // towards the light; not unit
+inline constexpr float kAmbient = 0.4f;
+inline constexpr float kDiffuse = 0.6f;
+
+// The colour a face of albedo `rgb` shows when its outward normal is `normal` (world frame,
+// any non-zero length), as rendered.
+std::array<float, 3> ShadedColour(const std::array<float, 3>& rgb, const std::array<float, 3>& normal);
+
+// A box's six outward face normals in the world frame, in the order +x, -x, +y, -y, +z, -z of
+// the box's own frame, and the colours ShadedColour gives them: the colours the box can show.
+std::array<std::array<float, 3>, 6> FaceNormals(const Box& box);
+std::array<std::array<float, 3>, 6> FaceColours(const Box& box);
+
 class Renderer {
  public:
-  // A renderer producing height x width RGB images. Errors (no OSMesa context, bad size) are
-  // returned, naming the problem. The first call in a process pins llvmpipe to the calling
-  // thread (no rendering worker threads): an actor runs one env thread per core already.
+  // A renderer producing height x width RGB images (each in [1, 4096]). Errors (no OSMesa
+  // context, bad size) are returned, naming the problem. The first call in a process pins
+  // llvmpipe to the calling thread (no rendering worker threads): an actor runs one env thread
+  // per core already. It does so by setting LP_NUM_THREADS=0 in the environment unless the
+  // user has set LP_NUM_THREADS, which llvmpipe reads once, when OSMesa makes its first context.
+  // Each Render makes this renderer's context current on the calling thread, so several
+  // renderers may be used in turn from one thread; one renderer must not be used from two
+  // threads at once.
   static Result<std::unique_ptr<Renderer>> Create(int height, int width);
   ~Renderer();
   Renderer(const Renderer&) = delete;

@@ -1,0 +1,311 @@
+#include "env/room3d/render/render.h"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "common/base/check.h"
+
+namespace ssc::env::room3d {
+namespace {
+
+constexpr int kMaxSide = 4096;
+constexpr float kPi = 3.14159265358979f;
+
+using Vec3 = std::array<float, 3>;
+
+Vec3 Normalised(const Vec3& v) {
+  const float n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  SSC_CHECK_GT(n, 0.0f);
+  return {v[0] / n, v[1] / n, v[2] / n};
+}
+
+Vec3 Cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// v rotated by the unit quaternion q = (x, y, z, w): v + 2 w (u x v) + 2 u x (u x v).
+Vec3 Rotate(const std::array<float, 4>& q, const Vec3& v) {
+  const Vec3 u{q[0], q[1], q[2]};
+  const Vec3 t = Cross(u, v);
+  const Vec3 t2{2 * t[0], 2 * t[1], 2 * t[2]};
+  const Vec3 c = Cross(u, t2);
+  return {v[0] + q[3] * t2[0] + c[0], v[1] + q[3] * t2[1] + c[1], v[2] + q[3] * t2[2] + c[2]};
+}
+
+uint8_t ToByte(float c) { return static_cast<uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); }
+
+// Face f of a box, in the order of FaceNormals: its axis, its sign and its four corners in
+// the box frame (unit half extents), counter-clockwise seen from outside, so back-face culling
+// keeps the faces a camera outside the box can see.
+struct FaceCorners {
+  int corners[4][3];
+};
+constexpr FaceCorners kFaces[6] = {
+    {{{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}},          // +x
+    {{{-1, 1, -1}, {-1, -1, -1}, {-1, -1, 1}, {-1, 1, 1}}},      // -x
+    {{{1, 1, -1}, {-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}}},          // +y
+    {{{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}}},      // -y
+    {{{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}},          // +z
+    {{{-1, 1, -1}, {1, 1, -1}, {1, -1, -1}, {-1, -1, -1}}},      // -z
+};
+constexpr Vec3 kLocalNormals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+
+// Column-major 4x4 matrices, as glLoadMatrixf takes them.
+using Mat4 = std::array<float, 16>;
+
+Mat4 Perspective(float vertical_fov_degrees, float aspect, float near_plane, float far_plane) {
+  const float f = 1.0f / std::tan(vertical_fov_degrees * kPi / 360.0f);
+  Mat4 m{};
+  m[0] = f / aspect;
+  m[5] = f;
+  m[10] = (far_plane + near_plane) / (near_plane - far_plane);
+  m[11] = -1.0f;
+  m[14] = 2.0f * far_plane * near_plane / (near_plane - far_plane);
+  return m;
+}
+
+Mat4 Orthographic(float left, float right, float bottom, float top, float near_plane, float far_plane) {
+  Mat4 m{};
+  m[0] = 2.0f / (right - left);
+  m[5] = 2.0f / (top - bottom);
+  m[10] = -2.0f / (far_plane - near_plane);
+  m[12] = -(right + left) / (right - left);
+  m[13] = -(top + bottom) / (top - bottom);
+  m[14] = -(far_plane + near_plane) / (far_plane - near_plane);
+  m[15] = 1.0f;
+  return m;
+}
+
+// World -> eye for a camera at `eye` with right, up and forward axes (eye looks along -z).
+Mat4 View(const Vec3& eye, const Vec3& right, const Vec3& up, const Vec3& forward) {
+  Mat4 m{};
+  for (int i = 0; i < 3; ++i) {
+    m[i * 4 + 0] = right[i];
+    m[i * 4 + 1] = up[i];
+    m[i * 4 + 2] = -forward[i];
+  }
+  auto dot = [&](const Vec3& a) { return a[0] * eye[0] + a[1] * eye[1] + a[2] * eye[2]; };
+  m[12] = -dot(right);
+  m[13] = -dot(up);
+  m[14] = dot(forward);
+  m[15] = 1.0f;
+  return m;
+}
+
+// llvmpipe reads LP_NUM_THREADS once, when the first context of the process is made; 0 keeps
+// rasterisation on the thread that calls Render.
+void PinLlvmpipeToCallingThread() {
+  static const bool kDone = [] {
+    setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
+    return true;
+  }();
+  (void)kDone;
+}
+
+}  // namespace
+
+std::array<float, 3> ShadedColour(const std::array<float, 3>& rgb, const std::array<float, 3>& normal) {
+  static const Vec3 kLight = Normalised(kLightDirection);
+  const Vec3 n = Normalised(normal);
+  const float lambert = std::max(0.0f, n[0] * kLight[0] + n[1] * kLight[1] + n[2] * kLight[2]);
+  const float s = kAmbient + kDiffuse * lambert;
+  return {rgb[0] * s, rgb[1] * s, rgb[2] * s};
+}
+
+std::array<std::array<float, 3>, 6> FaceNormals(const Box& box) {
+  std::array<Vec3, 6> out;
+  for (int f = 0; f < 6; ++f) out[f] = Rotate(box.rotation, kLocalNormals[f]);
+  return out;
+}
+
+std::array<std::array<float, 3>, 6> FaceColours(const Box& box) {
+  const auto normals = FaceNormals(box);
+  std::array<Vec3, 6> out;
+  for (int f = 0; f < 6; ++f) out[f] = ShadedColour(box.rgb, normals[f]);
+  return out;
+}
+
+struct Renderer::State {
+  int height = 0;
+  int width = 0;
+  OSMesaContext context = nullptr;
+  // GL draws into this RGBA buffer (llvmpipe's native 4-byte layout); Render copies RGB out.
+  std::vector<uint8_t> framebuffer;
+  // Per-frame vertex arrays, kept between frames (they grow only when the box count does).
+  std::vector<float> positions;   // 3 floats per vertex
+  std::vector<uint8_t> colours;   // RGBA per vertex
+  int vertex_count = 0;
+
+  ~State() {
+    if (context != nullptr) OSMesaDestroyContext(context);
+  }
+
+  void MakeCurrent() {
+    const bool ok = OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, width, height);
+    SSC_CHECK_MSG(ok, "OSMesaMakeCurrent failed");
+  }
+
+  void Reserve(size_t boxes) {
+    const size_t vertices = boxes * 24;
+    if (positions.size() < vertices * 3) {
+      positions.resize(vertices * 3);
+      colours.resize(vertices * 4);
+    }
+  }
+
+  void AddBox(const Box& box) {
+    const auto colours_f = FaceColours(box);
+    for (int f = 0; f < 6; ++f) {
+      const uint8_t rgba[4] = {ToByte(colours_f[f][0]), ToByte(colours_f[f][1]), ToByte(colours_f[f][2]), 255};
+      for (const auto& c : kFaces[f].corners) {
+        const Vec3 local{c[0] * box.half_extents[0], c[1] * box.half_extents[1], c[2] * box.half_extents[2]};
+        const Vec3 w = Rotate(box.rotation, local);
+        float* p = &positions[static_cast<size_t>(vertex_count) * 3];
+        p[0] = w[0] + box.center[0];
+        p[1] = w[1] + box.center[1];
+        p[2] = w[2] + box.center[2];
+        std::copy(rgba, rgba + 4, &colours[static_cast<size_t>(vertex_count) * 4]);
+        ++vertex_count;
+      }
+    }
+  }
+
+  void Draw(const Mat4& projection, const Mat4& view) {
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixf(projection.data());
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixf(view.data());
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (vertex_count == 0) return;
+    glVertexPointer(3, GL_FLOAT, 0, positions.data());
+    glColorPointer(4, GL_UNSIGNED_BYTE, 0, colours.data());
+    glDrawArrays(GL_QUADS, 0, vertex_count);
+  }
+
+  void CopyOut(std::span<uint8_t> out) {
+    glFinish();
+    const uint8_t* src = framebuffer.data();
+    uint8_t* dst = out.data();
+    const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+    for (size_t i = 0; i < pixels; ++i) {
+      dst[0] = src[0];
+      dst[1] = src[1];
+      dst[2] = src[2];
+      src += 4;
+      dst += 3;
+    }
+  }
+};
+
+Result<std::unique_ptr<Renderer>> Renderer::Create(int height, int width) {
+  if (height < 1 || height > kMaxSide)
+    return InvalidArgument("renderer height " + std::to_string(height) + " is outside [1, " + std::to_string(kMaxSide) + "]");
+  if (width < 1 || width > kMaxSide)
+    return InvalidArgument("renderer width " + std::to_string(width) + " is outside [1, " + std::to_string(kMaxSide) + "]");
+  PinLlvmpipeToCallingThread();
+  auto state = std::make_unique<State>();
+  state->height = height;
+  state->width = width;
+  state->framebuffer.resize(static_cast<size_t>(height) * static_cast<size_t>(width) * 4);
+  state->context = OSMesaCreateContextExt(OSMESA_RGBA, /*depthBits=*/24, /*stencilBits=*/0, /*accumBits=*/0, nullptr);
+  if (state->context == nullptr) return Unavailable("OSMesaCreateContextExt failed (is libOSMesa's llvmpipe usable?)");
+  if (!OSMesaMakeCurrent(state->context, state->framebuffer.data(), GL_UNSIGNED_BYTE, width, height))
+    return Unavailable("OSMesaMakeCurrent failed for a " + std::to_string(height) + "x" + std::to_string(width) + " buffer");
+  // Row 0 of the buffer is the top of the image, as the observation wants it.
+  OSMesaPixelStore(OSMESA_Y_UP, 0);
+  glViewport(0, 0, width, height);
+  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+  glDisable(GL_LIGHTING);  // shading is computed per face on the CPU (ShadedColour)
+  glDisable(GL_DITHER);
+  glShadeModel(GL_FLAT);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_COLOR_ARRAY);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    return Internal("GL error " + std::to_string(e) + " while setting up the renderer");
+  return std::unique_ptr<Renderer>(new Renderer(std::move(state)));
+}
+
+Renderer::Renderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
+Renderer::~Renderer() = default;
+
+int Renderer::height() const { return state_->height; }
+int Renderer::width() const { return state_->width; }
+
+void Renderer::Render(const Scene& scene, std::span<uint8_t> out) {
+  State& s = *state_;
+  SSC_CHECK_EQ(out.size(), static_cast<size_t>(s.height) * static_cast<size_t>(s.width) * 3);
+  s.MakeCurrent();
+  s.Reserve(scene.boxes.size());
+  s.vertex_count = 0;
+  for (const Box& b : scene.boxes) s.AddBox(b);
+
+  const Camera& c = scene.camera;
+  const Vec3 forward{std::cos(c.pitch) * std::cos(c.yaw), std::cos(c.pitch) * std::sin(c.yaw), std::sin(c.pitch)};
+  // Right from yaw alone (no roll), so looking straight up or down stays well defined.
+  const Vec3 right{std::sin(c.yaw), -std::cos(c.yaw), 0.0f};
+  const Vec3 up = Cross(right, forward);
+  const float aspect = static_cast<float>(s.width) / static_cast<float>(s.height);
+  s.Draw(Perspective(c.vertical_fov_degrees, aspect, c.near_plane, c.far_plane), View(c.position, right, up, forward));
+  s.CopyOut(out);
+}
+
+void Renderer::RenderTopDown(const Scene& scene, float x_min, float x_max, float y_min, float y_max,
+                             float cut_height, std::span<uint8_t> out) {
+  State& s = *state_;
+  SSC_CHECK_EQ(out.size(), static_cast<size_t>(s.height) * static_cast<size_t>(s.width) * 3);
+  SSC_CHECK_LT(x_min, x_max);
+  SSC_CHECK_LT(y_min, y_max);
+  s.MakeCurrent();
+  s.Reserve(scene.boxes.size() + 1);
+  s.vertex_count = 0;
+  float z_top = cut_height, z_bottom = cut_height;
+  for (const Box& b : scene.boxes) {
+    // The box's lowest point: its centre less the z-extent of its rotated half extents.
+    float dz = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      Vec3 e{};
+      e[axis] = b.half_extents[axis];
+      dz += std::abs(Rotate(b.rotation, e)[2]);
+    }
+    if (b.center[2] - dz > cut_height) continue;
+    z_top = std::max(z_top, b.center[2] + dz);
+    z_bottom = std::min(z_bottom, b.center[2] - dz);
+    s.AddBox(b);
+  }
+  // The camera marker: a flat white arrowhead above everything, pointing along the heading,
+  // 8% of the area's larger side long.
+  const Camera& c = scene.camera;
+  const float len = 0.08f * std::max(x_max - x_min, y_max - y_min);
+  const float z = z_top + 1.0f;
+  const Vec3 head{std::cos(c.yaw), std::sin(c.yaw), 0}, side{-std::sin(c.yaw), std::cos(c.yaw), 0};
+  const Vec3 p = c.position;
+  const Vec3 quad[4] = {
+      {p[0] - head[0] * len * 0.5f - side[0] * len * 0.6f, p[1] - head[1] * len * 0.5f - side[1] * len * 0.6f, z},
+      {p[0] + head[0] * len, p[1] + head[1] * len, z},
+      {p[0] + head[0] * len, p[1] + head[1] * len, z},
+      {p[0] - head[0] * len * 0.5f + side[0] * len * 0.6f, p[1] - head[1] * len * 0.5f + side[1] * len * 0.6f, z},
+  };
+  for (const Vec3& v : quad) {
+    float* dst = &s.positions[static_cast<size_t>(s.vertex_count) * 3];
+    std::copy(v.begin(), v.end(), dst);
+    std::fill_n(&s.colours[static_cast<size_t>(s.vertex_count) * 4], 4, uint8_t{255});
+    ++s.vertex_count;
+  }
+  // Looking straight down: right is +x, up is +y, so north is at the top of the image.
+  const Vec3 eye{0, 0, z + 1.0f};
+  const Mat4 view = View(eye, {1, 0, 0}, {0, 1, 0}, {0, 0, -1});
+  s.Draw(Orthographic(x_min, x_max, y_min, y_max, 0.5f, eye[2] - z_bottom + 1.0f), view);
+  s.CopyOut(out);
+}
+
+}  // namespace ssc::env::room3d
