@@ -28,32 +28,36 @@ Vec3 Cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
-// v rotated by the unit quaternion q = (x, y, z, w): v + 2 w (u x v) + 2 u x (u x v).
-Vec3 Rotate(const std::array<float, 4>& q, const Vec3& v) {
-  const Vec3 u{q[0], q[1], q[2]};
-  const Vec3 t = Cross(u, v);
-  const Vec3 t2{2 * t[0], 2 * t[1], 2 * t[2]};
-  const Vec3 c = Cross(u, t2);
-  return {v[0] + q[3] * t2[0] + c[0], v[1] + q[3] * t2[1] + c[1], v[2] + q[3] * t2[2] + c[2]};
+// The box frame's axes in the world frame: the columns of the rotation matrix of the unit
+// quaternion q = (x, y, z, w).
+std::array<Vec3, 3> Axes(const std::array<float, 4>& q) {
+  const float x = q[0], y = q[1], z = q[2], w = q[3];
+  return {{{1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)},
+           {2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w)},
+           {2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)}}};
 }
 
-uint8_t ToByte(float c) { return static_cast<uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); }
+uint8_t ToByte(float c) { return static_cast<uint8_t>(std::clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f); }
 
-// Face f of a box, in the order of FaceNormals: its axis, its sign and its four corners in
-// the box frame (unit half extents), counter-clockwise seen from outside, so back-face culling
-// keeps the faces a camera outside the box can see.
-struct FaceCorners {
-  int corners[4][3];
+// The six faces in the order of FaceNormals (+x, -x, +y, -y, +z, -z), each as four of the
+// box's corners counter-clockwise seen from outside, so back-face culling keeps the faces a
+// camera outside the box can see. Corner k has sign (k & 1, k & 2, k & 4 ? + : -) on x, y, z.
+constexpr int kFaceCorners[6][4] = {
+    {1, 3, 7, 5}, {2, 0, 4, 6}, {3, 2, 6, 7}, {0, 1, 5, 4}, {4, 5, 7, 6}, {2, 3, 1, 0},
 };
-constexpr FaceCorners kFaces[6] = {
-    {{{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}},          // +x
-    {{{-1, 1, -1}, {-1, -1, -1}, {-1, -1, 1}, {-1, 1, 1}}},      // -x
-    {{{1, 1, -1}, {-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}}},          // +y
-    {{{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}}},      // -y
-    {{{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}},          // +z
-    {{{-1, 1, -1}, {1, 1, -1}, {1, -1, -1}, {-1, -1, -1}}},      // -z
-};
-constexpr Vec3 kLocalNormals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+
+Vec3 Light() {
+  static const Vec3 kLight = Normalised(kLightDirection);
+  return kLight;
+}
+
+float Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// ShadedColour given the cosine between a unit normal and the light.
+Vec3 Shade(const Vec3& rgb, float cosine) {
+  const float s = kAmbient + kDiffuse * std::max(0.0f, cosine);
+  return {rgb[0] * s, rgb[1] * s, rgb[2] * s};
+}
 
 // Column-major 4x4 matrices, as glLoadMatrixf takes them.
 using Mat4 = std::array<float, 16>;
@@ -110,16 +114,16 @@ void PinLlvmpipeToCallingThread() {
 }  // namespace
 
 std::array<float, 3> ShadedColour(const std::array<float, 3>& rgb, const std::array<float, 3>& normal) {
-  static const Vec3 kLight = Normalised(kLightDirection);
-  const Vec3 n = Normalised(normal);
-  const float lambert = std::max(0.0f, n[0] * kLight[0] + n[1] * kLight[1] + n[2] * kLight[2]);
-  const float s = kAmbient + kDiffuse * lambert;
-  return {rgb[0] * s, rgb[1] * s, rgb[2] * s};
+  return Shade(rgb, Dot(Normalised(normal), Light()));
 }
 
 std::array<std::array<float, 3>, 6> FaceNormals(const Box& box) {
+  const auto axes = Axes(box.rotation);
   std::array<Vec3, 6> out;
-  for (int f = 0; f < 6; ++f) out[f] = Rotate(box.rotation, kLocalNormals[f]);
+  for (int a = 0; a < 3; ++a) {
+    out[2 * a] = axes[a];
+    out[2 * a + 1] = {-axes[a][0], -axes[a][1], -axes[a][2]};
+  }
   return out;
 }
 
@@ -158,21 +162,33 @@ struct Renderer::State {
     }
   }
 
+  // Appends the box's 24 vertices (4 per face; a face's colour on each of its corners).
   void AddBox(const Box& box) {
-    const auto colours_f = FaceColours(box);
+    const auto axes = Axes(box.rotation);
+    const Vec3 light = Light();
+    Vec3 half[3];
+    for (int a = 0; a < 3; ++a)
+      for (int k = 0; k < 3; ++k) half[a][k] = axes[a][k] * box.half_extents[a];
+    float corners[8][3];
+    for (int c = 0; c < 8; ++c)
+      for (int k = 0; k < 3; ++k)
+        corners[c][k] = box.center[k] + ((c & 1) ? half[0][k] : -half[0][k]) + ((c & 2) ? half[1][k] : -half[1][k]) +
+                        ((c & 4) ? half[2][k] : -half[2][k]);
+    float* p = &positions[static_cast<size_t>(vertex_count) * 3];
+    uint8_t* q = &colours[static_cast<size_t>(vertex_count) * 4];
     for (int f = 0; f < 6; ++f) {
-      const uint8_t rgba[4] = {ToByte(colours_f[f][0]), ToByte(colours_f[f][1]), ToByte(colours_f[f][2]), 255};
-      for (const auto& c : kFaces[f].corners) {
-        const Vec3 local{c[0] * box.half_extents[0], c[1] * box.half_extents[1], c[2] * box.half_extents[2]};
-        const Vec3 w = Rotate(box.rotation, local);
-        float* p = &positions[static_cast<size_t>(vertex_count) * 3];
-        p[0] = w[0] + box.center[0];
-        p[1] = w[1] + box.center[1];
-        p[2] = w[2] + box.center[2];
-        std::copy(rgba, rgba + 4, &colours[static_cast<size_t>(vertex_count) * 4]);
-        ++vertex_count;
+      // The axes are unit vectors, so their dot with the light is the Lambert cosine.
+      const float cosine = Dot(axes[f / 2], light);
+      const Vec3 shown = Shade(box.rgb, (f & 1) ? -cosine : cosine);
+      const uint8_t rgba[4] = {ToByte(shown[0]), ToByte(shown[1]), ToByte(shown[2]), 255};
+      for (const int c : kFaceCorners[f]) {
+        std::copy(corners[c], corners[c] + 3, p);
+        std::copy(rgba, rgba + 4, q);
+        p += 3;
+        q += 4;
       }
     }
+    vertex_count += 24;
   }
 
   void Draw(const Mat4& projection, const Mat4& view) {
@@ -271,12 +287,9 @@ void Renderer::RenderTopDown(const Scene& scene, float x_min, float x_max, float
   float z_top = cut_height, z_bottom = cut_height;
   for (const Box& b : scene.boxes) {
     // The box's lowest point: its centre less the z-extent of its rotated half extents.
+    const auto axes = Axes(b.rotation);
     float dz = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      Vec3 e{};
-      e[axis] = b.half_extents[axis];
-      dz += std::abs(Rotate(b.rotation, e)[2]);
-    }
+    for (int a = 0; a < 3; ++a) dz += std::abs(axes[a][2]) * b.half_extents[a];
     if (b.center[2] - dz > cut_height) continue;
     z_top = std::max(z_top, b.center[2] + dz);
     z_bottom = std::min(z_bottom, b.center[2] - dz);

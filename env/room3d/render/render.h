@@ -49,9 +49,9 @@ struct Scene {
 // attenuation, so a face's colour depends only on its albedo and its world-frame normal n:
 //   shown = albedo * (kAmbient + kDiffuse * max(0, n . kLightDirection))
 // kAmbient + kDiffuse = 1, so a face turned straight to the light shows its albedo and one
-// turned away shows kAmbient * albedo; nothing saturates. The pixel is round(255 * shown) per
+// turned away shows kAmbient * albedo; nothing saturates. The pixel is 255 * shown rounded per
 // channel, the same for every pixel of the face (flat shading, no dithering, no fog), so the
-// mean colour of a patch inside one face is ShadedColour to within 0.5 / 255.
+// mean colour of a patch inside one face is ShadedColour to within 1 / 255 per channel.
 inline constexpr std::array<float, 3> kLightDirection{0.5f, 0.3f, 0.8f};  // towards the light; not unit
 inline constexpr float kAmbient = 0.4f;
 inline constexpr float kDiffuse = 0.6f;

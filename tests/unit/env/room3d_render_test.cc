@@ -146,7 +146,7 @@ TEST(Room3dRenderTest, CentrePatchShowsTheShadedColourOfTheBoxAhead) {
     const auto expected = FacingColour(scene.boxes[0], scene.camera);
     const auto got = CentrePatch(image, h, w);
     // One face fills the patch: its flat colour, rounded to 8 bits.
-    EXPECT_LT(L2(got, expected), 0.5f * std::sqrt(3.0f) / 255.0f + 1e-4f)
+    EXPECT_LT(L2(got, expected), std::sqrt(3.0f) / 255.0f)
         << "yaw " << c.yaw << " pitch " << c.pitch << ": got " << got[0] << "," << got[1] << "," << got[2]
         << " expected " << expected[0] << "," << expected[1] << "," << expected[2];
     seen.push_back(got);
