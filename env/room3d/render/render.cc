@@ -146,7 +146,10 @@ struct Renderer::State {
   int vertex_count = 0;
 
   ~State() {
-    if (context != nullptr) OSMesaDestroyContext(context);
+    if (context == nullptr) return;
+    // Unbound first, so this thread does not keep a destroyed context as its current one.
+    if (OSMesaGetCurrentContext() == context) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    OSMesaDestroyContext(context);
   }
 
   void MakeCurrent() {
@@ -248,6 +251,9 @@ Result<std::unique_ptr<Renderer>> Renderer::Create(int height, int width) {
   glEnableClientState(GL_COLOR_ARRAY);
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     return Internal("GL error " + std::to_string(e) + " while setting up the renderer");
+  // Left unbound: the env's own thread (an actor's env thread, say) binds it at each Render,
+  // and a context is current in one thread at a time.
+  OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
   return std::unique_ptr<Renderer>(new Renderer(std::move(state)));
 }
 

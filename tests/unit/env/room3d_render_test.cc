@@ -216,6 +216,32 @@ TEST(Room3dRenderTest, SameSceneGivesTheSameBytes) {
   EXPECT_GT(std::unique(colours.begin(), colours.end()) - colours.begin(), 10);
 }
 
+TEST(Room3dRenderTest, RenderersMadeInOneThreadRenderInOthersAtOnce) {
+  // The actor's layout: envs created by the main thread, each stepped by its own thread.
+  const int h = 72, w = 96;
+  std::vector<uint8_t> reference(h * w * 3);
+  MakeRenderer(h, w)->Render(RoomLike(1.3f), reference);
+  std::vector<std::unique_ptr<Renderer>> renderers;
+  for (int t = 0; t < 3; ++t) renderers.push_back(MakeRenderer(h, w));
+  std::vector<std::vector<uint8_t>> images(3, std::vector<uint8_t>(h * w * 3));
+  std::vector<int> mismatches(3, 0);
+  {
+    std::vector<std::jthread> threads;
+    for (int t = 0; t < 3; ++t)
+      threads.emplace_back([&, t] {
+        for (int i = 0; i < 20; ++i) {
+          renderers[t]->Render(RoomLike(1.3f), images[t]);
+          mismatches[t] += images[t] != reference;
+          renderers[t]->Render(RoomLike(0.1f * i), images[t]);
+        }
+      });
+  }
+  for (int t = 0; t < 3; ++t) EXPECT_EQ(mismatches[t], 0) << "thread " << t;
+  // And back on this thread, after the others used them.
+  renderers[0]->Render(RoomLike(1.3f), images[0]);
+  EXPECT_EQ(images[0], reference);
+}
+
 TEST(Room3dRenderTest, ResolutionIsHonoured) {
   for (const auto& [h, w] : {std::pair{72, 96}, std::pair{24, 32}}) {
     auto renderer = MakeRenderer(h, w);
