@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "common/base/check.h"
@@ -208,16 +209,18 @@ struct Renderer::State {
 
   void CopyOut(std::span<uint8_t> out) {
     glFinish();
+    // RGBA -> RGB by whole 4-byte words, each overlapping the next pixel's first byte
+    // (rewritten by the next word); the last pixel by its three bytes. A tenth of a frame's
+    // instructions byte by byte, a third of that so.
     const uint8_t* src = framebuffer.data();
     uint8_t* dst = out.data();
     const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
-    for (size_t i = 0; i < pixels; ++i) {
-      dst[0] = src[0];
-      dst[1] = src[1];
-      dst[2] = src[2];
+    for (size_t i = 0; i + 1 < pixels; ++i) {
+      std::memcpy(dst, src, 4);
       src += 4;
       dst += 3;
     }
+    std::memcpy(dst, src, 3);
   }
 };
 
