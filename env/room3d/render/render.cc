@@ -270,16 +270,30 @@ void Renderer::Render(const Scene& scene, std::span<uint8_t> out) {
   State& s = *state_;
   SSC_CHECK_EQ(out.size(), static_cast<size_t>(s.height) * static_cast<size_t>(s.width) * 3);
   s.MakeCurrent();
-  s.Reserve(scene.boxes.size());
-  s.vertex_count = 0;
-  for (const Box& b : scene.boxes) s.AddBox(b);
-
   const Camera& c = scene.camera;
   const Vec3 forward{std::cos(c.pitch) * std::cos(c.yaw), std::cos(c.pitch) * std::sin(c.yaw), std::sin(c.pitch)};
   // Right from yaw alone (no roll), so looking straight up or down stays well defined.
   const Vec3 right{std::sin(c.yaw), -std::cos(c.yaw), 0.0f};
   const Vec3 up = Cross(right, forward);
   const float aspect = static_cast<float>(s.width) / static_cast<float>(s.height);
+
+  // Boxes whose bounding sphere lies wholly outside the view frustum are left out (GL would
+  // clip them to nothing, after transforming their vertices). The planes through the eye make
+  // half-angles hx, hy with the view axis; a sphere (x, y, z) in eye axes (z ahead) of radius
+  // r is outside the right plane when x cos hx - z sin hx > r.
+  const float tan_hy = std::tan(c.vertical_fov_degrees * kPi / 360.0f);
+  const float hy = std::atan(tan_hy), hx = std::atan(tan_hy * aspect);
+  const float cos_hx = std::cos(hx), sin_hx = std::sin(hx), cos_hy = std::cos(hy), sin_hy = std::sin(hy);
+  s.Reserve(scene.boxes.size());
+  s.vertex_count = 0;
+  for (const Box& b : scene.boxes) {
+    const Vec3 d{b.center[0] - c.position[0], b.center[1] - c.position[1], b.center[2] - c.position[2]};
+    const float r = std::sqrt(Dot(b.half_extents, b.half_extents));
+    const float x = Dot(d, right), y = Dot(d, up), z = Dot(d, forward);
+    if (z < c.near_plane - r || z > c.far_plane + r) continue;
+    if (std::abs(x) * cos_hx - z * sin_hx > r || std::abs(y) * cos_hy - z * sin_hy > r) continue;
+    s.AddBox(b);
+  }
   s.Draw(Perspective(c.vertical_fov_degrees, aspect, c.near_plane, c.far_plane), View(c.position, right, up, forward));
   s.CopyOut(out);
 }

@@ -172,6 +172,24 @@ TEST(Room3dRenderTest, ABoxBehindTheCameraIsNotSeen) {
   EXPECT_GT(CentrePatch(image, h, w)[0], 0.3f);
 }
 
+TEST(Room3dRenderTest, ABoxCentredOutOfViewButReachingIntoItIsDrawn) {
+  // Boxes outside the view are skipped by their bounding sphere; a long one whose centre is
+  // well outside the field of view (53 degrees left of the axis; the half-width is 38) but
+  // which crosses the view's centre must still be drawn, as must a wall around the camera.
+  const int h = 72, w = 96;
+  auto renderer = MakeRenderer(h, w);
+  std::vector<uint8_t> image(h * w * 3);
+  Scene scene;
+  scene.camera.position = {0, 0, 1};
+  scene.boxes.push_back(Box{{3, 4, 1}, {0.2f, 4.5f, 0.2f}, {0, 0, 0, 1}, {0.9f, 0.8f, 0.1f}});
+  renderer->Render(scene, image);
+  EXPECT_LT(L2(CentrePatch(image, h, w), FacingColour(scene.boxes[0], scene.camera)), 0.01f);
+  scene.boxes[0] = Box{{-4, 0, 0}, {5, 5, 0.02f}, {0, 0, 0, 1}, {0.3f, 0.3f, 0.9f}};  // a floor, centre behind
+  scene.camera.pitch = -1.2f;
+  renderer->Render(scene, image);
+  EXPECT_LT(L2(CentrePatch(image, h, w), ShadedColour({0.3f, 0.3f, 0.9f}, {0, 0, 1})), 0.01f);
+}
+
 TEST(Room3dRenderTest, RowZeroIsTheTopAndColumnZeroTheLeft) {
   const int h = 72, w = 96;
   auto renderer = MakeRenderer(h, w);
