@@ -166,8 +166,10 @@ struct Renderer::State {
     }
   }
 
-  // Appends the box's 24 vertices (4 per face; a face's colour on each of its corners).
-  void AddBox(const Box& box) {
+  // Appends the box's faces, 4 vertices each with the face's colour on each corner: all six,
+  // or with `eye` only those the eye is in front of (the ones back-face culling would keep; at
+  // most three of a box's six, so at most half the vertices go through GL).
+  void AddBox(const Box& box, const Vec3* eye = nullptr) {
     const auto axes = Axes(box.rotation);
     const Vec3 light = Light();
     Vec3 half[3];
@@ -181,6 +183,14 @@ struct Renderer::State {
     float* p = &positions[static_cast<size_t>(vertex_count) * 3];
     uint8_t* q = &colours[static_cast<size_t>(vertex_count) * 4];
     for (int f = 0; f < 6; ++f) {
+      if (eye != nullptr) {
+        // Face f lies in the plane through centre + sign * half[f / 2] with outward normal
+        // sign * axes[f / 2].
+        const float sign = (f & 1) ? -1.0f : 1.0f;
+        float side = 0;
+        for (int k = 0; k < 3; ++k) side += ((*eye)[k] - box.center[k] - sign * half[f / 2][k]) * sign * axes[f / 2][k];
+        if (side <= 0) continue;
+      }
       // The axes are unit vectors, so their dot with the light is the Lambert cosine.
       const float cosine = Dot(axes[f / 2], light);
       const Vec3 shown = Shade(box.rgb, (f & 1) ? -cosine : cosine);
@@ -191,8 +201,8 @@ struct Renderer::State {
         p += 3;
         q += 4;
       }
+      vertex_count += 4;
     }
-    vertex_count += 24;
   }
 
   void Draw(const Mat4& projection, const Mat4& view) {
@@ -292,7 +302,7 @@ void Renderer::Render(const Scene& scene, std::span<uint8_t> out) {
     const float x = Dot(d, right), y = Dot(d, up), z = Dot(d, forward);
     if (z < c.near_plane - r || z > c.far_plane + r) continue;
     if (std::abs(x) * cos_hx - z * sin_hx > r || std::abs(y) * cos_hy - z * sin_hy > r) continue;
-    s.AddBox(b);
+    s.AddBox(b, &c.position);
   }
   s.Draw(Perspective(c.vertical_fov_degrees, aspect, c.near_plane, c.far_plane), View(c.position, right, up, forward));
   s.CopyOut(out);
