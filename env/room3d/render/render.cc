@@ -1,3 +1,13 @@
+// OpenGL 1.x fixed function on OSMesa/llvmpipe. Each frame the visible faces of the scene's
+// boxes go to GL as one client-side vertex array of quads with a flat colour per face, worked
+// out here (ShadedColour) rather than by GL lighting, so the documented formula and the pixels
+// cannot drift apart. Choices measured on Mesa 22.3 by instructions per 72x96 frame of the
+// bench's 40-box room (valgrind; the shared machine's timings are too noisy to rank them):
+// quads by glDrawArrays 820k, the same as indexed triangles 863k; an RGBA framebuffer copied
+// to RGB here 820k, OSMesa writing OSMESA_RGB itself 962k; skipping OSMesaMakeCurrent when the
+// context is already current saved 0.3%, so Render always makes it current; one interleaved
+// array instead of two saved nothing. Leaving out boxes outside the frustum (-11%) and faces
+// turned away from the eye (-7%) brought it to 660k, about 19,000 frames per CPU second.
 #include "env/room3d/render/render.h"
 
 #include <GL/osmesa.h>
@@ -279,8 +289,10 @@ int Renderer::width() const { return state_->width; }
 void Renderer::Render(const Scene& scene, std::span<uint8_t> out) {
   State& s = *state_;
   SSC_CHECK_EQ(out.size(), static_cast<size_t>(s.height) * static_cast<size_t>(s.width) * 3);
-  s.MakeCurrent();
   const Camera& c = scene.camera;
+  SSC_CHECK(c.vertical_fov_degrees > 0.0f && c.vertical_fov_degrees < 180.0f);
+  SSC_CHECK(c.near_plane > 0.0f && c.near_plane < c.far_plane);
+  s.MakeCurrent();
   const Vec3 forward{std::cos(c.pitch) * std::cos(c.yaw), std::cos(c.pitch) * std::sin(c.yaw), std::sin(c.pitch)};
   // Right from yaw alone (no roll), so looking straight up or down stays well defined.
   const Vec3 right{std::sin(c.yaw), -std::cos(c.yaw), 0.0f};

@@ -6,7 +6,8 @@
 // pillows; every object of the room is a box or a union of boxes) and a camera. The physics
 // side (env/room3d) builds the Scene from its Bullet world each step; this library knows no
 // physics. Lighting is a fixed directional light plus ambient, so the colour an object shows
-// varies with the face seen and the angle, as in the paper's room.
+// varies with the face seen and with how the object is turned to the light, as in the paper's
+// room (the formula is below).
 //
 // World frame: x east, y north, z up, metres.
 #pragma once
@@ -89,7 +90,10 @@ class Renderer {
 
   // An orthographic view from above of the area [x_min, x_max] x [y_min, y_max] (the viewer's
   // overview), ceiling boxes (those whose bottom is above `cut_height`) left out and the camera
-  // drawn as a marker with its heading; same output format, at this renderer's size.
+  // drawn as a marker with its heading; same output format, at this renderer's size. North is
+  // up: x_min is the left column, y_max the top row; the area is stretched to the image's
+  // shape. The marker is a white arrowhead, 8% of the area's larger side long, pointing along
+  // the camera's yaw, drawn over everything. Shading as in Render (tops show their +z shade).
   void RenderTopDown(const Scene& scene, float x_min, float x_max, float y_min, float y_max, float cut_height,
                      std::span<uint8_t> out);
 
