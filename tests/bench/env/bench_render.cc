@@ -4,7 +4,8 @@
 // every frame while the pillows move, as physics would move them (the timed loop edits the
 // Scene in place, which is cheap next to rendering). Also the cost of creating a renderer and
 // rendering its first frame (a context; its shaders come from Mesa's disk cache once warm).
-// Prints one JSON line.
+// Prints one JSON line. frames_per_cpu_s divides by the process's CPU time, which a loaded
+// machine does not inflate; frames_per_s by wall time.
 //   bench_render [--frames N]   (default 20,000 per size)
 #include <chrono>
 #include <cmath>
