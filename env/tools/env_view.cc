@@ -2,6 +2,7 @@
 // nearest-neighbour, as an animated GIF (--out x.gif) or PNG frames (--out dir/).
 //   env_view alchemy --seed 3 --policy expert --out episode.gif --scale 8
 //   env_view location2d --set env.params.room=12 --out frames/
+//   env_view room3d --policy expert --out room.gif   (the agent's view beside the room from above)
 //   env_view --list
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "common/base/flags.h"
 #include "env/env.h"
 #include "env/experts.h"
+#include "env/room3d/room3d.h"
 #include "env/tools/gif_writer.h"
 
 namespace ssc::env {
@@ -79,7 +81,10 @@ Status Run(int argc, char** argv) {
   }
 
   const EnvSpec& spec = env->spec();
-  const int out_w = spec.width * static_cast<int>(scale), out_h = spec.height * static_cast<int>(scale);
+  // The 3D room: each frame is the agent's camera beside an overview of the room from above.
+  const auto* room = dynamic_cast<const Room3dEnv*>(env.get());
+  const int panels = room != nullptr ? 2 : 1;
+  const int out_w = panels * spec.width * static_cast<int>(scale), out_h = spec.height * static_cast<int>(scale);
   const std::string out = flags.Get("out");
   const bool gif = out.size() > 4 && out.substr(out.size() - 4) == ".gif";
   GifWriter writer;
@@ -91,7 +96,7 @@ Status Run(int argc, char** argv) {
     if (ec) return InvalidArgument("cannot create frame directory '" + out + "': " + ec.message());
   }
 
-  std::vector<uint8_t> obs(spec.obs_size());
+  std::vector<uint8_t> obs(spec.obs_size()), overview(room != nullptr ? spec.obs_size() : 0);
   std::vector<float> goal(spec.goal.dim), achieved(spec.goal.dim);
   Rng rng(DeriveSeed(static_cast<uint64_t>(seed), 1));
   int frame = 0;
@@ -99,7 +104,10 @@ Status Run(int argc, char** argv) {
     env->Observe(obs);
     cv::Mat img(spec.height, spec.width, CV_8UC(spec.channels), obs.data());
     cv::Mat rgb;
-    if (spec.channels == 1) {
+    if (room != nullptr) {
+      room->RenderTopDown(overview);
+      cv::hconcat(img, cv::Mat(spec.height, spec.width, CV_8UC3, overview.data()), rgb);
+    } else if (spec.channels == 1) {
       cv::cvtColor(img, rgb, cv::COLOR_GRAY2RGB);
     } else {
       rgb = img;

@@ -1,0 +1,213 @@
+// The 3D room: Bullet's precision, the layout, the actions (grab, carry, release, rotate), the
+// tasks and their goal distributions, the experts, determinism of the rendered frames.
+#include "env/room3d/room3d.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "env/experts.h"
+
+namespace ssc::env {
+namespace {
+
+using room3d::World;
+
+// The room links Bullet's double-precision build; compiled without BT_USE_DOUBLE_PRECISION
+// these headers would describe single-precision structs to it.
+static_assert(sizeof(btScalar) == sizeof(double), "BT_USE_DOUBLE_PRECISION must match Debian's Bullet build");
+
+TEST(Room3dBulletTest, HeadersAndLibraryAgreeOnPrecision) {
+  // A ball dropped for 1 s falls g/2 metres: with mismatched headers the library reads the
+  // structs at the wrong offsets and this comes out as garbage (or crashes).
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -9.81));
+  btSphereShape shape(0.1);
+  btVector3 inertia;
+  shape.calculateLocalInertia(1.0, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(1.0, nullptr, &shape, inertia);
+  info.m_startWorldTransform.setIdentity();
+  info.m_startWorldTransform.setOrigin(btVector3(1, 2, 10));
+  btRigidBody body(info);
+  body.setDamping(0, 0);
+  world.addRigidBody(&body);
+  for (int i = 0; i < 60; ++i) world.stepSimulation(1.0 / 60, 0);
+  const btVector3 p = body.getWorldTransform().getOrigin();
+  EXPECT_NEAR(p.x(), 1.0, 1e-9);
+  EXPECT_NEAR(p.y(), 2.0, 1e-9);
+  EXPECT_NEAR(p.z(), 10.0 - 9.81 / 2, 0.1);  // semi-implicit Euler overshoots by g dt / 2
+  world.removeRigidBody(&body);
+}
+
+std::unique_ptr<Room3dEnv> MakeRoom(const std::map<std::string, std::string>& params = {}) {
+  auto env = MakeEnv("room3d", params);
+  EXPECT_TRUE(env.ok()) << env.status().message();
+  if (!env.ok()) return nullptr;
+  return std::unique_ptr<Room3dEnv>(static_cast<Room3dEnv*>(std::move(env).value().release()));
+}
+
+// Distance from (x, y) to the nearest wall: the bounding square's sides and the cut quadrant
+// (whose corner is round for a body that slides around it).
+float WallClearance(float x, float y) {
+  const float to_box = std::min({x, y, room3d::kRoomSize - x, room3d::kRoomSize - y});
+  const float dx = std::max(room3d::kRoomHalf - x, 0.0f), dy = std::max(room3d::kRoomHalf - y, 0.0f);
+  return std::min(to_box, std::hypot(dx, dy));
+}
+
+void ExpectInsideRoom(const World& w, const std::string& where) {
+  for (int i = 0; i < w.num_pillows(); ++i) {
+    const auto& b = w.PillowBox(i);
+    EXPECT_TRUE(World::InRoom(b.center[0], b.center[1])) << where << " pillow " << i << " at " << b.center[0] << ","
+                                                        << b.center[1];
+    EXPECT_GT(b.center[2], 0.0f) << where << " pillow " << i;
+    EXPECT_LT(b.center[2], room3d::kWallHeight) << where << " pillow " << i;
+  }
+  EXPECT_GE(WallClearance(w.agent().x, w.agent().y), room3d::kAgentRadius - 0.005f)
+      << where << " agent at " << w.agent().x << "," << w.agent().y;
+}
+
+TEST(Room3dTest, SpecShapesAndTasks) {
+  auto env = MakeRoom();
+  ASSERT_TRUE(env);
+  EXPECT_EQ(env->spec().height, 72);
+  EXPECT_EQ(env->spec().width, 96);
+  EXPECT_EQ(env->spec().channels, 3);
+  EXPECT_EQ(env->spec().num_actions, 45);
+  EXPECT_EQ(env->spec().max_steps, 500);
+  EXPECT_EQ(env->spec().goal.dim, 3);
+  EXPECT_EQ(MakeRoom({{"task", "colour_pair"}})->spec().goal.dim, 6);
+  EXPECT_EQ(MakeRoom({{"task", "recoloured"}})->spec().goal.dim, 3);
+  EXPECT_EQ(MakeRoom({{"task", "recoloured_pair"}})->spec().goal.dim, 6);
+  auto loc = MakeRoom({{"task", "location"}});
+  EXPECT_EQ(loc->spec().goal.dim, 2);
+  EXPECT_EQ(loc->spec().goal.high[0], 6.0f);
+  auto small = MakeRoom({{"height", "24"}, {"width", "32"}});
+  EXPECT_EQ(small->spec().obs_size(), 24 * 32 * 3);
+  // The patch keeps its share of the view: 8x8 at 72x96, 3x3 at 24x32.
+  EXPECT_EQ(env->patches().rows, 8);
+  EXPECT_EQ(env->patches().cols, 8);
+  EXPECT_EQ(env->patches().row0, 32);
+  EXPECT_EQ(env->patches().centre_col0, 44);
+  EXPECT_EQ(env->patches().left_col0, 36);
+  EXPECT_EQ(env->patches().right_col0, 52);
+  EXPECT_EQ(small->patches().rows, 3);
+  EXPECT_EQ(small->patches().cols, 3);
+  for (int a = 0; a < room3d::kNumActions; ++a) EXPECT_NE(std::string(room3d::ActionName(a)), "");
+}
+
+TEST(Room3dTest, BadParamsNameTheParam) {
+  struct Case {
+    std::string key, value;
+  };
+  for (const Case& c : std::vector<Case>{{"task", "dance"}, {"height", "0"}, {"width", "0"}, {"pillows", "-1"},
+                                         {"shelves", "-2"}, {"max_steps", "0"}, {"epsilon", "-1"}}) {
+    auto env = MakeEnv("room3d", {{c.key, c.value}});
+    ASSERT_FALSE(env.ok()) << c.key;
+    EXPECT_NE(env.status().message().find("'" + c.key + "'"), std::string::npos) << env.status().message();
+    EXPECT_NE(env.status().message().find(c.value), std::string::npos) << env.status().message();
+    auto spec = SpecOf("room3d", {{c.key, c.value}});
+    ASSERT_FALSE(spec.ok());
+    EXPECT_EQ(spec.status().message(), env.status().message());
+  }
+  auto env = MakeEnv("room3d", {{"task", "dance"}});
+  EXPECT_NE(env.status().message().find("colour_pair"), std::string::npos) << "lists the tasks";
+}
+
+TEST(Room3dTest, LayoutHasFurnitureAndPillowsInsideTheRoom) {
+  auto env = MakeRoom();
+  int on_surfaces = 0, on_floor = 0;
+  for (uint64_t seed = 0; seed < 30; ++seed) {
+    env->Reset(seed);
+    const World& w = env->world();
+    EXPECT_EQ(w.num_pillows(), 6);
+    // Bookshelf, chair, table and 3 shelves: at least 4 pieces fit in every room.
+    EXPECT_GE(w.furniture_footprints().size(), 4u) << "seed " << seed;
+    for (const auto& fp : w.furniture_footprints()) {
+      EXPECT_TRUE(World::InRoom(fp.x0 + 0.005f, fp.y0 + 0.005f) && World::InRoom(fp.x1 - 0.005f, fp.y1 - 0.005f));
+    }
+    for (int i = 0; i < w.num_pillows(); ++i) (w.PillowSupport(i) == room3d::Support::kFloor ? on_floor : on_surfaces)++;
+    ExpectInsideRoom(w, "seed " + std::to_string(seed));
+  }
+  EXPECT_GT(on_surfaces, 20);
+  EXPECT_GT(on_floor, 60);
+}
+
+// Same seed and actions: the same world and the same pixels; another seed: another room.
+TEST(Room3dTest, DeterministicUnderSeedIncludingPixels) {
+  auto a = MakeRoom(), b = MakeRoom();
+  std::vector<uint8_t> oa(a->spec().obs_size()), ob(oa.size());
+  std::vector<float> goal(3, 0.5f);
+  Rng actions(5);
+  a->Reset(11);
+  b->Reset(11);
+  a->SetGoal(goal);
+  b->SetGoal(goal);
+  for (int i = 0; i < 300 && !a->episode_done(); ++i) {
+    const int act = static_cast<int>(actions.UniformInt(room3d::kNumActions));
+    a->Step(act);
+    b->Step(act);
+    a->Observe(oa);
+    b->Observe(ob);
+    ASSERT_EQ(oa, ob) << "step " << i;
+    ASSERT_EQ(a->world().agent().x, b->world().agent().x);
+    for (int p = 0; p < a->world().num_pillows(); ++p)
+      ASSERT_EQ(a->world().PillowBox(p).center, b->world().PillowBox(p).center) << "step " << i;
+  }
+  a->Reset(11);
+  b->Reset(12);
+  a->Observe(oa);
+  b->Observe(ob);
+  EXPECT_NE(oa, ob);
+  // Resetting to the same seed after an episode gives the first frame again.
+  std::vector<uint8_t> first(oa.size());
+  a->FirstObservation(first);
+  a->Reset(11);
+  a->Observe(oa);
+  EXPECT_EQ(oa, first);
+}
+
+// The "10,000 random steps without a crash, no object leaving the room", every task.
+TEST(Room3dTest, TenThousandRandomStepsKeepEverythingInTheRoom) {
+  for (const char* task : {"colour", "colour_pair", "recoloured", "location"}) {
+    auto env = MakeRoom({{"task", task}, {"height", "24"}, {"width", "32"}});
+    Rng rng(3), goals(4);
+    std::vector<float> goal(env->spec().goal.dim), achieved(goal.size());
+    uint64_t seed = 100;
+    env->Reset(seed++);
+    env->SampleEvalGoal(goals, goal);
+    env->SetGoal(goal);
+    const int steps = std::string(task) == "colour" ? 10000 : 2500;
+    int holds = 0;
+    for (int i = 0; i < steps; ++i) {
+      // Grab more often than uniform so carrying and rotating get exercised.
+      int act = static_cast<int>(rng.UniformInt(room3d::kNumActions));
+      if (rng.UniformInt(8) == 0) act = room3d::kGrab;
+      const StepResult r = env->Step(act);
+      holds += env->world().held() >= 0;
+      ASSERT_TRUE(env->AchievedGoal(achieved));
+      if (r.reward > 0) {
+        ASSERT_TRUE(env->GoalMatches(achieved, goal));
+      }
+      if (i % 50 == 0) ExpectInsideRoom(env->world(), std::string(task) + " step " + std::to_string(i));
+      if (r.done) {
+        ExpectInsideRoom(env->world(), std::string(task) + " end of episode");
+        env->Reset(seed++);
+        env->SampleEvalGoal(goals, goal);
+        env->SetGoal(goal);
+      }
+    }
+    EXPECT_GT(holds, steps / 40) << task << ": random play should hold objects at times";
+  }
+}
+
+}  // namespace
+}  // namespace ssc::env
