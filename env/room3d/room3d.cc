@@ -250,12 +250,12 @@ std::pair<float, float> AimAt(const World& world, const Vec3& p) {
 Result<int> NavigateTo(const World& world, const Grid& grid, const std::vector<int>& targets) {
   const std::vector<int> dist = grid.DistancesFrom(targets);
   const room3d::Agent& a = world.agent();
-  // Start from the best reached cell within 0.25 m (the agent's own cell may be unfree: the
+  // Start from the best reached cell within 0.3 m (the agent's own cell may be unfree: the
   // plan's margin is larger than the body).
   int start = -1;
   float best = std::numeric_limits<float>::max();
-  for (int dy = -2; dy <= 2; ++dy)
-    for (int dx = -2; dx <= 2; ++dx) {
+  for (int dy = -3; dy <= 3; ++dy)
+    for (int dx = -3; dx <= 3; ++dx) {
       const int c = Grid::Index(a.x + dx * Grid::kCell, a.y + dy * Grid::kCell);
       if (dist[c] < 0) continue;
       const float cost = dist[c] * Grid::kCell + 2 * std::hypot(Grid::CX(c) - a.x, Grid::CY(c) - a.y);
@@ -367,33 +367,56 @@ bool OnFloorUpright(const World& world, int i) {
   return world.held() != i && b.center[2] < b.half_extents[2] + 0.03f && n[4][2] > 0.999f;
 }
 
-// The pair: pillow `left` placed beside pillow `right` along a world axis u (so that, looking
-// along f = u turned 90 degrees left, `left` is on the left), then a look at the gap between
-// their tops. The patches sit one patch-width either side of the centre (env/README.md), so the
-// gap may be a few centimetres.
-struct PairPlan {
-  float ux = 0, uy = 0;   // from the left pillow to the right one
-  Vec3 drop{};            // where the left pillow's centre goes
+struct Placement {
+  Vec3 drop;         // where the mover's centre goes
+  float sx, sy;      // where the agent stands to lower it there
 };
 
-// The long axis of a resting, upright pillow in the world (x or y), as a unit vector.
-std::array<float, 2> LongAxis(const room3d::Box& b) {
-  const auto n = room3d::FaceNormals(b);  // n[0] is the box's +x (its long side)
-  return std::abs(n[0][0]) > std::abs(n[0][1]) ? std::array<float, 2>{1, 0} : std::array<float, 2>{0, 1};
+// Where the mover can go beside the anchor: along +-x or +-y from the anchor, 3 cm apart, on
+// the side that puts `left` on the left as seen along f (u, from left to right, turned 90
+// degrees left); the drop spot must be clear of furniture and pillows, and both the standing
+// spot (0.43 m before the drop along f) and the viewer's spot free.
+std::vector<Placement> PlacementsBeside(const World& world, const Grid& grid, int mover, int anchor, bool mover_left) {
+  constexpr float kGap = 0.03f;
+  const room3d::Box& nb = world.PillowBox(anchor);
+  const room3d::Box& mb = world.PillowBox(mover);
+  const auto ne = Grid::AabbHalfOf(nb), me = Grid::AabbHalfOf(mb);
+  std::vector<Placement> out;
+  for (const auto& u : {std::array<float, 2>{1, 0}, {0, 1}, {-1, 0}, {0, -1}}) {
+    const float eu_n = std::abs(u[0]) * ne[0] + std::abs(u[1]) * ne[1];
+    const float eu_m = std::abs(u[0]) * me[0] + std::abs(u[1]) * me[1];
+    const float k = (mover_left ? -1.0f : 1.0f) * (eu_n + eu_m + kGap);
+    const Vec3 drop = {nb.center[0] + u[0] * k, nb.center[1] + u[1] * k, me[2] + 0.005f};
+    if (!World::InRoom(drop[0], drop[1], std::max(me[0], me[1]) + 0.05f)) continue;
+    const room3d::Rect r{drop[0] - me[0], drop[1] - me[1], drop[0] + me[0], drop[1] + me[1]};
+    bool free = true;
+    for (const room3d::Rect& fp : world.furniture_footprints()) free = free && !r.Overlaps(fp, 0.03f);
+    for (int i = 0; i < world.num_pillows(); ++i) {
+      if (i == mover || i == anchor) continue;
+      const auto& b = world.PillowBox(i);
+      const auto e = Grid::AabbHalfOf(b);
+      free = free && !r.Overlaps({b.center[0] - e[0], b.center[1] - e[1], b.center[0] + e[0], b.center[1] + e[1]}, 0.03f);
+    }
+    if (!free) continue;
+    const float fx = -u[1], fy = u[0];
+    const float sx = drop[0] - fx * 0.43f, sy = drop[1] - fy * 0.43f;
+    // The gap's centre and the viewer 0.45 m back from it.
+    const float g = (mover_left ? 1.0f : -1.0f) * (eu_m + kGap / 2);
+    const float vx = drop[0] + u[0] * g - fx * 0.45f, vy = drop[1] + u[1] * g - fy * 0.45f;
+    if (!grid.Free(Grid::Index(sx, sy)) || !grid.Free(Grid::Index(vx, vy))) continue;
+    out.push_back({drop, sx, sy});
+  }
+  return out;
 }
 
+// The pair: one pillow carried beside the other (the anchor, resting on the floor), then a look
+// at the gap between their tops, `left` on the left. The patches sit one patch-width either side
+// of the centre (env/README.md), so the gap may be a few centimetres.
 Result<int> ShowPair(const Room3dEnv& env, int left, int right) {
   const World& world = env.world();
   const room3d::Agent& a = world.agent();
-  // The anchor is the one on the floor; the other is carried (if both are, the left one moves).
-  const bool left_moves = OnFloorUpright(world, right) || world.held() == left;
-  const int anchor = left_moves ? right : left, mover = left_moves ? left : right;
-  if (!OnFloorUpright(world, anchor)) return FailedPrecondition("room3d expert: neither pillow rests on the floor");
-  const room3d::Box& nb = world.PillowBox(anchor);
-  const auto ne = Grid::AabbHalfOf(nb);
-
   // Already side by side along some axis? Then look between them.
-  if (world.held() < 0 && OnFloorUpright(world, mover)) {
+  if (world.held() < 0 && OnFloorUpright(world, left) && OnFloorUpright(world, right)) {
     const room3d::Box& lb = world.PillowBox(left);
     const room3d::Box& rb = world.PillowBox(right);
     const auto le = Grid::AabbHalfOf(lb), re = Grid::AabbHalfOf(rb);
@@ -428,61 +451,43 @@ Result<int> ShowPair(const Room3dEnv& env, int left, int right) {
     }
   }
 
-  // Carry the mover next to the anchor: choose the side along the anchor's long axis u where the
-  // drop spot and a standing spot are free.
+  // Which one moves: the held one if either is; else the left one beside a right one on the
+  // floor, else the right one beside a left one on the floor.
+  const Grid grid(world);
+  int mover = -1, anchor = -1;
+  std::vector<Placement> options;
+  if (world.held() == left || world.held() == right) {
+    mover = world.held();
+    anchor = mover == left ? right : left;
+    if (OnFloorUpright(world, anchor)) options = PlacementsBeside(world, grid, mover, anchor, mover == left);
+  } else {
+    for (const auto& [m, n] : {std::pair{left, right}, std::pair{right, left}}) {
+      if (!OnFloorUpright(world, n)) continue;
+      options = PlacementsBeside(world, grid, m, n, m == left);
+      if (!options.empty()) {
+        mover = m, anchor = n;
+        break;
+      }
+    }
+  }
+  if (options.empty()) return FailedPrecondition("room3d expert: no free spot beside a pillow on the floor");
   if (world.held() != mover) return FetchPillow(env, mover);
   const room3d::Box& mb = world.PillowBox(mover);
-  const auto me = Grid::AabbHalfOf(mb);
-  const auto axis = LongAxis(nb);
-  // Turn the mover's long side to the same axis (two 45-degree spins).
-  if (LongAxis(mb) != axis) return room3d::kSpinHeldLeftLarge;
-  const auto& n = room3d::FaceNormals(mb);
+  // Its sides along x and y (it may have been turned), by 45-degree spins.
+  const auto n = room3d::FaceNormals(mb);
   if (std::abs(n[0][0]) < 0.999f && std::abs(n[0][1]) < 0.999f) return room3d::kSpinHeldLeftLarge;
-  const Grid grid(world);
-  constexpr float kGap = 0.03f;
-  const float eu_n = axis[0] * ne[0] + axis[1] * ne[1], eu_m = axis[0] * me[0] + axis[1] * me[1];
-  struct Option {
-    Vec3 drop;
-    float sx, sy, fx, fy;
-  };
-  std::vector<Option> options;
-  for (float sign : {1.0f, -1.0f}) {
-    // u points from the left pillow to the right one.
-    const float ux = axis[0] * sign, uy = axis[1] * sign;
-    const float side = mover == left ? -1.0f : 1.0f;  // the mover goes to -u if it is the left one
-    const float k = side * (eu_n + eu_m + kGap);
-    const Vec3 drop = {nb.center[0] + ux * k, nb.center[1] + uy * k, me[2] + 0.005f};
-    if (!World::InRoom(drop[0], drop[1], std::max(me[0], me[1]) + 0.05f)) continue;
-    const room3d::Rect r{drop[0] - me[0], drop[1] - me[1], drop[0] + me[0], drop[1] + me[1]};
-    bool free = true;
-    for (const room3d::Rect& fp : world.furniture_footprints()) free = free && !r.Overlaps(fp, 0.03f);
-    for (int i = 0; i < world.num_pillows(); ++i) {
-      if (i == mover || i == anchor) continue;
-      const auto& b = world.PillowBox(i);
-      const auto e = Grid::AabbHalfOf(b);
-      free = free && !r.Overlaps({b.center[0] - e[0], b.center[1] - e[1], b.center[0] + e[0], b.center[1] + e[1]}, 0.03f);
-    }
-    if (!free) continue;
-    // Stand on the viewer's side, looking along f (u turned left), 0.43 m short of the drop:
-    // lowering the pillow then sweeps it toward the drop spot, never across the anchor.
-    const float fx = -uy, fy = ux;
-    const float sx = drop[0] - fx * 0.43f, sy = drop[1] - fy * 0.43f;
-    if (!grid.Free(Grid::Index(sx, sy))) continue;
-    // The viewer's spot (0.45 m back from the gap) must be free too.
-    if (!grid.Free(Grid::Index(drop[0] + ux * (side * -1) * (eu_m + kGap / 2) - fx * 0.45f,
-                               drop[1] + uy * (side * -1) * (eu_m + kGap / 2) - fy * 0.45f)))
-      continue;
-    options.push_back({drop, sx, sy, fx, fy});
-  }
-  if (options.empty()) return FailedPrecondition("room3d expert: no free spot beside the anchor pillow");
-  const Option& o = options.front();
+  const Placement& o = options.front();
   constexpr float kCarryPitch = -35 * kDeg, kDropPitch = -70 * kDeg, kDropHold = 1.25f;
-  if (std::hypot(o.sx - a.x, o.sy - a.y) > 0.12f) {
-    // Carry it high (above the other pillows) to the standing spot.
-    if (a.pitch - kCarryPitch > 4 * kDeg) return room3d::kLookDown;
-    if (kCarryPitch - a.pitch > 4 * kDeg) return room3d::kLookUp;
+  // Carry it high (above the other pillows) to the standing spot. Once lowering (looking down
+  // past -50 degrees) near the spot, stay there: the fine steps below move the agent a little.
+  const float to_spot = std::hypot(o.sx - a.x, o.sy - a.y);
+  if (!(a.pitch < -50 * kDeg && to_spot < 0.25f)) {
     SSC_ASSIGN_OR_RETURN(int action, NavigateTo(world, grid, CellsNear(o.sx, o.sy, 0.08f)));
-    if (action >= 0) return action;
+    if (action >= 0) {
+      if (a.pitch - kCarryPitch > 4 * kDeg) return room3d::kLookDown;
+      if (kCarryPitch - a.pitch > 4 * kDeg) return room3d::kLookUp;
+      return action;
+    }
   }
   const float face_err = WrapAngle(std::atan2(o.drop[1] - a.y, o.drop[0] - a.x) - a.yaw);
   if (std::abs(face_err) > 5 * kDeg) return TurnToward(face_err);

@@ -209,5 +209,51 @@ TEST(Room3dTest, TenThousandRandomStepsKeepEverythingInTheRoom) {
   }
 }
 
+// Runs the registered expert on oracle goals; returns the successes out of `episodes`.
+int ExpertSuccesses(Room3dEnv& env, int episodes, uint64_t seed0, std::vector<int>* steps = nullptr) {
+  std::vector<float> goal(env.spec().goal.dim);
+  Rng rng(seed0 + 1000);
+  int ok = 0;
+  for (int e = 0; e < episodes; ++e) {
+    env.Reset(seed0 + e);
+    EXPECT_TRUE(env.SampleValidGoal(rng, goal));
+    env.SetGoal(goal);
+    while (!env.episode_done()) {
+      auto a = ExpertAction(env);
+      if (!a.ok()) {
+        ADD_FAILURE() << "seed " << seed0 + e << ": " << a.status().message();
+        break;
+      }
+      env.Step(*a);
+    }
+    ok += env.success();
+    if (steps) steps->push_back(env.success() ? env.steps() : -1);
+  }
+  return ok;
+}
+
+TEST(Room3dExpertTest, TurnsTowardAPillowAndShowsItsColour) {
+  auto env = MakeRoom();
+  std::vector<int> steps;
+  const int ok = ExpertSuccesses(*env, 20, 0, &steps);
+  std::string s;
+  for (int n : steps) s += std::to_string(n) + " ";
+  EXPECT_EQ(ok, 20) << s;
+}
+
+TEST(Room3dExpertTest, CarriesAPillowBesideAnotherAndShowsThePair) {
+  auto env = MakeRoom({{"task", "colour_pair"}});
+  std::vector<int> steps;
+  const int ok = ExpertSuccesses(*env, 20, 0, &steps);
+  std::string s;
+  for (int n : steps) s += std::to_string(n) + " ";
+  EXPECT_GE(ok, 18) << s;
+}
+
+TEST(Room3dExpertTest, ReachesLocations) {
+  auto env = MakeRoom({{"task", "location"}});
+  EXPECT_EQ(ExpertSuccesses(*env, 20, 0), 20);
+}
+
 }  // namespace
 }  // namespace ssc::env
