@@ -1,6 +1,8 @@
 #include "env/room3d/room3d.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -108,6 +110,7 @@ void Room3dEnv::RenderTopDown(std::span<uint8_t> out) const {
 }
 
 void Room3dEnv::DoReset(Rng& rng) {
+  ++reset_count_;
   world_.Reset(rng, {config_.pillows, config_.shelves, config_.recoloured()});
   RenderFrame();
 }
@@ -295,6 +298,28 @@ std::vector<int> CellsNear(float x, float y, float radius) {
   return out;
 }
 
+// Where to stand to grab pillow `target`: free cells kMinApproach..kMaxApproach from it whose eye
+// point sees it first.
+// The far bound keeps a floor pillow's centre within the grab reach (1.6 m) from the eye.
+constexpr float kMinApproach = 0.35f, kMaxApproach = 1.0f;
+std::vector<int> ApproachCells(const World& world, const Grid& grid, int target) {
+  const room3d::Box& box = world.PillowBox(target);
+  std::vector<int> targets;
+  for (int c : CellsNear(box.center[0], box.center[1], kMaxApproach)) {
+    if (!grid.Free(c)) continue;
+    const float cx = Grid::CX(c), cy = Grid::CY(c);
+    if (std::hypot(cx - box.center[0], cy - box.center[1]) < kMinApproach) continue;
+    // In sight of the centre and of points 3 cm above and below it, so that a pillow settling
+    // by millimetres does not hide it from a spot chosen a step before.
+    bool seen = true;
+    for (float dz : {0.0f, 0.03f, -0.03f}) {
+      seen = seen && world.FirstPillowOnRay({cx, cy, room3d::kEyeHeight}, {box.center[0], box.center[1], box.center[2] + dz}) == target;
+    }
+    if (seen) targets.push_back(c);
+  }
+  return targets;
+}
+
 // Walk to where pillow `target` is in reach and in sight, aim at it and grab it.
 Result<int> FetchPillow(const Room3dEnv& env, int target) {
   const World& world = env.world();
@@ -305,7 +330,7 @@ Result<int> FetchPillow(const Room3dEnv& env, int target) {
   const room3d::Box& box = world.PillowBox(target);
   const room3d::Agent& a = world.agent();
   const float dh = std::hypot(box.center[0] - a.x, box.center[1] - a.y);
-  if (dh >= 0.3f && dh <= 1.0f && world.FirstPillowOnRay(world.Eye(), box.center) == target) {
+  if (dh >= kMinApproach - 0.05f && dh <= kMaxApproach + 0.05f && world.FirstPillowOnRay(world.Eye(), box.center) == target) {
     const auto [yaw, pitch] = AimAt(world, box.center);
     const float yaw_err = WrapAngle(yaw - a.yaw), pitch_err = pitch - a.pitch;
     if (world.CentrePillow() == target && std::abs(yaw_err) < 6 * kDeg && std::abs(pitch_err) < 6 * kDeg) {
@@ -315,23 +340,27 @@ Result<int> FetchPillow(const Room3dEnv& env, int target) {
     if (std::abs(pitch_err) > 1.5f * kDeg) return LookToward(pitch_err);
     return room3d::kGrab;
   }
-  // Where to stand: free cells 0.4 to 0.9 m from the pillow with a clear line of sight to it.
   const Grid grid(world);
-  std::vector<int> targets;
-  for (int c : CellsNear(box.center[0], box.center[1], 0.9f)) {
-    if (!grid.Free(c)) continue;
-    const float cx = Grid::CX(c), cy = Grid::CY(c);
-    if (std::hypot(cx - box.center[0], cy - box.center[1]) < 0.4f) continue;
-    if (world.FirstPillowOnRay({cx, cy, room3d::kEyeHeight}, box.center) != target) continue;
-    targets.push_back(c);
+  const std::vector<int> targets = ApproachCells(world, grid, target);
+  if (targets.empty()) {
+    char where[96];
+    std::snprintf(where, sizeof where, " (pillow %d at %.2f, %.2f, %.2f)", target, box.center[0], box.center[1], box.center[2]);
+    return FailedPrecondition(std::string("room3d expert: pillow out of reach from every free spot") + where);
   }
-  if (targets.empty()) return FailedPrecondition("room3d expert: pillow out of reach from every free spot");
   SSC_ASSIGN_OR_RETURN(int action, NavigateTo(world, grid, targets));
   if (action >= 0) return action;
-  // On a target cell but not yet within range from the exact position: step toward the pillow.
-  const float err = WrapAngle(std::atan2(box.center[1] - a.y, box.center[0] - a.x) - a.yaw);
-  if (std::abs(err) > 10 * kDeg) return TurnToward(err);
-  return dh > 1.0f ? room3d::kForwardSlow : room3d::kBackSlow;
+  // On a target cell but without a clear sight from the exact position: go to the cell's centre
+  // (whose sight was checked) in slow steps.
+  int nearest = targets.front();
+  for (int c : targets)
+    if (std::hypot(Grid::CX(c) - a.x, Grid::CY(c) - a.y) < std::hypot(Grid::CX(nearest) - a.x, Grid::CY(nearest) - a.y))
+      nearest = c;
+  const float ex = Grid::CX(nearest) - a.x, ey = Grid::CY(nearest) - a.y;
+  const float c = std::cos(a.yaw), s = std::sin(a.yaw);
+  const float ef = ex * c + ey * s, el = -ex * s + ey * c;
+  if (std::abs(el) > 0.013f && std::abs(el) >= std::abs(ef)) return el > 0 ? room3d::kLeftSlow : room3d::kRightSlow;
+  if (std::abs(ef) > 0.013f) return ef > 0 ? room3d::kForwardSlow : room3d::kBackSlow;
+  return TurnToward(WrapAngle(std::atan2(box.center[1] - a.y, box.center[0] - a.x) - a.yaw));
 }
 
 // Single colour: hold the pillow whose top shows the goal colour and look down onto its top.
@@ -349,16 +378,23 @@ Result<int> ShowTop(const Room3dEnv& env, int target) {
   return room3d::kTurnLeftSmall;  // in place: the patch shows the top (the step's check scores it)
 }
 
-int NearestTop(const Room3dEnv& env, std::span<const float> goal, float* distance) {
-  int best = -1;
-  float best_d = std::numeric_limits<float>::max();
-  for (int i = 0; i < env.world().num_pillows(); ++i) {
-    const auto c = env.PillowTopColour(i);
-    const float d = Dist3(c, goal);
-    if (d < best_d) best_d = d, best = i;
+// The pillow to show for a goal colour: among those whose top is within `tolerance` of it, the
+// held one, else the one nearest in colour the expert can reach; -1 if none.
+int PillowShowing(const Room3dEnv& env, std::span<const float> goal, float tolerance, int exclude = -1) {
+  const World& world = env.world();
+  std::vector<std::pair<float, int>> candidates;
+  for (int i = 0; i < world.num_pillows(); ++i) {
+    const float d = Dist3(env.PillowTopColour(i), goal);
+    if (d <= tolerance && i != exclude) candidates.emplace_back(d, i);
   }
-  *distance = best_d;
-  return best;
+  std::sort(candidates.begin(), candidates.end());
+  if (candidates.size() == 1) return candidates.front().second;
+  for (const auto& [d, i] : candidates)
+    if (world.held() == i) return i;
+  const std::vector<int> reachable = env.ReachablePillows();
+  for (const auto& [d, i] : candidates)
+    if (std::find(reachable.begin(), reachable.end(), i) != reachable.end()) return i;
+  return candidates.empty() ? -1 : candidates.front().second;
 }
 
 bool OnFloorUpright(const World& world, int i) {
@@ -518,30 +554,44 @@ Result<int> Room3dExpertAction(const Room3dEnv& env) {
     SSC_ASSIGN_OR_RETURN(int action, NavigateTo(world, grid, targets));
     return action >= 0 ? action : room3d::kNoop;
   }
+  const float tolerance = cfg.epsilon * 0.8f;
   if (!cfg.pair()) {
-    float d = 0;
-    const int target = NearestTop(env, goal, &d);
-    if (target < 0 || d > cfg.epsilon * 0.8f) {
-      return FailedPrecondition("room3d expert: no pillow top shows the goal colour");
-    }
+    const int target = PillowShowing(env, goal, tolerance);
+    if (target < 0) return FailedPrecondition("room3d expert: no pillow top shows the goal colour");
     return ShowTop(env, target);
   }
-  float dl = 0, dr = 0;
-  const int left = NearestTop(env, goal.subspan(0, 3), &dl), right = NearestTop(env, goal.subspan(3, 3), &dr);
-  if (left < 0 || right < 0 || left == right || dl > cfg.epsilon * 0.8f || dr > cfg.epsilon * 0.8f) {
-    return FailedPrecondition("room3d expert: no two pillow tops show the goal colours");
-  }
+  const int left = PillowShowing(env, goal.subspan(0, 3), tolerance);
+  const int right = PillowShowing(env, goal.subspan(3, 3), tolerance, left);
+  if (left < 0 || right < 0) return FailedPrecondition("room3d expert: no two pillow tops show the goal colours");
   return ShowPair(env, left, right);
 }
 
 }  // namespace
 
-// Oracle: colour tasks - the top of a uniform pillow (pair: two distinct pillows, at least one
+// Oracle: colour tasks - the top of a uniform pillow the expert can walk to and grab (pair: two distinct pillows, at least one
 // resting on the floor, in either order) as the renderer shades it: colours this episode's
 // room shows and the experts can bring to the patches. Location: a uniform free floor cell's
 // centre (the expert's plan), jittered within the cell.
+std::vector<int> Room3dEnv::ReachablePillows() const {
+  if (reachable_key_ == std::pair{reset_count_, steps()}) return reachable_;
+  const Grid grid(world_);
+  reachable_.clear();
+  const room3d::Agent& a = world_.agent();
+  for (int i = 0; i < world_.num_pillows(); ++i) {
+    const std::vector<int> dist = grid.DistancesFrom(ApproachCells(world_, grid, i));
+    bool reached = false;
+    for (int dy = -3; dy <= 3 && !reached; ++dy)
+      for (int dx = -3; dx <= 3 && !reached; ++dx)
+        reached = dist[Grid::Index(a.x + dx * Grid::kCell, a.y + dy * Grid::kCell)] >= 0;
+    if (reached) reachable_.push_back(i);
+  }
+  reachable_key_ = {reset_count_, steps()};
+  return reachable_;
+}
+
 bool Room3dEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
-  const int n = world_.num_pillows();
+  const std::vector<int> pillows = ReachablePillows();
+  const int n = static_cast<int>(pillows.size());
   if (config_.location()) {
     const Grid grid(world_);
     std::vector<int> cells;
@@ -553,18 +603,19 @@ bool Room3dEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
     out[1] = Grid::CY(c) + (rng.UniformF() - 0.5f) * Grid::kCell;
     return true;
   }
+  if (n == 0) return false;
   if (!config_.pair()) {
-    const auto c = PillowTopColour(static_cast<int>(rng.UniformInt(n)));
+    const auto c = PillowTopColour(pillows[rng.UniformInt(n)]);
     std::copy(c.begin(), c.end(), out.begin());
     return true;
   }
   std::vector<int> floor;
-  for (int i = 0; i < n; ++i)
+  for (int i : pillows)
     if (OnFloorUpright(world_, i)) floor.push_back(i);
   if (floor.empty() || n < 2) return false;
   const int anchor = floor[rng.UniformInt(floor.size())];
-  int other = static_cast<int>(rng.UniformInt(n - 1));
-  if (other >= anchor) ++other;
+  int other = anchor;
+  while (other == anchor) other = pillows[rng.UniformInt(n)];
   const bool anchor_left = rng.UniformInt(2) == 1;
   const auto l = PillowTopColour(anchor_left ? anchor : other), r = PillowTopColour(anchor_left ? other : anchor);
   std::copy(l.begin(), l.end(), out.begin());

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "env/env.h"
@@ -42,6 +43,9 @@ class Room3dEnv : public Env {
   // The 12 bright colours of the desired distribution (paper B.3).
   static const std::array<std::array<float, 3>, 12>& BrightColours();
 
+  // The pillows the expert can walk to and grab from the current state (cached per state).
+  std::vector<int> ReachablePillows() const;
+
   // The viewer's overview: the room from above (ceiling cut away), the agent as a marker, at
   // the observation's size.
   void RenderTopDown(std::span<uint8_t> out) const;
@@ -66,6 +70,9 @@ class Room3dEnv : public Env {
   Patches patches_{};
   std::vector<uint8_t> image_;
   std::array<float, 9> patch_colours_{};
+  int64_t reset_count_ = 0;
+  mutable std::pair<int64_t, int> reachable_key_{-1, -1};
+  mutable std::vector<int> reachable_;
 };
 
 }  // namespace ssc::env

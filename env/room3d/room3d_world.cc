@@ -405,6 +405,9 @@ void World::Reset(Rng& rng, const LayoutOptions& options) {
     }
   }
   hold_distance_ = 1.0f;
+  // Half a second of physics so the pillows rest (they start 2 mm above their support) before
+  // the first frame.
+  for (int i = 0; i < 30; ++i) world_->stepSimulation(kPhysicsStep, 0);
   SyncScene();
 }
 

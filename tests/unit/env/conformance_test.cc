@@ -45,7 +45,7 @@ std::string Describe(const EnvSpec& s) {
 TEST(RegistryConformanceTest, EveryRegisteredEnvHasItsImplementation) {
   const std::vector<std::string> specs = RegisteredEnvSpecs(), envs = RegisteredEnvs();
   EXPECT_EQ(specs, envs);
-  for (const char* n : {"alchemy", "location2d", "trivial"}) {
+  for (const char* n : {"alchemy", "location2d", "room3d", "trivial"}) {
     EXPECT_NE(std::find(specs.begin(), specs.end(), n), specs.end()) << n;
     const EnvRegistration* reg = FindEnv(n);
     ASSERT_NE(reg, nullptr) << n;
