@@ -255,5 +255,142 @@ TEST(Room3dExpertTest, ReachesLocations) {
   EXPECT_EQ(ExpertSuccesses(*env, 20, 0), 20);
 }
 
+// Grab, carry, rotate, closer/farther, release, driven by hand: the pillow follows the camera on
+// the centre ray, turns with the rotate actions, and falls where it was let go.
+TEST(Room3dTest, GrabCarryRotateRelease) {
+  // A tolerance below the renderer's rounding (0.5/255 a channel): looking at the pillow before
+  // the grab does not end the episode.
+  auto env = MakeRoom({{"epsilon", "0.001"}});
+  std::vector<float> goal(3, 0.5f);
+  int released = 0;
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    env->Reset(seed);
+    env->SetGoal(goal);
+    const World& w = env->world();
+    // The expert's fetch brings the agent to a pillow and grabs it (single-colour goal = its top).
+    const auto top = env->PillowTopColour(env->ReachablePillows().front());
+    env->Reset(seed);
+    env->SetGoal(std::vector<float>(top.begin(), top.end()));
+    int guard = 0;
+    while (w.held() < 0 && !env->episode_done() && guard++ < 400) {
+      auto a = ExpertAction(*env);
+      ASSERT_TRUE(a.ok()) << a.status().message();
+      env->Step(*a);
+    }
+    ASSERT_GE(w.held(), 0) << "seed " << seed;
+    const int held = w.held();
+    auto on_ray = [&] {
+      const auto eye = w.Eye(), dir = w.ViewDirection();
+      const auto& c = w.PillowBox(held).center;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], eye[k] + w.hold_distance() * dir[k], 1e-3) << "seed " << seed;
+    };
+    // Close, level gaze, away from walls: turn until the room does not clamp it.
+    while (w.hold_distance() > room3d::kMinHold + 1e-3f && !env->episode_done()) env->Step(room3d::kHeldCloser);
+    while (w.agent().pitch < -0.01f && !env->episode_done()) env->Step(room3d::kLookUpSmall);
+    for (int i = 0; i < 24 && w.held_clamped() && !env->episode_done(); ++i) env->Step(room3d::kTurnLeftLarge);
+    if (env->episode_done() || w.held_clamped()) continue;
+    on_ray();
+    // It follows the camera: a turn moves it along the circle of the hold distance.
+    env->Step(room3d::kTurnLeft);
+    if (!w.held_clamped()) on_ray();
+    // Closer/farther change the hold distance by 5 cm within [0.5, 1.5] m.
+    const float d0 = w.hold_distance();
+    env->Step(room3d::kHeldFarther);
+    EXPECT_NEAR(w.hold_distance(), std::min(d0 + 0.05f, room3d::kMaxHold), 1e-5);
+    env->Step(room3d::kHeldCloser);
+    env->Step(room3d::kHeldCloser);
+    EXPECT_NEAR(w.hold_distance(), std::max(std::min(d0 + 0.05f, room3d::kMaxHold) - 0.1f, room3d::kMinHold), 1e-5);
+    // Spin 45 degrees about the vertical: its +x face normal turns by 45 degrees in the plane.
+    const auto n0 = room3d::FaceNormals(w.PillowBox(held))[0];
+    env->Step(room3d::kSpinHeldLeftLarge);
+    const auto n1 = room3d::FaceNormals(w.PillowBox(held))[0];
+    EXPECT_NEAR(n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2], std::cos(3.14159265f / 4), 1e-3);
+    EXPECT_NEAR(n1[2], n0[2], 1e-4) << "a spin keeps the normal's height";
+    // Tilting twice by 45 degrees turns the top face to a side.
+    env->Step(room3d::kTiltHeldUpLarge);
+    env->Step(room3d::kTiltHeldUpLarge);
+    const auto n_up = room3d::FaceNormals(w.PillowBox(held))[4];
+    EXPECT_LT(std::abs(n_up[2]), 0.05f) << "the old top now faces sideways";
+    env->Step(room3d::kTiltHeldDownLarge);
+    env->Step(room3d::kTiltHeldDownLarge);
+    // Release: it falls straight down where it was (pillows do not tip) and rests.
+    for (int i = 0; i < 24 && w.HeldPenetratesStatic() && !env->episode_done(); ++i) env->Step(room3d::kTurnLeftLarge);
+    if (env->episode_done() || w.HeldPenetratesStatic()) continue;
+    const auto at = w.PillowBox(held).center;
+    env->Step(room3d::kRelease);
+    EXPECT_EQ(w.held(), -1);
+    for (int i = 0; i < 30 && !env->episode_done(); ++i) env->Step(room3d::kNoop);
+    const auto& c = w.PillowBox(held).center;
+    EXPECT_LT(c[2], at[2] + 1e-3) << "it fell";
+    EXPECT_LT(std::hypot(c[0] - at[0], c[1] - at[1]), 0.3f) << "it fell where it was let go";
+    ExpectInsideRoom(w, "after release");
+    ++released;
+  }
+  EXPECT_GE(released, 6) << "most rooms run the whole sequence";
+}
+
+// Recoloured: every surface takes one of two colours, so the first frame shows at most two
+// albedos (each shaded by its faces' normals).
+TEST(Room3dTest, RecolouredRoomUsesTwoColours) {
+  auto env = MakeRoom({{"task", "recoloured"}});
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    env->Reset(seed);
+    const auto& boxes = env->world().scene().boxes;
+    std::vector<std::array<float, 3>> albedos;
+    for (const auto& b : boxes)
+      if (std::find(albedos.begin(), albedos.end(), b.rgb) == albedos.end()) albedos.push_back(b.rgb);
+    EXPECT_LE(albedos.size(), 2u) << "seed " << seed;
+  }
+  auto plain = MakeRoom();
+  plain->Reset(0);
+  std::vector<std::array<float, 3>> albedos;
+  for (const auto& b : plain->world().scene().boxes)
+    if (std::find(albedos.begin(), albedos.end(), b.rgb) == albedos.end()) albedos.push_back(b.rgb);
+  EXPECT_GT(albedos.size(), 5u);
+}
+
+// Reward implies the achieved goal matches; the achieved colour is the rendered patch mean.
+TEST(Room3dTest, AchievedColourIsThePatchMean) {
+  auto env = MakeRoom({{"task", "colour_pair"}});
+  env->Reset(3);
+  std::vector<uint8_t> obs(env->spec().obs_size());
+  std::vector<float> achieved(6);
+  env->Observe(obs);
+  ASSERT_TRUE(env->AchievedGoal(achieved));
+  const auto& p = env->patches();
+  for (int side = 0; side < 2; ++side) {
+    const int col0 = side == 0 ? p.left_col0 : p.right_col0;
+    for (int ch = 0; ch < 3; ++ch) {
+      double sum = 0;
+      for (int r = p.row0; r < p.row0 + p.rows; ++r)
+        for (int c = col0; c < col0 + p.cols; ++c) sum += obs[(r * 96 + c) * 3 + ch];
+      EXPECT_NEAR(achieved[side * 3 + ch], sum / (255.0 * p.rows * p.cols), 1e-5);
+    }
+  }
+  EXPECT_TRUE(env->GoalMatches(achieved, achieved));
+  std::vector<float> off = achieved;
+  off[4] = std::min(1.0f, off[4] + 0.11f) == off[4] ? off[4] - 0.11f : std::min(1.0f, off[4] + 0.11f);
+  EXPECT_FALSE(env->GoalMatches(achieved, off)) << "one patch off by more than epsilon";
+}
+
+// The desired distribution: the 12 bright colours.
+TEST(Room3dTest, DesiredGoalsAreTheTwelveBrightColours) {
+  const auto& bright = Room3dEnv::BrightColours();
+  EXPECT_EQ(bright[0], (std::array<float, 3>{1, 0, 0}));
+  EXPECT_NEAR(bright[6][0], 0.85f, 1e-6);
+  EXPECT_NEAR(bright[6][1], 0.15f, 1e-6);
+  auto env = MakeRoom({{"task", "colour_pair"}});
+  env->Reset(0);
+  Rng rng(1);
+  std::vector<float> g(6);
+  for (int i = 0; i < 100; ++i) {
+    env->SampleDesiredGoal(rng, g);
+    for (int k = 0; k < 6; k += 3) {
+      const std::array<float, 3> c = {g[k], g[k + 1], g[k + 2]};
+      EXPECT_NE(std::find(bright.begin(), bright.end(), c), bright.end());
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ssc::env
