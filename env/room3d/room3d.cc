@@ -568,10 +568,6 @@ Result<int> Room3dExpertAction(const Room3dEnv& env) {
 
 }  // namespace
 
-// Oracle: colour tasks - the top of a uniform pillow the expert can walk to and grab (pair: two distinct pillows, at least one
-// resting on the floor, in either order) as the renderer shades it: colours this episode's
-// room shows and the experts can bring to the patches. Location: a uniform free floor cell's
-// centre (the expert's plan), jittered within the cell.
 std::vector<int> Room3dEnv::ReachablePillows() const {
   if (reachable_key_ == std::pair{reset_count_, steps()}) return reachable_;
   const Grid grid(world_);
@@ -589,9 +585,11 @@ std::vector<int> Room3dEnv::ReachablePillows() const {
   return reachable_;
 }
 
+// Oracle: colour tasks - the top of a uniform pillow the expert can walk to and grab (pair: two
+// distinct pillows, at least one resting on the floor, in either order) as the renderer shades
+// it: colours this episode's room shows and the experts can bring to the patches. Location: a
+// uniform free floor cell's centre (the expert's plan), jittered within the cell.
 bool Room3dEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
-  const std::vector<int> pillows = ReachablePillows();
-  const int n = static_cast<int>(pillows.size());
   if (config_.location()) {
     const Grid grid(world_);
     std::vector<int> cells;
@@ -603,19 +601,31 @@ bool Room3dEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
     out[1] = Grid::CY(c) + (rng.UniformF() - 0.5f) * Grid::kCell;
     return true;
   }
-  if (n == 0) return false;
+  // The pillows the expert can fetch; in the rare room where it can fetch none (or, for a pair,
+  // not two with one on the floor), every pillow: their colours are still in the room, and an
+  // actor's oracle must always have a goal.
+  std::vector<int> pillows = ReachablePillows();
+  std::vector<int> floor;
+  for (int i : pillows)
+    if (OnFloorUpright(world_, i)) floor.push_back(i);
+  if (pillows.empty() || (config_.pair() && (floor.empty() || pillows.size() < 2))) {
+    pillows.clear();
+    floor.clear();
+    for (int i = 0; i < world_.num_pillows(); ++i) {
+      pillows.push_back(i);
+      if (OnFloorUpright(world_, i)) floor.push_back(i);
+    }
+    if (floor.empty()) floor = pillows;
+  }
+  const int n = static_cast<int>(pillows.size());
   if (!config_.pair()) {
     const auto c = PillowTopColour(pillows[rng.UniformInt(n)]);
     std::copy(c.begin(), c.end(), out.begin());
     return true;
   }
-  std::vector<int> floor;
-  for (int i : pillows)
-    if (OnFloorUpright(world_, i)) floor.push_back(i);
-  if (floor.empty() || n < 2) return false;
   const int anchor = floor[rng.UniformInt(floor.size())];
-  int other = anchor;
-  while (other == anchor) other = pillows[rng.UniformInt(n)];
+  int other = anchor;  // a lone pillow pairs with itself
+  while (n > 1 && other == anchor) other = pillows[rng.UniformInt(n)];
   const bool anchor_left = rng.UniformInt(2) == 1;
   const auto l = PillowTopColour(anchor_left ? anchor : other), r = PillowTopColour(anchor_left ? other : anchor);
   std::copy(l.begin(), l.end(), out.begin());

@@ -392,5 +392,19 @@ TEST(Room3dTest, DesiredGoalsAreTheTwelveBrightColours) {
   }
 }
 
+// An actor's oracle source needs a goal in every episode: a lone pillow pairs with itself.
+TEST(Room3dTest, OracleAlwaysHasAGoal) {
+  auto env = MakeRoom({{"task", "colour_pair"}, {"pillows", "1"}, {"height", "24"}, {"width", "32"}});
+  std::vector<float> g(6);
+  Rng rng(2);
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    env->Reset(seed);
+    ASSERT_TRUE(env->SampleValidGoal(rng, g)) << "seed " << seed;
+    EXPECT_EQ(std::vector<float>(g.begin(), g.begin() + 3), std::vector<float>(g.begin() + 3, g.end()));
+    const auto top = env->PillowTopColour(0);
+    EXPECT_EQ(std::vector<float>(g.begin(), g.begin() + 3), std::vector<float>(top.begin(), top.end()));
+  }
+}
+
 }  // namespace
 }  // namespace ssc::env
