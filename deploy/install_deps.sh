@@ -27,9 +27,7 @@ packages=(
   openssh-client           # ssh / deploy/launch.sh, stop.sh, scale.sh, collect.sh reach other hosts over ssh; ssh-keygen of the tests
   openssl                  # deploy/security.sh: the experiment CA, certificates, signed DDS Security documents
   libosmesa6-dev           # off-screen rendering of the 3D room (env/room3d/render: OSMesa on llvmpipe)
-  # Planned, not built yet: the 3D room environment of the paper (physics). Installed now so
-  # a machine set up today can build it when it lands.
-  libbullet-dev            # physics for the 3D room
+  libbullet-dev            # physics of the 3D room (env/room3d: its double-precision build, *-float64)
 )
 for opt in "$@"; do
   case "$opt" in
