@@ -11,7 +11,8 @@
 
 namespace ssc::actor {
 
-Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed) {
+Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed,
+                                  EvalGoals which) {
   if (episodes < 1) return InvalidArgument("need at least one eval episode");
   SSC_ASSIGN_OR_RETURN(const ActorOptions options, ActorKeys().Read(cfg));
   const int K = static_cast<int>(std::min<int64_t>(options.num_envs, episodes));
@@ -36,7 +37,8 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
     env::Env& e = *envs[static_cast<size_t>(k)];
     e.Reset(episode_rng.Next());
     std::span<float> g(goals.data() + static_cast<size_t>(k) * G, static_cast<size_t>(G));
-    e.SampleEvalGoal(episode_rng, g);
+    if (which == EvalGoals::kDesired) e.SampleDesiredGoal(episode_rng, g);
+    else e.SampleEvalGoal(episode_rng, g);
     e.SetGoal(g);
     has_start[static_cast<size_t>(k)] =
         e.AchievedGoal({start_goal.data() + static_cast<size_t>(k) * G, static_cast<size_t>(G)}) ? 1 : 0;

@@ -25,8 +25,13 @@ struct EvalResult {
   double success_rate() const { return episodes ? static_cast<double>(successes) / static_cast<double>(episodes) : 0.0; }
 };
 
+// Which goals the eval episodes get: the env's fixed eval distribution, or its desired one (what a
+// study of targeting the desired distribution, paper section 4.3, is judged on).
+enum class EvalGoals { kEval, kDesired };
+
 // Runs `episodes` eval episodes over actor.num_envs environments, seeds derived from `seed`
 // only (the same episodes and goals for every set of parameters).
-Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed);
+Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed,
+                                  EvalGoals goals = EvalGoals::kEval);
 
 }  // namespace ssc::actor

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -102,6 +103,53 @@ std::string DefaultXKey(const std::vector<std::vector<Record>>& files, const std
   if (without.empty()) return "frames";
   *note = "no 'frames' (env steps) in " + without + ": x is learner updates";
   return "updates";
+}
+
+namespace {
+
+// y of a curve at x inside its span (x sorted increasing).
+double InterpolateAt(const Curve& c, double x) {
+  const auto it = std::lower_bound(c.x.begin(), c.x.end(), x);
+  const size_t i = static_cast<size_t>(it - c.x.begin());
+  if (i == 0) return c.y.front();
+  if (i == c.x.size()) return c.y.back();
+  if (c.x[i] == x) return c.y[i];
+  const double w = (x - c.x[i - 1]) / (c.x[i] - c.x[i - 1]);
+  return c.y[i - 1] + w * (c.y[i] - c.y[i - 1]);
+}
+
+}  // namespace
+
+Spread AcrossRuns(const std::vector<Curve>& runs) {
+  Spread out;
+  if (runs.empty()) return out;
+  double first = -std::numeric_limits<double>::infinity(), last = std::numeric_limits<double>::infinity();
+  for (const Curve& c : runs) {
+    if (c.x.empty()) return out;
+    first = std::max(first, c.x.front());
+    last = std::min(last, c.x.back());
+  }
+  if (first > last) return out;
+  for (const Curve& c : runs) {
+    for (double x : c.x) {
+      if (x >= first && x <= last) out.x.push_back(x);
+    }
+  }
+  std::sort(out.x.begin(), out.x.end());
+  out.x.erase(std::unique(out.x.begin(), out.x.end()), out.x.end());
+  for (double x : out.x) {
+    double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Curve& c : runs) {
+      const double y = InterpolateAt(c, x);
+      sum += y;
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+    out.mean.push_back(sum / static_cast<double>(runs.size()));
+    out.lo.push_back(lo);
+    out.hi.push_back(hi);
+  }
+  return out;
 }
 
 }  // namespace ssc::plot

@@ -31,4 +31,18 @@ void KeepNewestRun(std::vector<Record>& records, const std::string& xkey);
 std::string DefaultXKey(const std::vector<std::vector<Record>>& files, const std::vector<std::string>& names,
                         std::string* note);
 
+// One curve, (x, y) points with x increasing.
+struct Curve {
+  std::vector<double> x, y;
+};
+
+// Several runs of one condition (one curve per seed) as one line and its spread: on the union of
+// the runs' x values inside the span every run covers (from the largest first x to the smallest
+// last x), each run linearly interpolated; the mean over runs and the lowest and highest run.
+// Runs whose x do not overlap give an empty result; one run gives itself with lo = hi = y.
+struct Spread {
+  std::vector<double> x, mean, lo, hi;
+};
+Spread AcrossRuns(const std::vector<Curve>& runs);
+
 }  // namespace ssc::plot

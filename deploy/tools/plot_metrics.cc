@@ -5,6 +5,10 @@
 //                runs/exp/solver_learner.metrics.jsonl [more.jsonl=label ...]
 // Panels are separated by ';', keys within a panel by ','. Without --x the x axis is env steps
 // (`frames`) when every file has them, else learner updates (said on stderr).
+// --spread: files given the same label are runs of one condition (one a seed), drawn as one line,
+// their mean, over a shaded band from the lowest to the highest run (AcrossRuns: on the span every
+// run covers, each run interpolated linearly); deploy/reproduce.sh draws its studies' figures so:
+//   plot_metrics --out fig.png --spread --panel success a/eval.jsonl=oracle b/eval.jsonl=oracle ...
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -25,6 +29,7 @@ namespace {
 struct Series {
   std::string label;
   std::vector<double> x, y;
+  std::vector<double> lo, hi;  // --spread: the band (empty: none)
 };
 
 struct Source {
@@ -110,8 +115,8 @@ void DrawPanel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, c
     for (size_t i = 0; i < s.x.size(); ++i) {
       x0 = std::min(x0, s.x[i]);
       x1 = std::max(x1, s.x[i]);
-      y0 = std::min(y0, s.y[i]);
-      y1 = std::max(y1, s.y[i]);
+      y0 = std::min({y0, s.y[i], s.lo.empty() ? s.y[i] : s.lo[i]});
+      y1 = std::max({y1, s.y[i], s.hi.empty() ? s.y[i] : s.hi[i]});
     }
   }
   if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
@@ -162,8 +167,21 @@ void DrawPanel(cv::Mat& img, cv::Rect area, const std::vector<Series>& series, c
     cv::putText(img, xlabel, {plot.x + plot.width / 2 - sz.width / 2, plot.y + plot.height + 40}, font, 0.45,
                 {0, 0, 0}, 1, cv::LINE_AA);
   }
-  // Curves, clipped to the plot rectangle.
+  // Curves, clipped to the plot rectangle; the bands first, each blended at 20% over what is below.
   cv::Mat roi = img(plot);
+  const auto to_roi = [&](double x, double y) {
+    return cv::Point(static_cast<int>(std::lround(px(x) - plot.x)), static_cast<int>(std::lround(py(y) - plot.y)));
+  };
+  for (size_t k = 0; k < series.size(); ++k) {
+    const Series& s = series[k];
+    if (s.lo.empty() || s.x.size() < 2) continue;
+    std::vector<cv::Point> band;
+    for (size_t i = 0; i < s.x.size(); ++i) band.push_back(to_roi(s.x[i], s.hi[i]));
+    for (size_t i = s.x.size(); i-- > 0;) band.push_back(to_roi(s.x[i], s.lo[i]));
+    cv::Mat layer = roi.clone();
+    cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{band}, kColours[k % std::size(kColours)], cv::LINE_AA);
+    cv::addWeighted(layer, 0.2, roi, 0.8, 0.0, roi);
+  }
   for (size_t k = 0; k < series.size(); ++k) {
     std::vector<cv::Point> pts;
     for (size_t i = 0; i < series[k].x.size(); ++i) {
@@ -215,6 +233,8 @@ Status Run(int argc, char** argv) {
       .Value("smooth", "1", "moving-average window in points")
       .Value("width", "900", "image width in pixels")
       .Switch("all-runs", "plot every run appended to a metrics file, not only the newest")
+      .Switch("spread", "files with the same label are runs of one condition: one line (their mean) over a band "
+                        "from the lowest to the highest run")
       .AllowPositional();
   SSC_RETURN_IF_ERROR(flags.Parse(argc, argv));
   const std::string out = flags.Get("out");
@@ -259,24 +279,53 @@ Status Run(int argc, char** argv) {
   if (!all_runs) {
     for (Source& src : sources) KeepNewestRun(src.records, xkey);
   }
+  const bool spread = flags.Has("spread");
+  // --spread: the labels in order of first appearance and the sources under each.
+  std::vector<std::pair<std::string, std::vector<const Source*>>> groups;
+  if (spread) {
+    for (const Source& src : sources) {
+      if (src.label.empty()) return InvalidArgument("--spread needs every file labelled (FILE=LABEL)");
+      auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == src.label; });
+      if (it == groups.end()) groups.push_back({src.label, {&src}});
+      else it->second.push_back(&src);
+    }
+  }
+  const auto points_of = [&](const Source& src, const std::string& key) {
+    Curve c;
+    for (const Record& r : src.records) {
+      const auto xi = r.find(xkey), yi = r.find(key);
+      if (xi == r.end() || yi == r.end() || !std::isfinite(xi->second) || !std::isfinite(yi->second)) continue;
+      c.x.push_back(xi->second);
+      c.y.push_back(yi->second);
+    }
+    return c;
+  };
   const int panel_h = 320;
   cv::Mat img(panel_h * static_cast<int>(panels.size()), static_cast<int>(width), CV_8UC3, cv::Scalar(255, 255, 255));
   size_t points = 0;
   for (size_t p = 0; p < panels.size(); ++p) {
     std::vector<Series> series;
-    for (const Source& src : sources) {
+    if (spread) {
       for (const std::string& key : panels[p]) {
-        Series s;
-        s.label = src.label.empty() ? key : src.label + ": " + key;
-        for (const Record& r : src.records) {
-          const auto xi = r.find(xkey), yi = r.find(key);
-          if (xi == r.end() || yi == r.end() || !std::isfinite(xi->second) || !std::isfinite(yi->second)) continue;
-          s.x.push_back(xi->second);
-          s.y.push_back(yi->second);
+        for (const auto& [label, members] : groups) {
+          std::vector<Curve> runs;
+          for (const Source* src : members) {
+            runs.push_back(points_of(*src, key));
+            Smooth(runs.back().y, static_cast<int>(smooth));
+          }
+          const Spread sp = AcrossRuns(runs);
+          series.push_back({panels[p].size() == 1 ? label : label + ": " + key, sp.x, sp.mean, sp.lo, sp.hi});
+          points += sp.x.size();
         }
-        Smooth(s.y, static_cast<int>(smooth));
-        points += s.x.size();
-        series.push_back(std::move(s));
+      }
+    } else {
+      for (const Source& src : sources) {
+        for (const std::string& key : panels[p]) {
+          Curve c = points_of(src, key);
+          Smooth(c.y, static_cast<int>(smooth));
+          points += c.x.size();
+          series.push_back({src.label.empty() ? key : src.label + ": " + key, std::move(c.x), std::move(c.y), {}, {}});
+        }
       }
     }
     std::string title = flags.Get("title");

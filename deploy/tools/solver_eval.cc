@@ -1,8 +1,9 @@
-// solver_eval: success rate of solver checkpoints on the env's fixed eval goal distribution.
+// solver_eval: success rate of solver checkpoints on the env's fixed eval goal distribution
+// (--goals desired: on its desired distribution instead, from the same episode seeds).
 // Prints one JSON line per checkpoint: {"checkpoint":..,"updates":..,"frames":..,"episodes":..,"success":..};
 // with --per-episode also "goal_dim", "goals" and "starts" (flat, goal_dim floats per episode;
 // starts only where the env reports a start) and "succeeded" (0/1), for maps of where it fails.
-//   solver_eval --config CFG [--episodes 500] [--seed 7] [--per-episode] CKPT...
+//   solver_eval --config CFG [--episodes 500] [--seed 7] [--goals eval|desired] [--per-episode] CKPT...
 #include <cstdio>
 
 #include "actor/actor.h"
@@ -18,6 +19,7 @@ namespace {
 ssc::Status Run(int argc, char** argv) {
   ssc::Flags flags("solver_eval", "eval success of solver checkpoints (no DDS)");
   flags.Value("episodes", "500", "eval episodes per checkpoint").Value("seed", "7", "eval seed")
+      .Value("goals", "eval", "goal distribution of the episodes: eval (the env's fixed one) or desired")
       .Switch("per-episode", "add each episode's goal, start and success to the JSON line")
       .AllowPositional();
   SSC_RETURN_IF_ERROR(flags.Parse(argc, argv));
@@ -25,6 +27,11 @@ ssc::Status Run(int argc, char** argv) {
   SSC_ASSIGN_OR_RETURN(int64_t episodes, ssc::ParseInt(flags.Get("episodes")));
   SSC_ASSIGN_OR_RETURN(int64_t seed, ssc::ParseInt(flags.Get("seed")));
   if (flags.positional().empty()) return ssc::InvalidArgument("no checkpoint given");
+  const std::string& goals = flags.Get("goals");
+  if (goals != "eval" && goals != "desired") {
+    return ssc::InvalidArgument("--goals must be eval or desired, got '" + goals + "'");
+  }
+  const auto which = goals == "desired" ? ssc::actor::EvalGoals::kDesired : ssc::actor::EvalGoals::kEval;
   SSC_ASSIGN_OR_RETURN(auto probe, ssc::env::MakeEnv(cfg.Str("env.name"), cfg.Map("env.params")));
   SSC_ASSIGN_OR_RETURN(const ssc::actor::ActorOptions options, ssc::actor::ActorKeys().Read(cfg));
   const int K = static_cast<int>(std::min<int64_t>(options.num_envs, episodes));
@@ -33,7 +40,7 @@ ssc::Status Run(int argc, char** argv) {
     SSC_ASSIGN_OR_RETURN(ssc::nn::Checkpoint ckpt, ssc::nn::ReadCheckpoint(path));
     SSC_RETURN_IF_ERROR(policy->Load(ckpt.params, ckpt.layout_hash).WithContext(path));
     SSC_ASSIGN_OR_RETURN(ssc::actor::EvalResult r,
-                         ssc::actor::EvaluateSolver(cfg, *policy, episodes, static_cast<uint64_t>(seed)));
+                         ssc::actor::EvaluateSolver(cfg, *policy, episodes, static_cast<uint64_t>(seed), which));
     ssc::JsonObject o;
     o.Add("checkpoint", path)
         .Add("updates", ckpt.counters.count("updates") ? ckpt.counters.at("updates") : int64_t{-1})

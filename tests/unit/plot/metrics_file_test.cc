@@ -95,5 +95,35 @@ TEST(DefaultXKey, EnvStepsWhereEveryFileHasThemElseUpdatesWithANote) {
   EXPECT_EQ(DefaultXKey({mixed}, {"m.jsonl"}, &note), "frames");
 }
 
+TEST(AcrossRuns, MeanAndRangeOnTheSpanEveryRunCoversInterpolatingBetweenPoints) {
+  // Seed a checkpoints at 0, 10, 20, 30; seed b at 5, 15, 25 (reported at other env steps).
+  const Curve a{{0, 10, 20, 30}, {0.0, 0.2, 0.4, 0.6}};
+  const Curve b{{5, 15, 25}, {0.3, 0.3, 0.9}};
+  const Spread s = AcrossRuns({a, b});
+  // Only [5, 25] is covered by both: a's 0 and 30 fall outside.
+  const std::vector<double> want_x = {5, 10, 15, 20, 25};
+  ASSERT_EQ(s.x, want_x);
+  // At 10: a = 0.2, b = 0.3 (between 5 and 15); at 20: a = 0.4, b = 0.6 (halfway 0.3 -> 0.9).
+  EXPECT_NEAR(s.mean[1], 0.25, 1e-12);
+  EXPECT_NEAR(s.lo[1], 0.2, 1e-12);
+  EXPECT_NEAR(s.hi[1], 0.3, 1e-12);
+  EXPECT_NEAR(s.mean[3], 0.5, 1e-12);
+  EXPECT_NEAR(s.lo[3], 0.4, 1e-12);
+  EXPECT_NEAR(s.hi[3], 0.6, 1e-12);
+  // At 5: a halfway between 0 and 0.2.
+  EXPECT_NEAR(s.lo[0], 0.1, 1e-12);
+}
+
+TEST(AcrossRuns, OneRunIsItselfAndDisjointRunsGiveNothing) {
+  const Curve a{{0, 10}, {0.5, 0.7}};
+  const Spread one = AcrossRuns({a});
+  EXPECT_EQ(one.x, a.x);
+  EXPECT_EQ(one.mean, a.y);
+  EXPECT_EQ(one.lo, a.y);
+  EXPECT_EQ(one.hi, a.y);
+  EXPECT_TRUE(AcrossRuns({a, Curve{{20, 30}, {0.1, 0.2}}}).x.empty());
+  EXPECT_TRUE(AcrossRuns({a, Curve{}}).x.empty());
+}
+
 }  // namespace
 }  // namespace ssc::plot

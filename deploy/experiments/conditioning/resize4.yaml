@@ -1,0 +1,11 @@
+# Condition "resize4" of the conditioning study (RESULTS.md beside this file, paper fig. 4b): the
+# setter on alchemy with setter.conditioning=resize4. Alchemy draws new object colours every
+# episode (every Reset), so which goals are feasible changes from one episode to the next: only a
+# setter that sees the episode can know them.
+extends: ../alchemy.yaml
+experiment:
+  name: conditioning_resize4
+actor:
+  goal_source: setter
+setter:
+  conditioning: resize4

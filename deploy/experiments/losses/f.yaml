@@ -1,0 +1,11 @@
+# Condition "f" of the losses study (RESULTS.md beside this file, paper fig. 3a): the setter on
+# alchemy with the losses F only (V validity, F feasibility, C coverage; section 3.3).
+extends: ../alchemy.yaml
+experiment:
+  name: losses_f
+actor:
+  goal_source: setter
+setter:
+  loss_validity: false
+  loss_feasibility: true
+  loss_coverage: false
