@@ -22,6 +22,7 @@ packages=(
   libgif-dev               # animated GIFs of the env viewer (env/tools/gif_writer.cc)
   python3                  # plotting/bench helper scripts, the solver system test
   python3-scipy            # Student t quantiles of the curriculum bench's 95% intervals (and its unit test)
+  python3-yaml             # deploy/reproduce.sh composes a study condition's config over the one it extends
   iproute2                 # network namespaces of the multi-host tests (tests/integration/multihost)
   openssh-server           # the private sshd of the launcher ssh test and one per namespace in the multi-host tests (never started as a service)
   openssh-client           # ssh / deploy/launch.sh, stop.sh, scale.sh, collect.sh reach other hosts over ssh; ssh-keygen of the tests

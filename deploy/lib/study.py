@@ -48,6 +48,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "tests", "bench"))
 sys.path.insert(0, os.path.join(REPO, "tests", "bench", "curriculum"))
+import children  # noqa: E402
 from children import stop_on_signals, track  # noqa: E402
 import paired_stats as ps  # noqa: E402
 
@@ -329,8 +330,8 @@ class Progress:
         self.todo, self.frames_done, self.seconds = todo, 0, 0.0
         self.load = 0.0
 
-    def eta(self, remaining_frames, group):
-        rate = self.frames_done / self.seconds if self.seconds > 0 else group["frames_per_minute"] / 60
+    def eta(self, remaining_frames, sizing):
+        rate = self.frames_done / self.seconds if self.seconds > 0 else sizing["frames_per_minute"] / 60
         return remaining_frames / max(rate, 1e-9)
 
     def sample_load(self):
@@ -375,7 +376,7 @@ def train(run, index, total, progress, remaining_after, args, resume):
             f = last_frames(metrics)
             left = max(0, run.budget - f) + remaining_after
             print(f"reproduce: [{index}/{total}] {run.name}: {fmt_frames(f)}/{fmt_frames(run.budget)} env steps "
-                  f"({100 * f / run.budget:.0f}%), {fmt_s(now - t0)}; study ETA {fmt_s(progress.eta(left, run.group))}",
+                  f"({100 * f / run.budget:.0f}%), {fmt_s(now - t0)}; study ETA {fmt_s(progress.eta(left, run.sizing))}",
                   file=sys.stderr, flush=True)
             next_line = now + args.progress_s
         time.sleep(0.5)
@@ -527,6 +528,10 @@ def page_block(study, runs, args, skipped):
     """The generated part of the page: per group the figure, the table, the comparisons, the
     noise floor and the verdict; then the command and the machine."""
     lines = []
+    if not any(r.result for r in runs):
+        lines.append(f"Not run yet: `{command_line(study, args)}` fills this section (per group the figure, the "
+                     "table, the paired comparisons with the noise floor, the verdict).\n")
+        return "\n".join(lines) + "\n", [], []
     seeds_run = sorted({r.seed for r in runs if r.result})
     quick = (args.seeds < FULL_SEEDS or any(r.budget < int(r.sizing["frames"]) for r in runs if not r.problem)
              or args.set or args.conditions or args.eval_episodes < 500)
@@ -610,6 +615,14 @@ def page_block(study, runs, args, skipped):
             lines.append("")
         if g.get("reach_table"):
             lines += reach_table(gruns, label)
+        heat = [r.result["heat_map"] for r in gruns if r.result.get("heat_map") and os.path.exists(r.result["heat_map"])]
+        if heat:
+            shown = os.path.join(args.page_dir, f"{g['name']}_curriculum.png")
+            shutil.copy(heat[0], shown)
+            figures.append(shown)
+            lines.append(f"![{g['name']}: curriculum heat map]({os.path.basename(shown)})\n")
+            lines.append(f"`{os.path.basename(shown)}`: the setter's density p(g | f) at f = 0.25, 0.5, 0.75 (rows) "
+                         f"over training (columns), {label(g['heat_map'])}, seed 1 (plot_curriculum).\n")
         claims = g.get("paper_claims", [])
         if claims:
             cs = [compare(results, a, b) for a, b in claims]
@@ -685,10 +698,7 @@ def reach_table(gruns, label):
         lag_s = f"{lag['mean']:+.0f} [{lag['ci95'][0]:+.0f}, {lag['ci95'][1]:+.0f}]" if "ci95" in lag else "-"
         ev_s = f"{ev['mean']:+.3f} [{ev['ci95'][0]:+.3f}, {ev['ci95'][1]:+.3f}]" if "ci95" in ev else "-"
         out.append(f"| {label(name)} | {len(t['seeds'])} | {t['no_later_than_oracle']} | {lag_s} | {ev_s} |")
-    heat = [r.result["heat_map"] for r in gruns if r.result.get("heat_map")]
     out.append("")
-    if heat:
-        out.append(f"The curriculum heat map of the first seed's run: `{rel(heat[0])}` (plot_curriculum).\n")
     return out
 
 
@@ -769,6 +779,8 @@ def main():
     ap.add_argument("--domain", type=int, default=None, help="DDS domain id of the runs (default the study's)")
     ap.add_argument("--report-only", action="store_true", help="run nothing: the page from the finished runs")
     ap.add_argument("--dry-run", action="store_true", help="print the plan (runs, budgets, what is done) and stop")
+    ap.add_argument("--json", action="store_true", help="--dry-run: one JSON line a run (name, dir, group, "
+                                                        "condition, seed, run, budget, every, fingerprint or problem)")
     ap.add_argument("--progress-s", type=float, default=15.0, help="seconds between progress lines")
     args = ap.parse_args()
     study = load_study(args.study)
@@ -823,6 +835,14 @@ def main():
         f"{rel(args.runs)}/; budgets: " + ", ".join(
             f"{g['name']} {fmt_frames(next(r.budget for r in runs_ok if r.group is g))} env steps"
             for g in study["groups"] if any(r.group is g for r in runs_ok)))
+    if args.dry_run and args.json:
+        for r in runs:
+            rec = {"name": r.name, "dir": r.dir, "group": r.group["name"], "condition": r.cond["name"],
+                   "seed": r.seed, "run": r.rerun, "state": states.get(r.name, "to run")}
+            rec.update({"problem": r.problem} if r.problem else
+                       {"budget": r.budget, "every": r.every, "fingerprint": r.fingerprint, "eval": r.eval})
+            print(json.dumps(rec))
+        return
     if args.dry_run:
         for r in runs:
             print(f"{r.name}: " + (f"skipped ({r.problem})" if r.problem else
@@ -858,5 +878,20 @@ def main():
         die(f"runs without a result: {', '.join(missing)}")
 
 
+def stop_children():
+    """An error in this script stops the run it had started (the learners write a checkpoint)."""
+    live = [p for p in children._live if p.poll() is None]
+    for p in live:
+        p.send_signal(signal.SIGINT)
+    for p in live:
+        try:
+            p.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+
+
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    finally:
+        stop_children()

@@ -10,6 +10,10 @@ domain_id: 204
 groups:
   - name: location
     title: "Location finding (paper fig. 6a, in 2D)"
+    notes: >
+      The Goal GAN conditions take the goal source `goal_gan` and its location config
+      (deploy/experiments/location/goal_gan.yaml); reproduce.sh names a condition whose goal source
+      the binaries do not register, or whose config is missing, as not run, and runs the others.
     frames: 1200000
     frames_per_minute: 250000
     checkpoints: 6

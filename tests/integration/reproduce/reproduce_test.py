@@ -1,0 +1,206 @@
+#!/usr/bin/python3
+"""deploy/reproduce.sh, two cases:
+
+  figures  (unit, no network): every study's report step on a fixture of finished runs (synthetic
+           eval curves, one per condition and seed, written where the study's plan puts them):
+           each group's figure is a PNG of the expected size with one line per condition that
+           ran (each condition's colour on many pixels, the next colour on none), its page holds
+           the table, the paired comparisons and a verdict, and a condition whose goal source or
+           config is missing is named as not run.
+  smoke    (integration): `reproduce.sh losses --seeds 2` at a smoke size (a few thousand env
+           steps, two conditions, a small setter), real processes over DDS: it finishes, writes
+           the table, the paired comparisons (with the oracle's noise floor) and the figure, marks
+           the page as not a result, and a second invocation reuses every run instead of redoing it.
+
+  reproduce_test.py BIN_DIR figures|smoke
+"""
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import zlib
+
+BIN, CASE = os.path.abspath(sys.argv[1]), sys.argv[2]
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+STUDY = [sys.executable, os.path.join(REPO, "deploy", "lib", "study.py")]
+# plot_metrics' line colours (kColours, BGR there), in the order it gives them to the lines.
+COLOURS = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
+           (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207)]
+# Own domain: the solver tests use 61..64, the DDS ones 101..110, setter 121..123, launch 141..146,
+# multihost 163, the studies themselves 201..206.
+DOMAIN = 211
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def read_png(path):
+    """(width, height, rows of (r, g, b) bytes) of an 8-bit RGB PNG (what OpenCV writes)."""
+    with open(path, "rb") as fh:
+        data = fh.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
+    pos, idat, width = 8, b"", None
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
+            assert (depth, colour) == (8, 2), f"{path}: not 8-bit RGB"
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, stride, rows, prev = zlib.decompress(idat), width * 3, [], bytearray(width * 3)
+    for y in range(height):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - 3] if i >= 3 else 0
+            b, c = prev[i], prev[i - 3] if i >= 3 else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(line))
+        prev = line
+    return width, height, rows
+
+
+def colour_counts(rows):
+    counts = {}
+    for row in rows:
+        for i in range(0, len(row), 3):
+            px = (row[i], row[i + 1], row[i + 2])
+            counts[px] = counts.get(px, 0) + 1
+    return counts
+
+
+def check_figure(png, lines, what):
+    check(os.path.exists(png) and os.path.getsize(png) > 0, f"{what}: {os.path.basename(png)} written")
+    if not os.path.exists(png):
+        return
+    w, h, rows = read_png(png)
+    check((w, h) == (900, 320), f"{what}: figure is 900x320 (got {w}x{h})")
+    counts = colour_counts(rows)
+    got = [counts.get(c, 0) for c in COLOURS]
+    # A line across the plot is hundreds of pixels of its colour; a legend swatch alone ~40.
+    check(all(n >= 150 for n in got[:lines]), f"{what}: one line per condition, {lines} lines "
+                                                f"(pixels of each colour: {got[:lines + 1]})")
+    check(got[lines] == 0, f"{what}: no line beyond the {lines} conditions")
+
+
+def plan(study, runs, extra=()):
+    r = subprocess.run(STUDY + [study, "--bin", BIN, "--runs", runs, "--seeds", "2", "--dry-run", "--json",
+                                "--domain", str(DOMAIN)] + list(extra), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return [json.loads(l) for l in r.stdout.splitlines()]
+
+
+def fixture_run(rec, k):
+    """A finished run: eval.metrics.jsonl and result.json, curves rising at a rate set by the
+    condition's place k (so the conditions differ) and the seed."""
+    os.makedirs(rec["dir"], exist_ok=True)
+    every, budget = rec["every"], rec["budget"]
+    curve = []
+    for i in range(1, budget // every + 1):
+        f = i * every
+        curve.append([f, round(min(1.0, 0.05 + (0.9 - 0.1 * k) * f / budget + 0.01 * rec["seed"] + 0.005 * rec["run"]), 4)])
+    with open(os.path.join(rec["dir"], "eval.metrics.jsonl"), "w") as fh:
+        for f, s in curve:
+            fh.write(json.dumps({"frames": f, "updates": f // 320, "success": s}) + "\n")
+    lq = [s for f, s in curve if f > 0.75 * budget]
+    res = {"bench": "study", "condition": rec["condition"], "group": rec["group"], "seed": rec["seed"],
+           "run": rec["run"], "budget": budget, "every": every, "curve": curve, "last_quarter": sum(lq) / len(lq),
+           "final": curve[-1][1], "frames_to_0.95": next((f for f, s in curve if s >= 0.95), None),
+           "min_success_after_0.95": None, "train_s": 60.0, "fingerprint": rec["fingerprint"],
+           "machine": {"host": "fixture", "cpu": "fixture CPU", "cores": 2}, "max_load": 1.0}
+    if res["frames_to_0.95"] is not None:
+        res["min_success_after_0.95"] = min(s for f, s in curve if f >= res["frames_to_0.95"])
+    with open(os.path.join(rec["dir"], "result.json"), "w") as fh:
+        json.dump(res, fh)
+
+
+def figures():
+    tmp = tempfile.mkdtemp(prefix="ssc_reproduce_figures_")
+    try:
+        studies = sorted(d for d in os.listdir(os.path.join(REPO, "deploy", "experiments"))
+                         if os.path.exists(os.path.join(REPO, "deploy", "experiments", d, "study.yaml")))
+        check(set(studies) >= {"losses", "conditioning", "desirability", "goal_gan", "location", "stability"},
+              f"every study has a study.yaml ({', '.join(studies)})")
+        for study in studies:
+            runs, page = os.path.join(tmp, study, "runs"), os.path.join(tmp, study, "page")
+            recs = plan(study, runs)
+            groups = {}
+            for rec in recs:
+                groups.setdefault(rec["group"], []).append(rec)
+            for g, rs in groups.items():
+                order = list(dict.fromkeys(r["condition"] for r in rs if "problem" not in r))
+                for rec in rs:
+                    if "problem" not in rec:
+                        fixture_run(rec, order.index(rec["condition"]))
+            r = subprocess.run(STUDY + [study, "--bin", BIN, "--runs", runs, "--seeds", "2", "--report-only",
+                                        "--page-dir", page, "--domain", str(DOMAIN)], capture_output=True, text=True)
+            check(r.returncode == 0, f"{study}: report from the fixture ({r.stderr.strip()[-300:]})")
+            text = open(os.path.join(page, "RESULTS.md")).read() if os.path.exists(os.path.join(page, "RESULTS.md")) else ""
+            for g, rs in groups.items():
+                sources = list(dict.fromkeys((r["condition"], r["run"]) for r in rs if "problem" not in r))
+                check_figure(os.path.join(page, f"{g}.png"), len(sources), f"{study}/{g}")
+                for cond in {r["condition"] for r in rs if "problem" in r}:
+                    check(f"{g} / {cond}:" in text, f"{study}/{g}: the page names condition {cond} as not run")
+            check("| condition | seeds | final eval success (mean +- std)" in text, f"{study}: the page has the table")
+            check("minus" in text and "[" in text and "noise floor" in text,
+                  f"{study}: the page has the paired comparisons with the noise floor")
+            check("**Verdict.**" in text, f"{study}: the page has a verdict")
+            check("Not a result" in text, f"{study}: a 2-seed page says it is not a result")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def smoke():
+    tmp = tempfile.mkdtemp(prefix="ssc_reproduce_smoke_")
+    runs, page = os.path.join(tmp, "runs"), os.path.join(tmp, "page")
+    # A smoke size: ~5k env steps a run, the setter small, heartbeats fast so a learner's start-up
+    # listen is short; the study's own alchemy settings otherwise.
+    cmd = [os.path.join(REPO, "deploy", "reproduce.sh"), "losses", "--seeds", "2", "--budget-minutes", "0.05",
+           "--conditions", "vfc,oracle", "--eval-episodes", "50", "--bin", BIN, "--runs", runs, "--page-dir", page,
+           "--domain", str(DOMAIN), "--progress-s", "5",
+           "--set", "setter.hidden=16", "--set", "setter.conditioning=resize4", "--set", "setter.batch_size=16",
+           "--set", "status.heartbeat_s=0.2", "--set", "metrics.report_interval_s=1"]
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        check(r.returncode == 0, f"reproduce.sh losses finishes ({r.stderr.strip()[-600:]})")
+        check("[1/6] alchemy-vfc-seed1" in r.stderr and "ETA" in r.stderr, "it shows which run, how far, the ETA")
+        text = open(os.path.join(page, "RESULTS.md")).read() if os.path.exists(os.path.join(page, "RESULTS.md")) else ""
+        check("| V+F+C | 2 |" in text and "| oracle | 2 |" in text and "| oracle (2nd run) | 2 |" in text,
+              "the table has every condition on 2 seeds, the oracle twice")
+        check("| V+F+C minus oracle | 2 |" in text, "the paired comparison V+F+C minus oracle on 2 pairs")
+        check("| noise floor: oracle (2nd run) minus oracle | 2 |" in text, "the noise floor beside it")
+        check("Not a result" in text, "the smoke page says it is not a result")
+        check("deploy/reproduce.sh losses --seeds 2 --budget-minutes 0.05" in text, "the page gives the command")
+        check_figure(os.path.join(page, "alchemy.png"), 3, "losses/alchemy")
+        for name in ("alchemy-vfc-seed1", "alchemy-oracle-seed2-run2"):
+            res = json.load(open(os.path.join(runs, name, "result.json")))
+            check(len(res["curve"]) == 12 and res["curve"][-1][0] == res["budget"],
+                  f"{name}: 12 checkpoints evaluated, the last at the budget")
+        again = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        check(again.returncode == 0 and "6 runs (6 done, 0 to run)" in again.stderr and "starting" not in again.stderr,
+              f"a second invocation reuses the 6 finished runs ({again.stderr.strip()[-300:]})")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+{"figures": figures, "smoke": smoke}[CASE]()
+if failures:
+    sys.exit(f"{len(failures)} checks failed")
+print("all checks passed")
