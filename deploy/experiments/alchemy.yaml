@@ -10,6 +10,8 @@
 # are the location-finding solver on the smallest alchemy that visibly learns on 2 cores (2
 # objects, epsilon 0.25, 30 steps: oracle success 0.15 -> 0.33 in 800k env steps), until the
 # alchemy sizing (objects, epsilon, episode length, budget at most 1 hour a run) is measured.
+# At hidden 512 the setter and judge hold 31M parameters: ~0.1 setter steps/s measured on this
+# 2-core machine while it was shared (load average 8), a cost the sizing has to weigh.
 #
 # Alone it is the oracle condition (goals from the env's valid combinations); by hand:
 #   deploy/run_local.sh runs/study-losses/configs/alchemy-oracle.yaml   (composed by reproduce.sh)

@@ -124,8 +124,18 @@ def rel(path):
     return os.path.relpath(path, REPO)
 
 
+_queried = {}
+
+
 def query(bin_dir, config, keys, sets):
     """Effective values of keys (a process's --get), or (None, its error message)."""
+    key = (config, tuple(keys), tuple(sets))
+    if key not in _queried:
+        _queried[key] = _query(bin_dir, config, keys, sets)
+    return _queried[key]
+
+
+def _query(bin_dir, config, keys, sets):
     cmd = [os.path.join(bin_dir, "solver_learner"), "--config", config]
     for kv in sets:
         cmd += ["--set", kv]
@@ -346,19 +356,21 @@ def train(run, index, total, progress, remaining_after, args, resume):
     flat = sum([["--set", kv] for kv in run.sets], [])
     procs = []
 
-    def spawn(exe, extra=()):
-        out = open(os.path.join(run.dir, f"{exe}{extra[-1] if extra else ''}.stdout"), "a")
+    def spawn(exe, extra=(), tag=""):
+        out = open(os.path.join(run.dir, f"{exe}{tag}.stdout"), "a")
         cmd = [os.path.join(args.bin, exe), "--config", run.composed] + flat + list(extra)
         procs.append(track(subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)))
         return procs[-1]
 
-    res_flag = ["--resume"] if resume else []
+    def resume_flag(model):  # --resume needs a checkpoint of the learner's own model
+        return ["--resume"] if resume and glob.glob(os.path.join(run.dir, "checkpoints", model, "ckpt-*")) else []
+
     t0 = time.time()
-    learner = spawn("solver_learner", res_flag)
+    learner = spawn("solver_learner", resume_flag("solver"))
     if run.goal_source not in FIXED_SOURCES:
-        spawn("setter_learner", res_flag)
+        spawn("setter_learner", resume_flag("setter"))
     for i in range(args.actors):
-        spawn("actor", ["--id", str(i)])
+        spawn("actor", ["--id", str(i)], f"_{i}")
     metrics = os.path.join(run.dir, "solver_learner.metrics.jsonl")
     start_frames = last_frames(metrics) if resume else 0
     next_line = 0.0
@@ -473,23 +485,20 @@ def fmt_ci(mean, lo, hi):
 
 
 def compare(results, a, b):
-    """Paired by seed, a - b of the mean eval over the last quarter: {n, mean, ci, verdict}."""
+    """Paired by seed, a - b of the mean eval over the last quarter (paired_stats.paired, the
+    curriculum bench's statistics): {n, mean, ci95, verdict, text}."""
     ra = {r["seed"]: r for r in results.get(a, [])}
     rb = {r["seed"]: r for r in results.get(b, [])}
     seeds = sorted(set(ra) & set(rb))
-    d = [ra[s]["last_quarter"] - rb[s]["last_quarter"] for s in seeds]
-    out = {"a": a, "b": b, "seeds": seeds, "n": len(d), "diffs": [round(x, 4) for x in d]}
-    if len(d) < 2:
-        out["verdict"] = "not distinguished" if d else "no pairs"
-        out["text"] = f"{len(d)} pair" + ("" if len(d) == 1 else "s") + ": no interval"
+    out = {"a": a, "b": b, "seeds": seeds, "n": len(seeds)}
+    out.update(ps.paired([(s, ra[s]["budget"], ra[s]["last_quarter"] - rb[s]["last_quarter"]) for s in seeds], 4))
+    if "ci95" not in out:
+        out["verdict"] = "not distinguished" if seeds else "no pairs"
+        out["text"] = f"{len(seeds)} pair" + ("" if len(seeds) == 1 else "s") + ": no interval"
         return out
-    if all(x == d[0] for x in d):
-        mean = lo = hi = d[0]
-    else:
-        mean, lo, hi = ps.t_interval(d)
-    out.update(mean=round(mean, 4), ci95=[round(lo, 4), round(hi, 4)])
+    lo, hi = out["ci95"]
     out["verdict"] = "beats" if lo > 0 else "loses" if hi < 0 else "not distinguished"
-    out["text"] = fmt_ci(mean, lo, hi)
+    out["text"] = fmt_ci(out["mean"], lo, hi)
     return out
 
 
@@ -577,8 +586,9 @@ def page_block(study, runs, args, skipped):
         if plot_group(study, g, results, labels, png, args):
             figures.append(png)
             lines.append(f"![{g['name']}: eval success against env steps]({os.path.basename(png)})\n")
+            episodes = gruns[0].result.get("eval_episodes", args.eval_episodes)
             lines.append(f"`{os.path.basename(png)}`: eval success ({g.get('eval', 'eval')} goals, "
-                         f"{args.eval_episodes} episodes a checkpoint) against env steps, the mean over seeds "
+                         f"{episodes} episodes a checkpoint) against env steps, the mean over seeds "
                          "(line) and the range from the lowest to the highest seed (band).\n")
         lines.append("| condition | seeds | final eval success (mean +- std) | last quarter (mean +- std) | "
                      "env steps | wall time a run (mean) | machine |")
@@ -631,7 +641,11 @@ def page_block(study, runs, args, skipped):
             und = [c for c in cs if c["verdict"] in ("not distinguished", "no pairs")]
             n = min((c["n"] for c in cs), default=0)
             noisy = floor and floor["verdict"] in ("beats", "loses")
-            if len(held) == len(cs) and not noisy:
+            if noisy:
+                sentence = (f"Whether the paper's ordering ({g['paper_ordering']}) holds cannot be judged from these "
+                            f"runs: the oracle is distinguished from its own rerun ({floor['text']}), so this "
+                            "budget and these seeds do not separate conditions reliably.")
+            elif len(held) == len(cs):
                 sentence = (f"The paper's ordering ({g['paper_ordering']}) was reproduced at {n} seeds: "
                             f"all {len(cs)} of its comparisons hold with intervals excluding zero.")
             else:
@@ -645,9 +659,7 @@ def page_block(study, runs, args, skipped):
                     parts.append(f"{len(rev)} are reversed "
                                  f"({'; '.join(label(c['b']) + ' beats ' + label(c['a']) for c in rev)})")
                 sentence = (f"The paper's ordering ({g['paper_ordering']}) was not reproduced here: of its "
-                            f"{len(cs)} comparisons, " + ", ".join(parts) + "."
-                            + (" The oracle is distinguished from its own rerun, so none of these intervals "
-                               "can be trusted at this budget." if noisy else ""))
+                            f"{len(cs)} comparisons, " + ", ".join(parts) + ".")
             sentence += tie_sentence(g, results, label)
             verdicts.append(sentence)
             lines.append(f"**Verdict.** {sentence}\n")

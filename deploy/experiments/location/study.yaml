@@ -24,5 +24,7 @@ groups:
       - {name: uniform, config: uniform.yaml, label: "uniform goals", what: "uniform over the whole 16x16 box"}
       - {name: oracle, config: oracle.yaml, label: "oracle", what: "uniform over the room (run twice: the noise floor)"}
     compare: [[remedy, oracle], [paper, oracle], [remedy, paper], [remedy, uniform], [paper, uniform]]
-    paper_ordering: "the setter's curriculum above uniform goals (the paper's supplementary heat map shows the curriculum, not an ordering against the oracle)"
+    # The paper shows this task's curriculum (a supplementary heat map), not an ordering against
+    # the oracle: its claim here is only that the curriculum beats uniform goals.
+    paper_ordering: "the setter's curriculum above uniform goals"
     paper_claims: [[paper, uniform]]

@@ -108,14 +108,14 @@ def plan(study, runs, extra=()):
 
 
 def fixture_run(rec, k):
-    """A finished run: eval.metrics.jsonl and result.json, curves rising at a rate set by the
-    condition's place k (so the conditions differ) and the seed."""
+    """A finished run: eval.metrics.jsonl and result.json, a curve rising at a rate set by its
+    line's place k and offset by the seed."""
     os.makedirs(rec["dir"], exist_ok=True)
     every, budget = rec["every"], rec["budget"]
     curve = []
     for i in range(1, budget // every + 1):
         f = i * every
-        curve.append([f, round(min(1.0, 0.05 + (0.9 - 0.1 * k) * f / budget + 0.01 * rec["seed"] + 0.005 * rec["run"]), 4)])
+        curve.append([f, round(min(1.0, 0.05 + (0.9 - 0.08 * k) * f / budget + 0.02 * rec["seed"]), 4)])
     with open(os.path.join(rec["dir"], "eval.metrics.jsonl"), "w") as fh:
         for f, s in curve:
             fh.write(json.dumps({"frames": f, "updates": f // 320, "success": s}) + "\n")
@@ -145,10 +145,11 @@ def figures():
             for rec in recs:
                 groups.setdefault(rec["group"], []).append(rec)
             for g, rs in groups.items():
-                order = list(dict.fromkeys(r["condition"] for r in rs if "problem" not in r))
+                # Each line its own slope (the oracle's rerun too), so no line hides another.
+                order = list(dict.fromkeys((r["condition"], r["run"]) for r in rs if "problem" not in r))
                 for rec in rs:
                     if "problem" not in rec:
-                        fixture_run(rec, order.index(rec["condition"]))
+                        fixture_run(rec, order.index((rec["condition"], rec["run"])))
             r = subprocess.run(STUDY + [study, "--bin", BIN, "--runs", runs, "--seeds", "2", "--report-only",
                                         "--page-dir", page, "--domain", str(DOMAIN)], capture_output=True, text=True)
             check(r.returncode == 0, f"{study}: report from the fixture ({r.stderr.strip()[-300:]})")
@@ -164,7 +165,8 @@ def figures():
             check("**Verdict.**" in text, f"{study}: the page has a verdict")
             check("Not a result" in text, f"{study}: a 2-seed page says it is not a result")
     finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if not os.environ.get("SSC_TEST_KEEP"):
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def smoke():
@@ -197,7 +199,8 @@ def smoke():
         check(again.returncode == 0 and "6 runs (6 done, 0 to run)" in again.stderr and "starting" not in again.stderr,
               f"a second invocation reuses the 6 finished runs ({again.stderr.strip()[-300:]})")
     finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if not os.environ.get("SSC_TEST_KEEP"):
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 {"figures": figures, "smoke": smoke}[CASE]()
