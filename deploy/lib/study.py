@@ -614,6 +614,8 @@ def page_block(study, runs, args, skipped):
             lines.append("| A minus B | pairs | mean [95% interval] | reading |")
             lines.append("|---|---|---|---|")
             for c in comps:
+                if c["n"] == 0:
+                    continue  # a condition of the pair did not run (--conditions, or not runnable)
                 lines.append(f"| {label(c['a'])} minus {label(c['b'])} | {c['n']} | {c['text']} | "
                              f"{verdict_words(c, label)} |")
             if floor:
@@ -635,19 +637,24 @@ def page_block(study, runs, args, skipped):
                          f"over training (columns), {label(g['heat_map'])}, seed 1 (plot_curriculum).\n")
         claims = g.get("paper_claims", [])
         if claims:
-            cs = [compare(results, a, b) for a, b in claims]
+            every = [compare(results, a, b) for a, b in claims]
+            cs = [c for c in every if c["n"] > 0]  # a claim between conditions that did not both run is unjudged
+            unrun = len(every) - len(cs)
             held = [c for c in cs if c["verdict"] == "beats"]
             rev = [c for c in cs if c["verdict"] == "loses"]
-            und = [c for c in cs if c["verdict"] in ("not distinguished", "no pairs")]
+            und = [c for c in cs if c["verdict"] == "not distinguished"]
             n = min((c["n"] for c in cs), default=0)
             noisy = floor and floor["verdict"] in ("beats", "loses")
-            if noisy:
+            if not cs:
+                sentence = (f"The paper's ordering ({g['paper_ordering']}) is not judged: the conditions it "
+                            "compares were not all run.")
+            elif noisy:
                 sentence = (f"Whether the paper's ordering ({g['paper_ordering']}) holds cannot be judged from these "
                             f"runs: the oracle is distinguished from its own rerun ({floor['text']}), so this "
                             "budget and these seeds do not separate conditions reliably.")
-            elif len(held) == len(cs):
+            elif len(held) == len(every):
                 sentence = (f"The paper's ordering ({g['paper_ordering']}) was reproduced at {n} seeds: "
-                            f"all {len(cs)} of its comparisons hold with intervals excluding zero.")
+                            f"all {len(every)} of its comparisons hold with intervals excluding zero.")
             else:
                 parts = []
                 if held:
@@ -658,8 +665,10 @@ def page_block(study, runs, args, skipped):
                 if rev:
                     parts.append(f"{len(rev)} are reversed "
                                  f"({'; '.join(label(c['b']) + ' beats ' + label(c['a']) for c in rev)})")
+                if unrun:
+                    parts.append(f"{unrun} not judged (a condition not run)")
                 sentence = (f"The paper's ordering ({g['paper_ordering']}) was not reproduced here: of its "
-                            f"{len(cs)} comparisons, " + ", ".join(parts) + ".")
+                            f"{len(every)} comparisons, " + ", ".join(parts) + ".")
             sentence += tie_sentence(g, results, label)
             verdicts.append(sentence)
             lines.append(f"**Verdict.** {sentence}\n")
@@ -775,7 +784,7 @@ def header(study):
 def main():
     ap = argparse.ArgumentParser(prog="deploy/reproduce.sh", description=__doc__.split("\n\n")[0],
                                  epilog="studies: " + ", ".join(studies()))
-    ap.add_argument("study")
+    ap.add_argument("study", help="one of: " + ", ".join(studies()))
     ap.add_argument("--seeds", type=int, default=FULL_SEEDS, help=f"seeds 1..N (default {FULL_SEEDS}; 3: quick)")
     ap.add_argument("--budget-minutes", type=float, default=None,
                     help="budget of every run in minutes of this 2-core machine (default: the study's); converted "
