@@ -365,6 +365,8 @@ def train(run, index, total, progress, remaining_after, args, resume):
     def resume_flag(model):  # --resume needs a checkpoint of the learner's own model
         return ["--resume"] if resume and glob.glob(os.path.join(run.dir, "checkpoints", model, "ckpt-*")) else []
 
+    # Training time over every attempt: an interrupted one's time is kept for the table.
+    prior_s = (read_json(os.path.join(run.dir, "train_time.json")) or {}).get("s", 0.0) if resume else 0.0
     t0 = time.time()
     learner = spawn("solver_learner", resume_flag("solver"))
     if run.goal_source not in FIXED_SOURCES:
@@ -385,6 +387,7 @@ def train(run, index, total, progress, remaining_after, args, resume):
         now = time.time()
         if now >= next_line:
             progress.sample_load()
+            write_train_time(run, prior_s + now - t0, done=False)
             f = last_frames(metrics)
             left = max(0, run.budget - f) + remaining_after
             print(f"reproduce: [{index}/{total}] {run.name}: {fmt_frames(f)}/{fmt_frames(run.budget)} env steps "
@@ -405,9 +408,12 @@ def train(run, index, total, progress, remaining_after, args, resume):
         die(f"{run.name}: solver_learner exited with {learner.returncode}; see {rel(run.dir)}/solver_learner.log")
     progress.frames_done += run.budget - start_frames
     progress.seconds += train_s
-    prior = read_json(os.path.join(run.dir, "train_s.json")) or {"train_s": 0.0}
-    with open(os.path.join(run.dir, "train_s.json"), "w") as fh:
-        json.dump({"train_s": prior["train_s"] + train_s}, fh)
+    write_train_time(run, prior_s + train_s, done=True)
+
+
+def write_train_time(run, seconds, done):
+    with open(os.path.join(run.dir, "train_time.json"), "w") as fh:
+        json.dump({"s": round(seconds, 1), "done": done}, fh)
 
 
 def evaluate(run, args, max_load):
@@ -436,7 +442,7 @@ def evaluate(run, args, max_load):
         for f, s in curve:
             fh.write(json.dumps({"frames": f, "updates": by_frames[f]["updates"], "success": s}) + "\n")
     reached = next((f for f, s in curve if s >= 0.95), None)
-    train_s = (read_json(os.path.join(run.dir, "train_s.json")) or {}).get("train_s")
+    train_s = (read_json(os.path.join(run.dir, "train_time.json")) or {}).get("s")
     out = {"bench": "study", "study": run.study["name"], "group": run.group["name"], "condition": run.cond["name"],
            "config": rel(run.config_path), "composed_from": run.files, "seed": run.seed, "budget": run.budget,
            "run": run.rerun, "every": run.every, "eval": run.eval, "eval_episodes": args.eval_episodes,
@@ -878,8 +884,8 @@ def main():
                 r.result = res
                 continue
             ckpts = glob.glob(os.path.join(r.dir, "checkpoints", "solver", "ckpt-*.ssc"))
-            # train_s.json is written when training has ended: only the evaluation is left.
-            if state == "partial" and os.path.exists(os.path.join(r.dir, "train_s.json")):
+            # Training ended but the evaluation did not: only the evaluation is left.
+            if state == "partial" and (read_json(os.path.join(r.dir, "train_time.json")) or {}).get("done"):
                 say(f"[{i}/{len(todo)}] {r.name}: trained earlier, evaluating")
             else:
                 resume = state == "partial" and bool(ckpts)
