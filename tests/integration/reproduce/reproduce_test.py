@@ -131,7 +131,60 @@ def fixture_run(rec, k):
         json.dump(res, fh)
 
 
+def logic():
+    """The driver's own rules, on small inputs: extends, the page's generated section, the
+    last-quarter mean and the paired verdict."""
+    sys.path.insert(0, os.path.join(REPO, "deploy", "lib"))
+    import study as st
+    tmp = tempfile.mkdtemp(prefix="ssc_reproduce_logic_")
+    try:
+        def put(name, text):
+            with open(os.path.join(tmp, name), "w") as fh:
+                fh.write(text)
+            return os.path.join(tmp, name)
+        put("base.yaml", "study: {frames: 100}\nlearner: {batch_size: 16, learning_rate: 0.1}\nsolver: {channels: [8, 16]}\n")
+        child = put("child.yaml", "extends: base.yaml\nlearner: {learning_rate: 0.2}\nsolver: {channels: [4]}\n")
+        cfg, files = st.compose(child)
+        check(cfg == {"study": {"frames": 100}, "learner": {"batch_size": 16, "learning_rate": 0.2},
+                      "solver": {"channels": [4]}} and len(files) == 2,
+              "extends: the child's keys replace the base's, maps merge key by key, lists are replaced")
+        put("loop.yaml", "extends: loop2.yaml\n")
+        put("loop2.yaml", "extends: loop.yaml\n")
+        for bad, err in (("loop.yaml", ValueError), ("missing_base.yaml", FileNotFoundError)):
+            if bad == "missing_base.yaml":
+                put(bad, "extends: nowhere.yaml\n")
+            try:
+                st.compose(os.path.join(tmp, bad))
+                check(False, f"extends: {bad} is refused")
+            except err as e:
+                check(True, f"extends: {bad} is refused ({e})")
+        check(st.last_quarter([[10, 0.0], [20, 0.2], [30, 0.4], [40, 0.6]], 40) == 0.6
+              and st.last_quarter([[25, 0.1], [50, 0.2], [75, 0.3], [80, 0.5], [100, 0.7]], 100) == 0.6,
+              "the last quarter: the checkpoints past 3/4 of the budget")
+
+        def results(diffs):
+            return {"a": [{"seed": i, "budget": 1, "last_quarter": 0.5 + d} for i, d in enumerate(diffs)],
+                    "b": [{"seed": i, "budget": 1, "last_quarter": 0.5} for i in range(len(diffs))]}
+        check(st.compare(results([0.10, 0.12, 0.11]), "a", "b")["verdict"] == "beats", "a clear paired lead: beats")
+        check(st.compare(results([-0.10, -0.12, -0.11]), "a", "b")["verdict"] == "loses", "a clear paired lag: loses")
+        check(st.compare(results([0.10, -0.10, 0.05]), "a", "b")["verdict"] == "not distinguished",
+              "an interval across zero: not distinguished")
+        check(st.compare(results([0.3]), "a", "b")["verdict"] == "not distinguished", "one seed: no interval, no claim")
+
+        class Args:
+            page_dir = tmp
+        page = put("RESULTS.md", "# kept\nhand-written\n\n" + st.BEGIN + "\nold\n" + st.END + "\ntail kept\n")
+        st.write_page({}, "new block\n", Args)
+        st.write_page({}, "newer block\n", Args)
+        text = open(page).read()
+        check(text == "# kept\nhand-written\n\n" + st.BEGIN + "\nnewer block\n" + st.END + "\ntail kept\n",
+              "the page: only its generated section is rewritten")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def figures():
+    logic()
     tmp = tempfile.mkdtemp(prefix="ssc_reproduce_figures_")
     try:
         studies = sorted(d for d in os.listdir(os.path.join(REPO, "deploy", "experiments"))
