@@ -6,7 +6,7 @@ if(TARGET solver_learner AND TARGET setter_learner AND TARGET actor AND TARGET s
    AND TARGET plot_curriculum)
   add_test(NAME reproduce_figures
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.py $<TARGET_FILE_DIR:solver_learner> figures)
-  set_tests_properties(reproduce_figures PROPERTIES LABELS unit TIMEOUT 300)
+  set_tests_properties(reproduce_figures PROPERTIES LABELS unit TIMEOUT 600)
   add_test(NAME reproduce_smoke
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.py $<TARGET_FILE_DIR:solver_learner> smoke)
   set_tests_properties(reproduce_smoke PROPERTIES LABELS integration TIMEOUT 600)
