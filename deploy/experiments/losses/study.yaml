@@ -8,7 +8,7 @@ question: >
   feasibility (F) and coverage (C)? The paper (section 4.1, fig. 3a) lesions each: on alchemy the
   validity and coverage losses are necessary, while feasibility is not necessary but makes the
   runs more consistent. Each condition here is the same solver and setter with a subset of the
-  losses, against the oracle's goals.
+  losses, against the oracle's goals. The 3D colour tasks (single colours, colour pairs; fig. 3b-c) join this study as groups of their own when the 3D room exists.
 domain_id: 201
 groups:
   - name: alchemy
