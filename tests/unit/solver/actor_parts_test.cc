@@ -320,5 +320,28 @@ TEST(EvaluateSolverTest, RecordsEveryEpisodesGoalStartAndOutcome) {
   EXPECT_EQ(a->succeeded, b->succeeded);
 }
 
+TEST(EvaluateSolverTest, DesiredGoalsComeFromTheDesiredDistribution) {
+  Config cfg;
+  ASSERT_TRUE(cfg.Set("env.name", "location2d").ok());
+  ASSERT_TRUE(cfg.Set("solver.channels", "4").ok());
+  ASSERT_TRUE(cfg.Set("actor.num_envs", "4").ok());
+  auto env = env::MakeEnv("location2d", {});
+  ASSERT_TRUE(env.ok());
+  auto policy = SolverPolicy::Create(cfg, (*env)->spec(), 4, 5);
+  ASSERT_TRUE(policy.ok()) << policy.status().message();
+  // location2d's desired goals are the L's upper arm (y >= room / 2 = 5); its eval goals are the
+  // whole room, so over 60 episodes some lie below it.
+  auto desired = EvaluateSolver(cfg, **policy, 60, 11, EvalGoals::kDesired);
+  auto eval = EvaluateSolver(cfg, **policy, 60, 11);
+  ASSERT_TRUE(desired.ok() && eval.ok());
+  int eval_below = 0;
+  for (int i = 0; i < 60; ++i) {
+    EXPECT_GE(desired->goals[2 * i + 1], 5.0f) << "episode " << i;
+    EXPECT_LT(desired->goals[2 * i], 5.0f) << "episode " << i;
+    eval_below += eval->goals[2 * i + 1] < 5.0f ? 1 : 0;
+  }
+  EXPECT_GT(eval_below, 0);
+}
+
 }  // namespace
 }  // namespace ssc::actor
