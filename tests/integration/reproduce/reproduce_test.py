@@ -194,6 +194,11 @@ def figures():
         for study in studies:
             runs, page = os.path.join(tmp, study, "runs"), os.path.join(tmp, study, "page")
             recs = plan(study, runs)
+            # Every condition's composed config loads; only a goal source or config that another
+            # branch adds (the Goal GAN) may be missing.
+            bad = {r["problem"] for r in recs if "problem" in r
+                   and "is not a registered goal source" not in r["problem"] and "goal_gan.yaml does not exist" not in r["problem"]}
+            check(not bad, f"{study}: every condition's config composes and loads ({'; '.join(sorted(bad))})")
             groups = {}
             for rec in recs:
                 groups.setdefault(rec["group"], []).append(rec)

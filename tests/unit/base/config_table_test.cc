@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
@@ -226,7 +228,16 @@ TEST(ConfigRegistryGlobal, EveryExperimentConfigLoads) {
   std::vector<fs::path> files;
   for (const char* dir : {"deploy/experiments", "tests/integration"}) {
     for (const auto& e : fs::recursive_directory_iterator(root / dir)) {
-      if (e.path().extension() == ".yaml") files.push_back(e.path());
+      if (e.path().extension() != ".yaml") continue;
+      // A study's study.yaml and its conditions over another config (`extends:`, or a top-level
+      // `study:` sizing) are composed by deploy/reproduce.sh before a process reads them;
+      // tests/integration/reproduce checks that every composed condition loads.
+      std::ifstream in(e.path());
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (e.path().filename() == "study.yaml" || text.rfind("extends:", 0) == 0 ||
+          text.find("\nextends:") != std::string::npos || text.find("\nstudy:") != std::string::npos)
+        continue;
+      files.push_back(e.path());
     }
   }
   ASSERT_GE(files.size(), 3u);
