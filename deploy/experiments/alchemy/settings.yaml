@@ -1,0 +1,54 @@
+# The shared alchemy settings (paper appendix B.2, sized for 2 cores): every alchemy config
+# (oracle.yaml, uniform.yaml beside this file, and the studies' conditions) carries exactly the
+# env, solver, actor, learner, setter and judge blocks below and differs only in experiment.name,
+# transport.domain_id, actor.goal_source and the setter losses / conditioning it studies. The
+# config loader has no include, so the blocks are copied; tests/bench/learning/check_alchemy_configs.py
+# fails when a copy drifts from this file. RESULTS.md beside it has the measurement behind
+# every choice and how it differs from the paper's scale.
+env:
+  name: alchemy
+  params:
+    # The paper's room has 4 objects; with 4 (epsilon 0.05, 100 steps) this solver stays at
+    # chance (policy entropy ln 4, eval success 0.16, the random walk's) after 1.4M env steps.
+    # 2 objects, a loose match and a short episode learn within the budget (RESULTS.md).
+    objects: 2
+    epsilon: 0.25
+    max_steps: 30
+solver:
+  # The location solver (deploy/experiments/location/oracle.yaml); the paper's is ResNet
+  # 16/32/32 x 2 blocks, LSTM 256, policy 64, value 128: ~10x the cost per env step.
+  channels: [8, 16]
+  blocks: 1
+  torso: 64
+  goal_embed: 32
+  lstm: 64
+  policy_hidden: 32
+  value_hidden: 32
+actor:
+  num_envs: 16
+  unroll_length: 20
+  eval_envs: 2  # + 2 envs on the eval distribution, never trained on
+learner:
+  batch_size: 16
+  learning_rate: 0.0006
+  rmsprop_epsilon: 0.00001
+  entropy_cost: 0.01
+  publish_every: 2
+  max_updates: 3125  # 1M env steps (unroll 20 x batch 16 per update)
+  checkpoint_interval_s: 60
+# The paper's alchemy setter (appendix A, training): highway hidden 512, Adam 3e-4; vision
+# features into the setter scaled by 0.1 and into the judge by 1e-7 (observation-conditioned
+# setter and judge).
+setter:
+  hidden: 512
+  feature_scale: 0.1
+  learning_rate: 0.0003
+  batch_size: 64
+  replay_capacity: 5000
+  replay_ratio: 1
+  publish_every: 5
+  checkpoint_interval_s: 60
+judge:
+  feature_scale: 0.0000001
+metrics:
+  report_interval_s: 5
