@@ -37,9 +37,14 @@ learner:
   batch_size: 16
   learning_rate: 0.0006
   rmsprop_epsilon: 0.00001
-  entropy_cost: 0.01
+  # 0.001, not the location solver's 0.01: at 0.01 the policy stays at ln 4 = 1.386 nats and
+  # eval success at the random walk's 0.14 for 520k env steps (RESULTS.md).
+  entropy_cost: 0.001
+  # 0.95, not 0.99: in a 30-step episode a step towards the right object is worth more at 0.95;
+  # with 0.99 (entropy 0.001) the policy moved later (RESULTS.md).
+  discount: 0.95
   publish_every: 2
-  max_updates: 3125  # 1M env steps (unroll 20 x batch 16 per update)
+  max_updates: 2000  # 640k env steps (unroll 20 x batch 16 per update)
   checkpoint_interval_s: 60
 # The paper's alchemy setter (appendix A, training): highway hidden 512, Adam 3e-4; vision
 # features into the setter scaled by 0.1 and into the judge by 1e-7 (observation-conditioned

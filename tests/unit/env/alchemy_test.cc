@@ -219,9 +219,11 @@ TEST(AlchemyTest, NoRewardWithoutPickingUp) {
 }
 
 // The scripted expert reaches 1,000 sampled oracle goals, each picking up a subset whose
-// combination matches.
-TEST(AlchemyTest, ExpertReachesOracleGoals) {
-  auto env = MakeAlchemy();
+// combination matches: at the defaults and at the shared alchemy experiment settings
+// (deploy/experiments/alchemy/settings.yaml: 2 objects, epsilon 0.25, 30 steps), where the
+// oracle goals are the ones the experiments train on.
+void ExpectExpertReachesOracleGoals(const std::map<std::string, std::string>& params) {
+  auto env = MakeAlchemy(params);
   std::vector<float> goal(4), achieved(4);
   Rng rng(2024);
   std::set<int> sizes;
@@ -239,7 +241,13 @@ TEST(AlchemyTest, ExpertReachesOracleGoals) {
     EXPECT_TRUE(env->GoalMatches(achieved, goal));
     sizes.insert(__builtin_popcount(env->picked_mask()));
   }
-  EXPECT_EQ(sizes.size(), 4u);  // subsets of every size were exercised
+  EXPECT_EQ(static_cast<int>(sizes.size()), env->num_objects());  // subsets of every size were exercised
+}
+
+TEST(AlchemyTest, ExpertReachesOracleGoals) { ExpectExpertReachesOracleGoals({}); }
+
+TEST(AlchemyTest, ExpertReachesOracleGoalsAtTheExperimentSettings) {
+  ExpectExpertReachesOracleGoals({{"objects", "2"}, {"epsilon", "0.25"}, {"max_steps", "30"}});
 }
 
 bool IsCombinationOfSize(const AlchemyEnv& env, std::span<const float> g, int size) {
