@@ -3,7 +3,8 @@
 solver of deploy/experiments/location/oracle.yaml; --config and --goal-source choose another env
 or goal source, e.g. deploy/experiments/alchemy/oracle.yaml with --goal-source uniform), trained
 by the real system (1 solver_learner + actors over DDS, deploy/run_local.sh) with a checkpoint
-every --every updates; every checkpoint is then evaluated by solver_eval on the env's fixed eval
+every --every updates (only those: the config's timed checkpoints are off, so the curve's points
+do not depend on the machine's speed); every checkpoint is then evaluated by solver_eval on the env's fixed eval
 distribution (>= 500 episodes, the same episodes for every checkpoint). Prints one JSON line:
 per seed the curve (env steps, eval success) and the env steps to reach 0.9 and 0.95; the
 location target is >= 0.95 within 1M env steps. --out FILE also appends one JSON line per seed
@@ -63,7 +64,7 @@ for seed in [int(s) for s in args.seeds.split(",")]:
     name = f"learning_bench_{goal_source}_seed{seed}"
     sets = [f"experiment.name={name}", f"experiment.run_root={root}", f"experiment.seed={seed}",
             f"learner.max_updates={updates}", f"learner.checkpoint_every_updates={args.every}",
-            "learner.keep_checkpoints=100000", "actor.eval_envs=0", f"transport.domain_id={args.domain_base + seed % 100}"]
+            "learner.keep_checkpoints=100000", "learner.checkpoint_interval_s=1000000000", "actor.eval_envs=0", f"transport.domain_id={args.domain_base + seed % 100}"]
     sets += args.set
     cmd = ["deploy/run_local.sh", args.config, "--actors", str(args.actors)]
     for kv in sets:
