@@ -44,7 +44,9 @@ learner:
   # with 0.99 (entropy 0.001) the policy moved later (RESULTS.md).
   discount: 0.95
   publish_every: 2
-  max_updates: 2000  # 640k env steps (unroll 20 x batch 16 per update)
+  # 1.28M env steps (unroll 20 x batch 16 per update): the oracle took off between 350k and 700k
+  # env steps (3 seeds, RESULTS.md); ~13 min for one run alone on this 2-core host.
+  max_updates: 4000
   checkpoint_interval_s: 60
 # The paper's alchemy setter (appendix A, training): highway hidden 512, Adam 3e-4; vision
 # features into the setter scaled by 0.1 and into the judge by 1e-7 (observation-conditioned
