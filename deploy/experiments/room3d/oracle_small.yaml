@@ -5,8 +5,9 @@
 # net of the location configs. Episodes are short (150 steps): a reachable pillow is at most a
 # room's walk away (the expert needs ~60 steps on average, 20 to 120).
 #   deploy/run_local.sh deploy/experiments/room3d/oracle_small.yaml
-# Not yet measured here: whether it learns within 30 minutes (the issue's target) and its
-# frames/s; tests/bench/learning has no room3d entry yet.
+# Measured (RESULTS.md beside it): 2,600-3,500 frames/s with 1 actor on 2 cores, but at 2M env
+# steps the policy is still uniform and eval success at the random policy's 0.01: this config
+# does not learn yet.
 experiment:
   name: room3d_oracle_small
   seed: 1
