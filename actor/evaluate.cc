@@ -6,10 +6,37 @@
 #include <vector>
 
 #include "actor/actor.h"
+#include "common/base/check.h"
 #include "common/base/rng.h"
 #include "env/env.h"
 
 namespace ssc::actor {
+
+namespace {
+
+class Uniform final : public SolverPolicy {
+ public:
+  explicit Uniform(int num_actions) : num_actions_(num_actions) {}
+  int state_size() const override { return 0; }
+  int num_actions() const override { return num_actions_; }
+  uint64_t layout_hash() const override { return 0; }
+  size_t num_params() const override { return 0; }
+  Status Load(std::span<const float> blob, uint64_t) override {
+    return blob.empty() ? Status::Ok() : InvalidArgument("the uniform policy has no parameters");
+  }
+  void Step(std::span<const uint8_t>, std::span<const float>, std::span<const uint8_t>, std::span<float>,
+            std::span<float> logits, std::span<float> values) override {
+    std::fill(logits.begin(), logits.end(), 0.f);
+    std::fill(values.begin(), values.end(), 0.f);
+  }
+
+ private:
+  int num_actions_;
+};
+
+}  // namespace
+
+std::unique_ptr<SolverPolicy> UniformPolicy(int num_actions) { return std::make_unique<Uniform>(num_actions); }
 
 Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed,
                                   EvalGoals which) {
@@ -22,6 +49,15 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
     envs.push_back(std::move(e));
   }
   const env::EnvSpec spec = envs[0]->spec();
+  if (which == EvalGoals::kValid) {
+    // On a first episode of env 0 (every env is reset again before its episodes).
+    Rng probe(0);
+    std::vector<float> g(static_cast<size_t>(spec.goal.dim));
+    envs[0]->Reset(0);
+    if (!envs[0]->SampleValidGoal(probe, g)) {
+      return FailedPrecondition("env '" + spec.name + "' has no valid (oracle) goals to evaluate on");
+    }
+  }
   const int O = spec.obs_size(), G = spec.goal.dim, A = spec.num_actions, S = policy.state_size();
   std::vector<uint8_t> obs(static_cast<size_t>(K) * O), start(static_cast<size_t>(K), 1), active(static_cast<size_t>(K), 0);
   std::vector<float> goals(static_cast<size_t>(K) * G), state(static_cast<size_t>(K) * S, 0.f);
@@ -37,8 +73,13 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
     env::Env& e = *envs[static_cast<size_t>(k)];
     e.Reset(episode_rng.Next());
     std::span<float> g(goals.data() + static_cast<size_t>(k) * G, static_cast<size_t>(G));
-    if (which == EvalGoals::kDesired) e.SampleDesiredGoal(episode_rng, g);
-    else e.SampleEvalGoal(episode_rng, g);
+    if (which == EvalGoals::kDesired) {
+      e.SampleDesiredGoal(episode_rng, g);
+    } else if (which == EvalGoals::kValid) {
+      SSC_CHECK_MSG(e.SampleValidGoal(episode_rng, g), "env '" + spec.name + "' stopped providing valid goals");
+    } else {
+      e.SampleEvalGoal(episode_rng, g);
+    }
     e.SetGoal(g);
     has_start[static_cast<size_t>(k)] =
         e.AchievedGoal({start_goal.data() + static_cast<size_t>(k) * G, static_cast<size_t>(G)}) ? 1 : 0;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -25,9 +26,14 @@ struct EvalResult {
   double success_rate() const { return episodes ? static_cast<double>(successes) / static_cast<double>(episodes) : 0.0; }
 };
 
-// Which goals the eval episodes get: the env's fixed eval distribution, or its desired one (what a
-// study of targeting the desired distribution, paper section 4.3, is judged on).
-enum class EvalGoals { kEval, kDesired };
+// Which goals the eval episodes get: the env's fixed eval distribution, its desired one (what a
+// study of targeting the desired distribution, paper section 4.3, is judged on), or its valid
+// ones (the oracle's, SampleValidGoal: the env must provide them).
+enum class EvalGoals { kEval, kDesired, kValid };
+
+// The uniform random policy as a SolverPolicy (all logits 0, no parameters): the baseline an
+// eval of trained parameters is compared with, on the same episodes and the same action stream.
+std::unique_ptr<SolverPolicy> UniformPolicy(int num_actions);
 
 // Runs `episodes` eval episodes over actor.num_envs environments, seeds derived from `seed`
 // only (the same episodes and goals for every set of parameters).

@@ -85,20 +85,56 @@ std::array<float, 3> Room3dEnv::PillowTopColour(int i) const {
   return colours[top];
 }
 
+namespace {
+// The mean colour in [0, 1] of the patch of `image` (width w) at rows [row0, row0 + rows) and
+// columns [col0, col0 + cols); returns whether every pixel of it equals the first (the patch lies
+// inside one flat-shaded face).
+bool PatchMean(const std::vector<uint8_t>& image, int w, int row0, int rows, int col0, int cols, float* out) {
+  double sum[3] = {0, 0, 0};
+  bool flat = true;
+  const uint8_t* first = &image[(row0 * w + col0) * 3];
+  for (int r = row0; r < row0 + rows; ++r)
+    for (int c = col0; c < col0 + cols; ++c)
+      for (int ch = 0; ch < 3; ++ch) {
+        const uint8_t v = image[(r * w + c) * 3 + ch];
+        sum[ch] += v;
+        flat = flat && v == first[ch];
+      }
+  const double n = 255.0 * rows * cols;
+  for (int ch = 0; ch < 3; ++ch) out[ch] = static_cast<float>(sum[ch] / n);
+  return flat;
+}
+}  // namespace
+
 void Room3dEnv::RenderFrame() {
   renderer_->Render(world_.scene(), image_);
-  const int w = config_.width;
-  auto mean = [&](int col0, float* out) {
-    double sum[3] = {0, 0, 0};
-    for (int r = patches_.row0; r < patches_.row0 + patches_.rows; ++r)
-      for (int c = col0; c < col0 + patches_.cols; ++c)
-        for (int ch = 0; ch < 3; ++ch) sum[ch] += image_[(r * w + c) * 3 + ch];
-    const double n = 255.0 * patches_.rows * patches_.cols;
-    for (int ch = 0; ch < 3; ++ch) out[ch] = static_cast<float>(sum[ch] / n);
-  };
-  mean(patches_.centre_col0, &patch_colours_[0]);
-  mean(patches_.left_col0, &patch_colours_[3]);
-  mean(patches_.right_col0, &patch_colours_[6]);
+  const Patches& p = patches_;
+  PatchMean(image_, config_.width, p.row0, p.rows, p.centre_col0, p.cols, &patch_colours_[0]);
+  PatchMean(image_, config_.width, p.row0, p.rows, p.left_col0, p.cols, &patch_colours_[3]);
+  PatchMean(image_, config_.width, p.row0, p.rows, p.right_col0, p.cols, &patch_colours_[6]);
+}
+
+// Views are drawn with the yaw uniform and the pitch uniform in +-kViewPitch (the agent reaches
+// +-80 degrees; beyond 45 the view is mostly floor or ceiling). A view whose colour the centre
+// already shows is refused, so the goal always asks for a turn or a look.
+bool Room3dEnv::SampleViewGoal(Rng& rng, std::span<float> out) const {
+  constexpr int kTries = 64;
+  constexpr float kViewPitch = 45.0f * kDeg;
+  room3d::Scene scene = world_.scene();
+  view_.resize(image_.size());
+  const Patches& p = patches_;
+  const std::span<const float> now(patch_colours_.data() + (config_.pair() ? 3 : 0), out.size());
+  for (int t = 0; t < kTries; ++t) {
+    scene.camera.yaw = static_cast<float>(rng.Uniform(-kPi, kPi));
+    scene.camera.pitch = static_cast<float>(rng.Uniform(-kViewPitch, kViewPitch));
+    renderer_->Render(scene, view_);
+    const bool flat = config_.pair()
+                          ? PatchMean(view_, config_.width, p.row0, p.rows, p.left_col0, p.cols, &out[0]) &&
+                                PatchMean(view_, config_.width, p.row0, p.rows, p.right_col0, p.cols, &out[3])
+                          : PatchMean(view_, config_.width, p.row0, p.rows, p.centre_col0, p.cols, &out[0]);
+    if (flat && !DoGoalMatches(now, out)) return true;
+  }
+  return false;
 }
 
 void Room3dEnv::RenderTopDown(std::span<uint8_t> out) const {
@@ -587,7 +623,10 @@ std::vector<int> Room3dEnv::ReachablePillows() const {
 
 // Oracle: colour tasks - the top of a uniform pillow the expert can walk to and grab (pair: two
 // distinct pillows, at least one resting on the floor, in either order) as the renderer shades
-// it: colours this episode's room shows and the experts can bring to the patches. Location: a
+// it: colours this episode's room shows and the experts can bring to the patches. A share
+// oracle_views of them is instead a whole face seen from the agent's place (SampleViewGoal; the
+// pillows' rule only when 64 views found none: a wall or the floor fills most views, so this is
+// rare). Location: a
 // uniform free floor cell's centre (the expert's plan), jittered within the cell.
 bool Room3dEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
   if (config_.location()) {
@@ -601,6 +640,7 @@ bool Room3dEnv::DoSampleValidGoal(Rng& rng, std::span<float> out) const {
     out[1] = Grid::CY(c) + (rng.UniformF() - 0.5f) * Grid::kCell;
     return true;
   }
+  if (config_.oracle_views > 0 && rng.Uniform() < config_.oracle_views && SampleViewGoal(rng, out)) return true;
   // The pillows the expert can fetch; in the rare room where it can fetch none (or, for a pair,
   // not two with one on the floor), every pillow: their colours are still in the room, and an
   // actor's oracle must always have a goal.

@@ -63,12 +63,16 @@ class Room3dEnv : public Env {
 
  private:
   void RenderFrame();
+  // The oracle's kViews goal: the centre patch (pair: left and right patches) of a random view
+  // from the agent's eye, where each patch lies inside one face; false when no try found one.
+  bool SampleViewGoal(Rng& rng, std::span<float> out) const;
 
   Room3dConfig config_;
   std::unique_ptr<room3d::Renderer> renderer_;
   room3d::World world_;
   Patches patches_{};
   std::vector<uint8_t> image_;
+  mutable std::vector<uint8_t> view_;  // SampleViewGoal's frame
   std::array<float, 9> patch_colours_{};
   int64_t reset_count_ = 0;
   mutable std::pair<int64_t, int> reachable_key_{-1, -1};

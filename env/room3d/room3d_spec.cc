@@ -39,6 +39,7 @@ Result<Room3dConfig> Room3dConfig::FromParams(const EnvParams& p) {
   SSC_ASSIGN_OR_RETURN(int64_t max_steps, p.Int("max_steps", 1, 1000000));
   SSC_ASSIGN_OR_RETURN(double epsilon, p.Float("epsilon", 1e-3, 1.0));
   SSC_ASSIGN_OR_RETURN(double radius, p.Float("location_radius", 0.05, 3.0));
+  SSC_ASSIGN_OR_RETURN(double oracle_views, p.Float("oracle_views", 0.0, 1.0));
   c.height = static_cast<int>(height);
   c.width = static_cast<int>(width);
   c.pillows = static_cast<int>(pillows);
@@ -46,6 +47,7 @@ Result<Room3dConfig> Room3dConfig::FromParams(const EnvParams& p) {
   c.max_steps = static_cast<int>(max_steps);
   c.epsilon = static_cast<float>(epsilon);
   c.location_radius = static_cast<float>(radius);
+  c.oracle_views = static_cast<float>(oracle_views);
   return c;
 }
 
@@ -75,7 +77,10 @@ const EnvRegistrar kRoom3d({
                 {"shelves", "3", "wall-mounted shelves (0..6)"},
                 {"max_steps", "500", "step limit"},
                 {"epsilon", "0.1", "colour tasks: L2 tolerance of each patch's mean colour"},
-                {"location_radius", "0.4", "location task: success radius in metres"}},
+                {"location_radius", "0.4", "location task: success radius in metres"},
+                {"oracle_views", "0",
+                 "colour tasks: share (0..1) of oracle goals that are whole faces in view from the agent's place "
+                 "(walls, floor, furniture, pillows); the rest are tops of pillows the expert can fetch"}},
     /*spec=*/[](const EnvParams& p) -> Result<EnvSpec> {
       SSC_ASSIGN_OR_RETURN(Room3dConfig config, Room3dConfig::FromParams(p));
       return config.Spec();

@@ -27,6 +27,11 @@ struct Room3dConfig {
   int max_steps = 500;
   float epsilon = 0.1f;         // colour tasks: L2 tolerance per patch
   float location_radius = 0.4f; // location task: success radius in metres
+  // Colour tasks' oracle (SampleValidGoal): with probability oracle_views the colour of a whole
+  // face in view from where the agent stands (walls, floor, ceiling, furniture, pillows: found
+  // by turning and looking), else the top of a pillow the expert can fetch (the paper's object
+  // colours, found by walking up to it).
+  float oracle_views = 0.0f;
 
   bool pair() const { return task == Task::kColourPair || task == Task::kRecolouredPair; }
   bool recoloured() const { return task == Task::kRecoloured || task == Task::kRecolouredPair; }

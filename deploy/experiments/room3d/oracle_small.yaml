@@ -1,13 +1,14 @@
-# The 3D room's single-colour finding (env/README.md, room3d) with oracle goals: the top colour of
-# a pillow the agent can reach in this episode, as the renderer shades it. Sized to learn on 2
-# cores: the NN library trains the paper's 72x96 solver at ~375 frames/s on one core, so this
-# config renders 24x32 (the patch becomes 3x3, the same share of the view) and uses the small
-# net of the location configs. Episodes are short (150 steps): a reachable pillow is at most a
-# room's walk away (the expert needs ~60 steps on average, 20 to 120).
+# The 3D room's single-colour finding (env/README.md, room3d) with oracle goals: colours this
+# episode's room shows. Half of them are the top of a pillow the agent can reach (walk up and
+# centre it: a random policy finds 3% of them in 150 steps), half the colour of a whole face in
+# view from the start (walls, floor, furniture, pillows; turn and look: a random policy finds
+# 40%), so the reward is frequent enough to learn from at this budget and the skill carries to
+# the pillows. Sized to learn on 2 cores: the NN library trains the paper's 72x96 solver at
+# ~375 frames/s on one core, so this config renders 24x32 (the patch becomes 3x3, the same share
+# of the view) and uses the small net of the location configs. Episodes are short (150 steps):
+# a reachable pillow is at most a room's walk away (the expert needs ~60 steps, 20 to 120).
 #   deploy/run_local.sh deploy/experiments/room3d/oracle_small.yaml
-# Measured (RESULTS.md beside it): 2,600-3,500 frames/s with 1 actor on 2 cores, but at 2M env
-# steps the policy is still uniform and eval success at the random policy's 0.01: this config
-# does not learn yet.
+# Measured: RESULTS.md beside it.
 experiment:
   name: room3d_oracle_small
   seed: 1
@@ -22,6 +23,7 @@ env:
     width: 32
     pillows: 6
     max_steps: 150
+    oracle_views: 0.5
 solver:
   channels: [8, 16]
   blocks: 1
@@ -39,9 +41,11 @@ learner:
   batch_size: 16
   learning_rate: 0.0006
   rmsprop_epsilon: 0.00001
-  entropy_cost: 0.01
+  # 0.001, not the location configs' 0.01: on alchemy, whose one-step advantages are as small,
+  # 0.01 held the same solver's policy at uniform (deploy/experiments/alchemy/RESULTS.md).
+  entropy_cost: 0.001
   publish_every: 2
-  max_updates: 6250  # 2M env steps (unroll 20 x batch 16 per update)
+  max_updates: 9375  # 3M env steps (unroll 20 x batch 16 per update), ~15 min at 3,400 frames/s
   checkpoint_interval_s: 60
 metrics:
   report_interval_s: 5

@@ -14,8 +14,11 @@ would and prints ONE JSON line:
                 second-half slope near 0, a leak keeps its slope
   growth        per process: the fitted growth, slope x post-warm-up minutes / the fitted level
                 at the end of the warm-up
-  growth_last   per process: (last - after warm-up) / after warm-up
-  max_growth    the largest growth or growth_last of any process
+  growth_last   per process: (last - after warm-up) / after warm-up, shown but not judged: with
+                the periodic malloc_trim every process's memory is a sawtooth (a climb of
+                ~0.1 MB/min, a drop of ~1 MB every 7-14 min, measured on actors), so a
+                difference of two samples measures where they fall in it, not growth
+  max_growth    the largest fitted growth of any process
   rejected      DDS samples each process dropped (its last metrics record's "rejected")
   crashes       processes that went missing during the run, or exited without their final
                 metrics record (what a clean SIGTERM exit writes)
@@ -265,7 +268,7 @@ def main():
         if fit:
             slopes[n] = fit["slope_kb_min"]
             growth[n] = fit["growth"]
-    max_growth = max((g for d in (growth, growth_last) for g in d.values() if g is not None), default=None)
+    max_growth = max((g for g in growth.values() if g is not None), default=None)
     out = {"bench": "soak", "config": os.path.relpath(a.config, ROOT), "sets": a.set, "minutes": a.minutes,
            "warmup_minutes": warmup, "actors": a.actors,
            "samples": max((len(s) for s in samples.values()), default=0),

@@ -109,7 +109,8 @@ TEST(Room3dTest, BadParamsNameTheParam) {
     std::string key, value;
   };
   for (const Case& c : std::vector<Case>{{"task", "dance"}, {"height", "0"}, {"width", "0"}, {"pillows", "-1"},
-                                         {"shelves", "-2"}, {"max_steps", "0"}, {"epsilon", "-1"}}) {
+                                         {"shelves", "-2"}, {"max_steps", "0"}, {"epsilon", "-1"},
+                                         {"oracle_views", "1.5"}}) {
     auto env = MakeEnv("room3d", {{c.key, c.value}});
     ASSERT_FALSE(env.ok()) << c.key;
     EXPECT_NE(env.status().message().find("'" + c.key + "'"), std::string::npos) << env.status().message();
@@ -404,6 +405,49 @@ TEST(Room3dTest, OracleAlwaysHasAGoal) {
     const auto top = env->PillowTopColour(0);
     EXPECT_EQ(std::vector<float>(g.begin(), g.begin() + 3), std::vector<float>(top.begin(), top.end()));
   }
+}
+
+// oracle_views: goals are colours of whole faces seen from the agent's place, never the colour
+// already at the centre, and a scan by turning and looking from there shows each of them.
+TEST(Room3dTest, ViewOracleGoalsAreFoundByTurningAndLooking) {
+  auto env = MakeRoom({{"oracle_views", "1"}, {"height", "24"}, {"width", "32"}, {"max_steps", "100000"}});
+  const float turn = room3d::EffectOf(room3d::kTurnLeftSmall).turn;
+  const float look = room3d::EffectOf(room3d::kLookUpSmall).look;
+  ASSERT_GT(turn, 0.0f);
+  ASSERT_GT(look, 0.0f);
+  const int turns = static_cast<int>(std::ceil(360.0f / turn));
+  const int looks = static_cast<int>(std::ceil(45.0f / look));
+  std::vector<float> goal(3), achieved(3);
+  Rng rng(5);
+  int found = 0, pillow_tops = 0;
+  const int kEpisodes = 12;
+  for (int episode = 0; episode < kEpisodes; ++episode) {
+    env->Reset(100 + episode);
+    ASSERT_TRUE(env->SampleValidGoal(rng, goal));
+    ASSERT_TRUE(env->AchievedGoal(achieved));
+    EXPECT_FALSE(env->GoalMatches(achieved, goal)) << "episode " << episode << ": the centre shows it already";
+    for (int i = 0; i < env->world().num_pillows(); ++i) {
+      const auto top = env->PillowTopColour(i);
+      pillow_tops += std::vector<float>(top.begin(), top.end()) == goal ? 1 : 0;
+    }
+    env->SetGoal(goal);
+    // Down to the lowest view the oracle draws, then rows upwards, each a full turn.
+    bool seen = false;
+    auto step = [&](int action) {
+      if (seen) return;
+      env->Step(action);
+      EXPECT_TRUE(env->AchievedGoal(achieved));
+      seen = env->GoalMatches(achieved, goal);
+    };
+    for (int k = 0; k < looks; ++k) step(room3d::kLookDownSmall);
+    for (int row = 0; row <= 2 * looks && !seen; ++row) {
+      for (int t = 0; t < turns; ++t) step(room3d::kTurnLeftSmall);
+      step(room3d::kLookUpSmall);
+    }
+    found += seen ? 1 : 0;
+  }
+  EXPECT_EQ(found, kEpisodes);
+  EXPECT_LT(pillow_tops, kEpisodes) << "view goals are not only pillow tops";
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -341,6 +342,37 @@ TEST(EvaluateSolverTest, DesiredGoalsComeFromTheDesiredDistribution) {
     eval_below += eval->goals[2 * i + 1] < 5.0f ? 1 : 0;
   }
   EXPECT_GT(eval_below, 0);
+}
+
+// --goals valid: the oracle's goals (location2d: free cells of the L, which its eval goals are
+// not always); --policy random: zero logits, no parameters, the same episodes for the same seed.
+TEST(EvaluateSolverTest, ValidGoalsAndTheUniformPolicy) {
+  Config cfg;
+  ASSERT_TRUE(cfg.Set("env.name", "location2d").ok());
+  ASSERT_TRUE(cfg.Set("actor.num_envs", "4").ok());
+  auto env = env::MakeEnv("location2d", {});
+  ASSERT_TRUE(env.ok());
+  auto uniform = UniformPolicy((*env)->spec().num_actions);
+  EXPECT_EQ(uniform->num_actions(), (*env)->spec().num_actions);
+  EXPECT_EQ(uniform->num_params(), 0u);
+  EXPECT_FALSE(uniform->Load(std::vector<float>(3, 1.f), 0).ok());
+  auto valid = EvaluateSolver(cfg, *uniform, 60, 11, EvalGoals::kValid);
+  auto again = EvaluateSolver(cfg, *uniform, 60, 11, EvalGoals::kValid);
+  ASSERT_TRUE(valid.ok() && again.ok()) << valid.status().message();
+  EXPECT_EQ(valid->succeeded, again->succeeded);
+  EXPECT_EQ(valid->goals, again->goals);
+  for (int i = 0; i < 60; ++i) {
+    const std::vector<float> g = {valid->goals[2 * i], valid->goals[2 * i + 1]};
+    (*env)->Reset(0);
+    EXPECT_EQ((*env)->IsValidGoal(g), std::optional<bool>(true)) << "episode " << i;
+  }
+  // Uniform: all logits 0 (whatever they held), values 0.
+  std::vector<float> logits(static_cast<size_t>(2 * uniform->num_actions()), 5.f), values(2, 5.f), state;
+  std::vector<uint8_t> obs(2 * static_cast<size_t>((*env)->spec().obs_size())), start(2, 1);
+  std::vector<float> goals(4, 1.f);
+  uniform->Step(obs, goals, start, state, logits, values);
+  EXPECT_EQ(logits, std::vector<float>(logits.size(), 0.f));
+  EXPECT_EQ(values, std::vector<float>(2, 0.f));
 }
 
 }  // namespace
