@@ -15,7 +15,7 @@ experiment:
   name: room3d_oracle
   seed: 1
 transport:
-  domain_id: 41
+  domain_id: 42
 actor:
   goal_source: oracle
 # The paper's 3D setter (appendix A): 3 highway blocks of hidden 32 for the colour tasks (128 for
