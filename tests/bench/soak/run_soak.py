@@ -190,8 +190,12 @@ def main():
     for s in sets:
         cmd += ["--set", s]
     log = open(os.path.join(root, "run_local.out"), "w")
+    # SIGINT back to its default in run_local.sh: a soak started in the background (`nohup ... &`)
+    # inherits SIGINT ignored, and bash cannot trap a signal ignored on entry, so launch.sh's
+    # Ctrl-C handler would never run and the run would go on after the SIGINT below.
     launcher = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                start_new_session=True)
+                                start_new_session=True,
+                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     expected = {"solver_learner", "setter_learner"} | {f"actor_{i}" for i in range(a.actors)}
     pids = {}  # name -> pid
     samples = {}  # name -> [(t_min, rss_mb)]
