@@ -33,7 +33,7 @@ ssc_config_table(ssc_setter_keys
     terms/validity.cc
   LINK ssc::models ssc::nn)
 
-add_library(ssc_setter_learner learner.cc goal_gan_learner.cc)
+add_library(ssc_setter_learner setter_role.cc learner.cc goal_gan_learner.cc)
 add_library(ssc::setter_learner ALIAS ssc_setter_learner)
 target_include_directories(ssc_setter_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ssc_setter_learner
