@@ -32,7 +32,8 @@ Status SetterRole::Init() {
   steps_at_start_ = steps();
   frames_at_start_ = frames_;
 
-  SSC_ASSIGN_OR_RETURN(auto pw, process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSetter, std::move(params_model)));
+  SSC_ASSIGN_OR_RETURN(auto pw,
+                       process::ParamPublisher::Create(*rt_, dds::ParamsTopic::kSetter, std::move(params_model)));
   params_.emplace(std::move(pw));
   SSC_ASSIGN_OR_RETURN(auto er, process::EpisodeResultStream::Create(*rt_, process::EpisodeShapeOf(spec)));
   episodes_.emplace(std::move(er));
