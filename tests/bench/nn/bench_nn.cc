@@ -7,9 +7,15 @@
 // achieved GFLOP/s (convolution + linear + LSTM FLOPs) against a 1024^3 SGEMM of the same
 // kernel path measured here. Prints one JSON line, with the kernel path that ran ("kernels":
 // avx512, avx2 or plain; SSC_KERNELS=avx2 runs the AVX2 path on an AVX-512 machine). Shapes
-// must match torch_solver.py's SHAPES.
+// must match torch_solver.py's SHAPES; "location" (not a default) is the small net of
+// deploy/experiments/location/oracle.yaml on its 16x16 RGB observations.
 //
-//   bench_nn [--threads 1,2] [--shapes 72x96,22x22] [--min_seconds 2] [--unroll 20] [--batch 16]
+//   bench_nn [--threads 1,2] [--shapes 72x96,22x22[,location]] [--min_seconds 2] [--unroll 20] [--batch 16]
+//            [--steps N]
+//
+// --steps N: a fixed amount of work instead (for perf stat on a shared machine, whose
+// cycle counts are steadier than its wall time): one warm-up and then exactly N training
+// steps per shape and thread count, nothing else; prints the mean step time.
 #include "common/nn/eigen.h"  // first: Eigen with GCC 12's AVX-512 false positive silenced
 
 #include <algorithm>
@@ -55,10 +61,27 @@ double BestSeconds(F&& fn, int min_calls, double min_seconds) {
 
 struct ShapeSpec {
   int h, w, c, actions, goal_dim;
+  bool location_net = false;  // the location experiments' small net, not the paper's
 };
 const std::map<std::string, ShapeSpec>& Shapes() {
-  static const std::map<std::string, ShapeSpec> kShapes = {{"72x96", {72, 96, 3, 45, 6}}, {"22x22", {22, 22, 3, 4, 4}}};
+  static const std::map<std::string, ShapeSpec> kShapes = {
+      {"72x96", {72, 96, 3, 45, 6}}, {"22x22", {22, 22, 3, 4, 4}}, {"location", {16, 16, 3, 4, 2, true}}};
   return kShapes;
+}
+
+// The solver of deploy/experiments/location/oracle.yaml (its solver: section).
+SolverNetConfig NetConfig(const ShapeSpec& sp) {
+  SolverNetConfig c = SolverNetConfig::Paper(sp.h, sp.w, sp.c, sp.actions, sp.goal_dim);
+  if (sp.location_net) {
+    c.channels = {8, 16};
+    c.blocks = 1;
+    c.torso = 64;
+    c.goal_embed = 32;
+    c.lstm = 64;
+    c.policy_hidden = 32;
+    c.value_hidden = 32;
+  }
+  return c;
 }
 
 std::vector<std::string> Split(const std::string& s) {
@@ -84,6 +107,7 @@ struct Args {
   std::vector<std::string> shapes = {"72x96", "22x22"};
   double min_seconds = 2.0;
   int unroll = 20, batch = 16;
+  int steps = 0;  // > 0: only N training steps per shape (see the top)
 };
 
 int Main(int argc, char** argv) {
@@ -106,6 +130,8 @@ int Main(int argc, char** argv) {
       args.unroll = std::atoi(value.c_str());
     } else if (flag == "--batch") {
       args.batch = std::atoi(value.c_str());
+    } else if (flag == "--steps") {
+      args.steps = std::atoi(value.c_str());
     } else {
       std::fprintf(stderr, "bench_nn: unknown flag %s\n", flag.c_str());
       return 2;
@@ -113,7 +139,7 @@ int Main(int argc, char** argv) {
   }
   for (const std::string& s : args.shapes)
     if (!Shapes().count(s)) {
-      std::fprintf(stderr, "bench_nn: unknown shape %s (known: 72x96, 22x22)\n", s.c_str());
+      std::fprintf(stderr, "bench_nn: unknown shape %s (known: 72x96, 22x22, location)\n", s.c_str());
       return 2;
     }
   for (int t : args.threads)
@@ -129,10 +155,10 @@ int Main(int argc, char** argv) {
   for (int threads : args.threads) {
     nn::SetNumThreads(threads);
     const std::string ts = "_t" + std::to_string(threads);
-    out.Add("gemm1024" + ts + "_gflops", GemmGflops(args.min_seconds / 2));
+    if (args.steps == 0) out.Add("gemm1024" + ts + "_gflops", GemmGflops(args.min_seconds / 2));
     for (const std::string& name : args.shapes) {
       const ShapeSpec& sp = Shapes().at(name);
-      const SolverNetConfig config = SolverNetConfig::Paper(sp.h, sp.w, sp.c, sp.actions, sp.goal_dim);
+      const SolverNetConfig config = NetConfig(sp);
       nn::ParamStore store;
       SolverNet net(config, store);
       store.Initialize(1);
@@ -170,8 +196,15 @@ int Main(int argc, char** argv) {
           optim = Seconds(t2, t3);
         }
       };
-      const double train_sec = BestSeconds(train, 3, args.min_seconds);
       const std::string key = name + ts;
+      if (args.steps > 0) {
+        train();
+        const auto t0 = Clock::now();
+        for (int i = 0; i < args.steps; ++i) train();
+        out.Add("steps_" + key, args.steps).Add("steps_" + key + "_mean_ms", 1e3 * Seconds(t0, Clock::now()) / args.steps);
+        continue;
+      }
+      const double train_sec = BestSeconds(train, 3, args.min_seconds);
       if (threads == args.threads.front()) out.Add("forward_mflop_per_frame_" + name, net.ForwardFlopsPerFrame() / 1e6);
       out.Add("train_" + key + "_fps", T * B / train_sec);
       // The CNN alone (forward, and forward + backward) over the same (T+1)*B frames.
