@@ -3,8 +3,9 @@
 // build machine's AVX-512) and still uses the widest vectors the host has.
 //
 // - avx512: AVX-512F/DQ/BW/VL; the direct 3x3 conv keeps a tile of up to 14 pixels x Cout
-//   channels in the 32 zmm registers.
-// - avx2:   AVX2 + FMA; the direct conv in tiles of 6 pixels x 16 channels (16 ymm registers).
+//   channels in the 32 zmm registers (8-channel convs: 16 pixels x 8 channels in ymm).
+// - avx2:   AVX2 + FMA; the direct conv in tiles of 6 pixels x 16 channels (16 ymm registers;
+//   8-channel convs: 12 pixels x 8 channels).
 // - plain:  baseline x86-64 (SSE2); convolutions go through im2col + GEMM.
 //
 // Which one: the widest the CPU supports (cpuid), unless the environment variable
@@ -46,7 +47,7 @@ struct Table {
   void (*tanh)(const float* x, float* y, int64_t n);
   void (*logistic)(const float* x, float* y, int64_t n);
   // The direct conv (nullptr on the plain path: im2col + gemm instead), for cout in
-  // {16, 32, 48, 64}. `pad` is the input with a zero border, [n, h+2, w+2, c]; w is
+  // {8, 16, 32, 48, 64}. `pad` is the input with a zero border, [n, h+2, w+2, c]; w is
   // [9c, cout]. out = bias + conv; without a bias out = conv, or out += conv when
   // `accumulate`. Splits over the batch when NumThreads() > 1 and the conv is large.
   void (*direct_conv)(const ConvGeom& gm, const float* pad, const float* w, const float* bias, bool accumulate,

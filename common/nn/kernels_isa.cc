@@ -91,8 +91,25 @@ void Logistic(const float* x, float* y, int64_t n) {
 // Below this many multiply-adds a conv runs on one thread (thread start-up would dominate).
 constexpr double kMinParallelMacs = 2e7;
 
+// 8 lanes: the 8-channel convs on both paths (on avx512, AVX-512VL gives them 32 ymm).
+struct Ymm {
+  using T = __m256;
+  static constexpr int kLanes = 8;
+  static T Load(const float* p) { return _mm256_loadu_ps(p); }
+  static void Store(float* p, T v) { _mm256_storeu_ps(p, v); }
+  static T Set1(float x) { return _mm256_set1_ps(x); }
+  static T Zero() { return _mm256_setzero_ps(); }
+  static T Fma(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
+  static T Add(T a, T b) { return _mm256_add_ps(a, b); }
+};
+
+// How a Cout = kCo conv is tiled: vector type VT, kNv vectors of channels per pass, kP
+// output pixels per register tile, kG dW rows per weight-gradient tile.
+template <int kCo>
+struct Plan;
+
 #if SSC_NN_KERNEL_ISA == 2
-struct Vec {
+struct Zmm {
   using T = __m512;
   static constexpr int kLanes = 16;
   static T Load(const float* p) { return _mm512_loadu_ps(p); }
@@ -104,31 +121,38 @@ struct Vec {
 };
 // Cout = 16V channels in one pass (V zmm per pixel); pixels per tile: as many accumulators
 // as the 32 registers allow beside V weight vectors and the broadcast.
-template <int V>
-constexpr int kPassVecs = V;
-template <int V>
-constexpr int kTilePixels = V == 1 ? 14 : (V == 2 ? 12 : (V == 3 ? 8 : 6));
-template <int V>
-constexpr int kWGradRows = 24 / V;
-#else
-struct Vec {
-  using T = __m256;
-  static constexpr int kLanes = 8;
-  static T Load(const float* p) { return _mm256_loadu_ps(p); }
-  static void Store(float* p, T v) { _mm256_storeu_ps(p, v); }
-  static T Set1(float x) { return _mm256_set1_ps(x); }
-  static T Zero() { return _mm256_setzero_ps(); }
-  static T Fma(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
-  static T Add(T a, T b) { return _mm256_add_ps(a, b); }
+template <int kCo>
+struct Plan {
+  static_assert(kCo % 16 == 0 && kCo >= 16 && kCo <= 64);
+  static constexpr int V = kCo / 16;
+  using VT = Zmm;
+  static constexpr int kNv = V;
+  static constexpr int kP = V == 1 ? 14 : (V == 2 ? 12 : (V == 3 ? 8 : 6));
+  static constexpr int kG = 24 / V;
 };
+// Cout = 8: one ymm per pixel; 16 pixels (the solver's 16- and 8-pixel rows in one tile)
+// and 24 dW rows (3C at C = 8) leave registers spare.
+template <>
+struct Plan<8> {
+  using VT = Ymm;
+  static constexpr int kNv = 1, kP = 16, kG = 24;
+};
+#else
 // 16 channels (2 ymm) per pass over Cout: 6 pixels x 2 accumulators + 2 weight vectors + the
 // broadcast fill 15 of the 16 registers (the 6x16 shape of BLIS's Haswell SGEMM kernel).
-template <int V>
-constexpr int kPassVecs = 2;
-template <int V>
-constexpr int kTilePixels = 6;
-template <int V>
-constexpr int kWGradRows = 6;
+template <int kCo>
+struct Plan {
+  static_assert(kCo % 16 == 0 && kCo >= 16 && kCo <= 64);
+  using VT = Ymm;
+  static constexpr int kNv = 2, kP = 6, kG = 6;
+};
+// Cout = 8: one ymm per pixel; 12 accumulators + the weight + the broadcast (12 divides
+// neither 16 nor 8, so those rows take tiles of 8).
+template <>
+struct Plan<8> {
+  using VT = Ymm;
+  static constexpr int kNv = 1, kP = 12, kG = 12;
+};
 #endif
 
 // P output pixels x kNv vectors of channels of a Cout = kCo image. `in` is the tile's
@@ -137,7 +161,7 @@ constexpr int kWGradRows = 6;
 // is one, else from `out` (accumulate) or from zero. kC > 0 fixes the input channel count
 // at compile time, so that every pixel's input is a constant offset from one pointer
 // (otherwise P pointers compete for the registers).
-template <int kCo, int kNv, int P, int kC>
+template <typename Vec, int kCo, int kNv, int P, int kC>
 inline void Tile(const float* in, int64_t row_stride, int64_t c_runtime, const float* w, const float* bias,
                  bool accumulate, float* out) {
   constexpr int kL = Vec::kLanes;
@@ -183,19 +207,20 @@ inline void Tile(const float* in, int64_t row_stride, int64_t c_runtime, const f
     for (int v = 0; v < kNv; ++v) Vec::Store(out + p * kCo + kL * v, acc[p][v]);
 }
 
-template <int kCo, int kNv, int kC, size_t... Ps>
+template <typename Vec, int kCo, int kNv, int kC, size_t... Ps>
 void TileRemainder(int p, std::index_sequence<Ps...>, const float* in, int64_t row_stride, int64_t c,
                    const float* w, const float* bias, bool accumulate, float* out) {
   (void)((p == static_cast<int>(Ps) + 1 &&
-          (Tile<kCo, kNv, static_cast<int>(Ps) + 1, kC>(in, row_stride, c, w, bias, accumulate, out), true)) ||
+          (Tile<Vec, kCo, kNv, static_cast<int>(Ps) + 1, kC>(in, row_stride, c, w, bias, accumulate, out), true)) ||
          ...);
 }
 
-template <int V, int kC>
+template <int kCo, int kC>
 void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const float* bias, bool accumulate,
                     float* out) {
-  constexpr int kCo = 16 * V, kNv = kPassVecs<V>, kPassChannels = kNv * Vec::kLanes;
-  constexpr int kPasses = kCo / kPassChannels, kP = kTilePixels<V>;
+  using Vec = typename Plan<kCo>::VT;
+  constexpr int kNv = Plan<kCo>::kNv, kPassChannels = kNv * Vec::kLanes;
+  constexpr int kPasses = kCo / kPassChannels, kP = Plan<kCo>::kP;
   static_assert(kCo % kPassChannels == 0);
   const int64_t wp = gm.w + 2, row_stride = wp * gm.c;
   const bool split = static_cast<double>(gm.pixels()) * static_cast<double>(gm.k() * kCo) >= kMinParallelMacs;
@@ -215,7 +240,7 @@ void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const 
           const int p = static_cast<int>(std::min<int64_t>(tile, gm.w - x));
           for (int pass = 0; pass < kPasses; ++pass) {
             const int64_t co0 = int64_t{pass} * kPassChannels;
-            TileRemainder<kCo, kNv, kC>(p, std::make_index_sequence<kP>{}, in_row + x * gm.c, row_stride, gm.c,
+            TileRemainder<Vec, kCo, kNv, kC>(p, std::make_index_sequence<kP>{}, in_row + x * gm.c, row_stride, gm.c,
                                         w + co0, bias != nullptr ? bias + co0 : nullptr, accumulate,
                                         out_row + x * kCo + co0);
           }
@@ -226,28 +251,34 @@ void DirectConvImpl(const ConvGeom& gm, const float* pad, const float* w, const 
 
 void DirectConv(const ConvGeom& gm, const float* pad, const float* w, const float* bias, bool accumulate,
                 float* out) {
-  // The solver's channel counts (RGB, 16, 32) get compile-time kernels.
-  const int kc = gm.c == 3 || gm.c == 16 || gm.c == 32 ? static_cast<int>(gm.c) : 0;
-  SSC_CHECK_MSG(gm.cout % 16 == 0, "direct conv needs Cout in {16,32,48,64}");
-  switch (gm.cout / 16 * 100 + kc) {
-    case 103: DirectConvImpl<1, 3>(gm, pad, w, bias, accumulate, out); break;
-    case 116: DirectConvImpl<1, 16>(gm, pad, w, bias, accumulate, out); break;
-    case 132: DirectConvImpl<1, 32>(gm, pad, w, bias, accumulate, out); break;
-    case 203: DirectConvImpl<2, 3>(gm, pad, w, bias, accumulate, out); break;
-    case 216: DirectConvImpl<2, 16>(gm, pad, w, bias, accumulate, out); break;
-    case 232: DirectConvImpl<2, 32>(gm, pad, w, bias, accumulate, out); break;
-    case 100: DirectConvImpl<1, 0>(gm, pad, w, bias, accumulate, out); break;
-    case 200: DirectConvImpl<2, 0>(gm, pad, w, bias, accumulate, out); break;
-    case 300: case 303: case 316: case 332: DirectConvImpl<3, 0>(gm, pad, w, bias, accumulate, out); break;
-    case 400: case 403: case 416: case 432: DirectConvImpl<4, 0>(gm, pad, w, bias, accumulate, out); break;
-    default: SSC_CHECK_MSG(false, "direct conv needs Cout in {16,32,48,64}");
+  // The solver's channel counts (RGB, 8, 16, 32) get compile-time kernels.
+  const int kc = gm.c == 3 || gm.c == 8 || gm.c == 16 || gm.c == 32 ? static_cast<int>(gm.c) : 0;
+  SSC_CHECK_MSG(gm.cout == 8 || gm.cout % 16 == 0, "direct conv needs Cout in {8,16,32,48,64}");
+  switch (gm.cout * 100 + kc) {
+    case 803: DirectConvImpl<8, 3>(gm, pad, w, bias, accumulate, out); break;
+    case 808: DirectConvImpl<8, 8>(gm, pad, w, bias, accumulate, out); break;
+    case 816: DirectConvImpl<8, 16>(gm, pad, w, bias, accumulate, out); break;
+    case 832: DirectConvImpl<8, 32>(gm, pad, w, bias, accumulate, out); break;
+    case 800: DirectConvImpl<8, 0>(gm, pad, w, bias, accumulate, out); break;
+    case 1603: DirectConvImpl<16, 3>(gm, pad, w, bias, accumulate, out); break;
+    case 1608: DirectConvImpl<16, 8>(gm, pad, w, bias, accumulate, out); break;
+    case 1616: DirectConvImpl<16, 16>(gm, pad, w, bias, accumulate, out); break;
+    case 1632: DirectConvImpl<16, 32>(gm, pad, w, bias, accumulate, out); break;
+    case 3203: DirectConvImpl<32, 3>(gm, pad, w, bias, accumulate, out); break;
+    case 3216: DirectConvImpl<32, 16>(gm, pad, w, bias, accumulate, out); break;
+    case 3232: DirectConvImpl<32, 32>(gm, pad, w, bias, accumulate, out); break;
+    case 1600: DirectConvImpl<16, 0>(gm, pad, w, bias, accumulate, out); break;
+    case 3200: case 3208: DirectConvImpl<32, 0>(gm, pad, w, bias, accumulate, out); break;
+    case 4800: case 4803: case 4808: case 4816: case 4832: DirectConvImpl<48, 0>(gm, pad, w, bias, accumulate, out); break;
+    case 6400: case 6403: case 6408: case 6416: case 6432: DirectConvImpl<64, 0>(gm, pad, w, bias, accumulate, out); break;
+    default: SSC_CHECK_MSG(false, "direct conv needs Cout in {8,16,32,48,64}");
   }
 }
 
 // acc[g] += pad[y+ky, x + (j0+g)/C, (j0+g)%C] * dY[y, x, pass channels] over a block of
 // image rows; pad, dy and dw point at the block's first row, the pass's first channel and
 // dW row ky*3C + j0.
-template <int kCo, int kNv, int G>
+template <typename Vec, int kCo, int kNv, int G>
 inline void WGradTile(const float* pad, int64_t pad_row, int64_t c, const float* dy, int64_t dy_row, int64_t w,
                       int64_t rows, float* dw) {
   constexpr int kL = Vec::kLanes;
@@ -281,18 +312,19 @@ inline void WGradTile(const float* pad, int64_t pad_row, int64_t c, const float*
     }
 }
 
-template <int kCo, int kNv, size_t... Gs>
+template <typename Vec, int kCo, int kNv, size_t... Gs>
 void WGradRemainder(int g, std::index_sequence<Gs...>, const float* pad, int64_t pad_row, int64_t c, const float* dy,
                     int64_t dy_row, int64_t w, int64_t rows, float* dw) {
   (void)((g == static_cast<int>(Gs) + 1 &&
-          (WGradTile<kCo, kNv, static_cast<int>(Gs) + 1>(pad, pad_row, c, dy, dy_row, w, rows, dw), true)) ||
+          (WGradTile<Vec, kCo, kNv, static_cast<int>(Gs) + 1>(pad, pad_row, c, dy, dy_row, w, rows, dw), true)) ||
          ...);
 }
 
-template <int V>
+template <int kCo>
 void WGradImpl(const ConvGeom& gm, int64_t n0, int64_t n1, const float* pad, const float* dy, float* dw) {
-  constexpr int kCo = 16 * V, kNv = kPassVecs<V>, kPassChannels = kNv * Vec::kLanes;
-  constexpr int kPasses = kCo / kPassChannels, kG = kWGradRows<V>;
+  using Vec = typename Plan<kCo>::VT;
+  constexpr int kNv = Plan<kCo>::kNv, kPassChannels = kNv * Vec::kLanes;
+  constexpr int kPasses = kCo / kPassChannels, kG = Plan<kCo>::kG;
   const int64_t c = gm.c, wp = gm.w + 2, pad_row = wp * c, dy_row = gm.w * kCo, span = 3 * c;
   // Image rows per block: ~512 pixels, so the block's dY and input rows stay in cache.
   const int64_t block = std::max<int64_t>(1, 512 / std::max<int64_t>(gm.w, 1));
@@ -307,9 +339,9 @@ void WGradImpl(const ConvGeom& gm, int64_t n0, int64_t n1, const float* pad, con
           const int64_t co0 = int64_t{pass} * kPassChannels;
           int64_t j = 0;
           for (; j + kG <= span; j += kG)
-            WGradTile<kCo, kNv, kG>(pb + j, pad_row, c, dyb + co0, dy_row, gm.w, rows, dwk + j * kCo + co0);
+            WGradTile<Vec, kCo, kNv, kG>(pb + j, pad_row, c, dyb + co0, dy_row, gm.w, rows, dwk + j * kCo + co0);
           if (j < span)
-            WGradRemainder<kCo, kNv>(static_cast<int>(span - j), std::make_index_sequence<kG - 1>{}, pb + j, pad_row,
+            WGradRemainder<Vec, kCo, kNv>(static_cast<int>(span - j), std::make_index_sequence<kG - 1>{}, pb + j, pad_row,
                                      c, dyb + co0, dy_row, gm.w, rows, dwk + j * kCo + co0);
         }
       }
@@ -317,12 +349,13 @@ void WGradImpl(const ConvGeom& gm, int64_t n0, int64_t n1, const float* pad, con
 }
 
 void ConvWGrad(const ConvGeom& gm, int64_t n0, int64_t n1, const float* pad, const float* dy, float* dw) {
-  switch (gm.cout % 16 == 0 ? gm.cout / 16 : 0) {
-    case 1: WGradImpl<1>(gm, n0, n1, pad, dy, dw); break;
-    case 2: WGradImpl<2>(gm, n0, n1, pad, dy, dw); break;
-    case 3: WGradImpl<3>(gm, n0, n1, pad, dy, dw); break;
-    case 4: WGradImpl<4>(gm, n0, n1, pad, dy, dw); break;
-    default: SSC_CHECK_MSG(false, "direct conv needs Cout in {16,32,48,64}");
+  switch (gm.cout) {
+    case 8: WGradImpl<8>(gm, n0, n1, pad, dy, dw); break;
+    case 16: WGradImpl<16>(gm, n0, n1, pad, dy, dw); break;
+    case 32: WGradImpl<32>(gm, n0, n1, pad, dy, dw); break;
+    case 48: WGradImpl<48>(gm, n0, n1, pad, dy, dw); break;
+    case 64: WGradImpl<64>(gm, n0, n1, pad, dy, dw); break;
+    default: SSC_CHECK_MSG(false, "direct conv needs Cout in {8,16,32,48,64}");
   }
 }
 

@@ -1,7 +1,7 @@
 // Convolution and pooling over NHWC images.
 //
 // Conv2d3x3 has two paths:
-// - direct (the avx2 and avx512 kernel paths, kernels.h; Cout a multiple of 16 up to 64): the
+// - direct (the avx2 and avx512 kernel paths, kernels.h; Cout 8 or a multiple of 16 up to 64): the
 //   input is copied once into a zero-padded [N, H+2, W+2, C] buffer and the kernel runs
 //   register tiles over it, no im2col. The input gradient is the same kernel run over the
 //   padded output gradient with flipped, transposed weights; the weight gradient a
@@ -80,7 +80,7 @@ void Col2ImAdd(const ConvGeom& gm, const float* dcols, int64_t p0, int64_t p1, f
 
 
 bool UseDirect(int64_t cout) {
-  return kernels::Active().direct_conv != nullptr && cout % 16 == 0 && cout >= 16 && cout <= 64;
+  return kernels::Active().direct_conv != nullptr && (cout == 8 || (cout % 16 == 0 && cout >= 16 && cout <= 64));
 }
 
 // x [N,H,W,C] -> pad [N,H+2,W+2,C] with a zero border (and max(x, 0) inside with relu).
@@ -146,12 +146,21 @@ void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
     const int64_t size = x.shape.size();
     float* tmp = g.arena().Scratch(4, size);
     kernels::Active().direct_conv({gm.n, gm.h, gm.w, co, c}, gpad, wf, nullptr, /*accumulate=*/false, tmp);
-    const float* xv = x.value;
-    float* dx = x.grad;
+    // tmp[i] is read unconditionally: with the load inside the select GCC kept a branch per
+    // element (not vectorised, mispredicted), ~5% of the location net's training step (perf).
+    const float* __restrict xv = x.value;
+    const float* __restrict conv = tmp;
+    float* __restrict dx = x.grad;
     if (g.GradForAssign(x)) {
-      for (int64_t i = 0; i < size; ++i) dx[i] = xv[i] > 0.f ? tmp[i] : 0.f;
+      for (int64_t i = 0; i < size; ++i) {
+        const float d = conv[i];
+        dx[i] = xv[i] > 0.f ? d : 0.f;
+      }
     } else {
-      for (int64_t i = 0; i < size; ++i) dx[i] += xv[i] > 0.f ? tmp[i] : 0.f;
+      for (int64_t i = 0; i < size; ++i) {
+        const float d = conv[i];
+        dx[i] += xv[i] > 0.f ? d : 0.f;
+      }
     }
     return;
   }
@@ -165,6 +174,22 @@ void DirectConvBw(Graph& g, Node& n, Node& x, Node& w, const ConvGeom& gm) {
   }
 }
 
+// db[o] += sum over the pixels of dy[p, o], in kSets interleaved partial sums: one running
+// sum is a chain of dependent adds through db, and made the first 8-channel conv's bias
+// gradient (86k pixels) ~4% of the location net's training step (perf).
+template <int kCo, int kSets>
+void BiasGrad(const float* __restrict dy, int64_t pixels, float* __restrict db) {
+  float acc[kSets][kCo] = {};
+  int64_t p = 0;
+  for (; p + kSets <= pixels; p += kSets)
+    for (int s = 0; s < kSets; ++s)
+      for (int o = 0; o < kCo; ++o) acc[s][o] += dy[(p + s) * kCo + o];
+  for (; p < pixels; ++p)
+    for (int o = 0; o < kCo; ++o) acc[0][o] += dy[p * kCo + o];
+  for (int s = 0; s < kSets; ++s)
+    for (int o = 0; o < kCo; ++o) db[o] += acc[s][o];
+}
+
 // inputs: x, w, b. iparam[0]: 1 for the direct path, else im2col
 // (aux: column scratch [kChunkPixels, 9C]).
 void Conv2dBw(Graph& g, Node& n) {
@@ -176,11 +201,17 @@ void Conv2dBw(Graph& g, Node& n) {
   const ConvGeom gm = GeomOf(x.shape, w.shape);
   const int64_t k = gm.k(), pixels = gm.pixels();
   if (b.requires_grad) {
-    // Row by row (a column-wise Eigen sum over a row-major matrix strides badly).
-    float* __restrict db = b.grad;
-    const float* __restrict dy = n.grad;
-    for (int64_t p = 0; p < pixels; ++p)
-      for (int64_t o = 0; o < gm.cout; ++o) db[o] += dy[p * gm.cout + o];
+    if (gm.cout == 8) {
+      BiasGrad<8, 4>(n.grad, pixels, b.grad);
+    } else if (gm.cout == 16) {
+      BiasGrad<16, 2>(n.grad, pixels, b.grad);
+    } else {
+      // Row by row (a column-wise Eigen sum over a row-major matrix strides badly).
+      float* __restrict db = b.grad;
+      const float* __restrict dy = n.grad;
+      for (int64_t p = 0; p < pixels; ++p)
+        for (int64_t o = 0; o < gm.cout; ++o) db[o] += dy[p * gm.cout + o];
+    }
   }
   if (!x.requires_grad && !w.requires_grad) return;
   if (n.iparam[0] == 1) {
@@ -202,6 +233,19 @@ void Conv2dBw(Graph& g, Node& n) {
       Gemm(rows, k, gm.cout, dy, false, w.value, /*trans_b=*/true, /*accumulate=*/false, dcols);
       Col2ImAdd(gm, dcols, p0, p1, x.grad);
     }
+  }
+}
+
+// dst = max(dst, src) and am = the index of the max, element-wise over c channels; src[j]
+// is input element base + j. Written with a mask so that GCC vectorises it: the ternary form
+// compiled to a compare-and-branch per element (control flow in the loop), mispredicted on
+// real activations, and made max-pooling 20% of the location net's training step (perf).
+void MaxWithArg(const float* __restrict src, int32_t base, int32_t c, float* __restrict dst, int32_t* __restrict am) {
+  for (int32_t j = 0; j < c; ++j) {
+    const float v = src[j], old = dst[j];
+    const int32_t take = -static_cast<int32_t>(v > old);  // all ones where src wins
+    am[j] = (take & (base + j)) | (~take & am[j]);
+    dst[j] = v > old ? v : old;
   }
 }
 
@@ -286,19 +330,15 @@ Tensor MaxPool3x3s2(Tensor x) {
           for (int64_t xx = std::max<int64_t>(0, 2 * ox - 1); xx <= std::min(w - 1, 2 * ox + 1); ++xx) {
             const int64_t base = ((b * h + yy) * w + xx) * c;
             const float* src = in + base;
-            if (first) {
-              std::memcpy(dst, src, static_cast<size_t>(c) * sizeof(float));
+            if (first) {  // a loop, not a memcpy call per output pixel of 8-16 channels
+              for (int64_t j = 0; j < c; ++j) dst[j] = src[j];
               if (am)
                 for (int64_t j = 0; j < c; ++j) am[j] = static_cast<int32_t>(base + j);
               first = false;
               continue;
             }
             if (am) {
-              for (int64_t j = 0; j < c; ++j) {  // branch-free so it vectorises
-                const bool gt = src[j] > dst[j];
-                dst[j] = gt ? src[j] : dst[j];
-                am[j] = gt ? static_cast<int32_t>(base + j) : am[j];
-              }
+              MaxWithArg(src, static_cast<int32_t>(base), static_cast<int32_t>(c), dst, am);
             } else {
               for (int64_t j = 0; j < c; ++j) dst[j] = std::max(dst[j], src[j]);
             }

@@ -57,7 +57,9 @@ INSTANTIATE_TEST_SUITE_P(Nn, ConvShapes,
                                            Dims{1, 1, 1, 4, 8}, Dims{2, 22, 22, 3, 16}, Dims{1, 6, 8, 5, 7},
                                            // direct kernels with a run-time channel count, 3 and 4 vectors
                                            Dims{2, 5, 9, 8, 16}, Dims{1, 4, 10, 16, 48}, Dims{1, 3, 29, 32, 64},
-                                           Dims{1, 2, 31, 3, 32}));
+                                           Dims{1, 2, 31, 3, 32},
+                                           // Cout 8 (the location net's first section)
+                                           Dims{2, 16, 16, 3, 8}, Dims{2, 8, 8, 8, 8}, Dims{1, 3, 29, 5, 8}));
 
 TEST(MaxPool, MatchesDirectLoops) {
   Rng rng(4);

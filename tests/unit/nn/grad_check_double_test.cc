@@ -576,18 +576,25 @@ void AddDistributions(std::vector<Case>& cs) {
 }
 
 void AddConvolutional(std::vector<Case>& cs) {
-  // Direct (AVX-512) path: Cout in {16, 32, 48, 64}, compile-time C (3, 16) and runtime C.
+  // Direct (AVX-512) path: Cout in {8, 16, 32, 48, 64}, compile-time C (3, 8, 16) and runtime C.
   cs.push_back(Conv("conv_direct_16_rgb", S({2, 3, 5, 3}), 16, false));
   cs.push_back(Conv("conv_direct_32_rgb", S({1, 3, 5, 3}), 32, false));
   cs.push_back(Conv("conv_direct_16_c16", S({1, 2, 3, 16}), 16, false));
   cs.push_back(Conv("conv_direct_16_c8", S({1, 3, 4, 8}), 16, false));
   cs.push_back(Conv("conv_direct_48_c2", S({1, 2, 2, 2}), 48, false));
   cs.push_back(Conv("conv_direct_64_c1", S({1, 2, 3, 1}), 64, false));
-  // im2col fallback: Cout not a multiple of 16.
+  // Cout 8 (the location net's first section): RGB, 8 and 16 channels in (the last is also
+  // an 8 -> 16 conv's input gradient), a run-time channel count.
+  cs.push_back(Conv("conv_direct_8_rgb", S({2, 3, 5, 3}), 8, false));
+  cs.push_back(Conv("conv_direct_8_c8", S({1, 3, 4, 8}), 8, false));
+  cs.push_back(Conv("conv_direct_8_c16", S({1, 2, 3, 16}), 8, false));
+  cs.push_back(Conv("conv_direct_8_c5", S({1, 2, 17, 5}), 8, false));
+  // im2col fallback: Cout neither 8 nor a multiple of 16.
   cs.push_back(Conv("conv_fallback_5", S({2, 3, 4, 3}), 5, false));
   cs.push_back(Conv("conv_fallback_1x1_image", S({1, 1, 1, 2}), 3, false));
-  // Fused ReLU: the direct kernels need Cin and Cout in {16..64}; otherwise Relu + conv.
+  // Fused ReLU: the direct kernels need Cin and Cout in {8, 16..64}; otherwise Relu + conv.
   cs.push_back(Conv("relu_conv_fused_16", S({1, 2, 3, 16}), 16, true));
+  cs.push_back(Conv("relu_conv_fused_8", S({1, 3, 4, 8}), 8, true));
   cs.push_back(Conv("relu_conv_fallback_5", S({1, 3, 4, 3}), 5, true));
   // Distinct values 0.05 apart: the arg-max of every window is unambiguous.
   cs.push_back(MaxPool("maxpool_odd", S({2, 5, 6, 3})));

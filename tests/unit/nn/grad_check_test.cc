@@ -197,9 +197,16 @@ std::vector<GradCase> Cases() {
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
   cs.push_back({"conv2d_direct_32to16", {S({1, 3, 2, 32}), S({288, 16}), S({16})}, {},
                 [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
-  // Fused ReLU input: direct (16 channels) and the composite fallback (3 channels); inputs
+  // Cout 8: RGB in, and 8 -> 16 (its input gradient is an 8-channel direct conv).
+  cs.push_back({"conv2d_direct_8_rgb", {S({1, 3, 5, 3}), S({27, 8}), S({8})}, {},
+                [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  cs.push_back({"conv2d_direct_8to16", {S({1, 3, 5, 8}), S({72, 16}), S({16})}, {},
+                [](T t) { return Conv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  // Fused ReLU input: direct (16 and 8 channels) and the composite fallback (3 channels); inputs
   // away from the kink.
   cs.push_back({"relu_conv2d", {S({1, 3, 13, 16}), S({144, 32}), S({32})}, {Z},
+                [](T t) { return ReluConv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
+  cs.push_back({"relu_conv2d_8", {S({1, 3, 13, 8}), S({72, 8}), S({8})}, {Z},
                 [](T t) { return ReluConv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});
   cs.push_back({"relu_conv2d_fallback", {S({1, 3, 4, 3}), S({27, 4}), S({4})}, {Z},
                 [](T t) { return ReluConv2d3x3(t[0], t[1], t[2]); }, 1e-2f, 2e-2f});

@@ -111,11 +111,14 @@ struct ConvCase {
 };
 
 // The solver's convs (72x96 and 22x22 observations: RGB -> 16, 16 -> 16, 16 -> 32,
-// 32 -> 32 at each section's resolution), plus widths that leave a partial tile on every
-// path, run-time channel counts and 3 and 4 vectors of outputs.
+// 32 -> 32 at each section's resolution), the location net's (16x16: RGB -> 8, 8 -> 8,
+// 8 -> 16 and that one's input gradient, 16 -> 8), plus widths that leave a partial tile on
+// every path, run-time channel counts and 3 and 4 vectors of outputs.
 const ConvCase kConvCases[] = {{2, 72, 96, 3, 16}, {1, 36, 48, 16, 16}, {1, 36, 48, 16, 32}, {2, 18, 24, 32, 32},
                                {2, 9, 12, 32, 32}, {3, 22, 22, 3, 16},  {2, 11, 11, 16, 32}, {2, 6, 6, 32, 32},
-                               {2, 5, 17, 5, 16},  {1, 4, 13, 16, 48},  {1, 3, 29, 32, 64},  {1, 1, 1, 3, 16}};
+                               {2, 5, 17, 5, 16},  {1, 4, 13, 16, 48},  {1, 3, 29, 32, 64},  {1, 1, 1, 3, 16},
+                               {3, 16, 16, 3, 8},  {3, 8, 8, 8, 8},     {3, 8, 8, 8, 16},    {3, 8, 8, 16, 8},
+                               {2, 5, 17, 5, 8},   {1, 3, 29, 32, 8},   {1, 1, 1, 3, 8}};
 
 // x [n,h,w,c] -> [n,h+2,w+2,c] with a zero border.
 std::vector<float> Padded(const ConvCase& cc, const std::vector<float>& x) {
