@@ -16,12 +16,6 @@ void TanBackward(nn::Graph& g, nn::Node& n) {
   for (int64_t i = 0; i < size; ++i) x.grad[i] += n.grad[i] * (1.f + n.value[i] * n.value[i]);
 }
 
-inline float Sigmoid(float x) {
-  if (x >= 0.f) return 1.f / (1.f + std::exp(-x));
-  const float e = std::exp(x);
-  return e / (1.f + e);
-}
-
 // Saved intermediates of LstmSequence, carved from one arena block (n.aux):
 //   acts  [T*B, 4H]  gate activations (i, f, g, o after their nonlinearities)
 //   tanhc [T*B, H]   tanh(c_t)
@@ -157,22 +151,21 @@ LstmSequenceOutputs LstmSequence(nn::Tensor gates_x, nn::Tensor w_h, nn::Tensor 
     std::memcpy(z, gates_x.data() + t * batch * 4 * hidden, static_cast<size_t>(batch * 4 * hidden) * sizeof(float));
     kt.gemm(false, false, batch, 4 * hidden, hidden, s.hprev + t * batch * hidden, hidden, w_h.data(), 4 * hidden,
             /*accumulate=*/true, z, 4 * hidden);
+    // The nonlinearities through the vectorised kernels, as nn::Sigmoid and nn::Tanh (so
+    // nn::LstmCell) compute them: the scalar expf/tanhf calls were ~4% of the location net's
+    // training step (perf: expm1f alone 3.1%).
     for (int64_t b = 0; b < batch; ++b) {
       const int64_t r = t * batch + b;
       float* a = s.acts + r * 4 * hidden;
-      for (int64_t j = 0; j < hidden; ++j) {
-        const float i = Sigmoid(a[j]), f = Sigmoid(a[hidden + j]), gg = std::tanh(a[2 * hidden + j]),
-                    o = Sigmoid(a[3 * hidden + j]);
-        a[j] = i;
-        a[hidden + j] = f;
-        a[2 * hidden + j] = gg;
-        a[3 * hidden + j] = o;
-        const float c = f * s.cprev[r * hidden + j] + i * gg;
-        const float tc = std::tanh(c);
-        s.c[r * hidden + j] = c;
-        s.tanhc[r * hidden + j] = tc;
-        h_out[r * hidden + j] = o * tc;
-      }
+      kt.logistic(a, a, 2 * hidden);  // i, f
+      kt.tanh(a + 2 * hidden, a + 2 * hidden, hidden);
+      kt.logistic(a + 3 * hidden, a + 3 * hidden, hidden);
+      float* c = s.c + r * hidden;
+      const float* cp = s.cprev + r * hidden;
+      for (int64_t j = 0; j < hidden; ++j) c[j] = a[hidden + j] * cp[j] + a[j] * a[2 * hidden + j];
+      float* tc = s.tanhc + r * hidden;
+      kt.tanh(c, tc, hidden);
+      for (int64_t j = 0; j < hidden; ++j) h_out[r * hidden + j] = a[3 * hidden + j] * tc[j];
     }
   }
   std::memcpy(h_out + rows * hidden, s.c + (rows - batch) * hidden, static_cast<size_t>(batch) * row_bytes);
