@@ -46,6 +46,9 @@ learner:
   entropy_cost: 0.001
   publish_every: 2
   max_updates: 9375  # 3M env steps (unroll 20 x batch 16 per update), ~15 min at 3,400 frames/s
+  # Linearly to 0 at the budget: at a constant rate the policy kept moving to the end (seed 1,
+  # eval success 0.046 at 2.4M env steps, 0.024 at 3M; RESULTS.md beside this file).
+  lr_anneal_updates: 9375
   checkpoint_interval_s: 60
 metrics:
   report_interval_s: 5
