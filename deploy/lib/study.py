@@ -741,6 +741,8 @@ def command_line(study, args):
         cmd += ["--seeds", str(args.seeds)]
     if args.budget_minutes is not None:
         cmd += ["--budget-minutes", f"{args.budget_minutes:g}"]
+    if args.groups:
+        cmd += ["--groups", args.groups]
     if args.conditions:
         cmd += ["--conditions", ",".join(args.conditions)]
     if args.eval_episodes != 500:
@@ -798,6 +800,8 @@ def main():
     ap.add_argument("--bin", default=None, help="binaries (default: build/release/bin, else build/ci/bin)")
     ap.add_argument("--actors", type=int, default=2)
     ap.add_argument("--conditions", default="", help="only these conditions (comma-separated)")
+    ap.add_argument("--groups", default="", help="only these groups of the study (comma-separated; the page then "
+                    "shows only them)")
     ap.add_argument("--eval-episodes", type=int, default=500)
     ap.add_argument("--set", action="append", default=[], help="override for every run, key=value (the page "
                                                                    "is then marked as not a result)")
@@ -824,6 +828,13 @@ def main():
     args.runs = os.path.abspath(args.runs or os.path.join("runs", f"study-{study['name']}"))
     args.page_dir = os.path.abspath(args.page_dir or study["dir"])
     args.domain = args.domain if args.domain is not None else study["domain_id"]
+    groups = [g for g in args.groups.split(",") if g]
+    unknown = set(groups) - {g["name"] for g in study["groups"]}
+    if unknown:
+        die(f"--groups: no group {', '.join(sorted(unknown))} in {study['name']} "
+            f"(its groups: {', '.join(g['name'] for g in study['groups'])})")
+    if groups:
+        study["groups"] = [g for g in study["groups"] if g["name"] in groups]
     args.conditions = [c for c in args.conditions.split(",") if c]
     known = {c["name"] for g in study["groups"] for c in g["conditions"]}
     if set(args.conditions) - known:

@@ -233,7 +233,7 @@ def smoke():
     # A smoke size: ~5k env steps a run, the setter small, heartbeats fast so a learner's start-up
     # listen is short; the study's own alchemy settings otherwise.
     cmd = [os.path.join(REPO, "deploy", "reproduce.sh"), "losses", "--seeds", "2", "--budget-minutes", "0.05",
-           "--conditions", "vfc,oracle", "--eval-episodes", "50", "--bin", BIN, "--runs", runs, "--page-dir", page,
+           "--groups", "alchemy", "--conditions", "vfc,oracle", "--eval-episodes", "50", "--bin", BIN, "--runs", runs, "--page-dir", page,
            "--domain", str(DOMAIN), "--progress-s", "5",
            "--set", "setter.hidden=16", "--set", "setter.conditioning=resize4", "--set", "setter.batch_size=16",
            "--set", "status.heartbeat_s=0.2", "--set", "metrics.report_interval_s=1"]
