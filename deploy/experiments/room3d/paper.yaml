@@ -1,8 +1,8 @@
 # The 3D room at the paper's size (appendix B.3): 72x96 frames, 500-step episodes, the paper's
 # solver net (the solver.* defaults: ResNet 16-32-32 with 2 blocks a section, torso 256, LSTM
-# 256), single-colour finding on oracle goals. It runs on 2 cores but learns slowly there (the
-# NN library trains this net at ~375 frames/s a core); oracle_small.yaml beside it is the one
-# sized for 2 cores. Change env.params.task (colour_pair, recoloured, recoloured_pair,
+# 256), single-colour finding on oracle goals. It runs on 2 cores but learns slowly there:
+# measured 364-402 frames/s with 2 actors (RESULTS.md beside it), the NN library's ~375 a core;
+# oracle_small.yaml beside it is the one sized for 2 cores. Change env.params.task (colour_pair, recoloured, recoloured_pair,
 # location) and actor.goal_source (setter, uniform, desired) for the paper's other conditions.
 #   deploy/run_local.sh deploy/experiments/room3d/paper.yaml
 experiment:
