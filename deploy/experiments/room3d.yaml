@@ -10,7 +10,7 @@
 extends: room3d/oracle_small.yaml
 study:  # read by deploy/reproduce.sh, removed before a process sees the config
   frames: 3000000            # env steps a run: oracle_small.yaml's budget
-  frames_per_minute: 150000  # with the setter learner beside 2 actors and the solver learner
+  frames_per_minute: 150000  # an estimate (the solver alone did ~200k/min); not yet measured with the setter learner
 experiment:
   name: room3d_oracle
   seed: 1
