@@ -170,7 +170,11 @@ with netns.Cluster(HOSTS, sshd=True) as cluster:
                  f"{cluster.addr('c')} actors=1 interface=eth0 dir={folder['c']}\n")
     sets = [f"experiment.name={NAME}", "experiment.run_root=runs", f"transport.domain_id={DOMAIN}",
             "transport.lease_s=2", "metrics.report_interval_s=1", "learner.max_updates=0",
-            "learner.checkpoint_interval_s=1000"]
+            "learner.checkpoint_interval_s=1000",
+            # b's credits come back to the learner 3 s into its 10 s cut: at the default 10 s they
+            # returned only as the cut ended whenever the learner had just granted its next round
+            # to b (the actor with fewer trajectories in flight), and c then had none to act on.
+            "learner.credit_expire_s=3"]
     argv = [os.path.join(folder["a"], "deploy", "launch.sh"), CONFIG, "--hosts", hosts_file, "--bin", BIN,
             "--grace", "10"] + sum([["--set", kv] for kv in sets], [])
     launcher = cluster.popen("a", argv, cwd=folder["a"], env=ENV, stdout=open(launcher_out, "w"),

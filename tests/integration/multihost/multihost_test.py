@@ -76,7 +76,10 @@ def record_after(process, t):
 
 def case_train_cut():
     with netns.Cluster(["a", "b", "c"]) as c:
-        start(c, "a", "solver_learner", [], ["learner.max_updates=0", "learner.checkpoint_interval_s=1000"])
+        # b's credits come back 3 s into its 10 s cut (the default 10 s returns them only as it ends
+        # whenever the learner's next round had gone to b), so c's actor has credits to feed it.
+        start(c, "a", "solver_learner", [], ["learner.max_updates=0", "learner.checkpoint_interval_s=1000",
+                                             "learner.credit_expire_s=3"])
         start(c, "b", "actor", ["--id", "1"])
         start(c, "c", "actor", ["--id", "2"])
         # Both actors act on the learner's parameters and publish: versions advance on both.
