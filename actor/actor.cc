@@ -374,7 +374,8 @@ void Actor::Report(bool final) {
   log::Info("frames {} ({:.0f}/s) episodes {} version {} setter {} success{}{}{}{}{}", frames_, fps, episodes_,
             solver_params_->version(), goal_source_->version(), tally_.ProgressText(),
             valid_text.empty() ? "" : " valid goals" + valid_text,
-            invalid_frames_text.empty() ? "" : " frames on invalid goals" + invalid_frames_text, source_text,
+            invalid_frames_text.empty() ? "" : " frames on invalid goals" + invalid_frames_text,
+            source_text.empty() ? "" : " " + source_text,
             traj_drops_ ? fmt::format(" dropped {}", traj_drops_) : "");
   valid_goals_.clear();
   invalid_frames_.clear();

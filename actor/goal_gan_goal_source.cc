@@ -129,7 +129,8 @@ class GoalGanGoalSource final : public GoalSource {
                                 .Add("memory", schedule_.memory().size())
                                 .Add("memory_added", schedule_.memory().added())
                                 .Add("generated", schedule_.generated())
-                                .Add("from_memory", schedule_.from_memory()));
+                                .Add("from_memory", schedule_.from_memory())
+                                .Add("param_updates", params_->applied()));
     return fmt::format("memory {}", schedule_.memory().size());
   }
 

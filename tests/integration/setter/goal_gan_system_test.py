@@ -66,8 +66,11 @@ if not d_losses:
 for a in ("actor_0", "actor_1"):
     rs = records(a)
     versions = [r["setter_version"] for r in rs if "setter_version" in r]
-    if len(set(v for v in versions if v > 0)) < 2:
-        fail(f"{a} acted with fewer than 2 generator versions after the first: {versions}")
+    # The generator snapshots applied, not the versions seen in the once-a-second records: at
+    # publish_every 10 the learner publishes 30 versions, in about 2 s on a fast machine.
+    applied = rs[-1].get("goal_gan", {}).get("param_updates", 0)
+    if applied < 3:
+        fail(f"{a} applied {applied} generator snapshots, fewer than the first and 2 newer: versions {versions}")
     if versions != sorted(versions):
         fail(f"{a} generator version went backwards: {versions}")
     if max(versions) > STEPS:
