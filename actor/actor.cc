@@ -19,6 +19,7 @@
 #include "common/models/setter_net.h"
 #include "common/nn/nn.h"
 #include "common/process/process.h"
+#include "common/process/priority.h"
 #include "common/base/meters.h"
 #include "env/env.h"
 
@@ -95,6 +96,7 @@ class Actor {
   uint64_t traj_drops_ = 0, episode_drops_ = 0;
   double inference_s_ = 0.0, publish_s_ = 0.0;
   double credit_wait_s_ = 0.0;  // waiting for credits, in total
+  int nice_ = 0;                // the nice value in force (actor.nice)
   int64_t credit_waits_ = 0;    // rounds that had to wait
   bool waiting_for_credits_ = false;
 
@@ -118,6 +120,10 @@ Status Actor::Init() {
   // Before the process joins DDS: a bad goal source name is a config error.
   SSC_ASSIGN_OR_RETURN(options_, ActorOptions::FromConfig(cfg_));
   report_ = process::Cadence(cfg_.Float("metrics.report_interval_s"));
+  // Before the DDS node starts its threads, which inherit it.
+  Result<int> nice = process::NiceAtLeast(options_.nice);
+  if (!nice.ok()) return Status(nice.status().code(), "actor.nice: " + nice.status().message());
+  nice_ = *nice;
 
   SSC_ASSIGN_OR_RETURN(rt_, process::Runtime::Start(cfg_, "actor", id_, /*indexed=*/true));
   const uint64_t base_seed = rt_->Seed(id_, /*per_run=*/true);
@@ -182,10 +188,11 @@ Status Actor::Init() {
     s.episode.achieved.resize(static_cast<size_t>(spec_.goal.dim));
     s.episode.desired.resize(static_cast<size_t>(spec_.goal.dim));
   }
-  log::Info("actor {} run {:016x}: {} + {} eval x {} ({}x{}x{}, {} actions, goal dim {}), goal source {}, unroll {}",
+  log::Info("actor {} run {:016x}: {} + {} eval x {} ({}x{}x{}, {} actions, goal dim {}), goal source {}, unroll {}, "
+            "nice {}",
             id_, rt_->run_id(), options_.num_envs, options_.eval_envs, spec_.name, spec_.height, spec_.width,
             spec_.channels, spec_.num_actions, spec_.goal.dim, dds::GoalSourceName(goal_source_->kind()),
-            options_.unroll_length);
+            options_.unroll_length, nice_);
   return Status::Ok();
 }
 

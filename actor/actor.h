@@ -38,6 +38,7 @@ struct ActorOptions {
   double param_wait_report_s = 5.0;
   int eval_envs = 0;                   // extra envs on the fixed eval goal distribution
   int threads = 1;                     // inference compute threads
+  int nice = 10;                       // CPU priority below the learners on a shared host (priority.h)
   bool wait_for_params = true;
   bool wait_for_credits = true;
   double credit_retry_s = 5.0;

@@ -38,6 +38,10 @@ const ConfigTable<ActorOptions>& ActorKeys() {
                  "same policy, their unrolls are never published and their episode results (goal source eval) "
                  "train nothing")
           .Field("actor.threads", &O::threads, InRange("[1,64]"), "compute threads for inference")
+          .Field("actor.nice", &O::nice, InRange("[0,19]"),
+                 "the actor's threads run at least this nice: on a host shared with the solver learner the learner "
+                 "keeps its core and the actors act on the rest (on 2 cores with 8 actors: 37,126 frames/s at 10, "
+                 "32,561 at 0); 0 leaves the priority as launched")
           .Field("actor.wait_for_params", &O::wait_for_params,
                  "wait for the learner's first parameters before acting (false: act with own initial parameters, "
                  "version -1, never trained on)")

@@ -9,7 +9,7 @@ target_link_libraries(ssc_peer_status
 # The process runtime every role is built on: start-up, DDS node + status, cadences,
 # checkpoints, parameter publish/subscribe, the episode-result stream, teardown, the learner loop,
 # the periodic heap trim.
-add_library(ssc_process heap_trim.cc learner_loop.cc process.cc)
+add_library(ssc_process heap_trim.cc learner_loop.cc priority.cc process.cc)
 add_library(ssc::process ALIAS ssc_process)
 target_link_libraries(ssc_process
   PUBLIC ssc::base ssc::dds ssc::nn ssc::peer_status

@@ -5,3 +5,5 @@ ssc_unit_test(process_peer_status_test SOURCES peer_status_test.cc LIBS ssc::pee
 ssc_unit_test(monitor_table_test SOURCES monitor_table_test.cc LIBS ssc::monitor_table)
 # Its own binary: it sets the process's malloc options as the DDS node does.
 ssc_unit_test(process_heap_trim_test SOURCES heap_trim_test.cc LIBS ssc::process)
+# Its own binary: it raises the nice value of every thread of the test process.
+ssc_unit_test(process_priority_test SOURCES priority_test.cc LIBS ssc::process)
