@@ -15,7 +15,7 @@ Targets: frames/s >= 0.9 of the learner alone at every count, mean lag at 8 acto
 1-actor value, stuck-reader ratio >= 0.9. Prints ONE JSON line.
 
   tests/bench/scaling/run_scaling_bench.py [--bin build/release/bin] [--config deploy/experiments/location/oracle.yaml]
-      [--updates 400] [--counts 1,2,4,8] [--stuck-actors 2] [--stuck-s 20] [--set KEY=VALUE ...]
+      [--updates 2000] [--counts 1,2,4,8] [--stuck-actors 2] [--stuck-s 20] [--set KEY=VALUE ...]
 """
 import argparse
 import json
@@ -29,7 +29,8 @@ from system_runs import SystemRuns  # noqa: E402
 ap = argparse.ArgumentParser()
 ap.add_argument("--bin", default=os.environ.get("SSC_BIN", "build/release/bin"))
 ap.add_argument("--config", default="deploy/experiments/location/oracle.yaml")
-ap.add_argument("--updates", type=int, default=400, help="learner updates per actor count")
+ap.add_argument("--updates", type=int, default=2000,
+                help="learner updates per actor count (400, about 3 s at 8 actors, left the figures +-5%% apart run to run)")
 ap.add_argument("--counts", default="1,2,4,8")
 ap.add_argument("--stuck-actors", type=int, default=2)
 ap.add_argument("--stuck-s", type=float, default=20.0, help="seconds of each stuck-reader window")
