@@ -9,8 +9,10 @@
 #   deploy/run_local.sh runs/study-losses/configs/room3d-oracle.yaml   (composed by reproduce.sh)
 extends: room3d/oracle_small.yaml
 study:  # read by deploy/reproduce.sh, removed before a process sees the config
-  frames: 3000000            # env steps a run: oracle_small.yaml's budget
-  frames_per_minute: 150000  # an estimate (the solver alone did ~200k/min); not yet measured with the setter learner
+  # Env steps a run: half oracle_small.yaml's budget, whose solver's eval success is flat from 2M
+  # on (room3d/RESULTS.md); every condition anneals its learning rate to 0 at this budget.
+  frames: 3000000
+  frames_per_minute: 150000  # an estimate (the solver alone does 420k-600k/min); not yet measured with the setter learner
 experiment:
   name: room3d_oracle
   seed: 1

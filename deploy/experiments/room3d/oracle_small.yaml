@@ -45,10 +45,13 @@ learner:
   # 0.01 held the same solver's policy at uniform (deploy/experiments/alchemy/RESULTS.md).
   entropy_cost: 0.001
   publish_every: 2
-  max_updates: 9375  # 3M env steps (unroll 20 x batch 16 per update), ~15 min at 3,400 frames/s
+  # 6M env steps (unroll 20 x batch 16 per update): 11-14 min alone at 7,000-10,000 frames/s
+  # (2 actors, 2 cores). Eval success is flat from 2M on (RESULTS.md); 3M left seed 3 at 2.9x the
+  # random policy, 6M left seeds 5 and 6 at 3.7x and 3.3x on the same 5,000 episodes.
+  max_updates: 18750
   # Linearly to 0 at the budget: at a constant rate the policy kept moving to the end (seed 1,
   # eval success 0.046 at 2.4M env steps, 0.024 at 3M; RESULTS.md beside this file).
-  lr_anneal_updates: 9375
+  lr_anneal_updates: 18750
   checkpoint_interval_s: 60
 metrics:
   report_interval_s: 5
