@@ -199,6 +199,8 @@ std::string SetterLearner::ReportRole(const process::ReportInfo& info, JsonObjec
   record.Add("replay_size", replay_->size())
       .Add("eval_skipped", eval_skipped())
       .Add("invalid", invalid_)
+      // Episodes of other goal sources (uniform, oracle, eval ...): they train the judge too.
+      .Add("non_setter_episodes", without_setter_)
       .Add("uniform_entropy", trainer_->uniform_entropy());
   // Feasibility calibration: mean solver success of setter goals per f bucket of width 0.25
   // ("f025_050": f in [0.25, 0.5)).

@@ -551,8 +551,11 @@ def page_block(study, runs, args, skipped):
     quick = (args.seeds < FULL_SEEDS or any(r.budget < int(r.sizing["frames"]) for r in runs if not r.problem)
              or args.set or args.conditions or args.eval_episodes < 500)
     loads = [r.result["max_load"] for r in runs if r.result]
-    cores = os.cpu_count()
-    loaded = bool(loads) and max(loads) > cores
+    # A run is its own load: solver_learner, setter_learner and the actors, each runnable most of
+    # the time (4 processes with 2 actors: the goal_gan study's location group, alone on 2 cores,
+    # peaked at 3.4). More than those plus half a core means something else ran beside it.
+    own = args.actors + 2
+    loaded = bool(loads) and max(loads) > own + 0.5
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     commit = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True).stdout.strip() or "?"
@@ -562,7 +565,8 @@ def page_block(study, runs, args, skipped):
             why.append("a quick or smoke size (fewer seeds, a smaller budget, overrides or a subset of conditions "
                        f"than the study's {FULL_SEEDS} seeds at its budget)")
         if loaded:
-            why.append(f"a loaded machine (load average up to {max(loads):.1f} on {cores} cores)")
+            why.append(f"a loaded machine (load average up to {max(loads):.1f} on {os.cpu_count()} cores, more "
+                       f"than the run's own {own} processes)")
         lines.append(f"> **Not a result: generated from {' and '.join(why)}.** The numbers below show what the page "
                      "holds, not what the study finds.\n")
     lines.append(f"Generated {when} at commit `{commit}` from {sum(1 for r in runs if r.result)} runs "

@@ -177,6 +177,9 @@ def case_goal_sources():
             srec = records("setter_learner")
             if srec[-1].get("received", 0) <= 0 or any(r.get("invalid", 0) for r in srec):
                 fail(f"setter learner: received {srec[-1].get('received')}, invalid {srec[-1].get('invalid')}")
+            if not 0 <= srec[-1].get("non_setter_episodes", -1) <= srec[-1]["received"]:
+                fail(f"setter learner: non_setter_episodes {srec[-1].get('non_setter_episodes')} of "
+                     f"{srec[-1]['received']} received")
         elif any(v != -1 for v in sv):
             fail(f"goal source {source} reported a setter version: {sorted(set(sv))}")
         # The corridor's goal box lies inside its valid range: every source's goals are valid,
