@@ -552,10 +552,11 @@ def page_block(study, runs, args, skipped):
              or args.set or args.conditions or args.eval_episodes < 500)
     loads = [r.result["max_load"] for r in runs if r.result]
     # A run is its own load: solver_learner, setter_learner and the actors, each runnable most of
-    # the time (4 processes with 2 actors: the goal_gan study's location group, alone on 2 cores,
-    # peaked at 3.4). More than those plus half a core means something else ran beside it.
+    # the time, and at a run's end the next one starting while it tears down. Alone on 2 cores
+    # with 2 actors the goal_gan study's location group peaked at 3.4, the stability study's at
+    # 4.6. More than those processes plus a core means something else ran beside them.
     own = args.actors + 2
-    loaded = bool(loads) and max(loads) > own + 0.5
+    loaded = bool(loads) and max(loads) > own + 1
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     commit = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True).stdout.strip() or "?"
