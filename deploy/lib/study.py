@@ -25,6 +25,16 @@ checkpoints, eval episodes and distribution) is reused; one stopped part-way is 
 newest checkpoint (the learners' --resume); a run of another fingerprint is moved aside to
 RUN.earlier-<UTC time> and run again. So running a study twice redoes nothing, and changing a
 condition's config redoes exactly its runs.
+
+Sharing: the alchemy studies repeat conditions (the oracle is in every group; the setter with
+V+F+C, conditioned on the ResNet, is losses' vfc, conditioning's resnet, stability's paper and
+goal_gan's setter). A run about to start first looks for a finished run of another study in a
+folder beside this study's (runs/study-*/) with the same content: the same composed process
+config but for experiment.name and transport.domain_id, the same overrides, seed, run number
+(an oracle's second run is shared only with another second run, so the noise floor stays two
+independent runs), budget, checkpoints and evaluation. When one exists its record and eval curve
+are copied in (result.json names it as `reused_from`) instead of training again, and the page
+says how many runs it shares. --no-reuse turns this off.
 """
 import argparse
 import datetime
@@ -270,6 +280,13 @@ def prepare(run, args):
           "episodes": args.eval_episodes, "eval": run.eval, "actors": args.actors}
     fp["sets"] = [s for s in fp["sets"] if not s.startswith(("experiment.run_root=", "transport.domain_id="))]
     run.fingerprint = hashlib.sha256(json.dumps(fp, sort_keys=True).encode()).hexdigest()[:16]
+    # What another study's run must match to stand in for this one (module docstring, Sharing):
+    # the fingerprint without the study's names (the header comment, experiment.name, the domain).
+    content = merge(cfg, {})
+    content.get("experiment", {}).pop("name", None)
+    content.get("transport", {}).pop("domain_id", None)
+    shared = dict(fp, config=yaml.safe_dump(content, sort_keys=True), run=run.rerun)
+    run.content_fingerprint = hashlib.sha256(json.dumps(shared, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def read_json(path):
@@ -300,6 +317,33 @@ def state_of(run):
     if os.path.isdir(run.dir):  # not started by this script: kept, out of the way
         os.rename(run.dir, f"{run.dir}.earlier-{utc_stamp()}")
     return "fresh", None
+
+
+def find_donor(run, args):
+    """A finished run of another study with this run's content fingerprint: (its folder, its
+    record), or None. Folders beside this study's run folder are searched, in name order."""
+    for path in sorted(glob.glob(os.path.join(os.path.dirname(args.runs), "*", "*", "result.json"))):
+        folder = os.path.dirname(path)
+        if os.path.dirname(folder) == args.runs:
+            continue  # never within one study: two of its conditions alike would be paired with themselves
+        res = read_json(path)
+        if res and res.get("content_fingerprint") == run.content_fingerprint and os.path.exists(
+                os.path.join(folder, "eval.metrics.jsonl")):
+            return folder, res
+    return None
+
+
+def adopt(run, donor):
+    """This run's record and eval curve from a donor run of another study (find_donor)."""
+    folder, res = donor
+    os.makedirs(run.dir, exist_ok=True)
+    shutil.copy(os.path.join(folder, "eval.metrics.jsonl"), os.path.join(run.dir, "eval.metrics.jsonl"))
+    out = dict(res, study=run.study["name"], group=run.group["name"], condition=run.cond["name"],
+               config=rel(run.config_path), composed_from=run.files, fingerprint=run.fingerprint,
+               content_fingerprint=run.content_fingerprint, reused_from=res.get("reused_from") or rel(folder))
+    with open(os.path.join(run.dir, "result.json"), "w") as fh:
+        json.dump(out, fh)
+    return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -451,6 +495,7 @@ def evaluate(run, args, max_load):
            "frames_to_0.95": reached,
            "min_success_after_0.95": min(s for f, s in curve if f >= reached) if reached is not None else None,
            "machine": machine(), "max_load": round(max_load, 2), "fingerprint": run.fingerprint,
+           "content_fingerprint": run.content_fingerprint,
            "finished": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
     if run.group.get("heat_map") == run.cond["name"] and run.seed == 1 and run.rerun == 1:
         dens = os.path.join(run.dir, "setter_density.jsonl")
@@ -572,6 +617,12 @@ def page_block(study, runs, args, skipped):
                      "holds, not what the study finds.\n")
     lines.append(f"Generated {when} at commit `{commit}` from {sum(1 for r in runs if r.result)} runs "
                  f"(seeds {', '.join(map(str, seeds_run)) or 'none'}).\n")
+    reused = [r for r in runs if r.result and r.result.get("reused_from")]
+    if reused:
+        lines.append(f"{len(reused)} of these runs are shared with other studies: the same composed process config "
+                     "(but for its name and DDS domain), seed, run, budget and evaluation, trained once; each "
+                     "one's result.json names the run it comes from (`reused_from`): "
+                     + ", ".join(sorted({os.path.dirname(r.result["reused_from"]) for r in reused})) + ".\n")
     for s in skipped:
         lines.append(f"- Not run: {s}")
     if skipped:
@@ -818,6 +869,8 @@ def main():
     ap.add_argument("--json", action="store_true", help="--dry-run: one JSON line a run (name, dir, group, "
                                                         "condition, seed, run, budget, every, fingerprint or problem)")
     ap.add_argument("--progress-s", type=float, default=15.0, help="seconds between progress lines")
+    ap.add_argument("--no-reuse", action="store_true", help="train every run here, even one another study has "
+                                                             "finished with the same content (module docstring)")
     args = ap.parse_args()
     study = load_study(args.study)
     os.chdir(REPO)
@@ -868,13 +921,23 @@ def main():
         res = read_json(os.path.join(r.dir, "result.json"))
         if res and res.get("fingerprint") == r.fingerprint:
             r.result, states[r.name] = res, "done"
+            if res.get("content_fingerprint") != r.content_fingerprint and not args.dry_run:
+                # Recorded before sharing existed (or by another version of its rule): now a donor.
+                res["content_fingerprint"] = r.content_fingerprint
+                with open(os.path.join(r.dir, "result.json"), "w") as fh:
+                    json.dump(res, fh)
     todo = [r for r in runs_ok if not r.result]
+    donors = {} if args.no_reuse else {r.name: d for r in todo for d in [find_donor(r, args)] if d}
+    for name, (folder, _) in donors.items():
+        states[name] = f"to reuse from {rel(folder)}"
     for g in study["groups"]:
         got = {r.budget for r in runs_ok if r.group is g}
         if len(got) > 1:
             die(f"group {g['name']}: its conditions have different budgets ({', '.join(map(fmt_frames, sorted(got)))}); "
                 "give the group frames and frames_per_minute in study.yaml")
-    say(f"{study['name']}: {len(runs_ok)} runs ({len(runs_ok) - len(todo)} done, {len(todo)} to run) in "
+    say(f"{study['name']}: {len(runs_ok)} runs ({len(runs_ok) - len(todo)} done, "
+        + (f"{len(donors)} to reuse from other studies, " if donors else "")
+        + f"{len(todo) - len(donors)} to run) in "
         f"{rel(args.runs)}/; budgets: " + ", ".join(
             f"{g['name']} {fmt_frames(next(r.budget for r in runs_ok if r.group is g))} env steps"
             for g in study["groups"] if any(r.group is g for r in runs_ok)))
@@ -883,7 +946,8 @@ def main():
             rec = {"name": r.name, "dir": r.dir, "group": r.group["name"], "condition": r.cond["name"],
                    "seed": r.seed, "run": r.rerun, "state": states.get(r.name, "to run")}
             rec.update({"problem": r.problem} if r.problem else
-                       {"budget": r.budget, "every": r.every, "fingerprint": r.fingerprint, "eval": r.eval})
+                       {"budget": r.budget, "every": r.every, "fingerprint": r.fingerprint,
+                        "content_fingerprint": r.content_fingerprint, "eval": r.eval})
             print(json.dumps(rec))
         return
     if args.dry_run:
@@ -899,6 +963,11 @@ def main():
             if state == "done":
                 r.result = res
                 continue
+            if state == "fresh" and r.name in donors:
+                r.result = adopt(r, donors[r.name])
+                say(f"[{i}/{len(todo)}] {r.name}: reused {r.result['reused_from']} (the same run of another study), "
+                    f"eval success {r.result['final']:.3f} at {fmt_frames(r.budget)}")
+                continue
             ckpts = glob.glob(os.path.join(r.dir, "checkpoints", "solver", "ckpt-*.ssc"))
             # Training ended but the evaluation did not: only the evaluation is left.
             if state == "partial" and (read_json(os.path.join(r.dir, "train_time.json")) or {}).get("done"):
@@ -906,7 +975,7 @@ def main():
             else:
                 resume = state == "partial" and bool(ckpts)
                 say(f"[{i}/{len(todo)}] {r.name}: " + ("continuing from its newest checkpoint" if resume else "starting"))
-                remaining = sum(x.budget for x in todo[i:])
+                remaining = sum(x.budget for x in todo[i:] if x.name not in donors)
                 train(r, i, len(todo), progress, remaining, args, resume)
             r.result = evaluate(r, args, progress.load)
             say(f"[{i}/{len(todo)}] {r.name}: eval success {r.result['final']:.3f} at {fmt_frames(r.budget)} "

@@ -183,8 +183,61 @@ def logic():
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def sharing():
+    """A run another study finished with the same content is reused, not trained again: the
+    goal_gan study's alchemy oracle and setter runs stand in for the stability study's oracle and
+    paper-losses runs (the same composed config but for the names), second runs only for second
+    runs; the remedy, which no other study has, is still to run."""
+    tmp = tempfile.mkdtemp(prefix="ssc_reproduce_sharing_")
+    try:
+        donor_runs, runs = os.path.join(tmp, "study-goal_gan"), os.path.join(tmp, "study-stability")
+        common = ["--bin", BIN, "--seeds", "2", "--groups", "alchemy", "--domain", str(DOMAIN)]
+        donors = plan("goal_gan", donor_runs, ["--groups", "alchemy"])
+        for k, rec in enumerate(donors):
+            fixture_run(rec, k)
+            with open(os.path.join(rec["dir"], "result.json")) as fh:
+                res = json.load(fh)
+            res["content_fingerprint"] = rec["content_fingerprint"]
+            with open(os.path.join(rec["dir"], "result.json"), "w") as fh:
+                json.dump(res, fh)
+        mine = plan("stability", runs, ["--groups", "alchemy"])
+        states = {r["name"]: r["state"] for r in mine}
+        check(states["alchemy-oracle-seed1-run2"] == f"to reuse from {os.path.relpath(donor_runs, REPO)}/alchemy-oracle-seed1-run2"
+              and states["alchemy-paper-seed2"].endswith("/alchemy-setter-seed2")
+              and states["alchemy-remedy-seed1"] == "to run",
+              f"the plan reuses the other study's alike runs, second runs from second runs ({states})")
+        r = subprocess.run(STUDY + ["stability", "--runs", runs, "--conditions", "oracle,paper", "--page-dir", tmp]
+                           + common, capture_output=True, text=True, timeout=120)
+        check(r.returncode == 0 and "starting" not in r.stderr and r.stderr.count(": reused ") == 6,
+              f"a study whose runs another study finished trains none of them ({r.stderr.strip()[-400:]})")
+        for name, donor in (("alchemy-oracle-seed2-run2", "alchemy-oracle-seed2-run2"),
+                            ("alchemy-paper-seed1", "alchemy-setter-seed1")):
+            got = json.load(open(os.path.join(runs, name, "result.json")))
+            want = json.load(open(os.path.join(donor_runs, donor, "result.json")))
+            check(got["curve"] == want["curve"] and got["condition"] == name.split("-")[1]
+                  and got["reused_from"].endswith(donor)
+                  and open(os.path.join(runs, name, "eval.metrics.jsonl")).read()
+                  == open(os.path.join(donor_runs, donor, "eval.metrics.jsonl")).read(),
+                  f"{name}: the curve, eval metrics and source of {donor}, under its own condition")
+        text = open(os.path.join(tmp, "RESULTS.md")).read()
+        check("6 of these runs are shared with other studies" in text, "the page says which runs are shared")
+        again = subprocess.run(STUDY + ["stability", "--runs", runs, "--conditions", "oracle,paper", "--page-dir", tmp,
+                                        "--no-reuse", "--dry-run"] + common, capture_output=True, text=True)
+        check("6 runs (6 done, 0 to run)" in again.stderr, f"reused runs count as done ({again.stderr.strip()[-200:]})")
+        fresh = plan("stability", os.path.join(tmp, "elsewhere", "study-stability"), ["--groups", "alchemy"])
+        check(all(r["state"] == "to run" for r in fresh), "no donor outside the sibling study folders")
+        nore = subprocess.run(STUDY + ["stability", "--runs", os.path.join(tmp, "study-x"), "--no-reuse", "--dry-run",
+                                       "--json"] + common, capture_output=True, text=True)
+        check(nore.returncode == 0 and all(json.loads(l)["state"] == "to run" for l in nore.stdout.splitlines()),
+              "--no-reuse: every run is to run")
+    finally:
+        if not os.environ.get("SSC_TEST_KEEP"):
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 def figures():
     logic()
+    sharing()
     tmp = tempfile.mkdtemp(prefix="ssc_reproduce_figures_")
     try:
         studies = sorted(d for d in os.listdir(os.path.join(REPO, "deploy", "experiments"))
