@@ -39,8 +39,11 @@ class Uniform final : public SolverPolicy {
 std::unique_ptr<SolverPolicy> UniformPolicy(int num_actions) { return std::make_unique<Uniform>(num_actions); }
 
 Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed,
-                                  EvalGoals which) {
+                                  EvalGoals which, double temperature) {
   if (episodes < 1) return InvalidArgument("need at least one eval episode");
+  if (!(temperature >= 0.0) || !std::isfinite(temperature)) {
+    return InvalidArgument("eval temperature must be finite and >= 0, got " + std::to_string(temperature));
+  }
   SSC_ASSIGN_OR_RETURN(const ActorOptions options, ActorKeys().Read(cfg));
   const int K = static_cast<int>(std::min<int64_t>(options.num_envs, episodes));
   std::vector<std::unique_ptr<env::Env>> envs;
@@ -95,16 +98,23 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
       if (!active[static_cast<size_t>(k)]) continue;
       env::Env& e = *envs[static_cast<size_t>(k)];
       const float* lg = logits.data() + static_cast<size_t>(k) * A;
-      const float mx = *std::max_element(lg, lg + A);
-      double total = 0.0;
-      for (int a = 0; a < A; ++a) total += std::exp(static_cast<double>(lg[a] - mx));
-      double u = action_rng.Uniform() * total;
-      int action = A - 1;
-      for (int a = 0; a < A; ++a) {
-        u -= std::exp(static_cast<double>(lg[a] - mx));
-        if (u < 0.0) {
-          action = a;
-          break;
+      const float* top = std::max_element(lg, lg + A);
+      const float mx = *top;
+      // Drawn at every temperature, so the same episodes see the same action stream.
+      const double draw = action_rng.Uniform();
+      int action = static_cast<int>(top - lg);
+      if (temperature > 0.0) {
+        const double inv = 1.0 / temperature;
+        double total = 0.0;
+        for (int a = 0; a < A; ++a) total += std::exp(static_cast<double>(lg[a] - mx) * inv);
+        double u = draw * total;
+        action = A - 1;
+        for (int a = 0; a < A; ++a) {
+          u -= std::exp(static_cast<double>(lg[a] - mx) * inv);
+          if (u < 0.0) {
+            action = a;
+            break;
+          }
         }
       }
       const env::StepResult s = e.Step(action);

@@ -36,8 +36,10 @@ enum class EvalGoals { kEval, kDesired, kValid };
 std::unique_ptr<SolverPolicy> UniformPolicy(int num_actions);
 
 // Runs `episodes` eval episodes over actor.num_envs environments, seeds derived from `seed`
-// only (the same episodes and goals for every set of parameters).
+// only (the same episodes and goals for every set of parameters). Actions are sampled from
+// softmax(logits / temperature): 1 is the policy as trained, 0 takes the most likely action
+// (the first of ties).
 Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64_t episodes, uint64_t seed,
-                                  EvalGoals goals = EvalGoals::kEval);
+                                  EvalGoals goals = EvalGoals::kEval, double temperature = 1.0);
 
 }  // namespace ssc::actor

@@ -5,8 +5,9 @@
 // Prints one JSON line per checkpoint: {"checkpoint":..,"updates":..,"frames":..,"episodes":..,"success":..};
 // with --per-episode also "goal_dim", "goals" and "starts" (flat, goal_dim floats per episode;
 // starts only where the env reports a start) and "succeeded" (0/1), for maps of where it fails.
+// --temperature T samples the checkpoints' actions from softmax(logits / T) (0: the most likely).
 //   solver_eval --config CFG [--episodes 500] [--seed 7] [--goals eval|desired|valid] [--per-episode]
-//       (CKPT... | --policy random)
+//       [--temperature 1] (CKPT... | --policy random)
 #include <cstdio>
 
 #include "actor/actor.h"
@@ -24,6 +25,8 @@ ssc::Status Run(int argc, char** argv) {
   flags.Value("episodes", "500", "eval episodes per checkpoint").Value("seed", "7", "eval seed")
       .Value("goals", "eval", "goal distribution of the episodes: eval (the env's fixed one), desired or valid (the oracle's)")
       .Value("policy", "checkpoints", "checkpoints (the positional CKPT files) or random (the uniform policy, no CKPT)")
+      .Value("temperature", "1", "checkpoints: actions from softmax(logits / T); 1 the policy as trained, 0 its most "
+             "likely action")
       .Switch("per-episode", "add each episode's goal, start and success to the JSON line")
       .AllowPositional();
   SSC_RETURN_IF_ERROR(flags.Parse(argc, argv));
@@ -35,6 +38,8 @@ ssc::Status Run(int argc, char** argv) {
     return ssc::InvalidArgument("--policy must be checkpoints or random, got '" + policy_kind + "'");
   }
   const bool random = policy_kind == "random";
+  SSC_ASSIGN_OR_RETURN(double temperature, ssc::ParseFloat(flags.Get("temperature")));
+  if (random && temperature != 1.0) return ssc::InvalidArgument("--policy random takes no --temperature");
   if (!random && flags.positional().empty()) return ssc::InvalidArgument("no checkpoint given");
   if (random && !flags.positional().empty()) return ssc::InvalidArgument("--policy random takes no checkpoint");
   const std::string& goals = flags.Get("goals");
@@ -71,7 +76,8 @@ ssc::Status Run(int argc, char** argv) {
     SSC_ASSIGN_OR_RETURN(ssc::nn::Checkpoint ckpt, ssc::nn::ReadCheckpoint(path));
     SSC_RETURN_IF_ERROR(policy->Load(ckpt.params, ckpt.layout_hash).WithContext(path));
     SSC_ASSIGN_OR_RETURN(ssc::actor::EvalResult r,
-                         ssc::actor::EvaluateSolver(cfg, *policy, episodes, static_cast<uint64_t>(seed), which));
+                         ssc::actor::EvaluateSolver(cfg, *policy, episodes, static_cast<uint64_t>(seed), which,
+                                                    temperature));
     ssc::JsonObject o;
     o.Add("checkpoint", path)
         .Add("updates", ckpt.counters.count("updates") ? ckpt.counters.at("updates") : int64_t{-1})

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "actor/actor.h"
@@ -373,6 +374,63 @@ TEST(EvaluateSolverTest, ValidGoalsAndTheUniformPolicy) {
   uniform->Step(obs, goals, start, state, logits, values);
   EXPECT_EQ(logits, std::vector<float>(logits.size(), 0.f));
   EXPECT_EQ(values, std::vector<float>(2, 0.f));
+}
+
+// A policy that prefers one action by a margin of 1 in its logits and knows nothing else.
+class Prefers final : public SolverPolicy {
+ public:
+  Prefers(int num_actions, int preferred) : num_actions_(num_actions), preferred_(preferred) {}
+  int state_size() const override { return 0; }
+  int num_actions() const override { return num_actions_; }
+  uint64_t layout_hash() const override { return 0; }
+  size_t num_params() const override { return 0; }
+  Status Load(std::span<const float>, uint64_t) override { return Status::Ok(); }
+  void Step(std::span<const uint8_t>, std::span<const float>, std::span<const uint8_t>, std::span<float>,
+            std::span<float> logits, std::span<float> values) override {
+    for (size_t i = 0; i < logits.size(); ++i) {
+      logits[i] = static_cast<int>(i % static_cast<size_t>(num_actions_)) == preferred_ ? 1.f : 0.f;
+    }
+    std::fill(values.begin(), values.end(), 0.f);
+  }
+
+ private:
+  int num_actions_, preferred_;
+};
+
+// --temperature: 1 is the policy as trained (the default call); towards 0 the actions become
+// the most likely one's, so a tiny temperature and 0 play the same episodes alike, and unlike 1.
+TEST(EvaluateSolverTest, TemperatureScalesTheLogitsAndZeroIsTheMostLikelyAction) {
+  Config cfg;
+  ASSERT_TRUE(cfg.Set("env.name", "location2d").ok());
+  ASSERT_TRUE(cfg.Set("actor.num_envs", "4").ok());
+  auto env = env::MakeEnv("location2d", {});
+  ASSERT_TRUE(env.ok());
+  // Success over 200 episodes for each preferred action at temperature 0: the actions differ, so
+  // do the outcomes of always taking one of them.
+  Prefers policy((*env)->spec().num_actions, 1);
+  auto base = EvaluateSolver(cfg, policy, 200, 11);
+  auto one = EvaluateSolver(cfg, policy, 200, 11, EvalGoals::kEval, 1.0);
+  auto zero = EvaluateSolver(cfg, policy, 200, 11, EvalGoals::kEval, 0.0);
+  auto tiny = EvaluateSolver(cfg, policy, 200, 11, EvalGoals::kEval, 1e-3);
+  ASSERT_TRUE(base.ok() && one.ok() && zero.ok() && tiny.ok()) << zero.status().message();
+  EXPECT_EQ(base->succeeded, one->succeeded);
+  EXPECT_EQ(base->steps, one->steps);
+  EXPECT_EQ(zero->succeeded, tiny->succeeded);
+  EXPECT_EQ(zero->steps, tiny->steps);
+  EXPECT_NE(zero->steps, one->steps);
+  // The same episodes whatever the temperature (recorded in the order they end).
+  auto episodes = [](const EvalResult& r) {
+    std::vector<std::pair<float, float>> g;
+    for (size_t i = 0; i + 1 < r.goals.size(); i += 2) g.emplace_back(r.goals[i], r.goals[i + 1]);
+    std::sort(g.begin(), g.end());
+    return g;
+  };
+  EXPECT_EQ(episodes(*zero), episodes(*one));
+  for (double bad : {-0.5, std::nan("")}) {
+    auto r = EvaluateSolver(cfg, policy, 10, 11, EvalGoals::kEval, bad);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.status().message().find("temperature"), std::string::npos) << r.status().message();
+  }
 }
 
 }  // namespace
