@@ -69,6 +69,9 @@ FIXED_SOURCES = {"oracle", "uniform", "desired"}
 BEGIN, END = "<!-- reproduce.sh: begin (generated; edits between these lines are overwritten) -->", \
     "<!-- reproduce.sh: end -->"
 FULL_SEEDS = 5
+# Cores other programs may take, on average over a run's training, before the page calls the
+# machine loaded: a quarter of one of the 2 cores.
+OTHERS_CPU_LIMIT = 0.25
 
 
 def die(msg):
@@ -248,11 +251,16 @@ def prepare(run, args):
         fh.write(text)
     user_sets = g.get("set", []) + run.cond.get("set", []) + args.set
     vals, err = query(args.bin, run.composed, ["actor.unroll_length", "learner.batch_size", "actor.goal_source",
-                                               "learner.lr_anneal_updates"], user_sets)
+                                               "learner.lr_anneal_updates", "setter.algorithm"], user_sets)
     if err:
         run.problem = f"its config does not load: {err}"
         return
-    unroll, batch, run.goal_source, anneal = int(vals[0]), int(vals[1]), vals[2], int(vals[3])
+    unroll, batch, run.goal_source, anneal, algorithm = int(vals[0]), int(vals[1]), vals[2], int(vals[3]), vals[4]
+    if run.goal_source not in FIXED_SOURCES and (run.goal_source == "goal_gan") != (algorithm == "goal_gan"):
+        # What setter_learner refuses at its start: found here, before the runs before it have trained.
+        run.problem = (f"actor.goal_source is {run.goal_source} but setter.algorithm is {algorithm}: the Goal GAN "
+                       "needs both set to goal_gan, the setter neither")
+        return
     if run.goal_source not in FIXED_SOURCES | {"setter"}:
         err = goal_source_problem(args.bin, run.composed, user_sets, args.domain)
         if err:
@@ -392,6 +400,51 @@ class Progress:
         self.load = max(self.load, os.getloadavg()[0])
 
 
+class CpuMeter:
+    """How much CPU something other than the run took while it trained, in cores: the machine's
+    busy time (/proc/stat) minus the run's own processes' (/proc/PID/stat utime + stime, and this
+    script's), over the wall time. A load average cannot say this: a run's own processes alone
+    make it 3.4-4.6 on 2 cores."""
+
+    def __init__(self):
+        self.tick = os.sysconf("SC_CLK_TCK")
+        self.own = {}  # pid -> newest CPU jiffies seen
+        self.t0, self.busy0 = time.time(), self._busy()
+        self.self0 = self._pid_jiffies(os.getpid()) or 0
+
+    @staticmethod
+    def _busy():
+        try:
+            with open("/proc/stat") as fh:
+                v = [int(x) for x in fh.readline().split()[1:]]
+        except (OSError, ValueError):
+            return None
+        return sum(v) - v[3] - (v[4] if len(v) > 4 else 0)  # all but idle and iowait
+
+    @staticmethod
+    def _pid_jiffies(pid):
+        try:
+            with open(f"/proc/{pid}/stat") as fh:
+                fields = fh.read().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            return None
+        return int(fields[11]) + int(fields[12])  # utime, stime (fields 14 and 15 of proc(5))
+
+    def sample(self, procs):
+        for p in procs:
+            j = self._pid_jiffies(p.pid) if p.poll() is None else None
+            if j is not None:
+                self.own[p.pid] = j
+
+    def others_cores(self):
+        busy = self._busy()
+        wall = time.time() - self.t0
+        if busy is None or self.busy0 is None or wall <= 0:
+            return None
+        own = sum(self.own.values()) + (self._pid_jiffies(os.getpid()) or 0) - self.self0
+        return max(0.0, (busy - self.busy0 - own) / self.tick / wall)
+
+
 def train(run, index, total, progress, remaining_after, args, resume):
     os.makedirs(run.dir, exist_ok=True)
     with open(os.path.join(run.dir, "study_run.json"), "w") as fh:
@@ -420,7 +473,9 @@ def train(run, index, total, progress, remaining_after, args, resume):
     metrics = os.path.join(run.dir, "solver_learner.metrics.jsonl")
     start_frames = last_frames(metrics) if resume else 0
     next_line = 0.0
+    meter = CpuMeter()
     while learner.poll() is None:
+        meter.sample(procs)
         for p in procs[1:]:
             if p.poll() not in (None, 0):
                 for q in procs:
@@ -440,6 +495,14 @@ def train(run, index, total, progress, remaining_after, args, resume):
             next_line = now + args.progress_s
         time.sleep(0.5)
     train_s = time.time() - t0
+    others = meter.others_cores()
+    if others is not None:
+        # Over every attempt, weighted by its time (a resumed run keeps its earlier share).
+        prior = read_json(os.path.join(run.dir, "others_cpu.json")) if resume else None
+        if prior and prior.get("s"):
+            others = (prior["cores"] * prior["s"] + others * train_s) / (prior["s"] + train_s)
+        with open(os.path.join(run.dir, "others_cpu.json"), "w") as fh:
+            json.dump({"cores": round(others, 3), "s": round(train_s + (prior or {}).get("s", 0.0), 1)}, fh)
     for p in procs[1:]:
         if p.poll() is None:
             p.send_signal(signal.SIGINT)
@@ -494,7 +557,9 @@ def evaluate(run, args, max_load):
            "curve": curve, "last_quarter": last_quarter(curve, run.budget), "final": curve[-1][1],
            "frames_to_0.95": reached,
            "min_success_after_0.95": min(s for f, s in curve if f >= reached) if reached is not None else None,
-           "machine": machine(), "max_load": round(max_load, 2), "fingerprint": run.fingerprint,
+           "machine": machine(), "max_load": round(max_load, 2),
+           "others_cpu": (read_json(os.path.join(run.dir, "others_cpu.json")) or {}).get("cores"),
+           "fingerprint": run.fingerprint,
            "content_fingerprint": run.content_fingerprint,
            "finished": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
     if run.group.get("heat_map") == run.cond["name"] and run.seed == 1 and run.rerun == 1:
@@ -596,12 +661,22 @@ def page_block(study, runs, args, skipped):
     quick = (args.seeds < FULL_SEEDS or any(r.budget < int(r.sizing["frames"]) for r in runs if not r.problem)
              or args.set or args.conditions or args.eval_episodes < 500)
     loads = [r.result["max_load"] for r in runs if r.result]
-    # A run is its own load: solver_learner, setter_learner and the actors, each runnable most of
-    # the time, and at a run's end the next one starting while it tears down. Alone on 2 cores
-    # with 2 actors the goal_gan study's location group peaked at 3.4, the stability study's at
-    # 4.6. More than those processes plus a core means something else ran beside them.
+    # Loaded: something else took more than OTHERS_CPU_LIMIT cores on average while a run trained
+    # (CpuMeter). A record from before that measure has only the load average; a run is its own
+    # load there (solver_learner, setter_learner and the actors, each runnable most of the time:
+    # alone on 2 cores with 2 actors the goal_gan study's location group peaked at 3.4, the
+    # stability study's at 4.6), so more than those processes plus a core meant something else.
     own = args.actors + 2
-    loaded = bool(loads) and max(loads) > own + 1
+    others = [r.result["others_cpu"] for r in runs if r.result and r.result.get("others_cpu") is not None]
+    old_loads = [r.result["max_load"] for r in runs if r.result and r.result.get("others_cpu") is None]
+    loaded_by = []
+    if others and max(others) > OTHERS_CPU_LIMIT:
+        loaded_by.append(f"other programs took up to {max(others):.2f} of the {os.cpu_count()} cores on average while "
+                         f"a run trained, more than {OTHERS_CPU_LIMIT}")
+    if old_loads and max(old_loads) > own + 1:
+        loaded_by.append(f"load average up to {max(old_loads):.1f} on {os.cpu_count()} cores, more than the run's own "
+                         f"{own} processes")
+    loaded = bool(loaded_by)
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     commit = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True).stdout.strip() or "?"
@@ -611,8 +686,7 @@ def page_block(study, runs, args, skipped):
             why.append("a quick or smoke size (fewer seeds, a smaller budget, overrides or a subset of conditions "
                        f"than the study's {FULL_SEEDS} seeds at its budget)")
         if loaded:
-            why.append(f"a loaded machine (load average up to {max(loads):.1f} on {os.cpu_count()} cores, more "
-                       f"than the run's own {own} processes)")
+            why.append(f"a loaded machine ({'; '.join(loaded_by)})")
         lines.append(f"> **Not a result: generated from {' and '.join(why)}.** The numbers below show what the page "
                      "holds, not what the study finds.\n")
     lines.append(f"Generated {when} at commit `{commit}` from {sum(1 for r in runs if r.result)} runs "
@@ -745,7 +819,9 @@ def page_block(study, runs, args, skipped):
     lines.append("```bash\n" + command_line(study, args) + "\n```\n")
     m = machine()
     lines.append(f"Machine: {m['host']}, {m['cpu']}, {m['cores']} cores; load average during the runs up to "
-                 f"{max(loads):.1f}." if loads else "")
+                 f"{max(loads):.1f}" + (f"; other programs' CPU while a run trained {min(others):.2f}-{max(others):.2f} "
+                                        f"cores ({len(others)} runs measured)" if others else "") + "."
+                 if loads else "")
     return "\n".join(lines) + "\n", figures, verdicts
 
 

@@ -21,6 +21,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import time
 import zlib
 
 BIN, CASE = os.path.abspath(sys.argv[1]), sys.argv[2]
@@ -170,6 +171,17 @@ def logic():
         check(st.compare(results([0.10, -0.10, 0.05]), "a", "b")["verdict"] == "not distinguished",
               "an interval across zero: not distinguished")
         check(st.compare(results([0.3]), "a", "b")["verdict"] == "not distinguished", "one seed: no interval, no claim")
+
+        # Other programs' CPU: two meters over the same busy child, one counting it as the run's
+        # own and one not; the second sees exactly the child's CPU more.
+        mine, blind = st.CpuMeter(), st.CpuMeter()
+        burner = subprocess.Popen([sys.executable, "-c", "import time\nt = time.time()\nwhile time.time() - t < 1.0: pass"])
+        while burner.poll() is None:
+            mine.sample([burner])
+            time.sleep(0.1)
+        a, b = mine.others_cores(), blind.others_cores()
+        check(a is not None and b is not None and sum(mine.own.values()) > 0 and b - a > 0.05,
+              f"the CPU meter counts a run's own processes apart from the others' ({a} < {b} cores)")
 
         class Args:
             page_dir = tmp
