@@ -172,16 +172,19 @@ def logic():
               "an interval across zero: not distinguished")
         check(st.compare(results([0.3]), "a", "b")["verdict"] == "not distinguished", "one seed: no interval, no claim")
 
-        # Other programs' CPU: two meters over the same busy child, one counting it as the run's
-        # own and one not; the second sees exactly the child's CPU more.
+        # Other programs' CPU: two meters over the same busy child (0.4 s of CPU, however long that
+        # takes on a loaded machine), one counting it as the run's own and one not; the second sees
+        # the child's CPU more.
         mine, blind = st.CpuMeter(), st.CpuMeter()
-        burner = subprocess.Popen([sys.executable, "-c", "import time\nt = time.time()\nwhile time.time() - t < 1.0: pass"])
+        burner = subprocess.Popen([sys.executable, "-c",
+                                   "import time\nwhile time.process_time() < 0.4: pass"])
         while burner.poll() is None:
             mine.sample([burner])
-            time.sleep(0.1)
+            time.sleep(0.05)
         a, b = mine.others_cores(), blind.others_cores()
-        check(a is not None and b is not None and sum(mine.own.values()) > 0 and b - a > 0.05,
-              f"the CPU meter counts a run's own processes apart from the others' ({a} < {b} cores)")
+        own_s = sum(mine.own.values()) / mine.tick
+        check(a is not None and b is not None and own_s >= 0.2 and b > a,
+              f"the CPU meter counts a run's own processes apart from the others' ({own_s:.2f} s own; {a} < {b} cores)")
 
         class Args:
             page_dir = tmp
