@@ -100,11 +100,11 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
       const float* lg = logits.data() + static_cast<size_t>(k) * A;
       const float* top = std::max_element(lg, lg + A);
       const float mx = *top;
-      // Drawn at every temperature, so the same episodes see the same action stream.
+      // One draw a step at every temperature, so the random stream advances alike.
       const double draw = action_rng.Uniform();
       int action = static_cast<int>(top - lg);
-      if (temperature > 0.0) {
-        const double inv = 1.0 / temperature;
+      const double inv = temperature > 0.0 ? 1.0 / temperature : 0.0;
+      if (temperature > 0.0 && std::isfinite(inv)) {  // a subnormal temperature is 0's argmax
         double total = 0.0;
         for (int a = 0; a < A; ++a) total += std::exp(static_cast<double>(lg[a] - mx) * inv);
         double u = draw * total;

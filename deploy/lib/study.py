@@ -33,10 +33,14 @@ folder beside this study's (runs/study-*/) with the same content: the same compo
 config but for experiment.name and transport.domain_id, the same overrides, seed, run number
 (an oracle's second run is shared only with another second run, so the noise floor stays two
 independent runs), budget, checkpoints and evaluation. When one exists its record and eval curve
-are copied in (result.json names it as `reused_from`) instead of training again, and the page
-says how many runs it shares. --no-reuse turns this off.
+are copied in (result.json names it as `reused_from`, the run that trained) instead of training
+again, and the page says how many runs it shares. A run recorded before this rule carries no
+content fingerprint until its own study is run again (--report-only is enough). A study never
+takes a donor whose training run lies in its own folder, and never gives one donor to two of its
+runs. --no-reuse turns this off.
 """
 import argparse
+import copy
 import datetime
 import glob
 import hashlib
@@ -44,6 +48,7 @@ import json
 import math
 import os
 import platform
+import resource
 import shlex
 import shutil
 import signal
@@ -290,7 +295,7 @@ def prepare(run, args):
     run.fingerprint = hashlib.sha256(json.dumps(fp, sort_keys=True).encode()).hexdigest()[:16]
     # What another study's run must match to stand in for this one (module docstring, Sharing):
     # the fingerprint without the study's names (the header comment, experiment.name, the domain).
-    content = merge(cfg, {})
+    content = copy.deepcopy(cfg)
     content.get("experiment", {}).pop("name", None)
     content.get("transport", {}).pop("domain_id", None)
     shared = dict(fp, config=yaml.safe_dump(content, sort_keys=True), run=run.rerun)
@@ -327,28 +332,44 @@ def state_of(run):
     return "fresh", None
 
 
-def find_donor(run, args):
+def origin_of(folder, res):
+    """The folder of the run that trained a record (itself, or what it was reused from)."""
+    return os.path.abspath(os.path.join(REPO, res["reused_from"])) if res.get("reused_from") else folder
+
+
+def find_donor(run, args, taken):
     """A finished run of another study with this run's content fingerprint: (its folder, its
-    record), or None. Folders beside this study's run folder are searched, in name order."""
+    record), or None. Folders beside this study's run folder are searched, in name order; a donor
+    trained in this study's own folder, or one already given to another run (`taken`, origins),
+    is skipped: two runs of one study must never be one run."""
     for path in sorted(glob.glob(os.path.join(os.path.dirname(args.runs), "*", "*", "result.json"))):
         folder = os.path.dirname(path)
         if os.path.dirname(folder) == args.runs:
-            continue  # never within one study: two of its conditions alike would be paired with themselves
+            continue
         res = read_json(path)
-        if res and res.get("content_fingerprint") == run.content_fingerprint and os.path.exists(
-                os.path.join(folder, "eval.metrics.jsonl")):
-            return folder, res
+        if not (res and res.get("content_fingerprint") == run.content_fingerprint
+                and os.path.exists(os.path.join(folder, "eval.metrics.jsonl"))):
+            continue
+        origin = origin_of(folder, res)
+        if os.path.dirname(origin) == args.runs or origin in taken:
+            continue
+        return folder, res
     return None
 
 
-def adopt(run, donor):
-    """This run's record and eval curve from a donor run of another study (find_donor)."""
+def adopt(run, donor, args):
+    """This run's record and eval curve from a donor run of another study (find_donor); its
+    curriculum heat map only where this group shows one (drawn from the donor's setter density)."""
     folder, res = donor
     os.makedirs(run.dir, exist_ok=True)
     shutil.copy(os.path.join(folder, "eval.metrics.jsonl"), os.path.join(run.dir, "eval.metrics.jsonl"))
     out = dict(res, study=run.study["name"], group=run.group["name"], condition=run.cond["name"],
                config=rel(run.config_path), composed_from=run.files, fingerprint=run.fingerprint,
-               content_fingerprint=run.content_fingerprint, reused_from=res.get("reused_from") or rel(folder))
+               content_fingerprint=run.content_fingerprint, reused_from=rel(origin_of(folder, res)))
+    out.pop("heat_map", None)
+    png = heat_map(run, args, origin_of(folder, res))
+    if png:
+        out["heat_map"] = png
     with open(os.path.join(run.dir, "result.json"), "w") as fh:
         json.dump(out, fh)
     return out
@@ -402,47 +423,58 @@ class Progress:
 
 class CpuMeter:
     """How much CPU something other than the run took while it trained, in cores: the machine's
-    busy time (/proc/stat) minus the run's own processes' (/proc/PID/stat utime + stime, and this
-    script's), over the wall time. A load average cannot say this: a run's own processes alone
-    make it 3.4-4.6 on 2 cores."""
+    user, nice and system time (/proc/stat) minus the run's own processes' and this script's, over
+    the wall time. The run's processes count while they live (/proc/PID/stat utime + stime, a
+    zombie's too) and, once reaped, through getrusage(RUSAGE_CHILDREN). A load average cannot say
+    this: a run's own processes alone make it 3.4-4.6 on 2 cores."""
 
     def __init__(self):
         self.tick = os.sysconf("SC_CLK_TCK")
-        self.own = {}  # pid -> newest CPU jiffies seen
         self.t0, self.busy0 = time.time(), self._busy()
-        self.self0 = self._pid_jiffies(os.getpid()) or 0
+        self.reaped0 = self._reaped()
+        self.self0 = self._self()
 
     @staticmethod
     def _busy():
         try:
             with open("/proc/stat") as fh:
-                v = [int(x) for x in fh.readline().split()[1:]]
+                v = [int(x) for x in fh.readline().split()[1:4]]
         except (OSError, ValueError):
             return None
-        return sum(v) - v[3] - (v[4] if len(v) > 4 else 0)  # all but idle and iowait
+        return sum(v)  # user, nice, system (not idle, iowait, irq, softirq, steal)
 
     @staticmethod
-    def _pid_jiffies(pid):
+    def _reaped():
+        u = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return u.ru_utime + u.ru_stime
+
+    @staticmethod
+    def _self():
+        u = resource.getrusage(resource.RUSAGE_SELF)
+        return u.ru_utime + u.ru_stime
+
+    def _live_s(self, p):
         try:
-            with open(f"/proc/{pid}/stat") as fh:
+            with open(f"/proc/{p.pid}/stat") as fh:
                 fields = fh.read().rsplit(")", 1)[1].split()
-        except (OSError, IndexError):
+            return (int(fields[11]) + int(fields[12])) / self.tick  # utime, stime (fields 14, 15 of proc(5))
+        except (OSError, IndexError, ValueError):
             return None
-        return int(fields[11]) + int(fields[12])  # utime, stime (fields 14 and 15 of proc(5))
 
-    def sample(self, procs):
+    def others_cores(self, procs):
+        """Over the time since the meter started; procs: every process the run started (None
+        when /proc cannot say)."""
+        own = self._reaped() - self.reaped0 + self._self() - self.self0
         for p in procs:
-            j = self._pid_jiffies(p.pid) if p.poll() is None else None
-            if j is not None:
-                self.own[p.pid] = j
-
-    def others_cores(self):
-        busy = self._busy()
-        wall = time.time() - self.t0
+            if p.returncode is None:  # not reaped: alive or a zombie, its /proc entry is there
+                s = self._live_s(p)
+                if s is None:
+                    return None
+                own += s
+        busy, wall = self._busy(), time.time() - self.t0
         if busy is None or self.busy0 is None or wall <= 0:
             return None
-        own = sum(self.own.values()) + (self._pid_jiffies(os.getpid()) or 0) - self.self0
-        return max(0.0, (busy - self.busy0 - own) / self.tick / wall)
+        return max(0.0, (busy - self.busy0) / self.tick - own) / wall
 
 
 def train(run, index, total, progress, remaining_after, args, resume):
@@ -475,7 +507,6 @@ def train(run, index, total, progress, remaining_after, args, resume):
     next_line = 0.0
     meter = CpuMeter()
     while learner.poll() is None:
-        meter.sample(procs)
         for p in procs[1:]:
             if p.poll() not in (None, 0):
                 for q in procs:
@@ -495,7 +526,7 @@ def train(run, index, total, progress, remaining_after, args, resume):
             next_line = now + args.progress_s
         time.sleep(0.5)
     train_s = time.time() - t0
-    others = meter.others_cores()
+    others = meter.others_cores(procs)
     if others is not None:
         # Over every attempt, weighted by its time (a resumed run keeps its earlier share).
         prior = read_json(os.path.join(run.dir, "others_cpu.json")) if resume else None
@@ -562,17 +593,27 @@ def evaluate(run, args, max_load):
            "fingerprint": run.fingerprint,
            "content_fingerprint": run.content_fingerprint,
            "finished": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
-    if run.group.get("heat_map") == run.cond["name"] and run.seed == 1 and run.rerun == 1:
-        dens = os.path.join(run.dir, "setter_density.jsonl")
-        if os.path.exists(dens):
-            png = os.path.join(run.dir, "curriculum.png")
-            subprocess.run([os.path.join(args.bin, "plot_curriculum"), "--config", run.composed] +
-                           sum([["--set", kv] for kv in run.sets], []) + [dens, "--out", png],
-                           check=True, capture_output=True)
-            out["heat_map"] = png
+    png = heat_map(run, args, run.dir)
+    if png:
+        out["heat_map"] = png
     with open(os.path.join(run.dir, "result.json"), "w") as fh:
         json.dump(out, fh)
     return out
+
+
+def heat_map(run, args, density_dir):
+    """The group's curriculum heat map (its heat_map condition, seed 1, first run) from the setter
+    density file in density_dir, drawn into the run's folder; None for any other run."""
+    if not (run.group.get("heat_map") == run.cond["name"] and run.seed == 1 and run.rerun == 1):
+        return None
+    dens = os.path.join(density_dir, "setter_density.jsonl")
+    if not os.path.exists(dens):
+        return None
+    png = os.path.join(run.dir, "curriculum.png")
+    subprocess.run([os.path.join(args.bin, "plot_curriculum"), "--config", run.composed] +
+                   sum([["--set", kv] for kv in run.sets], []) + [dens, "--out", png],
+                   check=True, capture_output=True)
+    return png
 
 
 def last_quarter(curve, budget):
@@ -764,7 +805,7 @@ def page_block(study, runs, args, skipped):
         if g.get("reach_table"):
             lines += reach_table(gruns, label)
         heat = [r.result["heat_map"] for r in gruns if r.result.get("heat_map") and os.path.exists(r.result["heat_map"])]
-        if heat:
+        if heat and g.get("heat_map"):
             shown = os.path.join(args.page_dir, f"{g['name']}_curriculum.png")
             shutil.copy(heat[0], shown)
             figures.append(shown)
@@ -1003,7 +1044,15 @@ def main():
                 with open(os.path.join(r.dir, "result.json"), "w") as fh:
                     json.dump(res, fh)
     todo = [r for r in runs_ok if not r.result]
-    donors = {} if args.no_reuse else {r.name: d for r in todo for d in [find_donor(r, args)] if d}
+    donors, taken = {}, set()
+    for r in todo if not args.no_reuse else []:
+        started = read_json(os.path.join(r.dir, "study_run.json"))
+        if started and started.get("fingerprint") == r.fingerprint:
+            continue  # stopped part-way here: continued, not replaced
+        d = find_donor(r, args, taken)
+        if d:
+            donors[r.name] = d
+            taken.add(origin_of(*d))
     for name, (folder, _) in donors.items():
         states[name] = f"to reuse from {rel(folder)}"
     for g in study["groups"]:
@@ -1040,7 +1089,7 @@ def main():
                 r.result = res
                 continue
             if state == "fresh" and r.name in donors:
-                r.result = adopt(r, donors[r.name])
+                r.result = adopt(r, donors[r.name], args)
                 say(f"[{i}/{len(todo)}] {r.name}: reused {r.result['reused_from']} (the same run of another study), "
                     f"eval success {r.result['final']:.3f} at {fmt_frames(r.budget)}")
                 continue

@@ -173,18 +173,18 @@ def logic():
         check(st.compare(results([0.3]), "a", "b")["verdict"] == "not distinguished", "one seed: no interval, no claim")
 
         # Other programs' CPU: two meters over the same busy child (0.4 s of CPU, however long that
-        # takes on a loaded machine), one counting it as the run's own and one not; the second sees
-        # the child's CPU more.
+        # takes on a loaded machine), one given it as the run's own and one not; read while the
+        # child still lives, the second sees the child's CPU more.
         mine, blind = st.CpuMeter(), st.CpuMeter()
-        burner = subprocess.Popen([sys.executable, "-c",
-                                   "import time\nwhile time.process_time() < 0.4: pass"])
-        while burner.poll() is None:
-            mine.sample([burner])
-            time.sleep(0.05)
-        a, b = mine.others_cores(), blind.others_cores()
-        own_s = sum(mine.own.values()) / mine.tick
-        check(a is not None and b is not None and own_s >= 0.2 and b > a,
-              f"the CPU meter counts a run's own processes apart from the others' ({own_s:.2f} s own; {a} < {b} cores)")
+        burner = subprocess.Popen([sys.executable, "-c", "import sys, time\nwhile time.process_time() < 0.4: pass\n"
+                                   "print('burnt', flush=True)\ntime.sleep(60)"], stdout=subprocess.PIPE, text=True)
+        burner.stdout.readline()
+        a, b = mine.others_cores([burner]), blind.others_cores([])
+        own_s = mine._live_s(burner)
+        burner.kill()
+        burner.wait()
+        check(a is not None and b is not None and own_s >= 0.3 and b > a,
+              f"the CPU meter counts a run's own processes apart from the others' ({own_s} s own; {a} < {b} cores)")
 
         class Args:
             page_dir = tmp
@@ -239,6 +239,15 @@ def sharing():
         again = subprocess.run(STUDY + ["stability", "--runs", runs, "--conditions", "oracle,paper", "--page-dir", tmp,
                                         "--no-reuse", "--dry-run"] + common, capture_output=True, text=True)
         check("6 runs (6 done, 0 to run)" in again.stderr, f"reused runs count as done ({again.stderr.strip()[-200:]})")
+        # A run stopped part-way in this study is continued, not replaced by another study's.
+        partial_runs = os.path.join(tmp, "study-partial")
+        rec = next(r for r in plan("stability", partial_runs, ["--groups", "alchemy"]) if r["name"] == "alchemy-oracle-seed1")
+        os.makedirs(rec["dir"])
+        with open(os.path.join(rec["dir"], "study_run.json"), "w") as fh:
+            json.dump({"fingerprint": rec["fingerprint"]}, fh)
+        states = {r["name"]: r["state"] for r in plan("stability", partial_runs, ["--groups", "alchemy"])}
+        check(states["alchemy-oracle-seed1"] == "to run" and states["alchemy-oracle-seed2"].startswith("to reuse"),
+              f"a run stopped part-way is continued, not reused ({states['alchemy-oracle-seed1']})")
         fresh = plan("stability", os.path.join(tmp, "elsewhere", "study-stability"), ["--groups", "alchemy"])
         check(all(r["state"] == "to run" for r in fresh), "no donor outside the sibling study folders")
         nore = subprocess.run(STUDY + ["stability", "--runs", os.path.join(tmp, "study-x"), "--no-reuse", "--dry-run",

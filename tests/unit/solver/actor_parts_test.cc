@@ -405,8 +405,8 @@ TEST(EvaluateSolverTest, TemperatureScalesTheLogitsAndZeroIsTheMostLikelyAction)
   ASSERT_TRUE(cfg.Set("actor.num_envs", "4").ok());
   auto env = env::MakeEnv("location2d", {});
   ASSERT_TRUE(env.ok());
-  // Success over 200 episodes for each preferred action at temperature 0: the actions differ, so
-  // do the outcomes of always taking one of them.
+  // 200 episodes of a policy that prefers action 1: at temperature 0 (and 1e-3) it always takes
+  // it, at 1 it takes others too, so the episodes last differently; 1e-310 (subnormal) is 0.
   Prefers policy((*env)->spec().num_actions, 1);
   auto base = EvaluateSolver(cfg, policy, 200, 11);
   auto one = EvaluateSolver(cfg, policy, 200, 11, EvalGoals::kEval, 1.0);
@@ -417,6 +417,10 @@ TEST(EvaluateSolverTest, TemperatureScalesTheLogitsAndZeroIsTheMostLikelyAction)
   EXPECT_EQ(base->steps, one->steps);
   EXPECT_EQ(zero->succeeded, tiny->succeeded);
   EXPECT_EQ(zero->steps, tiny->steps);
+  auto subnormal = EvaluateSolver(cfg, policy, 200, 11, EvalGoals::kEval, 1e-310);
+  ASSERT_TRUE(subnormal.ok());
+  EXPECT_EQ(zero->succeeded, subnormal->succeeded);
+  EXPECT_EQ(zero->steps, subnormal->steps);
   EXPECT_NE(zero->steps, one->steps);
   // The same episodes whatever the temperature (recorded in the order they end).
   auto episodes = [](const EvalResult& r) {
