@@ -914,8 +914,7 @@ def command_line(study, args):
         cmd += ["--seeds", str(args.seeds)]
     if args.budget_minutes is not None:
         cmd += ["--budget-minutes", f"{args.budget_minutes:g}"]
-    if args.groups:
-        cmd += ["--groups", args.groups]
+    # No --groups: the page shows every group, so the command that makes it runs them all.
     if args.conditions:
         cmd += ["--conditions", ",".join(args.conditions)]
     if args.eval_episodes != 500:
@@ -973,8 +972,8 @@ def main():
     ap.add_argument("--bin", default=None, help="binaries (default: build/release/bin, else build/ci/bin)")
     ap.add_argument("--actors", type=int, default=2)
     ap.add_argument("--conditions", default="", help="only these conditions (comma-separated)")
-    ap.add_argument("--groups", default="", help="only these groups of the study (comma-separated; the page then "
-                    "shows only them)")
+    ap.add_argument("--groups", default="", help="run only these groups of the study (comma-separated; the page "
+                    "still shows every group's finished runs)")
     ap.add_argument("--eval-episodes", type=int, default=500)
     ap.add_argument("--set", action="append", default=[], help="override for every run, key=value (the page "
                                                                    "is then marked as not a result)")
@@ -1008,8 +1007,9 @@ def main():
     if unknown:
         die(f"--groups: no group {', '.join(sorted(unknown))} in {study['name']} "
             f"(its groups: {', '.join(g['name'] for g in study['groups'])})")
-    if groups:
-        study["groups"] = [g for g in study["groups"] if g["name"] in groups]
+    # Every group is planned and shown on the page; only these run (a study run group by group
+    # keeps the other groups' results on its page).
+    args.run_groups = set(groups) or {g["name"] for g in study["groups"]}
     args.conditions = [c for c in args.conditions.split(",") if c]
     known = {c["name"] for g in study["groups"] for c in g["conditions"]}
     if set(args.conditions) - known:
@@ -1043,7 +1043,7 @@ def main():
                 res["content_fingerprint"] = r.content_fingerprint
                 with open(os.path.join(r.dir, "result.json"), "w") as fh:
                     json.dump(res, fh)
-    todo = [r for r in runs_ok if not r.result]
+    todo = [r for r in runs_ok if not r.result and r.group["name"] in args.run_groups]
     donors, taken = {}, set()
     for r in todo if not args.no_reuse else []:
         started = read_json(os.path.join(r.dir, "study_run.json"))
@@ -1060,14 +1060,16 @@ def main():
         if len(got) > 1:
             die(f"group {g['name']}: its conditions have different budgets ({', '.join(map(fmt_frames, sorted(got)))}); "
                 "give the group frames and frames_per_minute in study.yaml")
-    say(f"{study['name']}: {len(runs_ok)} runs ({len(runs_ok) - len(todo)} done, "
+    selected = [r for r in runs_ok if r.group["name"] in args.run_groups]
+    say(f"{study['name']}: {len(selected)} runs ({len(selected) - len(todo)} done, "
         + (f"{len(donors)} to reuse from other studies, " if donors else "")
         + f"{len(todo) - len(donors)} to run) in "
         f"{rel(args.runs)}/; budgets: " + ", ".join(
             f"{g['name']} {fmt_frames(next(r.budget for r in runs_ok if r.group is g))} env steps"
-            for g in study["groups"] if any(r.group is g for r in runs_ok)))
+            for g in study["groups"] if any(r.group is g for r in selected)))
+    shown = [r for r in runs if r.group["name"] in args.run_groups]
     if args.dry_run and args.json:
-        for r in runs:
+        for r in shown:
             rec = {"name": r.name, "dir": r.dir, "group": r.group["name"], "condition": r.cond["name"],
                    "seed": r.seed, "run": r.rerun, "state": states.get(r.name, "to run")}
             rec.update({"problem": r.problem} if r.problem else
@@ -1076,7 +1078,7 @@ def main():
             print(json.dumps(rec))
         return
     if args.dry_run:
-        for r in runs:
+        for r in shown:
             print(f"{r.name}: " + (f"skipped ({r.problem})" if r.problem else
                                    f"{states.get(r.name, 'to run')}, {fmt_frames(r.budget)} env steps, checkpoint "
                                    f"every {fmt_frames(r.every)}, {r.goal_source} goals"))
@@ -1110,7 +1112,7 @@ def main():
     say(f"wrote {rel(page)}" + (f" and {', '.join(rel(f) for f in figures)}" if figures else ""))
     for v in verdicts:
         say(v)
-    missing = [r.name for r in runs_ok if not r.result]
+    missing = [r.name for r in selected if not r.result]
     if missing and not args.report_only:
         die(f"runs without a result: {', '.join(missing)}")
 
