@@ -436,19 +436,7 @@ Status Actor::Run() {
       for (int k = 0; k < K; ++k) {
         Slot& s = slots_[static_cast<size_t>(k)];
         const std::span<const float> lg(logits_.data() + static_cast<size_t>(k) * A, static_cast<size_t>(A));
-        // Sample from softmax(logits).
-        const float mx = *std::max_element(lg.begin(), lg.end());
-        double total = 0.0;
-        for (float x : lg) total += std::exp(static_cast<double>(x - mx));
-        double u01 = action_rng_.Uniform() * total;
-        int action = A - 1;
-        for (int a = 0; a < A; ++a) {
-          u01 -= std::exp(static_cast<double>(lg[static_cast<size_t>(a)] - mx));
-          if (u01 < 0.0) {
-            action = a;
-            break;
-          }
-        }
+        const int action = SampleAction(lg, action_rng_.Uniform());
         const env::StepResult r = s.env->Step(action);
         ++frames_;
         s.episode.episode_return += r.reward;

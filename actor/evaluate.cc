@@ -98,25 +98,8 @@ Result<EvalResult> EvaluateSolver(const Config& cfg, SolverPolicy& policy, int64
       if (!active[static_cast<size_t>(k)]) continue;
       env::Env& e = *envs[static_cast<size_t>(k)];
       const float* lg = logits.data() + static_cast<size_t>(k) * A;
-      const float* top = std::max_element(lg, lg + A);
-      const float mx = *top;
       // One draw a step at every temperature, so the random stream advances alike.
-      const double draw = action_rng.Uniform();
-      int action = static_cast<int>(top - lg);
-      const double inv = temperature > 0.0 ? 1.0 / temperature : 0.0;
-      if (temperature > 0.0 && std::isfinite(inv)) {  // a subnormal temperature is 0's argmax
-        double total = 0.0;
-        for (int a = 0; a < A; ++a) total += std::exp(static_cast<double>(lg[a] - mx) * inv);
-        double u = draw * total;
-        action = A - 1;
-        for (int a = 0; a < A; ++a) {
-          u -= std::exp(static_cast<double>(lg[a] - mx) * inv);
-          if (u < 0.0) {
-            action = a;
-            break;
-          }
-        }
-      }
+      const int action = SampleAction({lg, static_cast<size_t>(A)}, action_rng.Uniform(), temperature);
       const env::StepResult s = e.Step(action);
       ++r.steps;
       start[static_cast<size_t>(k)] = 0;

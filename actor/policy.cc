@@ -1,5 +1,8 @@
 #include "actor/policy.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "common/models/solver_net.h"
 #include "common/nn/nn.h"
 
@@ -40,6 +43,22 @@ Result<std::unique_ptr<SolverPolicy>> SolverPolicy::Create(const Config& cfg, co
                                                            spec.num_actions, spec.goal.dim, spec.goal.low,
                                                            spec.goal.high));
   return std::unique_ptr<SolverPolicy>(new ModelPolicy(c, batch, seed));
+}
+
+int SampleAction(std::span<const float> logits, double u01, double temperature) {
+  const int A = static_cast<int>(logits.size());
+  const auto top = std::max_element(logits.begin(), logits.end());
+  const double inv = temperature > 0.0 ? 1.0 / temperature : 0.0;
+  if (!(temperature > 0.0 && std::isfinite(inv))) return static_cast<int>(top - logits.begin());
+  const float mx = *top;
+  double total = 0.0;
+  for (float x : logits) total += std::exp(static_cast<double>(x - mx) * inv);
+  double u = u01 * total;
+  for (int a = 0; a < A; ++a) {
+    u -= std::exp(static_cast<double>(logits[static_cast<size_t>(a)] - mx) * inv);
+    if (u < 0.0) return a;
+  }
+  return A - 1;
 }
 
 }  // namespace ssc::actor

@@ -34,4 +34,9 @@ class SolverPolicy {
                     std::span<float> values) = 0;
 };
 
+// An action drawn from softmax(logits / temperature) by one uniform draw u01 in [0, 1);
+// temperature 0 (or one so small that 1 / temperature overflows) is the most likely action, the
+// first of ties. What the actor acts with (temperature 1) and what solver_eval evaluates with.
+int SampleAction(std::span<const float> logits, double u01, double temperature = 1.0);
+
 }  // namespace ssc::actor
