@@ -65,7 +65,11 @@ const ConfigTable<OracleInvalidMix>& OracleInvalidMixKeys() {
           .Field("actor.oracle_invalid_near", &M::near, InRange("[0,inf)"),
                  "actor.oracle_invalid_share > 0: those goals lie within this distance (goal units, per "
                  "coordinate) of a valid goal, e.g. just past a wall; 0: anywhere in the invalid part of the goal "
-                 "box");
+                 "box")
+          .Field("actor.oracle_uniform_share", &M::uniform_share, InRange("[0,1)"),
+                 "goal_source=oracle: this share of the episodes get a goal uniform over the goal box instead "
+                 "(drawn before the invalid share; on an env whose eval goals are uniform, what of them is "
+                 "reachable is trained on); 0: the oracle as it is");
   return table;
 }
 

@@ -7,6 +7,11 @@
 // the invalid part of the goal box, or within a distance of the valid region (a valid goal
 // displaced by a uniform offset in [-near, near] per coordinate, actor.oracle_invalid_near):
 // what a calibrated setter's low-f goals look like once the solver reaches the whole room.
+//
+// A share of the episodes can instead get a goal uniform over the goal box
+// (actor.oracle_uniform_share), drawn before any of the above: oracle goals with the random-goals
+// baseline mixed in. Where the eval distribution is uniform (the 3D room's colour tasks) its
+// reachable part is then trained on, which the oracle alone never asks for.
 #include <algorithm>
 #include <optional>
 #include <vector>
@@ -44,16 +49,22 @@ class OracleGoalSource final : public GoalSource {
 
  private:
   OracleInvalidMix mix_;
-  int64_t invalid_drawn_ = 0, invalid_exhausted_ = 0;  // since the last report
+  int64_t invalid_drawn_ = 0, invalid_exhausted_ = 0, uniform_drawn_ = 0;  // since the last report
 };
 
 void OracleGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<float> goal) {
+  const env::GoalSpace& space = ctx.env.spec().goal;
+  // Only a mix draws the coin, so the oracle as it is consumes the stream as before.
+  if (mix_.uniform_share > 0.0 && rng.Uniform() < mix_.uniform_share) {
+    for (int i = 0; i < space.dim; ++i) goal[i] = static_cast<float>(rng.Uniform(space.low[i], space.high[i]));
+    ++uniform_drawn_;
+    return;
+  }
   const bool ok = ctx.env.SampleValidGoal(rng, goal);
   SSC_CHECK_MSG(ok, "env '" + ctx.env.spec().name + "' stopped providing oracle goals");
   if (!(mix_.share > 0.0) || rng.Uniform() >= mix_.share) return;
   // Rejection sampling; after kTries proposals the valid goal stays (counted, reported).
   constexpr int kTries = 1000;
-  const env::GoalSpace& space = ctx.env.spec().goal;
   std::vector<float> base(goal.begin(), goal.end()), g(goal.size());
   for (int t = 0; t < kTries; ++t) {
     // near: a fresh valid goal each try (an interior one has no invalid goal within reach).
@@ -76,15 +87,17 @@ void OracleGoalSource::Sample(const EpisodeContext& ctx, Rng& rng, std::span<flo
 }
 
 std::string OracleGoalSource::Report(JsonObject& metrics) {
-  if (!(mix_.share > 0.0)) return "";
-  metrics.Add("oracle_invalid", JsonObject().Add("drawn", invalid_drawn_).Add("exhausted", invalid_exhausted_));
-  invalid_drawn_ = invalid_exhausted_ = 0;
+  if (mix_.share > 0.0) {
+    metrics.Add("oracle_invalid", JsonObject().Add("drawn", invalid_drawn_).Add("exhausted", invalid_exhausted_));
+  }
+  if (mix_.uniform_share > 0.0) metrics.Add("oracle_uniform", JsonObject().Add("drawn", uniform_drawn_));
+  invalid_drawn_ = invalid_exhausted_ = uniform_drawn_ = 0;
   return "";
 }
 
 const GoalSourceRegistrar kOracle({
     /*kind=*/dds::kGoalOracle,
-    /*doc=*/"the env's valid goals (optionally mixed with invalid ones: actor.oracle_invalid_*)",
+    /*doc=*/"the env's valid goals (optionally mixed with invalid or uniform ones: actor.oracle_*)",
     /*factory=*/[](env::Env& probe, const GoalSourceDeps& deps) -> Result<std::unique_ptr<GoalSource>> {
       OracleInvalidMix mix;
       if (deps.config != nullptr) {

@@ -160,6 +160,53 @@ TEST(GoalSourceTest, OracleInvalidMixDrawsUnreachableGoalsNearTheRoomOrAnywhere)
   EXPECT_FALSE(bad.Set("actor.oracle_invalid_share", "1").ok());  // every goal invalid is no oracle
 }
 
+// actor.oracle_uniform_share: that share of the episodes gets a uniform goal over the box (so
+// as many invalid goals as the uniform source's rate predicts), the rest the oracle's; the source
+// reports how many it drew. 1 would leave no oracle.
+TEST(GoalSourceTest, OracleUniformShareMixesInUniformGoals) {
+  Location2dEpisode ep = MakeLocation2dEpisode();
+  env::Env& e = *ep.env;
+  std::vector<float> goal(2);
+  const EpisodeContext ctx = ep.Context();
+  const int n = 6000;
+  auto invalid_share = [&](GoalSource& source, Rng& rng) {
+    int invalid = 0;
+    for (int i = 0; i < n; ++i) {
+      source.Sample(ctx, rng, goal);
+      invalid += !*e.IsValidGoal(goal);
+    }
+    return static_cast<double>(invalid) / n;
+  };
+  auto uniform = MakeGoalSource("uniform", e);
+  ASSERT_TRUE(uniform.ok());
+  Rng rng(11);
+  const double uniform_invalid = invalid_share(**uniform, rng);
+  ASSERT_GT(uniform_invalid, 0.2);  // the L-shaped room leaves a quarter of the box and more
+  Config cfg;
+  ASSERT_TRUE(cfg.Set("actor.oracle_uniform_share", "0.4").ok());
+  auto mixed = MakeGoalSource("oracle", e, {&cfg, nullptr});
+  ASSERT_TRUE(mixed.ok()) << mixed.status().message();
+  EXPECT_EQ((*mixed)->kind(), dds::kGoalOracle);
+  EXPECT_NEAR(invalid_share(**mixed, rng), 0.4 * uniform_invalid, 0.03);
+  JsonObject m;
+  (*mixed)->Report(m);
+  const std::string text = m.Str();
+  const size_t at = text.find("\"oracle_uniform\":{\"drawn\":");
+  ASSERT_NE(at, std::string::npos) << text;
+  const int drawn = std::stoi(text.substr(at + std::string("\"oracle_uniform\":{\"drawn\":").size()));
+  EXPECT_NEAR(drawn, 0.4 * n, 0.03 * n);
+  // Without the key the oracle reports no mix and draws only room goals.
+  Config none;
+  auto oracle = MakeGoalSource("oracle", e, {&none, nullptr});
+  ASSERT_TRUE(oracle.ok());
+  EXPECT_EQ(invalid_share(**oracle, rng), 0.0);
+  JsonObject quiet;
+  (*oracle)->Report(quiet);
+  EXPECT_EQ(quiet.Str().find("oracle_uniform"), std::string::npos) << quiet.Str();
+  Config bad;
+  EXPECT_FALSE(bad.Set("actor.oracle_uniform_share", "1").ok());
+}
+
 TEST(GoalSourceTest, DesiredFollowsTheEnvsDesiredDistribution) {
   auto env = env::MakeEnv("trivial", {});
   ASSERT_TRUE(env.ok());
