@@ -6,7 +6,7 @@
 # finished runs, continues a stopped one from its newest checkpoint and redoes only the runs whose
 # config, overrides or budget changed (deploy/lib/study.py says how).
 #
-#   deploy/reproduce.sh STUDY [--seeds N] [--budget-minutes M] [--bin DIR] [--conditions a,b]
+#   deploy/reproduce.sh STUDY [--seeds N] [--first-seed K] [--budget-minutes M] [--bin DIR] [--conditions a,b]
 #                       [--eval-episodes N] [--set key=value ...] [--report-only] [--dry-run]
 #   studies: losses, conditioning, desirability, goal_gan, location, stability
 #

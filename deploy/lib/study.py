@@ -12,8 +12,9 @@ hand with deploy/run_local.sh. A config's top-level `study:` map (frames, frames
 read here and removed: the run's budget in env steps, and the rate that turns --budget-minutes
 into env steps (the same for every condition of a group); a group in study.yaml may set them too.
 
-Every condition runs on seeds 1..N (the oracle twice: its second run is the noise floor), seed by
-seed, so a study stopped early holds whole pairs. One run: solver_learner (+ setter_learner unless
+Every condition runs on seeds 1..N (the oracle twice: its second run is the noise floor; tuning
+runs take --first-seed above the reported seeds, into their own --runs folder), seed by seed, so a
+study stopped early holds whole pairs. One run: solver_learner (+ setter_learner unless
 the goal source is a fixed one) + --actors actors over DDS on this machine, to the group's budget
 in env steps (--budget-minutes times the group's frames_per_minute, the same for every condition),
 a solver checkpoint at each of `checkpoints` equal steps, each evaluated by solver_eval on the
@@ -218,7 +219,7 @@ def plan(study, args):
     runs = []
     for g in study["groups"]:
         wanted = [c for c in g["conditions"] if not args.conditions or c["name"] in args.conditions]
-        for seed in range(1, args.seeds + 1):
+        for seed in range(args.first_seed, args.first_seed + args.seeds):
             for c in wanted:
                 runs.append(Run(study, g, c, seed, 1, args))
                 if c["name"] == g.get("oracle"):
@@ -699,7 +700,7 @@ def page_block(study, runs, args, skipped):
                      "table, the paired comparisons with the noise floor, the verdict).\n")
         return "\n".join(lines) + "\n", [], []
     seeds_run = sorted({r.seed for r in runs if r.result})
-    quick = (args.seeds < FULL_SEEDS or any(r.budget < int(r.sizing["frames"]) for r in runs if not r.problem)
+    quick = (args.seeds < FULL_SEEDS or args.first_seed != 1 or any(r.budget < int(r.sizing["frames"]) for r in runs if not r.problem)
              or args.set or args.conditions or args.eval_episodes < 500)
     loads = [r.result["max_load"] for r in runs if r.result]
     # Loaded: something else took more than OTHERS_CPU_LIMIT cores on average while a run trained
@@ -912,6 +913,8 @@ def command_line(study, args):
     cmd = ["deploy/reproduce.sh", study["name"]]
     if args.seeds != FULL_SEEDS:
         cmd += ["--seeds", str(args.seeds)]
+    if args.first_seed != 1:
+        cmd += ["--first-seed", str(args.first_seed)]
     if args.budget_minutes is not None:
         cmd += ["--budget-minutes", f"{args.budget_minutes:g}"]
     # No --groups: the page shows every group, so the command that makes it runs them all.
@@ -966,6 +969,9 @@ def main():
                                  epilog="studies: " + ", ".join(studies()))
     ap.add_argument("study", help="one of: " + ", ".join(studies()))
     ap.add_argument("--seeds", type=int, default=FULL_SEEDS, help=f"seeds 1..N (default {FULL_SEEDS}; 3: quick)")
+    ap.add_argument("--first-seed", type=int, default=1,
+                    help=f"seeds K..K+N-1 instead: tuning runs on seeds above {FULL_SEEDS}, never the reported ones "
+                         "(give them their own --runs and --page-dir; the page is then marked as not a result)")
     ap.add_argument("--budget-minutes", type=float, default=None,
                     help="budget of every run in minutes of this 2-core machine (default: the study's); converted "
                          "to env steps with the group's frames_per_minute, the same for every condition")
@@ -1015,8 +1021,8 @@ def main():
     if set(args.conditions) - known:
         die(f"--conditions: no condition {', '.join(sorted(set(args.conditions) - known))} in {study['name']} "
             f"(its conditions: {', '.join(sorted(known))})")
-    if args.seeds < 1 or args.eval_episodes < 1 or args.actors < 1:
-        die("--seeds, --eval-episodes and --actors must be >= 1")
+    if args.seeds < 1 or args.first_seed < 1 or args.eval_episodes < 1 or args.actors < 1:
+        die("--seeds, --first-seed, --eval-episodes and --actors must be >= 1")
     os.makedirs(args.runs, exist_ok=True)
     os.makedirs(args.page_dir, exist_ok=True)
     stop_on_signals("reproduce")

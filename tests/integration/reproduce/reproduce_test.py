@@ -299,6 +299,10 @@ def figures():
                   f"{study}: the page has the paired comparisons with the noise floor")
             check("**Verdict.**" in text, f"{study}: the page has a verdict")
             check("Not a result" in text, f"{study}: a 2-seed page says it is not a result")
+        # Tuning seeds: --first-seed K runs seeds K..K+N-1 in their own folder, never 1..N.
+        tuning = plan("stability", os.path.join(tmp, "tuning"), ["--first-seed", "6"])
+        check({r["seed"] for r in tuning} == {6, 7} and all("seed6" in r["dir"] or "seed7" in r["dir"] for r in tuning),
+              f"--first-seed 6 --seeds 2 plans seeds 6 and 7 ({sorted({r['seed'] for r in tuning})})")
     finally:
         if not os.environ.get("SSC_TEST_KEEP"):
             shutil.rmtree(tmp, ignore_errors=True)
