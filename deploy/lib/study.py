@@ -722,8 +722,18 @@ def page_block(study, runs, args, skipped):
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     commit = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True).stdout.strip() or "?"
-    if quick or loaded:
+    # Unfinished: a group that has begun (some run finished) but not every run of it; a group
+    # with no run yet is shown as "No runs yet" on its own.
+    unfinished = []
+    for g in study["groups"]:
+        mine = [r for r in runs if r.group is g and not r.problem]
+        done = sum(1 for r in mine if r.result)
+        if 0 < done < len(mine):
+            unfinished.append(f"{g['name']}: {done} of {len(mine)} runs")
+    if quick or loaded or unfinished:
         why = []
+        if unfinished:
+            why.append(f"an unfinished study ({'; '.join(unfinished)})")
         if quick:
             why.append("a quick or smoke size (fewer seeds, a smaller budget, overrides or a subset of conditions "
                        f"than the study's {FULL_SEEDS} seeds at its budget)")
